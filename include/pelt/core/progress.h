@@ -1,0 +1,33 @@
+#pragma once
+// Progress of long work (BTF import and synthesis, unit synthesis, benchmarks) on stderr: a bar
+// with an ETA when stderr is a terminal, one plain line per tenth otherwise, nothing when quiet.
+
+#include <chrono>
+#include <cstddef>
+#include <string>
+
+namespace pelt {
+
+void set_progress_quiet(bool quiet);
+bool progress_quiet();
+
+class Progress {
+ public:
+  Progress(std::string label, size_t total);
+  ~Progress();
+  // Marks `n` more steps done; thread-safe.
+  void advance(size_t n = 1);
+  void finish();
+
+ private:
+  void draw(size_t done);
+  std::string label_;
+  size_t total_;
+  size_t done_ = 0;
+  int last_tenth_ = -1;
+  bool tty_;
+  bool finished_ = false;
+  std::chrono::steady_clock::time_point start_, last_draw_;
+};
+
+}  // namespace pelt

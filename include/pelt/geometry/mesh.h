@@ -1,0 +1,75 @@
+#pragma once
+// Triangle meshes. A Mesh is an indexed triangle list with per-vertex attributes; every attribute
+// array is either empty or has one entry per position. Invariants after load_mesh()/finalize():
+// at least one triangle, all indices in range, no degenerate (zero-area) triangle, all positions
+// finite, `normals` filled with unit vectors (from the file, or angle-weighted when absent).
+
+#include <pelt/core/math.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <limits>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace pelt {
+
+struct Bounds {
+  Vec3 min{std::numeric_limits<float>::max()};
+  Vec3 max{-std::numeric_limits<float>::max()};
+  void extend(const Vec3& p) { min = glm::min(min, p), max = glm::max(max, p); }
+  Vec3 center() const { return 0.5f * (min + max); }
+  Vec3 extent() const { return max - min; }
+  // The "full length of the model" used to size micropolygons (§5): the largest extent.
+  float length() const { return std::max({extent().x, extent().y, extent().z}); }
+  float radius() const { return 0.5f * glm::length(extent()); }
+};
+
+struct Mesh {
+  std::vector<Vec3> positions;
+  std::vector<Vec3> normals;  // unit, per vertex
+  std::vector<Vec2> uvs;      // per vertex; empty when the file has none
+  std::vector<Vec3> tilts;    // per-vertex tilt directions from the file (PLY tx ty tz); may be empty
+  std::vector<glm::uvec3> triangles;
+
+  bool normals_from_file = false;
+  size_t degenerate_dropped = 0;  // faces dropped for zero area or repeated vertices
+
+  Bounds bounds() const;
+  double surface_area() const;
+  Vec3 face_normal(size_t tri) const;  // unit, from the winding (counter-clockwise = front)
+  double triangle_area(size_t tri) const;
+  bool has_uvs() const { return !uvs.empty(); }
+};
+
+// Raw mesh data as a loader reads it, before validation.
+struct RawMesh {
+  std::vector<Vec3> positions;
+  std::vector<Vec3> normals;  // optional, per vertex
+  std::vector<Vec2> uvs;      // optional, per vertex
+  std::vector<Vec3> tilts;    // optional, per vertex
+  std::vector<std::vector<uint32_t>> polygons;  // faces as vertex index lists (triangulated as fans)
+};
+
+// Validates and completes a raw mesh: refuses NaN/Inf positions, out-of-range indices, empty
+// meshes (InputError naming `file`); drops and counts degenerate faces; computes angle-weighted
+// normals where the file has none; normalises given normals (falling back to computed ones where
+// a given normal is zero or not finite).
+Mesh finalize_mesh(RawMesh raw, const std::string& file);
+
+// Angle-weighted vertex normals (Thürmer & Wüthrich 1998).
+std::vector<Vec3> angle_weighted_normals(const std::vector<Vec3>& positions, const std::vector<glm::uvec3>& tris);
+
+// Loads OBJ, PLY (ASCII and binary), OFF or glTF (.gltf, .glb), chosen by the file's content and
+// extension. Throws InputError naming the file and the place (line, element) that is wrong.
+Mesh load_mesh(const std::filesystem::path& path);
+
+// Parsers from memory, one per format (used by load_mesh and the fuzzers).
+Mesh parse_obj(const std::string& bytes, const std::string& file);
+Mesh parse_off(const std::string& bytes, const std::string& file);
+Mesh parse_ply(const std::string& bytes, const std::string& file);
+Mesh parse_gltf(const std::string& bytes, const std::string& file, const std::filesystem::path& base_dir);
+
+}  // namespace pelt

@@ -1,0 +1,63 @@
+#include <pelt/core/progress.h>
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <mutex>
+
+namespace pelt {
+namespace {
+std::atomic<bool> g_quiet{false};
+std::mutex g_mutex;
+}  // namespace
+
+void set_progress_quiet(bool quiet) { g_quiet = quiet; }
+bool progress_quiet() { return g_quiet; }
+
+Progress::Progress(std::string label, size_t total)
+    : label_(std::move(label)), total_(total ? total : 1), tty_(isatty(STDERR_FILENO) != 0) {
+  start_ = last_draw_ = std::chrono::steady_clock::now();
+}
+
+Progress::~Progress() { finish(); }
+
+void Progress::advance(size_t n) {
+  std::lock_guard lock(g_mutex);
+  done_ += n;
+  draw(done_);
+}
+
+void Progress::finish() {
+  std::lock_guard lock(g_mutex);
+  if (finished_) return;
+  finished_ = true;
+  if (g_quiet) return;
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  if (tty_) std::fprintf(stderr, "\r\033[K");
+  std::fprintf(stderr, "%s: done in %.1f s\n", label_.c_str(), secs);
+}
+
+void Progress::draw(size_t done) {
+  if (g_quiet || finished_) return;
+  const auto now = std::chrono::steady_clock::now();
+  const double frac = double(done) / double(total_);
+  const double secs = std::chrono::duration<double>(now - start_).count();
+  if (tty_) {
+    if (now - last_draw_ < std::chrono::milliseconds(100) && done < total_) return;
+    last_draw_ = now;
+    const int width = 30, filled = int(frac * width);
+    std::string bar(size_t(filled), '#');
+    bar.resize(width, '.');
+    const double eta = frac > 0 ? secs * (1 - frac) / frac : 0;
+    std::fprintf(stderr, "\r%s [%s] %3d%%  eta %.0f s", label_.c_str(), bar.c_str(), int(frac * 100), eta);
+    std::fflush(stderr);
+  } else {
+    const int tenth = int(frac * 10);
+    if (tenth == last_tenth_) return;
+    last_tenth_ = tenth;
+    std::fprintf(stderr, "%s: %d%% (%zu/%zu)\n", label_.c_str(), tenth * 10, done, total_);
+  }
+}
+
+}  // namespace pelt

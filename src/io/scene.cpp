@@ -1,0 +1,198 @@
+#include <pelt/io/scene.h>
+
+#include <pelt/core/error.h>
+#include <pelt/io/atomic_file.h>
+#include <pelt/io/json_reader.h>
+
+#include <unistd.h>
+
+#include <limits>
+#include <memory>
+
+namespace fs = std::filesystem;
+
+namespace pelt {
+namespace {
+
+constexpr int64_t kMaxI = std::numeric_limits<int64_t>::max();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Largest micropolygon count accepted by the parser; the memory ceiling refuses what won't fit.
+constexpr int64_t kMaxCount = int64_t(1) << 40;
+
+void read_mesh(JsonReader r, MeshDesc& d) {
+  d.path = r.file_path("path");
+  if (d.path.empty()) r.fail("path", "a mesh file path");
+  r.finish();
+}
+
+void read_sampling(JsonReader r, SamplingDesc& d) {
+  d.count = r.integer("count", d.count, 1, kMaxCount);
+  d.method = r.choice("method", "blue_noise", {"random", "blue_noise"}) == "random" ? SamplingMethod::Random
+                                                                                   : SamplingMethod::BlueNoise;
+  d.seed = uint64_t(r.integer("seed", int64_t(d.seed), 0, kMaxI));
+  r.finish();
+}
+
+void read_tilt(JsonReader r, TiltDesc& d) {
+  const std::string m = r.choice("mode", "normal", {"normal", "direction", "toward", "away", "vertex"});
+  d.mode = m == "normal"      ? TiltMode::Normal
+           : m == "direction" ? TiltMode::Direction
+           : m == "toward"    ? TiltMode::Toward
+           : m == "away"      ? TiltMode::Away
+                              : TiltMode::Vertex;
+  if (auto v = r.direction("direction")) d.direction = *v;
+  if (auto p = r.vec3("point")) d.point = *p;
+  d.elevation_deg = float(r.number("elevation_deg", d.elevation_deg, 0.0, 90.0));
+  d.jitter_deg = float(r.number("jitter_deg", d.jitter_deg, 0.0, 90.0));
+  d.seed = uint64_t(r.integer("seed", int64_t(d.seed), 0, kMaxI));
+  r.finish();
+}
+
+void read_micropolygons(JsonReader r, MicropolygonDesc& d) {
+  d.size = float(r.number("size", d.size, 1e-6, 10.0));
+  d.aspect = float(r.number("aspect", d.aspect, 0.0, 100.0));
+  d.anchor = r.choice("anchor", "center", {"center", "base"}) == "center" ? Anchor::Center : Anchor::Base;
+  d.switch_deg = float(r.number("switch_deg", d.switch_deg, 0.0, 80.0));
+  d.blend_deg = float(r.number("blend_deg", d.blend_deg, 0.0, 30.0));
+  d.cull_backfacing = r.boolean("cull_backfacing", d.cull_backfacing);
+  d.depth_prepass = r.boolean("depth_prepass", d.depth_prepass);
+  r.finish();
+}
+
+void read_unit(JsonReader r, UnitDesc& d) {
+  d.path = r.file_path("path");
+  d.select = r.choice("select", "nearest", {"nearest", "blend"}) == "nearest" ? UnitSelect::Nearest : UnitSelect::Blend;
+  r.finish();
+}
+
+void read_pattern(JsonReader r, PatternDesc& d) {
+  std::vector<double> def(d.thresholds.begin(), d.thresholds.end());
+  const auto t = r.numbers("thresholds", def, 1e-3, 1.0, 1);
+  if (t.size() > 8) r.fail("thresholds", "at most 8 thresholds");
+  d.thresholds.assign(t.begin(), t.end());
+  d.single_traversal = r.boolean("single_traversal", d.single_traversal);
+  r.finish();
+}
+
+void read_btf(JsonReader r, BtfDesc& d) {
+  d.path = r.file_path("path");
+  d.offset = float(r.number("offset", d.offset, 0.0, 1.0));
+  d.uv_scale = float(r.number("uv_scale", d.uv_scale, 1e-6, 1e6));
+  r.finish();
+}
+
+LightDesc read_light(JsonReader r) {
+  LightDesc d;
+  d.type = r.choice("type", "directional", {"directional", "point"}) == "point" ? LightType::Point
+                                                                             : LightType::Directional;
+  if (auto v = r.direction("direction")) d.direction = *v;
+  else d.direction = glm::normalize(d.direction);
+  if (auto p = r.vec3("position")) d.position = *p;
+  if (auto c = r.vec3("color")) {
+    if (c->x < 0 || c->y < 0 || c->z < 0) r.fail("color", "non-negative RGB");
+    d.color = *c;
+  }
+  r.finish();
+  return d;
+}
+
+void read_camera(JsonReader r, CameraDesc& d) {
+  d.projection = r.choice("projection", "perspective", {"perspective", "orthographic"}) == "perspective"
+                     ? Projection::Perspective
+                     : Projection::Orthographic;
+  d.eye = r.vec3("eye");
+  d.target = r.vec3("target");
+  if (auto u = r.direction("up")) d.up = *u;
+  d.fov_deg = float(r.number("fov_deg", d.fov_deg, 1.0, 170.0));
+  d.ortho_height = float(r.number("ortho_height", d.ortho_height, 0.0, 1e9));
+  d.azimuth_deg = float(r.number("azimuth_deg", d.azimuth_deg, -3600.0, 3600.0));
+  d.elevation_deg = float(r.number("elevation_deg", d.elevation_deg, -89.0, 89.0));
+  d.distance = float(r.number("distance", d.distance, 0.0, 1e9));
+  if (d.eye && d.target && glm::length(*d.eye - *d.target) < 1e-9f) r.fail("eye", "an eye position away from the target");
+  r.finish();
+}
+
+void read_image(JsonReader r, ImageDesc& d) {
+  d.width = int(r.integer("width", d.width, 1, 16384));
+  d.height = int(r.integer("height", d.height, 1, 16384));
+  if (r.is_string("background")) {
+    if (r.string("background", "") != "transparent") r.fail("background", "\"transparent\" or an RGB or RGBA array");
+    d.background = Vec4(0);
+  } else if (r.has("background")) {
+    // An RGB or RGBA array, linear.
+    const auto bg = r.numbers("background", {}, 0.0, 1e6, 3);
+    if (bg.size() > 4) r.fail("background", "\"transparent\" or an RGB or RGBA array");
+    d.background = Vec4(float(bg[0]), float(bg[1]), float(bg[2]), bg.size() == 4 ? float(bg[3]) : 1.0f);
+  }
+  r.finish();
+}
+
+SceneDesc build(const Json& doc, const std::string& file, const fs::path& base_dir,
+                std::shared_ptr<const std::set<std::string>> overridden) {
+  SceneDesc s;
+  s.file = file;
+  JsonReader r(doc, file, "", base_dir, overridden);
+  if (r.has("mesh") && doc["mesh"].is_string()) {
+    // Shorthand: "mesh": "path/to.obj"
+    s.mesh.path = r.file_path("mesh");
+  } else {
+    if (!r.has("mesh")) r.fail("mesh", "a mesh (\"mesh\": {\"path\": ...})");
+    read_mesh(r.object("mesh"), s.mesh);
+  }
+  read_sampling(r.object("sampling"), s.sampling);
+  read_tilt(r.object("tilt"), s.tilt);
+  read_micropolygons(r.object("micropolygons"), s.micropolygons);
+  read_unit(r.object("unit"), s.unit);
+  read_pattern(r.object("pattern"), s.pattern);
+  read_btf(r.object("btf"), s.btf);
+  if (r.has("lights")) {
+    s.lights.clear();
+    for (auto& l : r.object_array("lights")) s.lights.push_back(read_light(l));
+  }
+  read_camera(r.object("camera"), s.camera);
+  read_image(r.object("image"), s.image);
+  s.composite = r.choice("composite", "per_pixel", {"per_pixel", "per_image"}) == "per_pixel" ? CompositeMode::PerPixel
+                                                                                            : CompositeMode::PerImage;
+  s.exposure = float(r.number("exposure", s.exposure, 0.0, 1e6));
+  r.string("description", "");  // free text for people, ignored
+  r.finish();
+  return s;
+}
+
+}  // namespace
+
+SceneDesc parse_scene_text(const std::string& text, const std::string& file, const fs::path& base_dir,
+                           const std::vector<std::string>& overrides) {
+  Json doc = parse_json(text, file);
+  if (!doc.is_object()) throw InputError(file, "expected a JSON object at the top level, got " + describe_json(doc));
+  auto overridden = std::make_shared<std::set<std::string>>();
+  for (const std::string& o : overrides) {
+    apply_override(doc, o);
+    overridden->insert(o.substr(0, o.find('=')));
+  }
+  return build(doc, file, base_dir, overridden);
+}
+
+SceneDesc parse_scene(const fs::path& file, const std::vector<std::string>& overrides) {
+  const std::string text = read_file(file);
+  fs::path dir = file.has_parent_path() ? file.parent_path() : fs::path(".");
+  return parse_scene_text(text, file.string(), dir, overrides);
+}
+
+fs::path default_scene_path() {
+  std::vector<fs::path> candidates;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    candidates.push_back(exe.parent_path() / "../share/pelt/examples/bunny_fur.json");
+    candidates.push_back(exe.parent_path() / "../examples/bunny_fur.json");
+  }
+  candidates.push_back(fs::path(PELT_SOURCE_DIR) / "examples/bunny_fur.json");
+  for (const auto& c : candidates) {
+    if (fs::is_regular_file(c, ec)) return c.lexically_normal();
+  }
+  throw InputError("examples/bunny_fur.json", "the bundled default scene was not found");
+}
+
+}  // namespace pelt

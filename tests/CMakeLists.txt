@@ -1,0 +1,28 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per module folder: tests/<module>/*_test.cpp -> pelt_<module>_tests.
+add_library(pelt_testing STATIC ${PROJECT_SOURCE_DIR}/tests/testing.cpp)
+target_include_directories(pelt_testing PUBLIC ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(pelt_testing PUBLIC pelt::pelt GTest::gtest)
+target_compile_definitions(pelt_testing PUBLIC PELT_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
+                                               PELT_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+                                               PELT_BINARY="$<TARGET_FILE:pelt>")
+
+file(GLOB _dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${_dirs})
+  if(IS_DIRECTORY ${dir})
+    get_filename_component(mod ${dir} NAME)
+    file(GLOB _tsrc CONFIGURE_DEPENDS ${dir}/*_test.cpp)
+    if(_tsrc)
+      add_executable(pelt_${mod}_tests ${_tsrc})
+      target_link_libraries(pelt_${mod}_tests PRIVATE pelt_testing GTest::gtest_main pelt_warnings)
+      if(TARGET pelt_gl AND mod STREQUAL "gl")
+        target_link_libraries(pelt_${mod}_tests PRIVATE pelt_gl)
+      endif()
+      add_dependencies(pelt_${mod}_tests pelt)
+      gtest_discover_tests(pelt_${mod}_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                           PROPERTIES TIMEOUT 600)
+    endif()
+  endif()
+endforeach()

@@ -1,0 +1,124 @@
+#include <pelt/core/error.h>
+#include <pelt/io/scene.h>
+
+#include <gtest/gtest.h>
+
+#include "testing.h"
+
+namespace fs = std::filesystem;
+
+namespace pelt {
+namespace {
+
+std::string error_of(const std::string& json, const std::vector<std::string>& sets = {}) {
+  try {
+    parse_scene_text(json, "scene.json", "/base", sets);
+  } catch (const InputError& e) {
+    return e.what();
+  } catch (const UsageError& e) {
+    return std::string("usage: ") + e.what();
+  }
+  return "no error";
+}
+
+const char* kMinimal = R"({"mesh": {"path": "m.obj"}})";
+
+}  // namespace
+
+TEST(Scene, DefaultsAndRelativePaths) {
+  const SceneDesc s = parse_scene_text(kMinimal, "scene.json", "/base");
+  EXPECT_EQ(s.mesh.path, fs::path("/base/m.obj"));
+  EXPECT_EQ(s.sampling.count, 10230);
+  EXPECT_EQ(s.sampling.method, SamplingMethod::BlueNoise);
+  ASSERT_EQ(s.pattern.thresholds.size(), 3u);
+  EXPECT_FLOAT_EQ(s.pattern.thresholds[1], 0.5f);
+  EXPECT_FLOAT_EQ(s.micropolygons.size, 0.04f);
+  EXPECT_EQ(s.composite, CompositeMode::PerPixel);
+  EXPECT_EQ(s.lights.size(), 1u);
+}
+
+TEST(Scene, MeshShorthandAndNestedValues) {
+  const SceneDesc s = parse_scene_text(R"({"mesh": "../m.obj", "tilt": {"mode": "toward", "point": [1,2,3],
+      "elevation_deg": 30}, "image": {"background": "transparent"}, "composite": "per_image",
+      "lights": [{"type": "point", "position": [0, 5, 0]}, {"direction": [0, 0, 2]}]})",
+                                       "scene.json", "/base/sub");
+  EXPECT_EQ(s.mesh.path, fs::path("/base/m.obj"));
+  EXPECT_EQ(s.tilt.mode, TiltMode::Toward);
+  ASSERT_TRUE(s.tilt.point.has_value());
+  EXPECT_FLOAT_EQ(s.tilt.point->y, 2.0f);
+  EXPECT_EQ(s.image.background.w, 0.0f);
+  EXPECT_EQ(s.composite, CompositeMode::PerImage);
+  ASSERT_EQ(s.lights.size(), 2u);
+  EXPECT_EQ(s.lights[0].type, LightType::Point);
+  EXPECT_FLOAT_EQ(s.lights[1].direction.z, 1.0f);  // normalised
+}
+
+TEST(Scene, ErrorsNameFileAndKeyPath) {
+  EXPECT_EQ(error_of(R"({"mesh": "m.obj", "sampling": {"count": -3}})"),
+            "scene.json: sampling.count: expected a positive integer, got -3");
+  EXPECT_EQ(error_of(R"({"mesh": "m.obj", "sampling": {"count": 2.5}})"),
+            "scene.json: sampling.count: expected a positive integer, got 2.5");
+  EXPECT_EQ(error_of(R"({"mesh": "m.obj", "sampling": {"cuont": 3}})"), "scene.json: sampling.cuont: unknown key");
+  EXPECT_EQ(error_of(R"({"mesh": "m.obj", "tilt": {"mode": "sideways"}})"),
+            "scene.json: tilt.mode: expected one of normal, direction, toward, away, vertex, got \"sideways\"");
+  EXPECT_EQ(error_of(R"({"mesh": "m.obj", "tilt": {"elevation_deg": 120}})"),
+            "scene.json: tilt.elevation_deg: expected a number in [0, 90], got 120");
+  EXPECT_EQ(error_of(R"({"mesh": "m.obj", "camera": {"eye": [1, 2]}})"),
+            "scene.json: camera.eye: expected an array of 3 numbers, got [1,2]");
+  EXPECT_EQ(error_of(R"({"mesh": "m.obj", "camera": "front"})"),
+            "scene.json: camera: expected an object, got \"front\"");
+  EXPECT_EQ(error_of(R"({"mesh": "m.obj", "lights": [{"type": "area"}]})"),
+            "scene.json: lights.0.type: expected one of directional, point, got \"area\"");
+  EXPECT_EQ(error_of(R"({"mesh": "m.obj", "pattern": {"thresholds": []}})"),
+            "scene.json: pattern.thresholds: expected an array of at least 1 number in [0.001, 1], got []");
+  EXPECT_EQ(error_of(R"({"sampling": {}})"), "scene.json: mesh: expected a mesh (\"mesh\": {\"path\": ...}), got nothing");
+  EXPECT_EQ(error_of("[1, 2]"), "scene.json: expected a JSON object at the top level, got [1,2]");
+  EXPECT_NE(error_of("{\"mesh\": \n\"m.obj\",}").find("scene.json: invalid JSON: parse error at line 2"),
+            std::string::npos)
+      << error_of("{\"mesh\": \n\"m.obj\",}");
+  EXPECT_EQ(error_of(R"({"mesh": "m.obj", "image": {"width": 0}})"),
+            "scene.json: image.width: expected an integer in [1, 16384], got 0");
+  EXPECT_EQ(error_of(R"({"mesh": "m.obj", "tilt": {"direction": [0, 0, 0]}})"),
+            "scene.json: tilt.direction: expected a non-zero direction, got [0,0,0]");
+}
+
+TEST(Scene, SetOverridesAnyKey) {
+  const SceneDesc s = parse_scene_text(R"({"mesh": "m.obj", "lights": [{}]})", "scene.json", "/base",
+                                       {"sampling.count=100000", "tilt.mode=away", "camera.eye=[0,0,5]",
+                                        "unit.path=u", "lights.0.color=[2,2,2]"});
+  EXPECT_EQ(s.sampling.count, 100000);
+  EXPECT_EQ(s.tilt.mode, TiltMode::Away);
+  ASSERT_TRUE(s.camera.eye.has_value());
+  EXPECT_FLOAT_EQ(s.camera.eye->z, 5.0f);
+  EXPECT_EQ(s.unit.path, fs::current_path() / "u");
+  EXPECT_FLOAT_EQ(s.lights[0].color.x, 2.0f);  // --set paths are relative to the working folder
+  EXPECT_EQ(error_of(kMinimal, {"sampling.count=-3"}),
+            "scene.json: sampling.count (from --set): expected a positive integer, got -3");
+  EXPECT_EQ(error_of(kMinimal, {"sampling.bogus=1"}), "scene.json: sampling.bogus (from --set): unknown key");
+  EXPECT_EQ(error_of(kMinimal, {"novalue"}), "usage: --set expects key.path=value, got 'novalue'");
+}
+
+TEST(Scene, FileErrors) {
+  testing::TempDir tmp;
+  try {
+    parse_scene(tmp / "missing.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), (tmp / "missing.json").string() + ": no such file");
+  }
+  fs::create_directories(tmp / "d.json");
+  EXPECT_THROW(parse_scene(tmp / "d.json"), InputError);
+}
+
+TEST(Scene, BundledExamplesParse) {
+  for (const auto& e : fs::directory_iterator(fs::path(PELT_SOURCE_DIR) / "examples")) {
+    if (e.path().extension() != ".json") continue;
+    SCOPED_TRACE(e.path().string());
+    const SceneDesc s = parse_scene(e.path());
+    EXPECT_TRUE(fs::exists(s.mesh.path)) << s.mesh.path;
+    if (!s.unit.path.empty()) EXPECT_TRUE(fs::exists(s.unit.path / "unit.json")) << s.unit.path;
+    if (!s.btf.path.empty()) EXPECT_TRUE(fs::exists(s.btf.path)) << s.btf.path;
+  }
+}
+
+}  // namespace pelt

@@ -1,0 +1,58 @@
+#include "testing.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace pelt::testing {
+
+TempDir::TempDir() {
+  static std::atomic<int> counter{0};
+  std::random_device rd;
+  path_ = fs::temp_directory_path() /
+          ("pelt-test-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + "-" + std::to_string(rd() % 100000));
+  fs::create_directories(path_);
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+RunResult run_pelt(const std::string& args) {
+  TempDir tmp;
+  const fs::path out = tmp / "out", err = tmp / "err";
+  const std::string cmd = std::string("'") + PELT_BINARY + "' " + args + " >'" + out.string() + "' 2>'" + err.string() +
+                          "' </dev/null";
+  const int rc = std::system(cmd.c_str());
+  RunResult r;
+  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + WTERMSIG(rc);
+  r.out = read_text(out);
+  r.err = read_text(err);
+  return r;
+}
+
+fs::path data_dir() { return PELT_DATA_DIR; }
+fs::path test_data_dir() { return PELT_TEST_DATA; }
+
+}  // namespace pelt::testing
