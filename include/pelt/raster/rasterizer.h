@@ -1,0 +1,120 @@
+#pragma once
+// Triangle rasterization, small enough to read in one screen:
+//
+//   std::vector<ScreenTriangle> tris;
+//   setup_triangle(camera, clip0, clip1, clip2, tris);       // clips, projects, snaps
+//   for (auto& t : tris) rasterize(t, rect, [&](int x, int y, float z, float b1, float b2) {...});
+//
+// Rules: vertices snap to 1/256 pixel (sub-pixel precision); a pixel is covered when its centre is
+// inside the triangle, and a centre exactly on an edge belongs to the triangle only when that edge
+// is a top or left edge (the top-left fill rule), so triangles sharing an edge never both cover a
+// pixel and never leave a gap. Depth is interpolated linearly in screen space (it is affine in
+// screen space after the perspective divide); the barycentrics handed to the fragment function are
+// perspective-correct and refer to the ORIGINAL triangle's vertices, even when near-plane clipping
+// split it. Triangles are drawn regardless of their winding (micropolygons are two-sided); callers
+// that cull use ScreenTriangle::front_facing.
+
+#include <pelt/core/math.h>
+#include <pelt/raster/camera.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace pelt {
+
+inline constexpr int kSubpixelBits = 8;
+inline constexpr int kSubpixel = 1 << kSubpixelBits;
+
+// An integer pixel rectangle [x0, x1) x [y0, y1).
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool empty() const { return x0 >= x1 || y0 >= y1; }
+};
+
+// A triangle after clipping, projection and snapping, ready to rasterize in any tile.
+struct ScreenTriangle {
+  int64_t x[3], y[3];        // fixed point, kSubpixelBits fraction bits, vertices ordered so area > 0
+  float z[3];                // depth in [0, 1]
+  float inv_w[3];            // 1 / clip w, for perspective correction
+  PixelRect bounds;          // covered pixels lie inside (clamped to the viewport)
+  bool front_facing = true;  // counter-clockwise on screen as given (before reordering)
+  // Barycentrics of this (sub)triangle's vertices with respect to the original triangle's
+  // vertices 1 and 2 (vertex 0's weight is 1 - b1 - b2). Identity for unclipped triangles.
+  Vec2 orig_b[3] = {Vec2(0, 0), Vec2(1, 0), Vec2(0, 1)};
+  bool clipped = false;
+  bool swapped = false;  // unclipped, vertices 1 and 2 exchanged to make the area positive
+};
+
+// Clips the triangle (clip-space positions) against the near and far planes and a guard band,
+// projects and snaps it, and appends the resulting screen triangles (0 when invisible or
+// degenerate, up to 7 when clipped). Returns how many were appended.
+int setup_triangle(const Camera& cam, const Vec4& c0, const Vec4& c1, const Vec4& c2,
+                   std::vector<ScreenTriangle>& out);
+
+// Sets up a triangle known to be inside the near/far planes and the guard band (no clipping):
+// the fast path. Returns false when degenerate or outside the viewport.
+bool setup_unclipped(const Camera& cam, const Vec3 screen[3], const float inv_w[3], ScreenTriangle& out);
+
+// Sets up a triangle from already snapped fixed-point coordinates (kSubpixelBits fraction bits).
+bool setup_fixed(int width, int height, const int64_t x[3], const int64_t y[3], const float z[3],
+                 const float inv_w[3], ScreenTriangle& out);
+
+// Snaps a screen coordinate (pixels) to fixed point.
+inline int64_t snap(float v) {
+  return int64_t(std::llround(double(v) * kSubpixel));
+}
+
+// True when all three clip-space points are inside the near/far planes and the guard band.
+bool inside_guard_band(const Vec4& c0, const Vec4& c1, const Vec4& c2);
+
+// Calls frag(x, y, z, b1, b2) for every covered pixel of `t` inside `rect`, in scanline order.
+template <class Frag>
+inline void rasterize(const ScreenTriangle& t, const PixelRect& rect, Frag&& frag) {
+  const int xa = std::max(t.bounds.x0, rect.x0), xb = std::min(t.bounds.x1, rect.x1);
+  const int ya = std::max(t.bounds.y0, rect.y0), yb = std::min(t.bounds.y1, rect.y1);
+  if (xa >= xb || ya >= yb) return;
+  // Edge i is opposite vertex i: from vertex (i+1) to vertex (i+2).
+  int64_t A[3], B[3], C[3];
+  for (int i = 0; i < 3; ++i) {
+    const int a = (i + 1) % 3, b = (i + 2) % 3;
+    const int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
+    // E(p) = dx * (py - ya) - dy * (px - xa), positive inside; top-left edges keep E == 0.
+    A[i] = -dy;
+    B[i] = dx;
+    const bool top_left = dy < 0 || (dy == 0 && dx > 0);
+    C[i] = dy * t.x[a] - dx * t.y[a] - (top_left ? 0 : 1);
+  }
+  const int64_t area = (t.x[1] - t.x[0]) * (t.y[2] - t.y[0]) - (t.y[1] - t.y[0]) * (t.x[2] - t.x[0]);
+  const float inv_area = 1.0f / float(area);
+  const int64_t px0 = int64_t(xa) * kSubpixel + kSubpixel / 2, py0 = int64_t(ya) * kSubpixel + kSubpixel / 2;
+  int64_t row[3];
+  for (int i = 0; i < 3; ++i) row[i] = A[i] * px0 + B[i] * py0 + C[i];
+  const int64_t stepx[3] = {A[0] * kSubpixel, A[1] * kSubpixel, A[2] * kSubpixel};
+  const int64_t stepy[3] = {B[0] * kSubpixel, B[1] * kSubpixel, B[2] * kSubpixel};
+  for (int y = ya; y < yb; ++y) {
+    int64_t e0 = row[0], e1 = row[1], e2 = row[2];
+    for (int x = xa; x < xb; ++x) {
+      if ((e0 | e1 | e2) >= 0) {
+        // Undo the fill-rule bias for the weights: it is at most 1 in 2^16 of a pixel's area.
+        const float l1 = float(e1) * inv_area, l2 = float(e2) * inv_area, l0 = 1.0f - l1 - l2;
+        const float z = l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2];
+        const float p0 = l0 * t.inv_w[0], p1 = l1 * t.inv_w[1], p2 = l2 * t.inv_w[2];
+        const float s = 1.0f / (p0 + p1 + p2);
+        float b1 = p1 * s, b2 = p2 * s;
+        if (t.swapped) std::swap(b1, b2);
+        if (t.clipped) {
+          const float b0 = 1.0f - b1 - b2;
+          const Vec2 o = b0 * t.orig_b[0] + b1 * t.orig_b[1] + b2 * t.orig_b[2];
+          b1 = o.x, b2 = o.y;
+        }
+        frag(x, y, z, b1, b2);
+      }
+      e0 += stepx[0], e1 += stepx[1], e2 += stepx[2];
+    }
+    row[0] += stepy[0], row[1] += stepy[1], row[2] += stepy[2];
+  }
+}
+
+}  // namespace pelt

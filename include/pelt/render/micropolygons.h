@@ -1,0 +1,89 @@
+#pragma once
+// Micropolygon creation (paper §4.3). One quad per surface point per frame, built from the
+// point's position p, unit normal n and unit tilt t, and the unit vector v from p to the eye.
+//
+// Reading of the paper taken here (see also shared NOTES.md): with α the angle between t and v,
+// the part of t the viewer sees has length sin α, so the vertical edge is pv = L · t / sin α and
+// its apparent length is exactly L from every view. The paper writes t / |cos φ|; that is the
+// same edge when φ is the angle between t and the image plane (φ = 90° − α), which is the only
+// reading under which the edge "approaches infinity when φ approaches zero" as the text says.
+// The horizontal edge is ph = W · N(t × v), perpendicular to t and v, so its apparent length is W.
+//
+// When α < switch (the viewer looks nearly along the strands) the second rule applies:
+// ph = W · N(n × v), pv = L · N(v × ph): a quad facing the viewer, its vertical edge along the
+// apparent normal. When n is also parallel to v, the camera's right vector gives ph. Between
+// switch and switch + blend the vertical edges of both rules are interpolated and rescaled so the
+// apparent height stays L, and ph is derived from the blended pv (ph = N(pv × v)), which is what
+// both rules give at their ends: the quad moves continuously across the switch (no popping).
+//
+// Texture coordinates: u along ph (0 at the left edge, 1 at the right), v along pv (0 at the
+// root end, 1 at the tip end); corner k of Micropolygon::corner has (u, v) = kCornerUv[k].
+
+#include <pelt/core/math.h>
+#include <pelt/io/scene.h>
+#include <pelt/raster/camera.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace pelt {
+
+inline constexpr Vec2 kCornerUv[4] = {Vec2(0, 0), Vec2(1, 0), Vec2(1, 1), Vec2(0, 1)};
+
+// Which material-unit images texture a micropolygon and with which weights (sum 1).
+struct ImageChoice {
+  uint16_t image[3] = {0, 0, 0};
+  float weight[3] = {1, 0, 0};
+  uint8_t count = 1;
+};
+
+// View-direction selector: given θ = angle(t, v) and φ (azimuth of v around t from the
+// component of n perpendicular to t), which images to use. Implemented by the material module.
+class ViewSelector {
+ public:
+  virtual ~ViewSelector() = default;
+  virtual ImageChoice select(float theta, float phi) const = 0;
+};
+
+struct Micropolygon {
+  Vec3 corner[4];  // world space, in kCornerUv order
+  Vec3 point;      // the surface point it stands on
+  ImageChoice images;
+  float lod = 0;             // mip level from the screen footprint
+  uint32_t id = 0;           // the surface point's index: breaks depth ties, so drawing is order-free
+  bool second_rule = false;  // built (at least partly) by the second rule
+};
+
+// Geometry of one micropolygon frame: the vertical and horizontal edge vectors.
+struct MicropolygonFrame {
+  Vec3 pv, ph;
+  float rule1_weight = 1;  // 1 = first rule only, 0 = second rule only
+};
+
+// The two edges for one point (pure geometry, no culling). `cam_right` is the stable fallback
+// horizontal direction when n and t are both parallel to v.
+MicropolygonFrame micropolygon_frame(const Vec3& n, const Vec3& t, const Vec3& v, float L, float W,
+                                     float switch_rad, float blend_rad, const Vec3& cam_right);
+
+// The view direction in a point's tilt frame: θ = angle(t, v) in [0, π], φ in (−π, π] measured
+// around t from the component of n perpendicular to t (a tangent-frame axis when t ∥ n).
+void view_angles(const Vec3& n, const Vec3& t, const Vec3& v, float& theta, float& phi);
+
+struct MicropolygonParams {
+  float height = 0.05f;  // L, world units
+  float width = 0.025f;  // W, world units
+  float switch_rad = radians(20.0f);
+  float blend_rad = radians(5.0f);
+  Anchor anchor = Anchor::Center;
+  float root_v = 0.0f;  // texture v of the strand root (the base anchor puts it on the point)
+  bool cull_backfacing = true;
+  int image_width = 64, image_height = 64;  // for the mip level
+};
+
+// Builds the micropolygons of all points for `camera` (parallel; deterministic output order =
+// point order, culled points skipped).
+void build_micropolygons(const Vec3* positions, const Vec3* normals, const Vec3* tilts, size_t count,
+                         const Camera& camera, const MicropolygonParams& params, const ViewSelector& selector,
+                         std::vector<Micropolygon>& out);
+
+}  // namespace pelt

@@ -1,0 +1,63 @@
+#pragma once
+// The pattern pass (paper §4.4): micropolygons drawn order-free with a z-buffer and a per-texel
+// alpha test, for K alpha thresholds at once, then averaged.
+//
+// Order-free: each of the K layers keeps, per pixel, the nearest fragment whose texel alpha passes
+// that layer's threshold. Depth ties between micropolygons are broken by the surface point's
+// index (the depth and the index form one 64-bit key), so the result is the same bit for bit
+// whatever order the micropolygons are drawn in and however the work is split between threads.
+//
+// All K layers are filled in one traversal of the geometry: rasterization, interpolation and the
+// texture fetch are shared, only the test and the write are per layer (NOTES.md). A K-pass
+// reference (single_traversal = false) runs the same code once per threshold and must give the
+// identical image.
+//
+// The layer written is gray + coverage (2 channels) for per-pixel compositing, or RGB + coverage
+// (4 channels) when each micropolygon carries its own tint (per-image compositing, §4.5).
+// Coverage is the fraction of thresholds that drew; gray/RGB is the mean of the layers that drew.
+
+#include <pelt/core/image.h>
+#include <pelt/raster/camera.h>
+#include <pelt/raster/rasterizer.h>
+#include <pelt/raster/tiles.h>
+#include <pelt/render/micropolygons.h>
+
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+namespace pelt {
+
+struct PatternSettings {
+  std::vector<float> thresholds{0.4f, 0.5f, 0.6f};
+  bool single_traversal = true;
+  int tile_size = 64;
+  // What the body shows where the depth prepass drew it and no micropolygon covers it (gaps
+  // between strands): this gray, counted as drawn. Negative: the body is not drawn (coverage 0).
+  float base_gray = -1.0f;
+};
+
+// Per-pixel depth from the mesh (the depth prepass), 1 channel, +infinity where empty.
+using DepthImage = Image;
+
+// Reusable buffers for the pattern pass (keep one per renderer to avoid per-frame allocation).
+struct PatternScratch {
+  struct Quad {
+    int32_t x[4], y[4];  // fixed point screen corners
+    float z[4], inv_w[4];
+    PixelRect bounds;
+    uint32_t mp;
+  };
+  std::vector<Quad> quads;
+  std::vector<ScreenTriangle> clipped;  // near-plane-clipped halves
+  std::vector<uint32_t> clipped_mp;
+  std::vector<uint8_t> clipped_half;
+  TileGrid grid, clipped_grid;
+};
+
+// Statistics of one pass.
+struct PatternStats {
+  size_t quads = 0, clipped_triangles = 0, bin_entries = 0;
+};
+
+}  // namespace pelt

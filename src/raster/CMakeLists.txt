@@ -1,0 +1,1 @@
+pelt_module(raster pelt_geometry)

@@ -1,0 +1,1 @@
+pelt_module(render pelt_raster)

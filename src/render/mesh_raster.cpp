@@ -1,0 +1,42 @@
+#include <pelt/render/mesh_raster.h>
+
+namespace pelt {
+
+void prepare_mesh_raster(const Camera& cam, const std::vector<Vec3>& positions,
+                         const std::vector<glm::uvec3>& tris, bool cull, int tile_size,
+                         MeshRasterScratch& s) {
+  s.clip.resize(positions.size());
+  parallel_for(positions.size(), 4096, [&](size_t b, size_t e) {
+    for (size_t i = b; i < e; ++i) s.clip[i] = cam.to_clip(positions[i]);
+  });
+  // Set up per chunk, then concatenate in chunk order (deterministic).
+  constexpr size_t kChunk = 4096;
+  const size_t chunks = (tris.size() + kChunk - 1) / kChunk;
+  std::vector<std::vector<ScreenTriangle>> part_tris(chunks);
+  std::vector<std::vector<uint32_t>> part_face(chunks);
+  parallel_for(chunks, 1, [&](size_t cb, size_t ce) {
+    for (size_t c = cb; c < ce; ++c) {
+      for (size_t f = c * kChunk; f < std::min(tris.size(), (c + 1) * kChunk); ++f) {
+        const glm::uvec3& t = tris[f];
+        const size_t before = part_tris[c].size();
+        setup_triangle(cam, s.clip[t.x], s.clip[t.y], s.clip[t.z], part_tris[c]);
+        for (size_t k = before; k < part_tris[c].size(); ++k) {
+          if (cull && !part_tris[c][k].front_facing) {
+            part_tris[c].resize(before);
+            break;
+          }
+          part_face[c].push_back(uint32_t(f));
+        }
+      }
+    }
+  });
+  s.tris.clear(), s.face.clear();
+  for (size_t c = 0; c < chunks; ++c) {
+    s.tris.insert(s.tris.end(), part_tris[c].begin(), part_tris[c].end());
+    s.face.insert(s.face.end(), part_face[c].begin(), part_face[c].end());
+  }
+  s.grid.reset(cam.width, cam.height, tile_size);
+  s.grid.bin(s.tris.size(), [&](size_t i) { return s.tris[i].bounds; });
+}
+
+}  // namespace pelt

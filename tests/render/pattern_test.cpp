@@ -1,0 +1,255 @@
+#include <pelt/core/parallel.h>
+#include <pelt/core/rng.h>
+#include <pelt/render/micropolygons.h>
+#include <pelt/render/pattern_raster.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numeric>
+
+namespace pelt {
+namespace {
+
+// A strand-like test texture: an opaque stripe narrowing toward the tip, soft edges.
+struct StripeSampler {
+  void fetch(const Micropolygon& m, float u, float v, float& g, float& a) const {
+    const float half = 0.35f * (1.0f - 0.7f * v);
+    const float d = std::abs(u - 0.5f);
+    a = std::clamp((half - d) / 0.15f + 0.5f, 0.0f, 1.0f);
+    g = 0.2f + 0.8f * v + 0.01f * float(m.images.image[0]);
+  }
+};
+
+struct FixedSelector : ViewSelector {
+  ImageChoice select(float theta, float) const override {
+    ImageChoice c;
+    c.image[0] = uint16_t(theta * 3);
+    return c;
+  }
+};
+
+Camera test_camera(int w, int h, Vec3 eye = Vec3(0.3f, 0.4f, 3.0f)) {
+  CameraDesc d;
+  d.eye = eye;
+  d.target = Vec3(0);
+  Bounds b;
+  b.extend(Vec3(-1)), b.extend(Vec3(1));
+  return make_camera(d, b, w, h);
+}
+
+// Random overlapping micropolygons on a sphere of radius 0.8.
+std::vector<Micropolygon> random_mps(const Camera& cam, size_t n, uint64_t seed) {
+  Rng rng(seed);
+  std::vector<Vec3> p(n), nn(n), t(n);
+  for (size_t i = 0; i < n; ++i) {
+    Vec3 d(rng.uniform() * 2 - 1, rng.uniform() * 2 - 1, rng.uniform() * 2 - 1);
+    d = normalize_or(d, Vec3(0, 0, 1));
+    p[i] = 0.8f * d;
+    nn[i] = d;
+    Vec3 tan, bit;
+    orthonormal_basis(d, tan, bit);
+    t[i] = glm::normalize(0.5f * d + tan);
+  }
+  MicropolygonParams prm;
+  prm.height = 0.25f, prm.width = 0.12f;
+  prm.cull_backfacing = false;
+  std::vector<Micropolygon> out;
+  build_micropolygons(p.data(), nn.data(), t.data(), n, cam, prm, FixedSelector(), out);
+  return out;
+}
+
+Image render(const Camera& cam, const std::vector<Micropolygon>& mps, PatternSettings s = {},
+             const Vec3* tints = nullptr) {
+  PatternScratch scratch;
+  Image out;
+  pattern_pass(cam, mps, StripeSampler(), tints, nullptr, s, scratch, out);
+  return out;
+}
+
+}  // namespace
+
+TEST(Pattern, OneQuadFillsExactlyTheExpectedPixels) {
+  // Orthographic camera whose pixels are 0.1 world units; a fully opaque quad 0.4 x 0.3 aligned
+  // to pixel edges covers exactly 4 x 3 pixels, in every layer.
+  CameraDesc d;
+  d.projection = Projection::Orthographic;
+  d.eye = Vec3(0, 0, 5), d.target = Vec3(0);
+  d.ortho_height = 1.6f;  // 16 pixels of 0.1
+  Bounds b;
+  b.extend(Vec3(-1)), b.extend(Vec3(1));
+  const Camera cam = make_camera(d, b, 16, 16);
+  Micropolygon m;
+  const Vec3 o(-0.4f, -0.1f, 0);  // pixel edges: x = -0.8 + 0.1 i, y = 0.8 - 0.1 j
+  m.corner[0] = o, m.corner[1] = o + Vec3(0.4f, 0, 0), m.corner[2] = o + Vec3(0.4f, 0.3f, 0),
+  m.corner[3] = o + Vec3(0, 0.3f, 0);
+  struct Opaque {
+    void fetch(const Micropolygon&, float, float, float& g, float& a) const { g = 0.5f, a = 1.0f; }
+  };
+  PatternScratch scratch;
+  Image out;
+  pattern_pass(cam, {m}, Opaque(), nullptr, nullptr, PatternSettings{}, scratch, out);
+  int covered = 0;
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) {
+      const bool in = x >= 4 && x < 8 && y >= 6 && y < 9;
+      EXPECT_EQ(out.at(x, y, 1), in ? 1.0f : 0.0f) << x << "," << y;
+      covered += out.at(x, y, 1) > 0;
+      if (in) {
+        EXPECT_EQ(out.at(x, y, 0), 0.5f);
+      }
+    }
+  EXPECT_EQ(covered, 12);
+}
+
+TEST(Pattern, DrawOrderDoesNotMatterBitForBit) {
+  const Camera cam = test_camera(96, 80);
+  for (uint64_t seed = 1; seed <= 12; ++seed) {
+    auto mps = random_mps(cam, 600, seed);
+    const Image ref = render(cam, mps);
+    Rng rng(seed * 77);
+    for (size_t i = mps.size(); i > 1; --i) std::swap(mps[i - 1], mps[rng.below(uint32_t(i))]);
+    const Image shuffled = render(cam, mps);
+    ASSERT_EQ(ref.data(), shuffled.data()) << "seed " << seed;
+  }
+}
+
+TEST(Pattern, SingleTraversalEqualsKSeparatePasses) {
+  const Camera cam = test_camera(128, 96);
+  const auto mps = random_mps(cam, 2000, 3);
+  PatternSettings one, many;
+  many.single_traversal = false;
+  const Image a = render(cam, mps, one), b = render(cam, mps, many);
+  EXPECT_EQ(a.data(), b.data());
+  // And the K-pass result equals the average of K single-threshold renders.
+  Image avg(128, 96, 2);
+  for (float thr : one.thresholds) {
+    PatternSettings s;
+    s.thresholds = {thr};
+    const Image layer = render(cam, mps, s);
+    for (size_t i = 0; i < layer.pixel_count(); ++i) {
+      avg.data()[i * 2] += layer.data()[i * 2] * layer.data()[i * 2 + 1];
+      avg.data()[i * 2 + 1] += layer.data()[i * 2 + 1] / 3.0f;
+    }
+  }
+  for (size_t i = 0; i < a.pixel_count(); ++i) {
+    const float cov = a.data()[i * 2 + 1];
+    ASSERT_NEAR(cov, avg.data()[i * 2 + 1], 1e-6f);
+    ASSERT_NEAR(a.data()[i * 2] * cov * 3.0f, avg.data()[i * 2], 1e-5f);
+  }
+}
+
+TEST(Pattern, IdenticalOnAnyThreadCountAndTileSize) {
+  const Camera cam = test_camera(200, 150);
+  const auto mps = random_mps(cam, 3000, 9);
+  set_thread_count(1);
+  const Image a = render(cam, mps);
+  set_thread_count(2);
+  const Image b = render(cam, mps);
+  PatternSettings s;
+  s.tile_size = 16;
+  const Image c = render(cam, mps, s);
+  set_thread_count(0);
+  EXPECT_EQ(a.data(), b.data());
+  EXPECT_EQ(a.data(), c.data());
+}
+
+TEST(Pattern, TintsGiveColouredLayer) {
+  const Camera cam = test_camera(64, 64);
+  const auto mps = random_mps(cam, 300, 4);
+  std::vector<Vec3> tints(300, Vec3(1.0f, 0.5f, 0.25f));
+  const Image gray = render(cam, mps);
+  const Image rgb = render(cam, mps, {}, tints.data());
+  ASSERT_EQ(rgb.channels(), 4);
+  for (size_t i = 0; i < gray.pixel_count(); ++i) {
+    ASSERT_EQ(rgb.data()[i * 4 + 3], gray.data()[i * 2 + 1]);
+    ASSERT_NEAR(rgb.data()[i * 4 + 1], 0.5f * gray.data()[i * 2], 1e-6f);
+  }
+}
+
+TEST(Micropolygon, ApparentHeightIsLAndEdgesArePerpendicular) {
+  Rng rng(11);
+  const float L = 0.1f, W = 0.05f, sw = radians(20), bl = radians(5);
+  for (int i = 0; i < 20000; ++i) {
+    auto rand_dir = [&] {
+      return normalize_or(Vec3(rng.uniform() * 2 - 1, rng.uniform() * 2 - 1, rng.uniform() * 2 - 1),
+                          Vec3(0, 0, 1));
+    };
+    const Vec3 n = rand_dir(), t = rand_dir(), v = rand_dir();
+    const MicropolygonFrame f = micropolygon_frame(n, t, v, L, W, sw, bl, Vec3(1, 0, 0));
+    ASSERT_TRUE(all_finite(f.pv) && all_finite(f.ph));
+    const Vec3 apparent = f.pv - glm::dot(f.pv, v) * v;
+    ASSERT_NEAR(glm::length(apparent), L, 1e-4f);
+    ASSERT_NEAR(glm::length(f.ph), W, 1e-5f);
+    ASSERT_NEAR(glm::dot(f.ph, v), 0, 1e-4f);
+    ASSERT_NEAR(glm::dot(f.ph, f.pv), 0, 1e-4f);
+    if (angle_between(t, v) > sw + bl && angle_between(t, v) < kPi - sw - bl) {
+      ASSERT_NEAR(glm::length(glm::cross(f.pv, t)), 0, 1e-4f) << "first rule: pv along t";
+    }
+  }
+}
+
+TEST(Micropolygon, DegenerateViewsGiveFiniteFrames) {
+  const Vec3 dirs[] = {Vec3(0, 0, 1), Vec3(0, 0, -1), Vec3(1, 0, 0), glm::normalize(Vec3(1, 1, 1))};
+  for (const Vec3& n : dirs)
+    for (const Vec3& t : dirs)
+      for (const Vec3& v : dirs)
+        for (const Vec3& r : {Vec3(1, 0, 0), Vec3(0, 0, 1)}) {
+          const MicropolygonFrame f = micropolygon_frame(n, t, v, 1, 0.5f, radians(20), radians(5), r);
+          ASSERT_TRUE(all_finite(f.pv) && all_finite(f.ph));
+          EXPECT_NEAR(glm::length(f.pv - glm::dot(f.pv, v) * v), 1, 1e-4f);
+          EXPECT_NEAR(glm::length(f.ph), 0.5f, 1e-4f);
+        }
+}
+
+TEST(Micropolygon, ContinuousAcrossTheRuleSwitch) {
+  // Sweep the view through the switch angle in small steps: the corners move by an amount that
+  // shrinks with the step (no jump), measured against a jump of the unblended rules.
+  const Vec3 n(0, 0, 1);
+  const Vec3 t = glm::normalize(Vec3(1, 0, 0.6f));
+  const float sw = radians(20), bl = radians(5);
+  auto frame_at = [&](float alpha, float blend) {
+    // v at angle alpha from t, in the plane of t and y.
+    const Vec3 side(0, 1, 0);
+    const Vec3 v = std::cos(alpha) * t + std::sin(alpha) * side;
+    return micropolygon_frame(n, t, v, 1, 0.5f, sw, blend, Vec3(1, 0, 0));
+  };
+  auto max_step = [&](float step_deg) {
+    float m = 0;
+    const float step = radians(step_deg);
+    for (float a = sw - radians(2); a < sw + bl + radians(2); a += step) {
+      const auto f0 = frame_at(a, bl), f1 = frame_at(a + step, bl);
+      m = std::max(m, glm::length(f1.pv - f0.pv) + glm::length(f1.ph - f0.ph));
+    }
+    return m;
+  };
+  const float coarse = max_step(0.05f), fine = max_step(0.005f);
+  const auto j0 = frame_at(sw - 1e-4f, 0), j1 = frame_at(sw + 1e-4f, 0);
+  const float jump = glm::length(j1.pv - j0.pv) + glm::length(j1.ph - j0.ph);
+  EXPECT_GT(jump, 0.3f) << "without the blend the rules jump";
+  EXPECT_LT(coarse, jump / 10) << "with the blend, small view steps make small moves";
+  EXPECT_LT(fine, coarse * 0.2f) << "and the moves shrink with the step: continuous";
+}
+
+TEST(Micropolygon, NoNanOrHoleForViewsOverTheSphere) {
+  // A sphere of points seen from many directions: every frame finite, and the pattern covers
+  // the sphere's centre pixel from every view (no hole).
+  for (int k = 0; k < 26; ++k) {
+    const float az = float(k) * 0.7f, el = std::asin(float(k) / 13.0f - 1.0f + 0.01f);
+    const Vec3 eye = 3.0f * Vec3(std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az));
+    CameraDesc d;
+    d.eye = eye, d.target = Vec3(0);
+    d.up = std::abs(el) > 1.4f ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
+    Bounds b;
+    b.extend(Vec3(-1)), b.extend(Vec3(1));
+    const Camera cam = make_camera(d, b, 64, 64);
+    const auto mps = random_mps(cam, 4000, 2);
+    for (const auto& m : mps)
+      for (const Vec3& c : m.corner) ASSERT_TRUE(all_finite(c));
+    const Image img = render(cam, mps);
+    for (float v : img.data()) ASSERT_TRUE(std::isfinite(v));
+    EXPECT_GT(img.at(32, 32, 1), 0.0f) << "view " << k;
+  }
+}
+
+}  // namespace pelt
