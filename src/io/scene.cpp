@@ -72,6 +72,7 @@ void read_pattern(JsonReader r, PatternDesc& d) {
   if (t.size() > 8) r.fail("thresholds", "at most 8 thresholds");
   d.thresholds.assign(t.begin(), t.end());
   d.single_traversal = r.boolean("single_traversal", d.single_traversal);
+  d.body_gray = float(r.number("body_gray", d.body_gray, -1.0, 1.0));
   r.finish();
 }
 

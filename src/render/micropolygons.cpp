@@ -60,18 +60,6 @@ MicropolygonFrame micropolygon_frame(const Vec3& n, const Vec3& t, const Vec3& v
   return f;
 }
 
-void view_angles(const Vec3& n, const Vec3& t, const Vec3& v, float& theta, float& phi) {
-  theta = angle_between(t, v);
-  Vec3 ref = n - glm::dot(n, t) * t;
-  if (glm::dot(ref, ref) < 1e-8f) {
-    Vec3 b;
-    orthonormal_basis(t, ref, b);
-  }
-  ref = glm::normalize(ref);
-  const Vec3 side = glm::cross(t, ref);
-  phi = std::atan2(glm::dot(v, side), glm::dot(v, ref));
-}
-
 void build_micropolygons(const Vec3* positions, const Vec3* normals, const Vec3* tilts, size_t count,
                          const Camera& cam, const MicropolygonParams& prm, const ViewSelector& selector,
                          std::vector<Micropolygon>& out) {
@@ -96,9 +84,7 @@ void build_micropolygons(const Vec3* positions, const Vec3* normals, const Vec3*
       m.point = p;
       m.id = uint32_t(i);
       m.second_rule = f.rule1_weight < 1;
-      float theta, phi;
-      view_angles(n, t, v, theta, phi);
-      m.images = selector.select(theta, phi);
+      m.images = selector.select(n, t, v);
       const float depth = cam.orthographic() ? 1.0f : std::max(1e-6f, glm::dot(p - cam.eye, cam.forward));
       const float px = cam.pixel_size_at(depth);
       const float h_px = prm.height / px, w_px = glm::length(f.ph) / px;

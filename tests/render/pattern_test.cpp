@@ -22,9 +22,9 @@ struct StripeSampler {
 };
 
 struct FixedSelector : ViewSelector {
-  ImageChoice select(float theta, float) const override {
+  ImageChoice select(const Vec3&, const Vec3& t, const Vec3& v) const override {
     ImageChoice c;
-    c.image[0] = uint16_t(theta * 3);
+    c.image[0] = uint16_t(angle_between(t, v) * 3);
     return c;
   }
 };

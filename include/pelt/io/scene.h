@@ -6,6 +6,7 @@
 #include <pelt/core/math.h>
 
 #include <cstdint>
+#include <limits>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -54,6 +55,9 @@ struct UnitDesc {
 struct PatternDesc {
   std::vector<float> thresholds{0.4f, 0.5f, 0.6f};  // §4.4
   bool single_traversal = true;                     // all thresholds in one traversal
+  // Gray of the body where no micropolygon covers it (gaps between strands); NaN = half the
+  // unit's mean gray; negative = not drawn (transparent).
+  float body_gray = std::numeric_limits<float>::quiet_NaN();
 };
 
 struct BtfDesc {

@@ -14,6 +14,7 @@
 // split it. Triangles are drawn regardless of their winding (micropolygons are two-sided); callers
 // that cull use ScreenTriangle::front_facing.
 
+#include <pelt/core/image.h>
 #include <pelt/core/math.h>
 #include <pelt/raster/camera.h>
 
@@ -23,6 +24,9 @@
 #include <vector>
 
 namespace pelt {
+
+// Per-pixel depth in [0, 1], 1 channel, +infinity where nothing was drawn.
+using DepthImage = Image;
 
 inline constexpr int kSubpixelBits = 8;
 inline constexpr int kSubpixel = 1 << kSubpixelBits;

@@ -37,12 +37,13 @@ struct ImageChoice {
   uint8_t count = 1;
 };
 
-// View-direction selector: given θ = angle(t, v) and φ (azimuth of v around t from the
-// component of n perpendicular to t), which images to use. Implemented by the material module.
+// View-direction selector: which images texture the micropolygon of a point with normal n and
+// tilt t seen along v (the view expressed in the point's tilt frame, §4.3). The renderer
+// implements it with the material unit's selection (material/view_select.h).
 class ViewSelector {
  public:
   virtual ~ViewSelector() = default;
-  virtual ImageChoice select(float theta, float phi) const = 0;
+  virtual ImageChoice select(const Vec3& n, const Vec3& t, const Vec3& v) const = 0;
 };
 
 struct Micropolygon {
@@ -64,10 +65,6 @@ struct MicropolygonFrame {
 // horizontal direction when n and t are both parallel to v.
 MicropolygonFrame micropolygon_frame(const Vec3& n, const Vec3& t, const Vec3& v, float L, float W,
                                      float switch_rad, float blend_rad, const Vec3& cam_right);
-
-// The view direction in a point's tilt frame: θ = angle(t, v) in [0, π], φ in (−π, π] measured
-// around t from the component of n perpendicular to t (a tangent-frame axis when t ∥ n).
-void view_angles(const Vec3& n, const Vec3& t, const Vec3& v, float& theta, float& phi);
 
 struct MicropolygonParams {
   float height = 0.05f;  // L, world units

@@ -37,9 +37,6 @@ struct PatternSettings {
   float base_gray = -1.0f;
 };
 
-// Per-pixel depth from the mesh (the depth prepass), 1 channel, +infinity where empty.
-using DepthImage = Image;
-
 // Reusable buffers for the pattern pass (keep one per renderer to avoid per-frame allocation).
 struct PatternScratch {
   struct Quad {

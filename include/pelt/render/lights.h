@@ -1,0 +1,32 @@
+#pragma once
+// Lights as the shaders see them: directional (a direction toward the light) and point lights
+// (a position, radiance falling off with the squared distance), several at once.
+
+#include <pelt/core/math.h>
+#include <pelt/io/scene.h>
+
+#include <vector>
+
+namespace pelt {
+
+struct Light {
+  LightType type = LightType::Directional;
+  Vec3 direction{0, 0, 1};  // toward the light, unit (directional)
+  Vec3 position{0};         // point
+  Vec3 color{1};
+
+  // Unit direction from p toward the light and the radiance arriving at p.
+  void at(const Vec3& p, Vec3& l, Vec3& radiance) const {
+    if (type == LightType::Directional) {
+      l = direction, radiance = color;
+      return;
+    }
+    const Vec3 d = position - p;
+    const float d2 = std::max(glm::dot(d, d), 1e-12f);
+    l = d / std::sqrt(d2), radiance = color / d2;
+  }
+};
+
+std::vector<Light> make_lights(const std::vector<LightDesc>& descs);
+
+}  // namespace pelt

@@ -1,0 +1,30 @@
+#pragma once
+// Surface shaders for the surface pass.
+
+#include <pelt/render/lights.h>
+#include <pelt/render/surface_pass.h>
+
+#include <vector>
+
+namespace pelt {
+
+// Diffuse white with a little ambient: the bare mesh, used when a scene has no BTF and no unit.
+class LambertShader final : public SurfaceShader {
+ public:
+  explicit LambertShader(std::vector<Light> lights, float albedo = 0.8f, float ambient = 0.08f)
+      : lights_(std::move(lights)), albedo_(albedo), ambient_(ambient) {}
+  Vec3 shade(const ShadePoint& sp, const Vec3& v) const override;
+
+ private:
+  std::vector<Light> lights_;
+  float albedo_, ambient_;
+};
+
+// Constant white: the surface layer when a scene has a unit but no BTF, so the final image is
+// the pattern alone (the paper's figure 5 b, c).
+class WhiteShader final : public SurfaceShader {
+ public:
+  Vec3 shade(const ShadePoint&, const Vec3&) const override { return Vec3(1); }
+};
+
+}  // namespace pelt

@@ -1,0 +1,54 @@
+#pragma once
+// The surface pass: the mesh rasterized with a z-buffer and shaded once per visible pixel
+// (deferred: the nearest triangle and its barycentrics are kept per pixel, then shaded). With a
+// BTF shader this is the paper's BTF rendering (§3, §4.5, figure 6); without one, a Lambert
+// shading of the bare mesh. Also gives the depth prepass for the pattern pass.
+
+#include <pelt/core/image.h>
+#include <pelt/raster/camera.h>
+#include <pelt/render/mesh_raster.h>
+
+#include <vector>
+
+namespace pelt {
+
+// What a shader needs at a surface point. x_axis is the tilt direction projected onto the
+// tangent plane (the BTF frame's first axis, NOTES.md), unit and perpendicular to n.
+struct ShadePoint {
+  Vec3 p, n, x_axis;
+  Vec2 uv{0};
+};
+
+// Outgoing linear RGB at a surface point toward the eye (v: unit, from p to the eye).
+class SurfaceShader {
+ public:
+  virtual ~SurfaceShader() = default;
+  virtual Vec3 shade(const ShadePoint& sp, const Vec3& v) const = 0;
+};
+
+// A mesh prepared for the surface pass: per-vertex attributes in the layout the pass reads.
+struct SurfaceGeometry {
+  std::vector<Vec3> positions;  // possibly pushed out along the normals (offset surface)
+  std::vector<Vec3> normals;    // unit
+  std::vector<Vec3> x_axes;     // unit, perpendicular to the normals
+  std::vector<Vec2> uvs;        // empty when the mesh has none
+  std::vector<glm::uvec3> triangles;
+};
+
+struct SurfaceLayer {
+  Image color;       // RGBA, alpha 1 where the surface is seen
+  DepthImage depth;  // 1 channel, +inf where empty
+};
+
+// Per-pixel nearest surface: depth only (the depth prepass). Two-sided.
+void depth_pass(const Camera& cam, const SurfaceGeometry& g, MeshRasterScratch& scratch, DepthImage& depth,
+                int tile_size = 64);
+
+// The shaded surface. Two-sided (back faces shaded with the flipped normal).
+void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShader& shader,
+                  MeshRasterScratch& scratch, SurfaceLayer& out, int tile_size = 64);
+
+// The shading inputs at barycentric (b1, b2) of triangle `face`.
+ShadePoint interpolate(const SurfaceGeometry& g, uint32_t face, float b1, float b2);
+
+}  // namespace pelt
