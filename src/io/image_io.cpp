@@ -181,6 +181,12 @@ void write_png_impl(const fs::path& path, const Image& image, bool srgb) {
 Image read_image(const fs::path& path) { return read_any(path, true); }
 Image read_image_data(const fs::path& path) { return read_any(path, false); }
 
+Image decode_image(const std::string& bytes, const fs::path& name) {
+  if (bytes.empty()) throw InputError(name.string(), "file is empty");
+  if (is_exr_bytes(bytes)) return read_exr(name, bytes);
+  return read_stb(name, bytes, true);
+}
+
 void write_png(const fs::path& path, const Image& image) { write_png_impl(path, image, true); }
 void write_png_data(const fs::path& path, const Image& image) { write_png_impl(path, image, false); }
 

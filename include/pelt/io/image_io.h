@@ -5,6 +5,7 @@
 #include <pelt/core/image.h>
 
 #include <filesystem>
+#include <string>
 
 namespace pelt {
 
@@ -16,6 +17,10 @@ Image read_image(const std::filesystem::path& path);
 // Like read_image, but for data images (mattes, masks): 8-bit values are mapped linearly to [0,1]
 // without the sRGB transfer.
 Image read_image_data(const std::filesystem::path& path);
+
+// Decodes PNG, JPEG or EXR bytes already in memory (e.g. a zip entry) like read_image; `name` is
+// used in messages only and is not registered as an input.
+Image decode_image(const std::string& bytes, const std::filesystem::path& name);
 
 // Writes an image by extension (.png or .exr), atomically. PNG: linear -> 8-bit sRGB, alpha
 // linear; EXR: 32-bit float RGBA (gray expands to RGB).

@@ -1,0 +1,207 @@
+// pelt btf import|synth|info|eval|table: low-pass-filtered BTFs (§3, §4.5).
+#include <pelt/btf/btf.h>
+#include <pelt/btf/import.h>
+#include <pelt/btf/pbtf.h>
+#include <pelt/btf/table.h>
+#include <pelt/core/error.h>
+#include <pelt/core/memory.h>
+#include <pelt/io/image_io.h>
+
+#include "commands.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <string>
+
+namespace pelt::cli {
+
+namespace {
+
+// "30,60" -> (30, 60): an angle pair in degrees.
+Vec2 parse_pair(const std::string& text, const char* option, float lo0, float hi0, float lo1, float hi1) {
+  const size_t comma = text.find(',');
+  size_t used0 = 0, used1 = 0;
+  float a = 0, b = 0;
+  bool ok = comma != std::string::npos;
+  try {
+    if (ok) {
+      const std::string s0 = text.substr(0, comma), s1 = text.substr(comma + 1);
+      a = std::stof(s0, &used0);
+      b = std::stof(s1, &used1);
+      ok = used0 == s0.size() && used1 == s1.size() && std::isfinite(a) && std::isfinite(b);
+    }
+  } catch (const std::exception&) {
+    ok = false;
+  }
+  if (!ok) throw UsageError(std::string(option) + ": expected two numbers 'A,B', got '" + text + "'");
+  if (a < lo0 || a > hi0 || b < lo1 || b > hi1) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%s: %g,%g is out of range (%g..%g, %g..%g)", option, double(a), double(b),
+                  double(lo0), double(hi0), double(lo1), double(hi1));
+    throw UsageError(buf);
+  }
+  return Vec2(a, b);
+}
+
+PbtfPrecision parse_precision(const std::string& p) {
+  return p == "float" ? PbtfPrecision::Float : PbtfPrecision::Half;
+}
+
+std::string with_commas(uint64_t v) {
+  std::string s = std::to_string(v);
+  for (int i = int(s.size()) - 3; i > 0; i -= 3) s.insert(size_t(i), ",");
+  return s;
+}
+
+std::string bytes_text(uint64_t v) {
+  return with_commas(v) + " bytes (" + format_bytes(v) + ")";
+}
+
+// "0 (1), 15 (6), 30 (12)": elevations with their azimuth counts.
+std::string rings(const std::vector<HemiDirection>& d) {
+  std::map<float, int> count;
+  for (const HemiDirection& x : d) ++count[x.theta_deg];
+  std::string s;
+  char buf[64];
+  for (const auto& [t, n] : count) {
+    std::snprintf(buf, sizeof buf, "%s%g (%d)", s.empty() ? "" : ", ", double(t), n);
+    s += buf;
+  }
+  return s;
+}
+
+void print_sizes(const LowPassBtf& btf, PbtfPrecision precision, uint64_t before, const char* before_what) {
+  const uint64_t after = uint64_t(btf.data().size()) * (precision == PbtfPrecision::Half ? 2 : 4);
+  std::printf("before:   %s %s\n", bytes_text(before).c_str(), before_what);
+  std::printf("after:    %s as %s at K = %d (%d x %d texels) -> %.0f times smaller\n",
+              bytes_text(after).c_str(), precision == PbtfPrecision::Half ? "float16" : "float32", btf.k(),
+              btf.k(), btf.k(), double(before) / double(after));
+}
+
+void register_btf(CLI::App& app) {
+  auto* btf = app.add_subcommand(
+      "btf", "Low-pass-filtered BTFs: import measured sets, synthesise, inspect, evaluate");
+  btf->require_subcommand(1);
+
+  // import
+  {
+    auto* sub = btf->add_subcommand(
+        "import", "Import a measured BTF set (UBO2003/ATRIUM or UTIA; folder or zip) into a .pbtf");
+    static std::string source, out, precision = "half";
+    static int k = 1;
+    sub->add_option("SOURCE", source,
+                    "Folder or .zip of images named 'tl015 pl000 tv030 pv060.jpg' (or UTIA per-view folders)")
+        ->required();
+    sub->add_option("-o,--output", out, "Output .pbtf file")->required();
+    sub->add_option("--lowpass", k,
+                    "Texels a side after the low-pass filter (K; 1 = one colour per direction pair)")
+        ->check(CLI::Range(1, 4096));
+    sub->add_option("--precision", precision, "Stored values: half (float16) or float (float32)")
+        ->check(CLI::IsMember({"half", "float"}));
+    add_common_options(*sub);
+    sub->callback([] {
+      apply_common_options();
+      BtfImportReport r;
+      const LowPassBtf b = import_btf(source, BtfImportOptions{k}, &r);
+      write_pbtf(out, b, parse_precision(precision));
+      std::printf("imported: %s (%s, %s layout): %zu images, %d views x %d lights, %d x %d texels each\n",
+                  source.c_str(), r.container.c_str(), r.layout.c_str(), r.images, r.views, r.lights, r.width,
+                  r.height);
+      if (r.ignored_files) std::printf("ignored:  %zu files that are not images\n", r.ignored_files);
+      std::printf("stored:   %s in the image files as given\n", bytes_text(r.stored_bytes).c_str());
+      print_sizes(b, parse_precision(precision), r.raw_bytes, "as 8-bit RGB");
+      std::printf("wrote:    %s (%s)\n", out.c_str(), bytes_text(std::filesystem::file_size(out)).c_str());
+    });
+  }
+
+  // info
+  {
+    auto* sub = btf->add_subcommand("info", "Print a .pbtf file's sampling, texel grid and size");
+    static std::string file;
+    static bool list = false;
+    sub->add_option("FILE", file, ".pbtf file")->required();
+    sub->add_flag("--directions", list, "List every view and light direction");
+    sub->callback([] {
+      PbtfInfo info;
+      const LowPassBtf b = read_pbtf(file, &info);
+      float lo = INFINITY, hi = -INFINITY;
+      double sum = 0;
+      for (float v : b.data()) lo = std::min(lo, v), hi = std::max(hi, v), sum += v;
+      std::printf("file:        %s\n", file.c_str());
+      std::printf("format:      .pbtf version %u, %s values\n", info.version,
+                  info.precision == PbtfPrecision::Half ? "float16" : "float32");
+      std::printf("size:        %s in the file, %s of values\n", bytes_text(info.file_bytes).c_str(),
+                  bytes_text(info.data_bytes).c_str());
+      std::printf("views:       %d directions; theta (azimuths): %s\n", b.view_count(),
+                  rings(b.views()).c_str());
+      std::printf("lights:      %d directions; theta (azimuths): %s\n", b.light_count(),
+                  rings(b.lights()).c_str());
+      std::printf("texels:      %d x %d (K = %d)\n", b.k(), b.k(), b.k());
+      std::printf(
+          "table:       %d views x %d lights x %d texels x RGB = %zu values (%s as float in memory)\n",
+          b.view_count(), b.light_count(), b.k() * b.k(), b.data().size(),
+          format_bytes(b.data().size() * 4).c_str());
+      std::printf("values:      min %.6g, mean %.6g, max %.6g (linear RGB)\n", double(lo),
+                  sum / double(b.data().size()), double(hi));
+      std::printf("description: %s\n", b.description.empty() ? "(none)" : b.description.c_str());
+      if (list) {
+        for (int pass = 0; pass < 2; ++pass) {
+          const auto& d = pass == 0 ? b.views() : b.lights();
+          for (size_t i = 0; i < d.size(); ++i) {
+            std::printf("%s %3zu: theta %g, phi %g\n", pass == 0 ? "view " : "light", i,
+                        double(d[i].theta_deg), double(d[i].phi_deg));
+          }
+        }
+      }
+    });
+  }
+
+  // eval
+  {
+    auto* sub = btf->add_subcommand(
+        "eval", "Print the interpolated linear RGB for a view and a light direction (degrees)");
+    static std::string file, view, light, uv = "0.5,0.5";
+    sub->add_option("FILE", file, ".pbtf file")->required();
+    sub->add_option("--view", view,
+                    "View direction THETA,PHI in degrees (theta > 90: below the horizon, clamped)")
+        ->required();
+    sub->add_option("--light", light, "Light direction THETA,PHI in degrees (theta >= 90: no light)")
+        ->required();
+    sub->add_option("--uv", uv, "Texture coordinates U,V (wrap; default 0.5,0.5)");
+    sub->callback([] {
+      const Vec2 v = parse_pair(view, "--view", 0, 180, -360, 360);
+      const Vec2 l = parse_pair(light, "--light", 0, 180, -360, 360);
+      const Vec2 t = parse_pair(uv, "--uv", -1e6f, 1e6f, -1e6f, 1e6f);
+      const LowPassBtf b = read_pbtf(file);
+      const Vec3 rgb = b.eval(t, direction_from_angles(v.x, v.y), direction_from_angles(l.x, l.y));
+      std::printf("%.6f %.6f %.6f\n", double(rgb.x), double(rgb.y), double(rgb.z));
+    });
+  }
+
+  // table
+  {
+    auto* sub = btf->add_subcommand("table", "Render a .pbtf as a picture: one cell per (view, light) pair");
+    static std::string file, out;
+    static int cell = 6;
+    static float exposure = 0;
+    sub->add_option("FILE", file, ".pbtf file")->required();
+    sub->add_option("-o,--output", out, "Output PNG or EXR")->required();
+    sub->add_option("--cell", cell, "Pixels a side of each (view, light) cell")->check(CLI::Range(1, 64));
+    sub->add_option("--exposure", exposure, "Scale applied before writing (0 = map the 99th percentile to 1)")
+        ->check(CLI::NonNegativeNumber);
+    sub->callback([] {
+      const LowPassBtf b = read_pbtf(file);
+      const Image img = btf_table_image(b, cell, exposure);
+      write_image(out, img);
+      std::printf("wrote: %s (%d x %d pixels: %d views down, %d lights across, K x K texels per cell)\n",
+                  out.c_str(), img.width(), img.height(), b.view_count(), b.light_count());
+    });
+  }
+}
+Registration reg(40, register_btf);
+
+}  // namespace
+
+}  // namespace pelt::cli

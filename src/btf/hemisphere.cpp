@@ -1,0 +1,294 @@
+#include <pelt/btf/hemisphere.h>
+
+#include <pelt/core/error.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+namespace pelt {
+namespace {
+
+using D2 = glm::dvec2;
+
+double orient(D2 a, D2 b, D2 c) {
+  return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+}
+
+// > 0 when d lies inside the circumcircle of the counter-clockwise triangle (a, b, c).
+double incircle(D2 a, D2 b, D2 c, D2 d) {
+  const D2 ad = a - d, bd = b - d, cd = c - d;
+  const double a2 = glm::dot(ad, ad), b2 = glm::dot(bd, bd), c2 = glm::dot(cd, cd);
+  return ad.x * (bd.y * c2 - b2 * cd.y) - ad.y * (bd.x * c2 - b2 * cd.x) + a2 * (bd.x * cd.y - bd.y * cd.x);
+}
+
+constexpr double kOrientEps = 1e-12;
+constexpr double kCircleEps = 1e-12;
+
+using Tri3 = std::array<int, 3>;
+
+// Sweep triangulation of the convex hull of `p` (points sorted lexicographically), then Lawson
+// flips to the Delaunay triangulation. Returns false (and the sorted order in `hull`) when all
+// points are collinear.
+bool triangulate(const std::vector<D2>& p, std::vector<Tri3>& tris, std::vector<int>& hull) {
+  const int n = int(p.size());
+  std::vector<int> s(static_cast<size_t>(n));
+  std::iota(s.begin(), s.end(), 0);
+  std::sort(s.begin(), s.end(),
+            [&](int a, int b) { return p[a].x < p[b].x || (p[a].x == p[b].x && p[a].y < p[b].y); });
+  int k = 2;
+  while (k < n && std::abs(orient(p[s[0]], p[s[1]], p[s[k]])) <= kOrientEps) ++k;
+  if (n < 3 || k == n) {
+    hull = s;
+    return false;
+  }
+  // The collinear chain s[0..k-1] plus the first point off its line.
+  const bool left = orient(p[s[0]], p[s[k - 1]], p[s[k]]) > 0;
+  for (int i = 0; i + 1 < k; ++i) {
+    if (left)
+      tris.push_back({s[i], s[i + 1], s[k]});
+    else
+      tris.push_back({s[i + 1], s[i], s[k]});
+  }
+  hull.clear();
+  if (left) {
+    for (int i = 0; i < k; ++i) hull.push_back(s[i]);
+    hull.push_back(s[k]);
+  } else {
+    hull.push_back(s[0]);
+    hull.push_back(s[k]);
+    for (int i = k - 1; i >= 1; --i) hull.push_back(s[i]);
+  }
+  for (int j = k + 1; j < n; ++j) {
+    const int q = s[j];
+    const int h = int(hull.size());
+    std::vector<char> vis(static_cast<size_t>(h));
+    bool any = false;
+    for (int i = 0; i < h; ++i) {
+      vis[i] = orient(p[hull[i]], p[hull[(i + 1) % h]], p[q]) < -kOrientEps;
+      any = any || vis[i];
+    }
+    PELT_CHECK(any) << "no hull edge visible from direction " << q;
+    // The visible edges form one run; find its first edge (visible, previous one not).
+    int first = 0;
+    while (first < h && !(vis[first] && !vis[(first + h - 1) % h])) ++first;
+    PELT_CHECK(first < h) << "every hull edge visible from direction " << q;
+    int last = first;
+    while (vis[(last + 1) % h]) last = (last + 1) % h;
+    for (int i = first;; i = (i + 1) % h) {
+      tris.push_back({hull[(i + 1) % h], hull[i], q});
+      if (i == last) break;
+    }
+    // New hull: ... hull[first], q, hull[last + 1], ...
+    std::vector<int> nh;
+    for (int i = (last + 1) % h;; i = (i + 1) % h) {
+      nh.push_back(hull[i]);
+      if (i == first) break;
+    }
+    nh.push_back(q);
+    hull = std::move(nh);
+  }
+  // Lawson flips until every interior edge is locally Delaunay.
+  for (int pass = 0;; ++pass) {
+    PELT_CHECK(pass < 100000) << "Delaunay flips did not converge";
+    std::map<std::pair<int, int>, int> edge;  // directed edge (a, b) -> triangle holding it
+    for (int t = 0; t < int(tris.size()); ++t) {
+      for (int e = 0; e < 3; ++e) edge[{tris[t][e], tris[t][(e + 1) % 3]}] = t;
+    }
+    std::vector<char> touched(tris.size(), 0);
+    int flips = 0;
+    for (int t = 0; t < int(tris.size()); ++t) {
+      for (int e = 0; e < 3 && !touched[t]; ++e) {
+        const int a = tris[t][e], b = tris[t][(e + 1) % 3], c = tris[t][(e + 2) % 3];
+        const auto it = edge.find({b, a});
+        if (it == edge.end() || touched[it->second]) continue;
+        const int t2 = it->second;
+        int d = -1;
+        for (int v : tris[t2]) {
+          if (v != a && v != b) d = v;
+        }
+        if (incircle(p[a], p[b], p[c], p[d]) <= kCircleEps) continue;
+        if (orient(p[a], p[d], p[c]) <= kOrientEps || orient(p[d], p[b], p[c]) <= kOrientEps) continue;
+        tris[t] = {a, d, c};
+        tris[t2] = {d, b, c};
+        touched[t] = touched[t2] = 1;
+        ++flips;
+      }
+    }
+    if (flips == 0) break;
+  }
+  return true;
+}
+
+}  // namespace
+
+Vec3 direction_from_angles(float theta_deg, float phi_deg) {
+  const double t = double(theta_deg) * std::numbers::pi / 180.0,
+               f = double(phi_deg) * std::numbers::pi / 180.0;
+  return Vec3(float(std::sin(t) * std::cos(f)), float(std::sin(t) * std::sin(f)), float(std::cos(t)));
+}
+
+Vec3 HemiDirection::vector() const {
+  return direction_from_angles(theta_deg, phi_deg);
+}
+
+Vec2 disc_point(const Vec3& d) {
+  const float rho = std::sqrt(d.x * d.x + d.y * d.y);
+  if (!(rho > 1e-12f)) return d.z >= 0 ? Vec2(0, 0) : Vec2(2, 0);  // straight down: any point at θ = 180°
+  const float theta = std::atan2(rho, d.z);
+  const float s = theta / (rho * (0.5f * kPi));
+  return Vec2(d.x * s, d.y * s);
+}
+
+HemisphereInterpolator::HemisphereInterpolator(const std::vector<HemiDirection>& dirs) {
+  PELT_CHECK(!dirs.empty() && dirs.size() < 65536) << dirs.size() << " directions";
+  std::vector<D2> p;
+  for (const HemiDirection& d : dirs) {
+    PELT_CHECK(d.theta_deg >= 0 && d.theta_deg <= 90) << "theta " << d.theta_deg;
+    // Project in double from the angles, so samples land exactly where their names say.
+    const double r = double(d.theta_deg) / 90.0, f = double(d.phi_deg) * std::numbers::pi / 180.0;
+    p.emplace_back(r * std::cos(f), r * std::sin(f));
+    points_.emplace_back(Vec2(p.back()));
+  }
+  for (size_t i = 0; i < p.size(); ++i) {
+    for (size_t j = i + 1; j < p.size(); ++j) {
+      PELT_CHECK(glm::length(p[i] - p[j]) > 1e-6) << "directions " << i << " and " << j << " coincide";
+    }
+  }
+  if (p.size() == 1) {
+    hull_ = {0};
+    return;
+  }
+  std::vector<Tri3> tris;
+  std::vector<int> hull;
+  hull_closed_ = triangulate(p, tris, hull);
+  for (int h : hull) hull_.push_back(uint16_t(h));
+  double extent = 1.0;
+  for (const D2& q : p) extent = std::max({extent, std::abs(q.x), std::abs(q.y)});
+  grid_half_ = float(extent * 1.001);
+  std::vector<std::vector<uint16_t>> cells(size_t(kGrid) * kGrid);
+  for (const Tri3& t : tris) {
+    const D2 a = p[t[0]], b = p[t[1]], c = p[t[2]];
+    const D2 e1 = b - a, e2 = c - a;
+    const double det = e1.x * e2.y - e1.y * e2.x;
+    if (!(det > 1e-14)) continue;  // a sliver on a straight hull side: the hull clamp covers it
+    const uint16_t ti = uint16_t(tris_.size());
+    tris_.push_back({uint16_t(t[0]), uint16_t(t[1]), uint16_t(t[2])});
+    tri_data_.push_back(
+        {Vec2(a), float(e2.y / det), float(-e2.x / det), float(-e1.y / det), float(e1.x / det)});
+    const double lo_x = std::min({a.x, b.x, c.x}), hi_x = std::max({a.x, b.x, c.x});
+    const double lo_y = std::min({a.y, b.y, c.y}), hi_y = std::max({a.y, b.y, c.y});
+    auto cell = [&](double v) {
+      return std::clamp(int(std::floor((v + grid_half_) / (2.0 * grid_half_) * kGrid)), 0, kGrid - 1);
+    };
+    for (int y = cell(lo_y - 1e-5); y <= cell(hi_y + 1e-5); ++y) {
+      for (int x = cell(lo_x - 1e-5); x <= cell(hi_x + 1e-5); ++x) cells[size_t(y) * kGrid + x].push_back(ti);
+    }
+  }
+  cell_start_.push_back(0);
+  for (const auto& c : cells) {
+    cell_tris_.insert(cell_tris_.end(), c.begin(), c.end());
+    cell_start_.push_back(uint32_t(cell_tris_.size()));
+  }
+}
+
+bool HemisphereInterpolator::in_tri(int t, Vec2 p, DirWeights& w) const {
+  const Tri& d = tri_data_[size_t(t)];
+  const Vec2 q = p - d.origin;
+  float b1 = d.m00 * q.x + d.m01 * q.y;
+  float b2 = d.m10 * q.x + d.m11 * q.y;
+  float b0 = 1.0f - b1 - b2;
+  constexpr float eps = -1e-5f;
+  if (b0 < eps || b1 < eps || b2 < eps) return false;
+  b0 = std::max(b0, 0.0f), b1 = std::max(b1, 0.0f), b2 = std::max(b2, 0.0f);
+  const float inv = 1.0f / (b0 + b1 + b2);
+  const auto& tri = tris_[size_t(t)];
+  w.count = 0;
+  const float b[3] = {b0 * inv, b1 * inv, b2 * inv};
+  for (int i = 0; i < 3; ++i) {
+    if (b[i] > 0) {
+      w.index[w.count] = tri[i];
+      w.weight[w.count] = b[i];
+      ++w.count;
+    }
+  }
+  return true;
+}
+
+DirWeights HemisphereInterpolator::hull_clamp(Vec2 p) const {
+  DirWeights w;
+  const int h = int(hull_.size());
+  const int edges = hull_closed_ ? h : h - 1;
+  float best = INFINITY, best_t = 0;
+  int best_e = 0;
+  for (int e = 0; e < edges; ++e) {
+    const Vec2 a = points_[hull_[e]], b = points_[hull_[(e + 1) % h]];
+    const Vec2 ab = b - a;
+    const float len2 = glm::dot(ab, ab);
+    const float t = len2 > 0 ? std::clamp(glm::dot(p - a, ab) / len2, 0.0f, 1.0f) : 0.0f;
+    const Vec2 c = a + t * ab;
+    const float d2 = glm::dot(p - c, p - c);
+    if (d2 < best) best = d2, best_t = t, best_e = e;
+  }
+  const uint16_t ia = hull_[best_e], ib = hull_[(best_e + 1) % h];
+  if (best_t < 1.0f) w.index[w.count] = ia, w.weight[w.count] = 1.0f - best_t, ++w.count;
+  if (best_t > 0.0f) w.index[w.count] = ib, w.weight[w.count] = best_t, ++w.count;
+  return w;
+}
+
+DirWeights HemisphereInterpolator::weights_at(Vec2 p) const {
+  DirWeights w;
+  if (points_.size() == 1) {
+    w.count = 1, w.index[0] = 0, w.weight[0] = 1.0f;
+    return w;
+  }
+  if (!tris_.empty()) {
+    auto cell = [&](float v) {
+      return std::clamp(int(std::floor((v + grid_half_) / (2.0f * grid_half_) * kGrid)), 0, kGrid - 1);
+    };
+    const size_t c = size_t(cell(p.y)) * kGrid + size_t(cell(p.x));
+    for (uint32_t i = cell_start_[c]; i < cell_start_[c + 1]; ++i) {
+      if (in_tri(cell_tris_[i], p, w)) return w;
+    }
+    // Inside the hull but missed by rounding: the triangle nearest to holding p.
+    bool inside = hull_closed_;
+    const int h = int(hull_.size());
+    for (int e = 0; e < h && inside; ++e) {
+      const Vec2 a = points_[hull_[e]], b = points_[hull_[(e + 1) % h]];
+      inside = (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x) >= 0;
+    }
+    if (inside) {
+      float best = -INFINITY;
+      int best_t = -1;
+      for (int t = 0; t < int(tris_.size()); ++t) {
+        const Tri& d = tri_data_[size_t(t)];
+        const Vec2 q = p - d.origin;
+        const float b1 = d.m00 * q.x + d.m01 * q.y, b2 = d.m10 * q.x + d.m11 * q.y;
+        const float m = std::min({1.0f - b1 - b2, b1, b2});
+        if (m > best) best = m, best_t = t;
+      }
+      if (best > -1e-3f) {
+        const Tri& d = tri_data_[size_t(best_t)];
+        const Vec2 q = p - d.origin;
+        float b[3] = {0, d.m00 * q.x + d.m01 * q.y, d.m10 * q.x + d.m11 * q.y};
+        b[0] = 1.0f - b[1] - b[2];
+        float sum = 0;
+        for (float& v : b) sum += (v = std::max(v, 0.0f));
+        w.count = 0;
+        for (int i = 0; i < 3; ++i) {
+          if (b[i] > 0)
+            w.index[w.count] = tris_[size_t(best_t)][i], w.weight[w.count] = b[i] / sum, ++w.count;
+        }
+        return w;
+      }
+    }
+  }
+  return hull_clamp(p);
+}
+
+DirWeights HemisphereInterpolator::weights(const Vec3& dir) const {
+  return weights_at(disc_point(dir));
+}
+
+}  // namespace pelt

@@ -1,0 +1,274 @@
+#include <pelt/btf/pbtf.h>
+
+#include <pelt/core/error.h>
+#include <pelt/core/memory.h>
+#include <pelt/io/atomic_file.h>
+
+#include <zlib.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+namespace pelt {
+namespace {
+
+constexpr unsigned char kMagic[8] = {0x89, 'P', 'B', 'T', 'F', '\r', '\n', 0x1a};
+constexpr uint32_t kFlagFloat32 = 1u;
+
+void put_u32(std::string& s, uint32_t v) {
+  for (int i = 0; i < 4; ++i) s.push_back(char((v >> (8 * i)) & 0xff));
+}
+void put_u64(std::string& s, uint64_t v) {
+  for (int i = 0; i < 8; ++i) s.push_back(char((v >> (8 * i)) & 0xff));
+}
+void put_f32(std::string& s, float f) {
+  uint32_t v;
+  std::memcpy(&v, &f, 4);
+  put_u32(s, v);
+}
+void set_u32(std::string& s, size_t at, uint32_t v) {
+  for (int i = 0; i < 4; ++i) s[at + i] = char((v >> (8 * i)) & 0xff);
+}
+uint32_t get_u32(const std::string& s, size_t at) {
+  uint32_t v = 0;
+  for (int i = 0; i < 4; ++i) v |= uint32_t(uint8_t(s[at + i])) << (8 * i);
+  return v;
+}
+uint64_t get_u64(const std::string& s, size_t at) {
+  uint64_t v = 0;
+  for (int i = 0; i < 8; ++i) v |= uint64_t(uint8_t(s[at + i])) << (8 * i);
+  return v;
+}
+float get_f32(const std::string& s, size_t at) {
+  const uint32_t v = get_u32(s, at);
+  float f;
+  std::memcpy(&f, &v, 4);
+  return f;
+}
+
+std::string hex(uint32_t v) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "0x%08x", v);
+  return buf;
+}
+
+}  // namespace
+
+uint32_t crc32_of(const void* data, size_t size, uint32_t crc) {
+  const auto* p = static_cast<const Bytef*>(data);
+  uLong c = crc;
+  while (size > 0) {
+    const uInt n = uInt(std::min<size_t>(size, 1u << 30));
+    c = ::crc32(c, p, n);
+    p += n, size -= n;
+  }
+  return uint32_t(c);
+}
+
+uint16_t float_to_half(float f) {
+  uint32_t x;
+  std::memcpy(&x, &f, 4);
+  const uint16_t sign = uint16_t((x >> 16) & 0x8000u);
+  const uint32_t mag = x & 0x7fffffffu;
+  if (mag >= 0x7f800000u) return uint16_t(sign | 0x7c00u | (mag > 0x7f800000u ? 0x200u : 0u));  // inf / nan
+  if (mag >= 0x477ff000u) return uint16_t(sign | 0x7c00u);  // rounds past 65504: infinity
+  if (mag < 0x38800000u) {
+    // Subnormal half (or zero): value / 2^-24, rounded to nearest even.
+    float a;
+    std::memcpy(&a, &mag, 4);
+    return uint16_t(sign | uint16_t(std::nearbyint(a * 16777216.0f)));
+  }
+  uint32_t h = ((mag >> 23) - 112u) << 10 | ((mag >> 13) & 0x3ffu);
+  const uint32_t rest = mag & 0x1fffu;
+  if (rest > 0x1000u || (rest == 0x1000u && (h & 1u))) ++h;  // carries into the exponent correctly
+  return uint16_t(sign | h);
+}
+
+float half_to_float(uint16_t h) {
+  const uint32_t sign = uint32_t(h & 0x8000u) << 16;
+  const uint32_t e = (h >> 10) & 0x1fu, m = h & 0x3ffu;
+  uint32_t x;
+  if (e == 0) {
+    const float v = float(m) * (1.0f / 16777216.0f);
+    std::memcpy(&x, &v, 4);
+    x |= sign;
+  } else if (e == 31) {
+    x = sign | 0x7f800000u | (m << 13);
+  } else {
+    x = sign | ((e + 112u) << 23) | (m << 13);
+  }
+  float f;
+  std::memcpy(&f, &x, 4);
+  return f;
+}
+
+std::string encode_pbtf(const LowPassBtf& btf, PbtfPrecision precision, const std::string& name) {
+  PELT_CHECK(!btf.empty()) << "encoding an empty BTF";
+  PELT_CHECK(btf.description.size() <= kPbtfMaxDescription)
+      << "description of " << btf.description.size() << " bytes";
+  const bool f32 = precision == PbtfPrecision::Float;
+  const size_t values = btf.data().size();
+  const size_t data_bytes = values * (f32 ? 4 : 2);
+  std::string s;
+  s.reserve(kPbtfHeaderBytes + 8 * size_t(btf.view_count() + btf.light_count()) + btf.description.size() +
+            data_bytes);
+  s.append(reinterpret_cast<const char*>(kMagic), 8);
+  put_u32(s, kPbtfVersion);
+  put_u32(s, uint32_t(kPbtfHeaderBytes));
+  put_u32(s, f32 ? kFlagFloat32 : 0u);
+  put_u32(s, uint32_t(btf.view_count()));
+  put_u32(s, uint32_t(btf.light_count()));
+  put_u32(s, uint32_t(btf.k()));
+  put_u32(s, 3u);
+  put_u32(s, uint32_t(btf.description.size()));
+  put_u64(s, data_bytes);
+  put_u32(s, 0);  // payload CRC, filled below
+  put_u32(s, 0);
+  put_u32(s, 0);
+  put_u32(s, 0);  // header CRC, filled below
+  PELT_CHECK(s.size() == kPbtfHeaderBytes);
+  for (const auto* table : {&btf.views(), &btf.lights()}) {
+    for (const HemiDirection& d : *table) put_f32(s, d.theta_deg), put_f32(s, d.phi_deg);
+  }
+  s += btf.description;
+  for (size_t i = 0; i < values; ++i) {
+    const float v = btf.data()[i];
+    if (!std::isfinite(v)) throw InputError(name, "BTF value " + std::to_string(i) + " is not finite");
+    if (f32) {
+      put_f32(s, v);
+    } else {
+      if (std::abs(v) > 65504.0f) {
+        throw InputError(name, "BTF value " + std::to_string(v) +
+                                   " exceeds the float16 range (65504); use float32 precision");
+      }
+      const uint16_t h = float_to_half(v);
+      s.push_back(char(h & 0xff));
+      s.push_back(char(h >> 8));
+    }
+  }
+  set_u32(s, 48, crc32_of(s.data() + kPbtfHeaderBytes, s.size() - kPbtfHeaderBytes));
+  set_u32(s, 60, crc32_of(s.data(), 60));
+  return s;
+}
+
+LowPassBtf decode_pbtf(const std::string& s, const std::string& name, PbtfInfo* info) {
+  auto fail = [&](const std::string& what) -> InputError { return InputError(name, what); };
+  if (s.size() < 8 || std::memcmp(s.data(), kMagic, 8) != 0) {
+    throw fail("not a .pbtf file (wrong magic bytes" + std::string(s.size() < 8 ? ", file too short" : "") +
+               ")");
+  }
+  if (s.size() < kPbtfHeaderBytes) {
+    throw fail("truncated: " + std::to_string(s.size()) + " bytes, shorter than the " +
+               std::to_string(kPbtfHeaderBytes) + "-byte header");
+  }
+  const uint32_t version = get_u32(s, 8);
+  if (version != kPbtfVersion) {
+    throw fail("unsupported .pbtf version " + std::to_string(version) + " (this pelt reads version " +
+               std::to_string(kPbtfVersion) + ")");
+  }
+  const uint32_t header_crc = get_u32(s, 60), header_crc_now = crc32_of(s.data(), 60);
+  if (header_crc != header_crc_now) {
+    throw fail("header checksum mismatch (stored " + hex(header_crc) + ", computed " + hex(header_crc_now) +
+               "): the file is damaged");
+  }
+  const uint32_t header_bytes = get_u32(s, 12), flags = get_u32(s, 16);
+  const uint32_t nv = get_u32(s, 20), nl = get_u32(s, 24), k = get_u32(s, 28), channels = get_u32(s, 32);
+  const uint32_t desc_bytes = get_u32(s, 36);
+  const uint64_t data_bytes = get_u64(s, 40);
+  if (header_bytes != kPbtfHeaderBytes)
+    throw fail("header size " + std::to_string(header_bytes) + " is not 64");
+  if (flags & ~kFlagFloat32) throw fail("unknown flags " + hex(flags));
+  if (get_u32(s, 52) != 0 || get_u32(s, 56) != 0) throw fail("reserved header fields are not zero");
+  if (channels != 3) throw fail(std::to_string(channels) + " channels (expected 3, RGB)");
+  auto count = [&](uint32_t v, uint32_t max, const char* what) {
+    if (v < 1 || v > max) {
+      throw fail(std::string("absurd ") + what + " " + std::to_string(v) + " (expected 1 to " +
+                 std::to_string(max) + ")");
+    }
+  };
+  count(nv, kPbtfMaxDirections, "view count");
+  count(nl, kPbtfMaxDirections, "light count");
+  count(k, kPbtfMaxK, "texel grid size K");
+  if (desc_bytes > kPbtfMaxDescription) throw fail("absurd description length " + std::to_string(desc_bytes));
+  const bool f32 = (flags & kFlagFloat32) != 0;
+  const size_t values = checked_mul(checked_mul(checked_mul(size_t(k), size_t(k)), checked_mul(nv, nl)), 3);
+  const size_t expect_data = checked_mul(values, f32 ? 4 : 2);
+  if (data_bytes != expect_data) {
+    throw fail("data size " + std::to_string(data_bytes) + " does not match " + std::to_string(nv) +
+               " views x " + std::to_string(nl) + " lights x " + std::to_string(k) + "^2 texels x RGB (" +
+               std::to_string(expect_data) + " bytes)");
+  }
+  const size_t tables = 8 * size_t(nv + nl);
+  const size_t total = kPbtfHeaderBytes + tables + desc_bytes + expect_data;
+  if (s.size() < total) {
+    throw fail("truncated: " + std::to_string(s.size()) + " bytes, the header promises " +
+               std::to_string(total));
+  }
+  if (s.size() > total) throw fail(std::to_string(s.size() - total) + " unexpected bytes after the data");
+  try {
+    check_allocation(checked_mul(values, sizeof(float)), "the BTF table");
+  } catch (const MemoryLimitError& e) {
+    throw fail(e.what());
+  }
+  const uint32_t crc = get_u32(s, 48),
+                 crc_now = crc32_of(s.data() + kPbtfHeaderBytes, s.size() - kPbtfHeaderBytes);
+  if (crc != crc_now) {
+    throw fail("data checksum mismatch (stored " + hex(crc) + ", computed " + hex(crc_now) +
+               "): the file is damaged");
+  }
+  size_t at = kPbtfHeaderBytes;
+  auto read_dirs = [&](uint32_t n, const char* what) {
+    std::vector<HemiDirection> d(n);
+    for (uint32_t i = 0; i < n; ++i, at += 8) {
+      d[i].theta_deg = get_f32(s, at), d[i].phi_deg = get_f32(s, at + 4);
+      if (!(d[i].theta_deg >= 0 && d[i].theta_deg <= 90) || !(d[i].phi_deg >= 0 && d[i].phi_deg < 360)) {
+        throw fail(std::string(what) + " direction " + std::to_string(i) + " (theta " +
+                   std::to_string(d[i].theta_deg) + ", phi " + std::to_string(d[i].phi_deg) +
+                   ") is outside theta in [0, 90], phi in [0, 360)");
+      }
+    }
+    for (uint32_t i = 0; i < n; ++i) {
+      for (uint32_t j = i + 1; j < n; ++j) {
+        if (angle_between(d[i].vector(), d[j].vector()) < 1e-4f) {
+          throw fail(std::string(what) + " directions " + std::to_string(i) + " and " + std::to_string(j) +
+                     " are the same direction");
+        }
+      }
+    }
+    return d;
+  };
+  std::vector<HemiDirection> views = read_dirs(nv, "view");
+  std::vector<HemiDirection> lights = read_dirs(nl, "light");
+  LowPassBtf btf(std::move(views), std::move(lights), int(k));
+  btf.description = s.substr(at, desc_bytes);
+  at += desc_bytes;
+  float* out = btf.data().data();
+  for (size_t i = 0; i < values; ++i) {
+    float v;
+    if (f32) {
+      v = get_f32(s, at), at += 4;
+    } else {
+      v = half_to_float(uint16_t(uint8_t(s[at]) | (uint16_t(uint8_t(s[at + 1])) << 8))), at += 2;
+    }
+    if (!std::isfinite(v)) throw fail("value " + std::to_string(i) + " of the table is not finite");
+    out[i] = v;
+  }
+  if (info) {
+    info->version = version;
+    info->precision = f32 ? PbtfPrecision::Float : PbtfPrecision::Half;
+    info->file_bytes = s.size();
+    info->data_bytes = expect_data;
+  }
+  return btf;
+}
+
+void write_pbtf(const std::filesystem::path& path, const LowPassBtf& btf, PbtfPrecision precision) {
+  write_file_atomic(path, encode_pbtf(btf, precision, path.string()));
+}
+
+LowPassBtf read_pbtf(const std::filesystem::path& path, PbtfInfo* info) {
+  return decode_pbtf(read_file(path), path.string(), info);
+}
+
+}  // namespace pelt
