@@ -654,7 +654,14 @@ Mesh parse_gltf(const std::string& bytes, const std::string& file, const fs::pat
   } else {
     text = bytes;
   }
-  const Json doc = parse_json(text, file);
+  Json doc;
+  try {
+    doc = parse_json(text, file);
+  } catch (const Json::exception& e) {  // parse_json reports syntax errors; this is the rest (number overflow)
+    const std::string msg = e.what();
+    const size_t p = msg.find("] ");
+    throw InputError(file, "invalid JSON: " + (p == std::string::npos ? msg : msg.substr(p + 2)));
+  }
   if (!doc.is_object()) throw InputError(file, "expected a glTF JSON object, got " + describe(doc));
   const auto asset = doc.find("asset");
   if (asset == doc.end() || !asset->is_object())

@@ -241,6 +241,7 @@ TEST(Gltf, Errors) {
       gltf_error(std::string("{\"asset\": ")),
       "m.gltf: invalid JSON: parse error at line 1, column 11: syntax error while parsing value - unexpected "
       "end of input; expected '[', '{', or a literal");
+  EXPECT_EQ(gltf_error(std::string("{\"asset\": 1e999}")), "m.gltf: invalid JSON: number overflow parsing '1e999'");
   EXPECT_EQ(gltf_error(Json{{"meshes", Json::array()}}), "m.gltf: no asset object (is this a glTF file?)");
   EXPECT_EQ(gltf_error(Json{{"asset", {{"version", "1.0"}}}}),
             "m.gltf: asset.version: glTF \"1.0\" is not supported (expected 2.x)");
