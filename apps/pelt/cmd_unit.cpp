@@ -1,0 +1,117 @@
+// pelt unit ...: material units (paper §4.1) — inspect, synthesise, make from photographs,
+// contact sheets.
+#include <pelt/core/error.h>
+#include <pelt/core/math.h>
+#include <pelt/io/image_io.h>
+#include <pelt/material/contact_sheet.h>
+#include <pelt/material/unit_storage.h>
+#include <pelt/material/unit_synth.h>
+
+#include "commands.h"
+
+#include <chrono>
+#include <cstdio>
+
+namespace pelt::cli {
+
+namespace {
+
+void print_unit(const MaterialUnit& u, const std::string& dir) {
+  std::printf("unit:   %s\n", dir.c_str());
+  std::printf("name:   %s\n", u.name.c_str());
+  if (!u.description.empty()) std::printf("about:  %s\n", u.description.c_str());
+  std::printf("kind:   %s\n", unit_kind_name(u.kind));
+  std::printf("views:  %zu\n", u.views.size());
+  const bool aniso = u.kind == UnitKind::Anisotropic;
+  std::printf("  #  theta%s  image                 size       root (u,v)    aspect  coverage  mips\n",
+              aniso ? "    phi" : "");
+  for (size_t i = 0; i < u.views.size(); ++i) {
+    const UnitView& v = u.views[i];
+    double cov = 0.0;
+    for (size_t p = 0; p < v.image.pixel_count(); ++p) cov += v.image.data()[2 * p + 1];
+    cov /= double(v.image.pixel_count());
+    char size[32];
+    std::snprintf(size, sizeof size, "%dx%d", v.image.width(), v.image.height());
+    std::printf("%3zu  %5.1f", i, degrees(v.theta));
+    if (aniso) std::printf("  %5.1f", degrees(v.phi));
+    std::printf("  %-20s  %-9s  (%.3f,%.3f)  %6.3f  %8.3f  %4d\n", v.file.empty() ? "-" : v.file.c_str(),
+                size, v.root.x, v.root.y, v.aspect, cov, u.texture.level_count(int(i)));
+  }
+  std::printf("memory: %.1f KiB of mipmaps\n", double(u.texture.memory_bytes()) / 1024.0);
+}
+
+void register_unit(CLI::App& app) {
+  auto* unit = app.add_subcommand("unit", "Material units: info, synth, from-photos, sheet");
+  unit->require_subcommand(1);
+
+  {
+    auto* sub = unit->add_subcommand("info", "Print a material unit's views and image sizes");
+    static std::string dir;
+    sub->add_option("DIR", dir, "Material unit folder (holding unit.json)")->required();
+    sub->callback([] { print_unit(load_unit(dir), dir); });
+  }
+
+  {
+    auto* sub = unit->add_subcommand("synth", "Render a material unit from a procedural strand model");
+    static std::string preset = "fur", out;
+    static UnitSynthOptions opt;
+    static std::vector<float> angles{160, 130, 90, 40, 10}, phis;
+    sub->add_option("--preset", preset, "fur, carpet or towel")
+        ->check(CLI::IsMember({"fur", "carpet", "towel"}));
+    sub->add_option("--angles", angles, "View angles theta in degrees (angle between tilt and view)")
+        ->delimiter(',')
+        ->capture_default_str();
+    sub->add_option("--phi", phis, "Azimuths in degrees: makes an anisotropic unit with every theta x phi")
+        ->delimiter(',');
+    sub->add_option("--size", opt.size, "Image height in pixels")->capture_default_str();
+    sub->add_option("--seed", opt.seed, "Random seed of the strand model")->capture_default_str();
+    sub->add_option("--supersampling", opt.supersampling, "Subpixels per pixel side")->capture_default_str();
+    sub->add_option("--name", opt.name, "The unit's name (default: the preset)");
+    sub->add_option("-o,--output", out, "Output unit folder")->required();
+    add_common_options(*sub);
+    sub->callback([] {
+      apply_common_options();
+      opt.preset = parse_strand_preset(preset);
+      opt.thetas_deg = angles;
+      opt.phis_deg = phis;
+      const auto t0 = std::chrono::steady_clock::now();
+      const MaterialUnit u = synth_unit(opt);
+      save_unit(u, out);
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::printf("wrote %s: %s unit %s, %zu views of %dx%d, in %.2f s\n", out.c_str(),
+                  unit_kind_name(u.kind), u.name.c_str(), u.views.size(), u.views[0].image.width(),
+                  u.views[0].image.height(), s);
+    });
+  }
+
+  {
+    auto* sub = unit->add_subcommand("sheet", "Draw a contact sheet of material units (all views)");
+    static std::vector<std::string> dirs;
+    static std::string out;
+    static ContactSheetOptions opt;
+    sub->add_option("DIR", dirs, "Material unit folders, one row each")->required();
+    sub->add_option("-o,--output", out, "Output image (.png or .exr)")->required();
+    sub->add_option("--height", opt.cell_height, "Height of each view, pixels")
+        ->capture_default_str()
+        ->check(CLI::Range(8, 2048));
+    sub->add_option("--columns", opt.columns, "Views per line before a row wraps")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 1000));
+    sub->add_flag("!--no-roots", opt.mark_roots, "Do not mark the roots");
+    sub->callback([] {
+      std::vector<MaterialUnit> units;
+      for (const std::string& d : dirs) units.push_back(load_unit(d));
+      std::vector<const MaterialUnit*> ptrs;
+      for (const MaterialUnit& u : units) ptrs.push_back(&u);
+      const Image sheet = make_contact_sheet(ptrs, opt);
+      write_image(out, sheet);
+      std::printf("wrote %s: %dx%d, %zu units\n", out.c_str(), sheet.width(), sheet.height(), units.size());
+    });
+  }
+}
+
+Registration reg(40, register_unit);
+
+}  // namespace
+
+}  // namespace pelt::cli

@@ -1,0 +1,153 @@
+#pragma once
+// A procedural strand model and a small offline renderer for it: the source of the synthetic
+// material units (`pelt unit synth`) and of the synthetic BTFs (`pelt btf synth`), so both show
+// the same material.
+//
+// Geometry. A strand is a polyline with a radius per point (a tapered fibre) and an albedo; a
+// StrandPatch is a set of strands. Lengths are in "strand units": a preset's strands (or its
+// towel loop) are about 1 long.
+//
+// Frames.
+//  - make_tuft() builds one material unit — a lock of fur, a carpet tuft, a towel loop — in the
+//    unit's tilt frame (material_unit.h) with coordinates x = r (reference axis, the side of the
+//    surface normal), y = s, z = t (tilt axis): the root at the origin, the strands growing
+//    towards +z. The line from the root to the mean tip position is the z axis exactly.
+//  - make_patch() builds a square, tileable piece of the material over the xy plane, for BTFs:
+//    z is the surface normal, roots lie at z = 0 in [0, P) x [0, P) (P = `period`), strands grow
+//    towards +z, and the tilt direction lies in the xz plane leaning towards +x:
+//    t = (cos e, 0, sin e) for the preset's elevation e (fur 35°, carpet and towel 90°), the
+//    frame of NOTES.md (x = the tilt projected onto the tangent plane). The tufts are the
+//    make_tuft() tufts mapped r -> (−sin e, 0, cos e), s -> (0, −1, 0), t -> (cos e, 0, sin e),
+//    turned about z by a per-tuft random angle (small for fur, any for carpet and towel), so
+//    that the patch and the unit agree. Strands may reach outside the square; the patch is
+//    periodic: a strand at p also stands at p + (iP, jP, 0) for all integers i, j.
+//
+// Cameras are orthographic. A view direction `view` is the unit vector from the strands
+// towards the eye, in the patch's (or tuft's) frame.
+//  - Framing::Ortho: an image `extent` world units tall centred on `center`; its up axis is
+//    `up` made perpendicular to `view`, its right axis = up × view. Periodic copies are not drawn.
+//  - Framing::Tile (periodic patches, view.z > 0): the image is the patch rectified onto its base
+//    plane, the way measured BTF images are: pixel (i, j) (j from the top row) shows what is seen
+//    along −view through the base point x = (i + 0.5) P / W, y = (1 − (j + 0.5) / H) P, z = 0,
+//    with the periodic copies drawn, so the image tiles seamlessly. Requires W == H.
+//
+// Lights are directional: `direction` is the unit vector towards the light in the same frame,
+// `color` its linear RGB radiance. Shading (Kajiya & Kay 1989) per fibre with unit tangent T,
+// light L, eye E and half vector H = N(L + E):
+//   albedo · diffuse · sin(T, L) + specular · (1 − (T·H)²)^(shininess / 2),
+// times the light's colour and its transmittance through the other fibres (self-shadowing), plus
+// `ambient` · albedo · colour unshadowed. Self-shadowing uses an opacity shadow map per light
+// (Kim & Neumann 2001): the fibres' projected area is deposited into a grid of `shadow_layers`
+// depth slices, and a fibre point's transmittance is exp(−the optical depth between it and the
+// light); in Tile framing the map is sheared along the light and wraps with the patch.
+// Coverage is analytic: each fibre segment covers a pixel by the overlap of its (projected)
+// width with the pixel across the fibre; the fragments of a pixel are composited front to back,
+// so the alpha of an image is the fraction of the pixel the fibres cover.
+
+#include <pelt/core/image.h>
+#include <pelt/core/math.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pelt {
+
+enum class StrandPreset { Fur, Carpet, Towel };
+
+// "fur", "carpet", "towel".
+const char* strand_preset_name(StrandPreset preset);
+// Parses a preset name; throws UsageError listing the choices.
+StrandPreset parse_strand_preset(const std::string& name);
+
+struct Strand {
+  std::vector<Vec3> points;   // root first; at least two
+  std::vector<float> radius;  // one per point, > 0
+  Vec3 albedo{0.5f};          // linear RGB diffuse reflectance
+};
+
+// Fibre reflectance shared by a patch's strands (see the shading formula above).
+struct StrandShading {
+  float diffuse = 1.0f;
+  float specular = 0.25f;
+  float shininess = 60.0f;
+};
+
+struct StrandPatch {
+  std::vector<Strand> strands;
+  StrandShading shading;
+  float period = 0.0f;     // > 0: periodic in x and y with this period (make_patch); 0: a lone tuft
+  float elevation = 0.0f;  // make_patch: the tilt's elevation above the base plane, radians
+  size_t point_count() const;
+};
+
+// One material unit of `preset` in its tilt frame (see above); deterministic for a seed.
+StrandPatch make_tuft(StrandPreset preset, uint64_t seed);
+// A tileable square patch of `preset` with period `tile_size` (strand units, > 0); the number of
+// tufts grows with the area. Deterministic for a seed.
+StrandPatch make_patch(StrandPreset preset, uint64_t seed, float tile_size);
+
+struct StrandCamera {
+  enum class Framing { Ortho, Tile };
+  Framing framing = Framing::Ortho;
+  Vec3 view{0, 0, 1};  // unit, from the strands towards the eye
+  int width = 64, height = 64;
+  // Ortho framing only:
+  Vec3 center{0, 0, 0.5f};
+  Vec3 up{0, 0, 1};     // up hint; must not be parallel to view
+  float extent = 1.5f;  // world height of the image
+};
+
+struct StrandLight {
+  Vec3 direction{0, 0, 1};  // unit, towards the light
+  Vec3 color{1, 1, 1};      // linear RGB radiance
+};
+
+struct StrandRenderOptions {
+  int supersampling = 1;       // s x s subpixels per pixel, averaged (coverage is analytic already)
+  bool self_shadowing = true;  // opacity shadow maps; off: every fibre sees every light
+  float fiber_opacity = 0.7f;  // share of the light a fibre blocks where it covers the light's path
+  int shadow_resolution = 96;  // shadow-map cells across the patch (or the tuft's extent)
+  int shadow_layers = 32;      // depth slices of the shadow map
+  float ambient = 0.0f;        // unshadowed share of each light, times albedo
+  bool ground = false;         // Tile framing: an opaque Lambertian base plane z = 0 under the fibres
+  Vec3 ground_albedo{0.15f};
+};
+
+// Linear RGB and alpha (coverage), 4 channels, straight (not premultiplied) alpha. With a ground
+// plane alpha is 1 everywhere.
+struct StrandImage {
+  Image rgba;
+};
+
+// Per-light self-shadowing of a patch, computed once and reusable for any camera: the
+// transmittance of every strand point towards every light, and (for periodic patches) of the
+// base plane. Layout: point_transmittance[point * lights + light], points numbered strand after
+// strand; ground_transmittance[(cy * res + cx) * lights + light] over the periodic grid.
+struct StrandLighting {
+  std::vector<StrandLight> lights;
+  std::vector<float> point_transmittance;
+  std::vector<float> ground_transmittance;
+  int ground_resolution = 0;
+  float period = 0.0f;
+};
+
+// Shadowing of `patch` for `lights` (all 1 when options.self_shadowing is off). Lights below the
+// base plane (direction.z <= 0) of a periodic patch reach nothing.
+StrandLighting light_strands(const StrandPatch& patch, const std::vector<StrandLight>& lights,
+                             const StrandRenderOptions& options = {});
+
+// The patch seen by `camera`, lit by all `lights` together.
+StrandImage render_strands(const StrandPatch& patch, const StrandCamera& camera,
+                           const std::vector<StrandLight>& lights, const StrandRenderOptions& options = {});
+// One image per light, sharing the rasterisation, coverage and compositing across lights (the
+// cost of a further light is a shading pass). Image k is lit by lights[k] alone.
+std::vector<StrandImage> render_strands_multi(const StrandPatch& patch, const StrandCamera& camera,
+                                              const std::vector<StrandLight>& lights,
+                                              const StrandRenderOptions& options = {});
+// The same with the shadowing computed beforehand by light_strands() (for many cameras).
+std::vector<StrandImage> render_strands_multi(const StrandPatch& patch, const StrandCamera& camera,
+                                              const StrandLighting& lighting,
+                                              const StrandRenderOptions& options = {});
+
+}  // namespace pelt

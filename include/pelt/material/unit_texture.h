@@ -1,0 +1,113 @@
+#pragma once
+// Prefiltered textures of a material unit's images, for the rasterizer's per-texel alpha test
+// (paper §4.4): one mip pyramid per view, sampled bilinearly within a level and linearly
+// between levels, so micropolygons a few pixels across neither alias nor shimmer.
+//
+// Texture coordinates: u = 0 at the image's left edge, 1 at its right edge; v = 0 at the image's
+// bottom edge (the root end: the tilt axis points up the image), 1 at its top edge. Texel (i, j)
+// of a w x h level (j counted from the bottom) has its centre at ((i + 0.5) / w, (j + 0.5) / h).
+//
+// Memory layout: every level of every view lives in one contiguous float array, level after
+// level, view after view; a level is `w * h` texels stored row by row from the bottom row up,
+// each texel two floats: gray premultiplied by alpha, then alpha. Storing premultiplied gray makes
+// bilinear and mip averaging correct at the edges of the material (a transparent texel adds no
+// gray); sample() divides back. Level 0 is the view's image; level k+1 halves each side (rounding
+// down, at least 1) with an exact area average of level k, down to 1 x 1.
+
+#include <pelt/core/image.h>
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace pelt {
+
+// A texture sample: straight (not premultiplied) linear gray, and alpha (coverage).
+struct GrayAlpha {
+  float gray = 0.0f;
+  float alpha = 0.0f;
+};
+
+class UnitTexture {
+ public:
+  struct Level {
+    int width = 0, height = 0;
+    size_t offset = 0;  // index of the level's first float in texels()
+  };
+
+  UnitTexture() = default;
+  // Builds one pyramid per image; each image must have 2 channels (straight gray, alpha).
+  explicit UnitTexture(const std::vector<const Image*>& images);
+
+  int view_count() const { return int(first_level_.size()); }
+  int level_count(int view) const { return count_[size_t(view)]; }
+  const Level& level(int view, int k) const { return levels_[size_t(first_level_[size_t(view)] + k)]; }
+  const std::vector<float>& texels() const { return texels_; }
+  size_t memory_bytes() const { return texels_.size() * sizeof(float); }
+
+  // Trilinear sample of `view` at (u, v) and level of detail `lod` (0 = full resolution; clamped
+  // to the pyramid). Outside [0,1] x [0,1] (or for NaN coordinates) returns {0, 0}: nothing of
+  // the material lies outside its image. Inside, addressing clamps to the edge texels.
+  // Allocation-free and thread-safe.
+  GrayAlpha sample(int view, float u, float v, float lod) const {
+    if (!(u >= 0.0f && u <= 1.0f && v >= 0.0f && v <= 1.0f)) return {};
+    const int n = count_[size_t(view)];
+    const Level* lv = levels_.data() + first_level_[size_t(view)];
+    float l = lod > 0.0f ? lod : 0.0f;  // also maps NaN to 0
+    if (l > float(n - 1)) l = float(n - 1);
+    const int k = int(l);
+    const float f = l - float(k);
+    float g, a;
+    bilinear(lv[k], u, v, g, a);
+    if (f > 0.0f && k + 1 < n) {
+      float g1, a1;
+      bilinear(lv[k + 1], u, v, g1, a1);
+      g += f * (g1 - g);
+      a += f * (a1 - a);
+    }
+    return {a > 1e-6f ? g / a : 0.0f, a};
+  }
+
+  // Bilinear sample of one level (same conventions as sample()).
+  GrayAlpha sample_level(int view, int k, float u, float v) const {
+    if (!(u >= 0.0f && u <= 1.0f && v >= 0.0f && v <= 1.0f)) return {};
+    float g, a;
+    bilinear(level(view, k), u, v, g, a);
+    return {a > 1e-6f ? g / a : 0.0f, a};
+  }
+
+  // The level of detail for a screen-pixel footprint of (du, dv) in texture coordinates (the
+  // larger of the two screen axes' changes): log2 of the texels per pixel at level 0.
+  float lod(int view, float du, float dv) const {
+    const Level& l0 = levels_[size_t(first_level_[size_t(view)])];
+    const float t = std::max(std::abs(du) * float(l0.width), std::abs(dv) * float(l0.height));
+    return t > 1.0f ? std::log2(t) : 0.0f;
+  }
+
+ private:
+  void bilinear(const Level& L, float u, float v, float& g, float& a) const {
+    const float x = u * float(L.width) - 0.5f, y = v * float(L.height) - 0.5f;
+    const float xf = std::floor(x), yf = std::floor(y);
+    const float fx = x - xf, fy = y - yf;
+    int x0 = int(xf), y0 = int(yf), x1 = x0 + 1, y1 = y0 + 1;
+    x0 = x0 < 0 ? 0 : x0, y0 = y0 < 0 ? 0 : y0;
+    x1 = x1 >= L.width ? L.width - 1 : x1, y1 = y1 >= L.height ? L.height - 1 : y1;
+    const float* t = texels_.data() + L.offset;
+    const float* p00 = t + 2 * (size_t(y0) * L.width + x0);
+    const float* p10 = t + 2 * (size_t(y0) * L.width + x1);
+    const float* p01 = t + 2 * (size_t(y1) * L.width + x0);
+    const float* p11 = t + 2 * (size_t(y1) * L.width + x1);
+    const float g0 = p00[0] + fx * (p10[0] - p00[0]), g1 = p01[0] + fx * (p11[0] - p01[0]);
+    const float a0 = p00[1] + fx * (p10[1] - p00[1]), a1 = p01[1] + fx * (p11[1] - p01[1]);
+    g = g0 + fy * (g1 - g0);
+    a = a0 + fy * (a1 - a0);
+  }
+
+  std::vector<float> texels_;
+  std::vector<Level> levels_;
+  std::vector<int> first_level_;  // per view: index of its level 0 in levels_
+  std::vector<int> count_;        // per view: number of levels
+};
+
+}  // namespace pelt

@@ -1,0 +1,1 @@
+pelt_module(material pelt_io)

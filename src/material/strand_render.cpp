@@ -1,0 +1,520 @@
+// The offline strand renderer of strands.h: opacity shadow maps per light, analytic-coverage
+// fibre fragments, front-to-back compositing per pixel, Kajiya–Kay shading for many lights.
+#include <pelt/material/strands.h>
+
+#include <pelt/core/error.h>
+#include <pelt/core/memory.h>
+#include <pelt/core/parallel.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace pelt {
+namespace {
+
+// The strands as flat arrays: points numbered strand after strand, segment k joins points
+// seg[k] and seg[k] + 1.
+struct Flat {
+  std::vector<Vec3> pos;
+  std::vector<float> rad;
+  std::vector<Vec3> tan;
+  std::vector<uint32_t> seg;
+  std::vector<uint32_t> seg_strand;
+  std::vector<Vec3> albedo;
+};
+
+Flat flatten(const StrandPatch& patch) {
+  Flat f;
+  const size_t np = patch.point_count();
+  check_allocation(checked_mul(np, 64), "the strands of a patch");
+  f.pos.reserve(np), f.rad.reserve(np), f.tan.reserve(np);
+  for (size_t si = 0; si < patch.strands.size(); ++si) {
+    const Strand& s = patch.strands[si];
+    PELT_CHECK(s.points.size() >= 2 && s.radius.size() == s.points.size())
+        << "strand " << si << ": " << s.points.size() << " points, " << s.radius.size() << " radii";
+    const auto base = uint32_t(f.pos.size());
+    const size_t n = s.points.size();
+    for (size_t k = 0; k < n; ++k) {
+      PELT_CHECK(all_finite(s.points[k]) && s.radius[k] > 0.0f) << "strand " << si << " point " << k;
+      f.pos.push_back(s.points[k]);
+      f.rad.push_back(s.radius[k]);
+      const Vec3 d = s.points[std::min(k + 1, n - 1)] - s.points[k == 0 ? 0 : k - 1];
+      f.tan.push_back(normalize_or(d, Vec3(0, 0, 1)));
+    }
+    for (size_t k = 0; k + 1 < n; ++k) {
+      f.seg.push_back(base + uint32_t(k));
+      f.seg_strand.push_back(uint32_t(si));
+    }
+    f.albedo.push_back(s.albedo);
+  }
+  return f;
+}
+
+// ---- self-shadowing: one opacity shadow map per light ----
+
+struct ShadowGrid {
+  bool periodic = false;
+  float period = 0.0f;
+  Vec3 l, a, b;
+  float amin = 0, bmin = 0, cell = 1;
+  int res = 1, layers = 1;
+  float dmin = 0, dmax = 1;
+
+  // Grid coordinates (cell centres at i + 0.5) and layer coordinate (0 = nearest the light).
+  void map(const Vec3& p, float& x, float& y, float& f) const {
+    float d;
+    if (periodic) {
+      x = (p.x - p.z * l.x / l.z) / period * float(res);
+      y = (p.y - p.z * l.y / l.z) / period * float(res);
+      d = p.z;
+    } else {
+      x = (glm::dot(p, a) - amin) / cell;
+      y = (glm::dot(p, b) - bmin) / cell;
+      d = glm::dot(p, l);
+    }
+    f = (dmax - d) / (dmax - dmin) * float(layers - 1);
+  }
+  int wrap(int i) const {
+    if (periodic) {
+      i %= res;
+      return i < 0 ? i + res : i;
+    }
+    return std::clamp(i, 0, res - 1);
+  }
+};
+
+// Fills transmittance (stride `stride`) of every point, and of the ground cells for periodic
+// patches, for one light.
+void shadow_light(const Flat& f, float period, const StrandLight& light, const StrandRenderOptions& opt,
+                  float* point_t, float* ground_t, int ground_res, size_t stride) {
+  const size_t np = f.pos.size();
+  const Vec3 l = glm::normalize(light.direction);
+  const bool periodic = period > 0.0f;
+  if (periodic && l.z <= 0.02f) {  // at or below the horizon: nothing is lit
+    for (size_t i = 0; i < np; ++i) point_t[i * stride] = 0.0f;
+    for (int i = 0; i < ground_res * ground_res; ++i) ground_t[size_t(i) * stride] = 0.0f;
+    return;
+  }
+  if (!opt.self_shadowing) {
+    for (size_t i = 0; i < np; ++i) point_t[i * stride] = 1.0f;
+    for (int i = 0; i < ground_res * ground_res; ++i) ground_t[size_t(i) * stride] = 1.0f;
+    return;
+  }
+  ShadowGrid g;
+  g.periodic = periodic, g.period = period, g.l = l;
+  g.layers = std::max(2, opt.shadow_layers);
+  g.res = std::max(4, opt.shadow_resolution);
+  if (periodic) g.res = ground_res;
+  float maxr = 0.0f;
+  for (float r : f.rad) maxr = std::max(maxr, r);
+  if (!periodic) {
+    orthonormal_basis(l, g.a, g.b);
+    float a0 = 1e30f, a1 = -1e30f, b0 = 1e30f, b1 = -1e30f;
+    for (const Vec3& p : f.pos) {
+      const float pa = glm::dot(p, g.a), pb = glm::dot(p, g.b);
+      a0 = std::min(a0, pa), a1 = std::max(a1, pa), b0 = std::min(b0, pb), b1 = std::max(b1, pb);
+    }
+    const float ext = std::max(a1 - a0, b1 - b0) + 2.0f * maxr + 1e-6f;
+    g.cell = ext / float(g.res - 2);
+    g.amin = 0.5f * (a0 + a1) - 0.5f * float(g.res) * g.cell;
+    g.bmin = 0.5f * (b0 + b1) - 0.5f * float(g.res) * g.cell;
+  }
+  g.dmin = 1e30f, g.dmax = -1e30f;
+  for (const Vec3& p : f.pos) {
+    const float d = periodic ? p.z : glm::dot(p, l);
+    g.dmin = std::min(g.dmin, d), g.dmax = std::max(g.dmax, d);
+  }
+  g.dmin -= maxr + 1e-4f, g.dmax += maxr + 1e-4f;
+  const int R = g.res, S = g.layers;
+  std::vector<float> dens(size_t(R) * R * S, 0.0f);  // [layer][y][x]
+  const float cell_area = periodic ? (period / float(R)) * (period / float(R)) * l.z : g.cell * g.cell;
+  auto deposit = [&](float x, float y, float fl, float w) {
+    x -= 0.5f, y -= 0.5f;
+    const float xf = std::floor(x), yf = std::floor(y), ff = std::floor(fl);
+    const float tx = x - xf, ty = y - yf, tf = fl - ff;
+    const int x0 = g.wrap(int(xf)), x1 = g.wrap(int(xf) + 1), y0 = g.wrap(int(yf)), y1 = g.wrap(int(yf) + 1);
+    const int k0 = std::clamp(int(ff), 0, S - 1), k1 = std::clamp(int(ff) + 1, 0, S - 1);
+    const float wk[2] = {1.0f - tf, tf};
+    const int kk[2] = {k0, k1};
+    for (int q = 0; q < 2; ++q) {
+      float* L = dens.data() + size_t(kk[q]) * R * R;
+      const float ww = w * wk[q];
+      L[size_t(y0) * R + x0] += ww * (1 - tx) * (1 - ty);
+      L[size_t(y0) * R + x1] += ww * tx * (1 - ty);
+      L[size_t(y1) * R + x0] += ww * (1 - tx) * ty;
+      L[size_t(y1) * R + x1] += ww * tx * ty;
+    }
+  };
+  for (size_t k = 0; k < f.seg.size(); ++k) {
+    const uint32_t i0 = f.seg[k];
+    const Vec3 p0 = f.pos[i0], p1 = f.pos[i0 + 1];
+    const float area = (f.rad[i0] + f.rad[i0 + 1]) * glm::length(glm::cross(p1 - p0, l));
+    const float rho = opt.fiber_opacity * area / cell_area;
+    if (!(rho > 0.0f)) continue;
+    float x0, y0, f0, x1, y1, f1;
+    g.map(p0, x0, y0, f0);
+    g.map(p1, x1, y1, f1);
+    const float span = std::max({std::abs(x1 - x0), std::abs(y1 - y0), std::abs(f1 - f0)});
+    const int n = 1 + std::min(4096, int(std::ceil(2.0f * span)));
+    for (int j = 0; j < n; ++j) {
+      const float t = (float(j) + 0.5f) / float(n);
+      deposit(x0 + t * (x1 - x0), y0 + t * (y1 - y0), f0 + t * (f1 - f0), rho / float(n));
+    }
+  }
+  // Cumulative optical depth from the light: layer k holds the sum of layers 0..k.
+  for (int k = 1; k < S; ++k) {
+    float* cur = dens.data() + size_t(k) * R * R;
+    const float* prev = cur - size_t(R) * R;
+    for (size_t i = 0; i < size_t(R) * R; ++i) cur[i] += prev[i];
+  }
+  constexpr float kBias = 2.0f;  // layers: a fibre does not shadow itself
+  for (size_t i = 0; i < np; ++i) {
+    float x, y, fl;
+    g.map(f.pos[i], x, y, fl);
+    fl -= kBias;
+    float tau = 0.0f;
+    if (fl > -1.0f) {
+      x -= 0.5f, y -= 0.5f;
+      const float xf = std::floor(x), yf = std::floor(y);
+      const float tx = x - xf, ty = y - yf;
+      const int x0 = g.wrap(int(xf)), x1 = g.wrap(int(xf) + 1), y0 = g.wrap(int(yf)),
+                y1 = g.wrap(int(yf) + 1);
+      auto at = [&](int k) {
+        if (k < 0) return 0.0f;
+        const float* L = dens.data() + size_t(std::min(k, S - 1)) * R * R;
+        return (L[size_t(y0) * R + x0] * (1 - tx) + L[size_t(y0) * R + x1] * tx) * (1 - ty) +
+               (L[size_t(y1) * R + x0] * (1 - tx) + L[size_t(y1) * R + x1] * tx) * ty;
+      };
+      const float ff = std::floor(fl);
+      const int k = int(ff);
+      const float tf = fl - ff;
+      tau = at(k) * (1.0f - tf) + at(k + 1) * tf;
+    }
+    point_t[i * stride] = std::exp(-tau);
+  }
+  if (periodic) {
+    const float* last = dens.data() + size_t(S - 1) * R * R;
+    for (int i = 0; i < R * R; ++i) ground_t[size_t(i) * stride] = std::exp(-last[i]);
+  }
+}
+
+// ---- rasterisation ----
+
+struct Projector {
+  bool tile = false;
+  int W = 0, H = 0;
+  Vec3 v, right, up, center;
+  float ps = 1.0f, period = 0.0f;
+
+  Vec2 project(const Vec3& p) const {
+    if (tile) {
+      return {(p.x - p.z * v.x / v.z) / period * float(W),
+              float(H) - (p.y - p.z * v.y / v.z) / period * float(H)};
+    }
+    const Vec3 d = p - center;
+    return {glm::dot(d, right) / ps + 0.5f * float(W), 0.5f * float(H) - glm::dot(d, up) / ps};
+  }
+  // Larger is nearer the eye. In tile framing every pixel is a ray through a base point, and
+  // points on one ray are ordered by height.
+  float depth(const Vec3& p) const { return tile ? p.z : glm::dot(p, v); }
+  // Pixels per world unit of fibre radius for a segment along `a`.
+  float width_scale(const Vec3& a) const {
+    if (!tile) return 1.0f / ps;
+    // The fibre's shadow along v on the base plane: half-width r |v × a| / |(v × a).xy|.
+    const Vec3 m = glm::cross(v, a);
+    const float ml = glm::length(m), mxy = std::sqrt(m.x * m.x + m.y * m.y);
+    const float k = mxy > 1e-6f ? std::min(ml / mxy, 1.0f / v.z) : 1.0f / std::sqrt(v.z);
+    return k * float(W) / period;
+  }
+};
+
+struct Frag {
+  uint32_t pixel;
+  float depth;
+  float cov;
+  uint32_t seg;
+  float s;
+  int16_t kx, ky;  // which periodic copy (tile framing)
+};
+
+struct Record {
+  float w;
+  uint32_t seg;  // UINT32_MAX: the ground
+  float s;
+};
+
+std::vector<StrandImage> render_impl(const StrandPatch& patch, const StrandCamera& cam,
+                                     const StrandLighting& lighting, const StrandRenderOptions& opt,
+                                     bool sum_lights) {
+  const Flat f = flatten(patch);
+  PELT_CHECK(lighting.point_transmittance.size() == f.pos.size() * lighting.lights.size())
+      << "lighting computed for another patch";
+  PELT_CHECK(cam.width > 0 && cam.height > 0 && cam.width <= 16384 && cam.height <= 16384)
+      << cam.width << "x" << cam.height;
+  const int ss = std::clamp(opt.supersampling, 1, 16);
+  Projector pr;
+  pr.tile = cam.framing == StrandCamera::Framing::Tile;
+  pr.W = cam.width * ss, pr.H = cam.height * ss;
+  pr.v = glm::normalize(cam.view);
+  if (pr.tile) {
+    PELT_CHECK(patch.period > 0.0f) << "tile framing needs a periodic patch";
+    PELT_CHECK(cam.width == cam.height) << "tile framing needs square images";
+    PELT_CHECK(pr.v.z > 0.02f) << "tile framing needs a view from above the base plane, view.z = " << pr.v.z;
+    pr.period = patch.period;
+  } else {
+    PELT_CHECK(cam.extent > 0.0f);
+    const Vec3 u = cam.up - glm::dot(cam.up, pr.v) * pr.v;
+    PELT_CHECK(glm::length(u) > 1e-6f) << "camera up is parallel to the view";
+    pr.up = glm::normalize(u);
+    pr.right = glm::cross(pr.up, pr.v);
+    pr.center = cam.center;
+    pr.ps = cam.extent / float(pr.H);
+  }
+  const int W = pr.W, H = pr.H;
+  const size_t npix = size_t(W) * size_t(H);
+  const size_t NL = lighting.lights.size();
+  const size_t nout = sum_lights ? 1 : NL;
+  check_allocation(checked_mul(checked_mul(npix, nout + 1), 4 * sizeof(float)), "strand images");
+
+  std::vector<Vec2> xy(f.pos.size());
+  std::vector<float> dep(f.pos.size());
+  for (size_t i = 0; i < f.pos.size(); ++i) xy[i] = pr.project(f.pos[i]), dep[i] = pr.depth(f.pos[i]);
+
+  // Fragments, segment chunk by chunk (deterministic order), then counting-sorted by pixel.
+  const size_t grain = 512;
+  const size_t nchunks = (f.seg.size() + grain - 1) / grain;
+  std::vector<std::vector<Frag>> chunks(nchunks);
+  parallel_for(f.seg.size(), grain, [&](size_t b, size_t e) {
+    std::vector<Frag>& out = chunks[b / grain];
+    for (size_t k = b; k < e; ++k) {
+      const uint32_t i0 = f.seg[k];
+      const Vec2 a = xy[i0], d = xy[i0 + 1] - a;
+      const float scale = pr.width_scale(normalize_or(f.pos[i0 + 1] - f.pos[i0], pr.v));
+      const float h0 = f.rad[i0] * scale, h1 = f.rad[i0 + 1] * scale;
+      const float hm = std::max(h0, h1) + 1.0f;
+      int x0 = int(std::floor(std::min(a.x, a.x + d.x) - hm)),
+          x1 = int(std::floor(std::max(a.x, a.x + d.x) + hm));
+      int y0 = int(std::floor(std::min(a.y, a.y + d.y) - hm)),
+          y1 = int(std::floor(std::max(a.y, a.y + d.y) + hm));
+      if (!pr.tile) {
+        x0 = std::max(x0, 0), y0 = std::max(y0, 0), x1 = std::min(x1, W - 1), y1 = std::min(y1, H - 1);
+      } else {
+        x1 = std::min(x1, x0 + W - 1), y1 = std::min(y1, y0 + H - 1);  // a segment longer than the tile: clip
+      }
+      const float len2 = glm::dot(d, d);
+      for (int iy = y0; iy <= y1; ++iy) {
+        for (int ix = x0; ix <= x1; ++ix) {
+          const Vec2 c(float(ix) + 0.5f, float(iy) + 0.5f);
+          const float s = len2 > 0.0f ? std::clamp(glm::dot(c - a, d) / len2, 0.0f, 1.0f) : 0.0f;
+          const float dist = glm::length(c - (a + s * d));
+          const float hw = h0 + s * (h1 - h0);
+          const float cov = std::min(dist + hw, 0.5f) - std::max(dist - hw, -0.5f);
+          if (!(cov > 1.0f / 512.0f)) continue;
+          int px = ix, py = iy;
+          int16_t kx = 0, ky = 0;
+          if (pr.tile) {
+            const int qx = int(std::floor(float(ix) / float(W))), qy = int(std::floor(float(iy) / float(H)));
+            px = ix - qx * W, py = iy - qy * H;
+            kx = int16_t(qx), ky = int16_t(qy);
+          }
+          out.push_back({uint32_t(size_t(py) * W + px), dep[i0] + s * (dep[i0 + 1] - dep[i0]),
+                         std::min(cov, 1.0f), uint32_t(k), s, kx, ky});
+        }
+      }
+    }
+  });
+  size_t total = 0;
+  for (const auto& c : chunks) total += c.size();
+  check_allocation(checked_mul(total, 2 * sizeof(Frag)), "strand fragments");
+  std::vector<uint32_t> start(npix + 1, 0);
+  for (const auto& c : chunks)
+    for (const Frag& fr : c) ++start[fr.pixel + 1];
+  for (size_t i = 0; i < npix; ++i) start[i + 1] += start[i];
+  std::vector<Frag> frags(total);
+  {
+    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+    for (auto& c : chunks) {
+      for (const Frag& fr : c) frags[fill[fr.pixel]++] = fr;
+      std::vector<Frag>().swap(c);
+    }
+  }
+
+  // Per light: direction, half vector, colour.
+  std::vector<Vec3> Ld(NL), Hv(NL), Lc(NL);
+  for (size_t l = 0; l < NL; ++l) {
+    Ld[l] = glm::normalize(lighting.lights[l].direction);
+    Hv[l] = normalize_or(Ld[l] + pr.v, pr.v);
+    Lc[l] = lighting.lights[l].color;
+  }
+  const StrandShading sh = patch.shading;
+  const bool ground = pr.tile && opt.ground;
+  const float* PT = lighting.point_transmittance.data();
+  const int GR = lighting.ground_resolution;
+
+  // Premultiplied colour per output image, and alpha.
+  std::vector<float> color(npix * nout * 3, 0.0f), alpha(npix, 0.0f);
+  parallel_for(size_t(H), 4, [&](size_t yb, size_t ye) {
+    std::vector<Frag> tmp;
+    std::vector<Record> rec;
+    std::vector<float> acc(nout * 3);
+    for (size_t y = yb; y < ye; ++y) {
+      for (size_t x = 0; x < size_t(W); ++x) {
+        const size_t p = y * W + x;
+        tmp.assign(frags.begin() + start[p], frags.begin() + start[p + 1]);
+        // Merge the fragments of one fibre (adjacent segments of one strand copy): keep the
+        // largest coverage, so a fibre's joints are not counted twice.
+        std::sort(tmp.begin(), tmp.end(), [&](const Frag& a, const Frag& b) {
+          const uint32_t sa = f.seg_strand[a.seg], sb = f.seg_strand[b.seg];
+          if (sa != sb) return sa < sb;
+          if (a.kx != b.kx) return a.kx < b.kx;
+          if (a.ky != b.ky) return a.ky < b.ky;
+          return a.seg < b.seg;
+        });
+        size_t m = 0;
+        uint32_t run_end = 0;  // the last segment of the current run
+        for (size_t i = 0; i < tmp.size(); ++i) {
+          const Frag cur = tmp[i];
+          if (m > 0) {
+            Frag& last = tmp[m - 1];
+            if (f.seg_strand[last.seg] == f.seg_strand[cur.seg] && last.kx == cur.kx && last.ky == cur.ky &&
+                cur.seg <= run_end + 1) {
+              if (cur.cov > last.cov) last = cur;
+              run_end = cur.seg;
+              continue;
+            }
+          }
+          tmp[m++] = cur;
+          run_end = cur.seg;
+        }
+        tmp.resize(m);
+        std::sort(tmp.begin(), tmp.end(), [](const Frag& a, const Frag& b) {
+          return a.depth != b.depth ? a.depth > b.depth : a.seg < b.seg;
+        });
+        rec.clear();
+        float trans = 1.0f;
+        for (const Frag& fr : tmp) {
+          rec.push_back({fr.cov * trans, fr.seg, fr.s});
+          trans *= 1.0f - fr.cov;
+          if (trans < 1e-4f) break;
+        }
+        if (ground && trans > 0.0f) {
+          rec.push_back({trans, UINT32_MAX, 0.0f});
+          trans = 0.0f;
+        }
+        alpha[p] = 1.0f - trans;
+        if (rec.empty()) continue;
+        std::fill(acc.begin(), acc.end(), 0.0f);
+        for (const Record& r : rec) {
+          if (r.seg == UINT32_MAX) {
+            // The base plane: Lambertian, shadowed by the column of fibres above it.
+            const float gx = (float(x) + 0.5f) / float(W) * float(GR) - 0.5f;
+            const float gy = (1.0f - (float(y) + 0.5f) / float(H)) * float(GR) - 0.5f;
+            const float fx = std::floor(gx), fy = std::floor(gy), tx = gx - fx, ty = gy - fy;
+            auto wrap = [&](int i) { return ((i % GR) + GR) % GR; };
+            const size_t c00 = size_t(wrap(int(fy)) * GR + wrap(int(fx))),
+                         c10 = size_t(wrap(int(fy)) * GR + wrap(int(fx) + 1));
+            const size_t c01 = size_t(wrap(int(fy) + 1) * GR + wrap(int(fx))),
+                         c11 = size_t(wrap(int(fy) + 1) * GR + wrap(int(fx) + 1));
+            const float* G = lighting.ground_transmittance.data();
+            for (size_t l = 0; l < NL; ++l) {
+              const float tr = (G[c00 * NL + l] * (1 - tx) + G[c10 * NL + l] * tx) * (1 - ty) +
+                               (G[c01 * NL + l] * (1 - tx) + G[c11 * NL + l] * tx) * ty;
+              const Vec3 rad = Lc[l] * opt.ground_albedo * (std::max(0.0f, Ld[l].z) * tr + opt.ambient);
+              float* a = acc.data() + (sum_lights ? 0 : l * 3);
+              a[0] += r.w * rad.x, a[1] += r.w * rad.y, a[2] += r.w * rad.z;
+            }
+            continue;
+          }
+          const uint32_t v0 = f.seg[r.seg], v1 = v0 + 1;
+          const Vec3 T = normalize_or(f.tan[v0] + r.s * (f.tan[v1] - f.tan[v0]), f.tan[v0]);
+          const Vec3 alb = f.albedo[f.seg_strand[r.seg]];
+          const float* t0 = PT + size_t(v0) * NL;
+          const float* t1 = PT + size_t(v1) * NL;
+          for (size_t l = 0; l < NL; ++l) {
+            const float TL = glm::dot(T, Ld[l]);
+            const float sin_tl = std::sqrt(std::max(0.0f, 1.0f - TL * TL));
+            const float TH = glm::dot(T, Hv[l]);
+            const float spec =
+                sh.specular > 0.0f ? std::pow(std::max(0.0f, 1.0f - TH * TH), 0.5f * sh.shininess) : 0.0f;
+            const float tr = t0[l] + r.s * (t1[l] - t0[l]);
+            const Vec3 rad =
+                Lc[l] * (tr * (alb * (sh.diffuse * sin_tl) + Vec3(sh.specular * spec)) + alb * opt.ambient);
+            float* a = acc.data() + (sum_lights ? 0 : l * 3);
+            a[0] += r.w * rad.x, a[1] += r.w * rad.y, a[2] += r.w * rad.z;
+          }
+        }
+        for (size_t o = 0; o < nout; ++o)
+          for (int c = 0; c < 3; ++c) color[(o * npix + p) * 3 + c] = acc[o * 3 + c];
+      }
+    }
+  });
+
+  // Box-filter the subpixels and divide by alpha.
+  std::vector<StrandImage> out(nout);
+  const int w = cam.width, h = cam.height;
+  const float inv = 1.0f / float(ss * ss);
+  for (size_t o = 0; o < nout; ++o) {
+    Image img(w, h, 4);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        float c[4] = {0, 0, 0, 0};
+        for (int j = 0; j < ss; ++j) {
+          for (int i = 0; i < ss; ++i) {
+            const size_t p = size_t(y * ss + j) * W + size_t(x * ss + i);
+            for (int k = 0; k < 3; ++k) c[k] += color[(o * npix + p) * 3 + k];
+            c[3] += alpha[p];
+          }
+        }
+        float* d = img.pixel(x, y);
+        const float a = c[3] * inv;
+        for (int k = 0; k < 3; ++k) d[k] = a > 1e-6f ? c[k] * inv / a : 0.0f;
+        d[3] = a;
+      }
+    }
+    out[o].rgba = std::move(img);
+  }
+  return out;
+}
+
+}  // namespace
+
+StrandLighting light_strands(const StrandPatch& patch, const std::vector<StrandLight>& lights,
+                             const StrandRenderOptions& options) {
+  const Flat f = flatten(patch);
+  StrandLighting L;
+  L.lights = lights;
+  L.period = patch.period;
+  const size_t NL = lights.size(), np = f.pos.size();
+  L.ground_resolution = patch.period > 0.0f ? std::max(4, options.shadow_resolution) : 0;
+  const size_t ng = size_t(L.ground_resolution) * size_t(L.ground_resolution);
+  check_allocation(checked_mul(checked_mul(np + ng, NL), sizeof(float)), "strand shadowing");
+  L.point_transmittance.assign(np * NL, 1.0f);
+  L.ground_transmittance.assign(ng * NL, 1.0f);
+  parallel_for(NL, 1, [&](size_t b, size_t e) {
+    for (size_t l = b; l < e; ++l) {
+      shadow_light(f, patch.period, lights[l], options, L.point_transmittance.data() + l,
+                   L.ground_transmittance.data() + l, L.ground_resolution, NL);
+    }
+  });
+  return L;
+}
+
+StrandImage render_strands(const StrandPatch& patch, const StrandCamera& camera,
+                           const std::vector<StrandLight>& lights, const StrandRenderOptions& options) {
+  return std::move(render_impl(patch, camera, light_strands(patch, lights, options), options, true).front());
+}
+
+std::vector<StrandImage> render_strands_multi(const StrandPatch& patch, const StrandCamera& camera,
+                                              const std::vector<StrandLight>& lights,
+                                              const StrandRenderOptions& options) {
+  return render_impl(patch, camera, light_strands(patch, lights, options), options, false);
+}
+
+std::vector<StrandImage> render_strands_multi(const StrandPatch& patch, const StrandCamera& camera,
+                                              const StrandLighting& lighting,
+                                              const StrandRenderOptions& options) {
+  return render_impl(patch, camera, lighting, options, false);
+}
+
+}  // namespace pelt

@@ -1,0 +1,121 @@
+#include <pelt/material/unit_synth.h>
+
+#include <pelt/core/error.h>
+#include <pelt/core/progress.h>
+#include <pelt/material/view_select.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace pelt {
+
+MaterialUnit synth_unit(const UnitSynthOptions& opt) {
+  if (opt.thetas_deg.empty()) throw UsageError("unit synth: no view angles given");
+  if (opt.size < 8 || opt.size > 4096) throw UsageError("unit synth: --size must be in [8, 4096]");
+  for (float t : opt.thetas_deg)
+    if (!(t >= 0.0f && t <= 180.0f)) throw UsageError("unit synth: view angles must be in [0, 180] degrees");
+  for (float p : opt.phis_deg)
+    if (!(p >= 0.0f && p <= 360.0f)) throw UsageError("unit synth: azimuths must be in [0, 360] degrees");
+  MaterialUnit unit;
+  unit.name = opt.name.empty() ? std::string(strand_preset_name(opt.preset)) : opt.name;
+  unit.kind = opt.phis_deg.empty() ? UnitKind::Isotropic : UnitKind::Anisotropic;
+  // The views, in the order given (θ major), poles once.
+  struct Dir {
+    float theta, phi;
+  };
+  std::vector<Dir> dirs;
+  for (float t : opt.thetas_deg) {
+    if (unit.kind == UnitKind::Isotropic) {
+      dirs.push_back({radians(t), radians(90.0f)});
+      continue;
+    }
+    for (float p : opt.phis_deg) {
+      dirs.push_back({radians(t), radians(p)});
+      if (t == 0.0f || t == 180.0f) break;
+    }
+  }
+  for (size_t i = 0; i < dirs.size(); ++i)
+    for (size_t j = 0; j < i; ++j) {
+      const bool same = unit.kind == UnitKind::Isotropic
+                            ? dirs[i].theta == dirs[j].theta
+                            : glm::length(unit_direction(dirs[i].theta, dirs[i].phi) -
+                                          unit_direction(dirs[j].theta, dirs[j].phi)) < 1e-5f;
+      if (same) throw UsageError("unit synth: the same view is asked for twice");
+    }
+
+  const StrandPatch tuft = make_tuft(opt.preset, opt.seed);
+  float maxr = 0.0f;
+  for (const Strand& s : tuft.strands)
+    for (float r : s.radius) maxr = std::max(maxr, r);
+  // Common scale: the tallest and widest projection over all views.
+  std::vector<ImageAxes> axes;
+  std::vector<float> mid;
+  float height = 0.0f, half_width = 0.0f;
+  for (const Dir& d : dirs) {
+    const ImageAxes a = unit_image_axes(d.theta, d.phi);
+    float lo = 1e30f, hi = -1e30f;
+    for (const Strand& s : tuft.strands) {
+      for (const Vec3& p : s.points) {
+        const float y = glm::dot(p, a.up), x = glm::dot(p, a.right);
+        lo = std::min(lo, y), hi = std::max(hi, y);
+        half_width = std::max(half_width, std::abs(x));
+      }
+    }
+    axes.push_back(a);
+    mid.push_back(0.5f * (lo + hi));
+    height = std::max(height, hi - lo);
+  }
+  // A margin of about 4% and two pixels, so no fibre touches the image's edge.
+  height = (height + 2.0f * maxr) * (1.04f + 4.0f / float(opt.size));
+  half_width = (half_width + maxr) * (1.04f + 4.0f / float(opt.size));
+  const int h_px = opt.size;
+  const int w_px = std::max(8, 2 * int(std::ceil(float(h_px) * half_width / height)));
+
+  StrandRenderOptions ro;
+  ro.supersampling = std::clamp(opt.supersampling, 1, 8);
+  ro.ambient = 0.25f;
+  ro.shadow_resolution = 128;
+  ro.shadow_layers = 48;
+  const Vec3 key = glm::normalize(Vec3(0.75f, 0.25f, 0.6f));  // from the normal side, towards the tips
+  Progress progress(std::string("unit synth ").append(unit.name), dirs.size());
+  for (size_t i = 0; i < dirs.size(); ++i) {
+    StrandCamera cam;
+    cam.framing = StrandCamera::Framing::Ortho;
+    cam.view = axes[i].toward_eye;
+    cam.up = axes[i].up;
+    cam.center = axes[i].up * mid[i];
+    cam.extent = height;
+    cam.width = w_px, cam.height = h_px;
+    const std::vector<StrandLight> lights{{key, Vec3(0.8f)}, {axes[i].toward_eye, Vec3(0.45f)}};
+    const StrandImage img = render_strands(tuft, cam, lights, ro);
+    UnitView v;
+    v.theta = dirs[i].theta;
+    v.phi = unit.kind == UnitKind::Isotropic ? 0.0f : dirs[i].phi;
+    v.image = img.rgba.converted(2);
+    v.root = Vec2(0.5f, std::clamp(0.5f - mid[i] / height, 0.0f, 1.0f));
+    v.aspect = float(w_px) / float(h_px);
+    unit.views.push_back(std::move(v));
+    progress.advance();
+  }
+  progress.finish();
+  // One gray scale for the whole unit.
+  double sum = 0.0, wsum = 0.0;
+  for (const UnitView& v : unit.views)
+    for (size_t p = 0; p < v.image.pixel_count(); ++p) {
+      sum += double(v.image.data()[2 * p]) * v.image.data()[2 * p + 1];
+      wsum += v.image.data()[2 * p + 1];
+    }
+  const float k = wsum > 0.0 ? float(0.6 * wsum / std::max(sum, 1e-9)) : 1.0f;
+  for (UnitView& v : unit.views)
+    for (size_t p = 0; p < v.image.pixel_count(); ++p)
+      v.image.data()[2 * p] = std::min(1.0f, v.image.data()[2 * p] * k);
+  std::ostringstream os;
+  os << "synthetic " << strand_preset_name(opt.preset) << " (pelt unit synth --preset "
+     << strand_preset_name(opt.preset) << " --seed " << opt.seed << ")";
+  unit.description = os.str();
+  unit.finalize("unit synth");
+  return unit;
+}
+
+}  // namespace pelt

@@ -1,0 +1,186 @@
+// The procedural strand model and its renderer (strands.h).
+#include <pelt/core/parallel.h>
+#include <pelt/material/strands.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace pelt {
+
+namespace {
+
+double mean_channel(const Image& img, int c) {
+  double s = 0;
+  for (size_t p = 0; p < img.pixel_count(); ++p) s += img.data()[p * img.channels() + size_t(c)];
+  return s / double(img.pixel_count());
+}
+
+StrandCamera tile_camera(float theta_deg, float phi_deg, int size) {
+  StrandCamera cam;
+  cam.framing = StrandCamera::Framing::Tile;
+  cam.width = cam.height = size;
+  const float t = radians(theta_deg), p = radians(phi_deg);
+  cam.view = Vec3(std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t));
+  return cam;
+}
+
+}  // namespace
+
+TEST(Strands, TuftsGrowAlongTheTiltAxis) {
+  for (StrandPreset preset : {StrandPreset::Fur, StrandPreset::Carpet, StrandPreset::Towel}) {
+    const StrandPatch t = make_tuft(preset, 3);
+    ASSERT_GT(t.strands.size(), 10u) << strand_preset_name(preset);
+    Vec3 tip(0.0f);
+    float top = 0.0f;
+    for (const Strand& s : t.strands) {
+      ASSERT_GE(s.points.size(), 2u);
+      ASSERT_EQ(s.points.size(), s.radius.size());
+      EXPECT_LT(glm::length(s.points.front()), 0.25f);  // rooted near the origin
+      for (const Vec3& p : s.points) top = std::max(top, p.z);
+      tip += s.points.back();
+    }
+    EXPECT_GT(top, 0.6f) << strand_preset_name(preset);
+    EXPECT_LT(top, 1.3f) << strand_preset_name(preset);
+    if (preset != StrandPreset::Towel) {
+      tip = glm::normalize(tip);
+      EXPECT_NEAR(tip.x, 0.0f, 1e-4f);
+      EXPECT_NEAR(tip.y, 0.0f, 1e-4f);
+    }
+  }
+  // Deterministic per seed.
+  EXPECT_EQ(make_tuft(StrandPreset::Fur, 5).strands[7].points,
+            make_tuft(StrandPreset::Fur, 5).strands[7].points);
+  EXPECT_NE(make_tuft(StrandPreset::Fur, 5).strands[7].points,
+            make_tuft(StrandPreset::Fur, 6).strands[7].points);
+}
+
+TEST(Strands, PatchesStandOnTheBasePlaneTiltedTowardsX) {
+  const StrandPatch p = make_patch(StrandPreset::Fur, 1, 1.0f);
+  EXPECT_EQ(p.period, 1.0f);
+  EXPECT_NEAR(p.elevation, radians(35.0f), 1e-6f);
+  Vec3 mean(0.0f);
+  for (const Strand& s : p.strands) {
+    const Vec3 r = s.points.front();
+    EXPECT_GE(r.x, 0.0f);
+    EXPECT_LT(r.x, 1.0f);
+    EXPECT_GE(r.y, 0.0f);
+    EXPECT_LT(r.y, 1.0f);
+    EXPECT_NEAR(r.z, 0.0f, 1e-6f);
+    for (const Vec3& q : s.points) EXPECT_GE(q.z, 0.0f);
+    mean += glm::normalize(s.points[3] - s.points[0]);
+  }
+  mean = glm::normalize(mean);
+  EXPECT_GT(mean.x, 0.6f);  // leaning towards +x
+  EXPECT_NEAR(mean.y, 0.0f, 0.1f);
+  const float elev = degrees(std::asin(mean.z));
+  EXPECT_GT(elev, 20.0f);
+  EXPECT_LT(elev, 55.0f);
+  // Twice the tile, four times the tufts.
+  EXPECT_NEAR(double(make_patch(StrandPreset::Carpet, 1, 2.0f).strands.size()) /
+                  double(make_patch(StrandPreset::Carpet, 1, 1.0f).strands.size()),
+              4.0, 0.3);
+}
+
+TEST(StrandRender, AnalyticCoverageOfOneFibre) {
+  // One straight fibre across an orthographic view: its coverage adds up to its projected area.
+  StrandPatch p;
+  Strand s;
+  const float r = 0.004f;
+  for (int k = 0; k <= 10; ++k) s.points.push_back(Vec3(-0.3f + 0.06f * float(k), 0.0f, 0.01f * float(k)));
+  s.radius.assign(s.points.size(), r);
+  p.strands.push_back(s);
+  StrandCamera cam;
+  cam.view = Vec3(0, 0, 1);
+  cam.up = Vec3(0, 1, 0);
+  cam.center = Vec3(0, 0, 0);
+  cam.extent = 1.0f;
+  cam.width = cam.height = 100;
+  for (int ss : {1, 3}) {
+    StrandRenderOptions o;
+    o.supersampling = ss;
+    const Image img = render_strands(p, cam, {}, o).rgba;
+    const double covered = mean_channel(img, 3) * img.pixel_count();  // pixels
+    const double expected = 2.0 * r * 0.6 * 100.0 * 100.0;            // width x length, in pixels
+    EXPECT_NEAR(covered, expected, 0.04 * expected) << "supersampling " << ss;
+  }
+}
+
+TEST(StrandRender, OneImagePerLightSumsToAllLights) {
+  const StrandPatch t = make_tuft(StrandPreset::Fur, 2);
+  StrandCamera cam;
+  cam.view = Vec3(0, 1, 0);
+  cam.up = Vec3(0, 0, 1);
+  cam.width = cam.height = 40;
+  const std::vector<StrandLight> lights{{Vec3(1, 0, 0), Vec3(0.5f)},
+                                        {glm::normalize(Vec3(0, 1, 1)), Vec3(0.2f, 0.3f, 0.4f)},
+                                        {Vec3(0, 0, -1), Vec3(1.0f)}};
+  const Image all = render_strands(t, cam, lights).rgba;
+  const std::vector<StrandImage> each = render_strands_multi(t, cam, lights);
+  ASSERT_EQ(each.size(), 3u);
+  for (size_t p = 0; p < all.pixel_count(); ++p) {
+    for (int c = 0; c < 3; ++c) {
+      float sum = 0.0f;
+      for (const StrandImage& e : each) sum += e.rgba.data()[p * 4 + size_t(c)];
+      ASSERT_NEAR(all.data()[p * 4 + size_t(c)], sum, 1e-4f);
+    }
+    for (const StrandImage& e : each) ASSERT_EQ(e.rgba.data()[p * 4 + 3], all.data()[p * 4 + 3]);
+  }
+}
+
+TEST(StrandRender, SelfShadowingDarkensAndLightsBelowTheBaseDoNothing) {
+  const StrandPatch patch = make_patch(StrandPreset::Fur, 1, 1.0f);
+  const StrandCamera cam = tile_camera(20, 0, 32);
+  StrandRenderOptions o;
+  o.ground = true;
+  const std::vector<StrandLight> light{{glm::normalize(Vec3(0.3f, 0.2f, 1.0f)), Vec3(1.0f)}};
+  const Image lit = render_strands(patch, cam, light, o).rgba;
+  o.self_shadowing = false;
+  const Image flat = render_strands(patch, cam, light, o).rgba;
+  EXPECT_LT(mean_channel(lit, 1), 0.9 * mean_channel(flat, 1));
+  EXPECT_EQ(mean_channel(lit, 3), 1.0);  // the ground fills every pixel
+  o.self_shadowing = true;
+  const Image below = render_strands(patch, cam, {{Vec3(0, 0.6f, -0.8f), Vec3(1.0f)}}, o).rgba;
+  EXPECT_EQ(mean_channel(below, 0), 0.0);
+  o.ambient = 0.1f;
+  const Image amb = render_strands(patch, cam, {{Vec3(0, 0.6f, -0.8f), Vec3(1.0f)}}, o).rgba;
+  EXPECT_GT(mean_channel(amb, 0), 0.005);
+}
+
+TEST(StrandRender, TileFramingIsPeriodic) {
+  // The patch shifted by half a period renders as the image rolled by half its width.
+  const StrandPatch patch = make_patch(StrandPreset::Towel, 4, 1.0f);
+  StrandPatch shifted = patch;
+  for (Strand& s : shifted.strands)
+    for (Vec3& p : s.points) p.x += 0.5f;
+  const StrandCamera cam = tile_camera(40, 30, 32);
+  const std::vector<StrandLight> light{{glm::normalize(Vec3(-0.3f, 0.4f, 1.0f)), Vec3(1.0f)}};
+  StrandRenderOptions o;
+  o.ground = true;
+  o.shadow_resolution = 32;  // so the half-period shift is a whole number of shadow cells
+  const Image a = render_strands(patch, cam, light, o).rgba, b = render_strands(shifted, cam, light, o).rgba;
+  double diff = 0.0, mean = 0.0;
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 32; ++x)
+      for (int c = 0; c < 4; ++c) {
+        diff += std::abs(a.at(x, y, c) - b.at((x + 16) % 32, y, c));
+        mean += a.at(x, y, c);
+      }
+  EXPECT_LT(diff, 0.01 * mean);
+}
+
+TEST(StrandRender, SameImageOnAnyThreadCount) {
+  const StrandPatch patch = make_patch(StrandPreset::Carpet, 2, 1.0f);
+  const StrandCamera cam = tile_camera(50, 200, 24);
+  std::vector<StrandLight> lights;
+  for (int i = 0; i < 5; ++i)
+    lights.push_back({glm::normalize(Vec3(std::cos(float(i)), std::sin(float(i)), 1.0f)), Vec3(1.0f)});
+  set_thread_count(1);
+  const std::vector<StrandImage> one = render_strands_multi(patch, cam, lights);
+  set_thread_count(2);
+  const std::vector<StrandImage> two = render_strands_multi(patch, cam, lights);
+  set_thread_count(0);
+  for (size_t i = 0; i < lights.size(); ++i) EXPECT_EQ(one[i].rgba.data(), two[i].rgba.data());
+}
+
+}  // namespace pelt

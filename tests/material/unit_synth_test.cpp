@@ -1,0 +1,151 @@
+// Synthetic material units (`pelt unit synth`) and the unit commands end to end.
+#include <pelt/core/error.h>
+#include <pelt/io/image_io.h>
+#include <pelt/material/unit_storage.h>
+#include <pelt/material/unit_synth.h>
+
+#include <gtest/gtest.h>
+
+#include "testing.h"
+
+namespace pelt {
+
+using testing::run_pelt;
+
+TEST(UnitSynth, RendersTheRequestedViewsWithSaneCoverage) {
+  for (StrandPreset preset : {StrandPreset::Fur, StrandPreset::Carpet, StrandPreset::Towel}) {
+    UnitSynthOptions o;
+    o.preset = preset;
+    o.size = 48;
+    o.supersampling = 2;
+    const MaterialUnit u = synth_unit(o);
+    SCOPED_TRACE(strand_preset_name(preset));
+    EXPECT_EQ(u.name, strand_preset_name(preset));
+    EXPECT_EQ(u.kind, UnitKind::Isotropic);
+    ASSERT_EQ(u.views.size(), 5u);
+    ASSERT_TRUE(u.finalized());
+    const float expect[] = {160, 130, 90, 40, 10};
+    double gsum = 0, asum = 0;
+    for (size_t i = 0; i < 5; ++i) {
+      const UnitView& v = u.views[i];
+      EXPECT_NEAR(degrees(v.theta), expect[i], 1e-4f);
+      EXPECT_EQ(v.image.height(), 48);
+      EXPECT_EQ(v.image.width(), u.views[0].image.width());  // one size for all views
+      EXPECT_FLOAT_EQ(v.aspect, float(v.image.width()) / 48.0f);
+      double cov = 0, border = 0, amax = 0;
+      for (int y = 0; y < v.image.height(); ++y)
+        for (int x = 0; x < v.image.width(); ++x) {
+          const float a = v.image.at(x, y, 1), g = v.image.at(x, y, 0);
+          ASSERT_TRUE(a >= 0.0f && a <= 1.0f && g >= 0.0f && g <= 1.0f);
+          cov += a, amax = std::max(amax, double(a));
+          gsum += g * a, asum += a;
+          if (x == 0 || y == 0 || x == v.image.width() - 1 || y == v.image.height() - 1)
+            border = std::max(border, double(a));
+        }
+      cov /= double(v.image.pixel_count());
+      EXPECT_GT(cov, 0.03) << "view " << i;
+      EXPECT_LT(cov, 0.7) << "view " << i;
+      EXPECT_GT(amax, 0.9) << "view " << i;
+      EXPECT_LT(border, 0.05) << "view " << i;  // the unit fits inside its image
+      // The root is at the foot of the material: coverage in a band just above it (a towel loop
+      // stands on two feet either side of its root).
+      float near_root = 0.0f;
+      for (float dv = 0.0f; dv <= 0.1f; dv += 0.01f)
+        for (float uu = 0.0f; uu <= 1.0f; uu += 0.02f)
+          near_root =
+              std::max(near_root, u.texture.sample(int(i), uu, std::min(1.0f, v.root.y + dv), 0.0f).alpha);
+      EXPECT_GT(near_root, 0.3f) << "view " << i;
+    }
+    EXPECT_NEAR(gsum / asum, 0.6, 0.03);
+  }
+}
+
+TEST(UnitSynth, RootMovesUpAsTheViewTurnsAlongTheStrands) {
+  UnitSynthOptions o;
+  o.size = 40;
+  o.supersampling = 1;
+  const MaterialUnit u = synth_unit(o);
+  // From the side (90°) the lock rises from the bottom; seen along it (10°) it is centred.
+  EXPECT_LT(u.views[2].root.y, 0.2f);
+  EXPECT_GT(u.views[4].root.y, u.views[2].root.y + 0.15f);
+  for (const UnitView& v : u.views) EXPECT_FLOAT_EQ(v.root.x, 0.5f);
+}
+
+TEST(UnitSynth, AnisotropicViewsAndErrors) {
+  UnitSynthOptions o;
+  o.size = 24;
+  o.supersampling = 1;
+  o.thetas_deg = {0, 90, 180};
+  o.phis_deg = {0, 120, 240};
+  const MaterialUnit u = synth_unit(o);
+  EXPECT_EQ(u.kind, UnitKind::Anisotropic);
+  ASSERT_EQ(u.views.size(), 5u);  // one view at each pole, three around the equator
+  EXPECT_NEAR(degrees(u.views[2].phi), 120.0f, 1e-4f);
+  // Different azimuths see different images.
+  EXPECT_NE(u.views[1].image.data(), u.views[2].image.data());
+  // Deterministic for a seed.
+  EXPECT_EQ(synth_unit(o).views[3].image.data(), u.views[3].image.data());
+  o.seed = 9;
+  EXPECT_NE(synth_unit(o).views[3].image.data(), u.views[3].image.data());
+
+  auto expect_usage = [](UnitSynthOptions bad, const std::string& msg) {
+    try {
+      synth_unit(bad);
+      ADD_FAILURE() << msg;
+    } catch (const UsageError& e) {
+      EXPECT_EQ(std::string(e.what()), msg);
+    }
+  };
+  UnitSynthOptions bad;
+  bad.thetas_deg = {90, 40, 90};
+  expect_usage(bad, "unit synth: the same view is asked for twice");
+  bad.thetas_deg = {190};
+  expect_usage(bad, "unit synth: view angles must be in [0, 180] degrees");
+  bad.thetas_deg = {};
+  expect_usage(bad, "unit synth: no view angles given");
+  bad.thetas_deg = {90};
+  bad.size = 4;
+  expect_usage(bad, "unit synth: --size must be in [8, 4096]");
+}
+
+TEST(UnitCli, SynthInfoSheet) {
+  testing::TempDir tmp;
+  auto r = run_pelt("unit synth --preset towel --size 24 --supersampling 1 --angles 150,90,30 -q -o " +
+                    (tmp / "towel").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("isotropic unit towel, 3 views"), std::string::npos) << r.out;
+  r = run_pelt("unit info " + (tmp / "towel").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("kind:   isotropic"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("views:  3"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  1   90.0  view01_t090.png"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("x24"), std::string::npos) << r.out;
+  r = run_pelt("unit synth --preset fur --size 16 --supersampling 1 --angles 90 --phi 0,180 -q -o " +
+               (tmp / "aniso").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = run_pelt("unit info " + (tmp / "aniso").string());
+  EXPECT_NE(r.out.find("kind:   anisotropic"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("180.0"), std::string::npos) << r.out;
+  r = run_pelt("unit sheet " + (tmp / "towel").string() + " " + (tmp / "aniso").string() +
+               " --height 32 -o " + (tmp / "sheet.png").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Image sheet = read_image(tmp / "sheet.png");
+  EXPECT_GT(sheet.width(), 3 * 16);
+  EXPECT_GT(sheet.height(), 2 * 32);
+
+  // Errors: exit 2 with a message.
+  r = run_pelt("unit synth --preset velvet -o " + (tmp / "x").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("velvet"), std::string::npos) << r.err;
+  r = run_pelt("unit synth --angles 90,90 -o " + (tmp / "x").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err.substr(0, r.err.find('\n')), "pelt: error: unit synth: the same view is asked for twice");
+  r = run_pelt("unit info " + (tmp / "nope").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "pelt: error: " + (tmp / "nope").string() + ": no such material unit folder\n");
+  r = run_pelt("unit");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_FALSE(std::filesystem::exists(tmp / "x"));
+}
+
+}  // namespace pelt

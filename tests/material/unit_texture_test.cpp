@@ -1,0 +1,151 @@
+// Prefiltering (§4.4 needs it so small micropolygons do not shimmer): mip pyramids with
+// alpha-weighted averaging, bilinear and trilinear sampling, texture-coordinate conventions.
+#include <pelt/core/math.h>
+#include <pelt/core/rng.h>
+#include <pelt/material/image_ops.h>
+#include <pelt/material/unit_texture.h>
+
+#include <gtest/gtest.h>
+
+namespace pelt {
+
+namespace {
+
+Image random_gray_alpha(int w, int h, uint64_t seed) {
+  Rng rng(seed);
+  Image img(w, h, 2);
+  for (float& v : img.data()) v = rng.uniform();
+  return img;
+}
+
+// Σ gray·alpha and Σ alpha over a level, per texel area (so levels compare).
+void level_means(const UnitTexture& t, int view, int k, double& premul, double& alpha) {
+  const UnitTexture::Level& L = t.level(view, k);
+  premul = alpha = 0.0;
+  for (int i = 0; i < L.width * L.height; ++i) {
+    premul += t.texels()[L.offset + 2 * size_t(i)];
+    alpha += t.texels()[L.offset + 2 * size_t(i) + 1];
+  }
+  premul /= double(L.width) * L.height;
+  alpha /= double(L.width) * L.height;
+}
+
+}  // namespace
+
+TEST(UnitTexture, LevelSizesHalveDownToOne) {
+  const Image img(5, 3, 2, 0.5f);
+  const UnitTexture t({&img});
+  ASSERT_EQ(t.view_count(), 1);
+  ASSERT_EQ(t.level_count(0), 3);
+  EXPECT_EQ(t.level(0, 0).width, 5);
+  EXPECT_EQ(t.level(0, 0).height, 3);
+  EXPECT_EQ(t.level(0, 1).width, 2);
+  EXPECT_EQ(t.level(0, 1).height, 1);
+  EXPECT_EQ(t.level(0, 2).width, 1);
+  EXPECT_EQ(t.level(0, 2).height, 1);
+  EXPECT_EQ(t.memory_bytes(), (15 + 2 + 1) * 2 * sizeof(float));
+}
+
+TEST(UnitTexture, MipsKeepTheAlphaWeightedMean) {
+  // Odd sizes on purpose: the area average keeps the mean exactly even when halving rounds down.
+  const Image a = random_gray_alpha(37, 23, 1), b = random_gray_alpha(64, 16, 2);
+  const UnitTexture t({&a, &b});
+  for (int v = 0; v < 2; ++v) {
+    double p0, a0;
+    level_means(t, v, 0, p0, a0);
+    for (int k = 1; k < t.level_count(v); ++k) {
+      double p, al;
+      level_means(t, v, k, p, al);
+      EXPECT_NEAR(p, p0, 2e-5) << "view " << v << " level " << k;
+      EXPECT_NEAR(al, a0, 2e-5) << "view " << v << " level " << k;
+    }
+  }
+}
+
+TEST(UnitTexture, TransparentTexelsDoNotDarkenTheEdges) {
+  // Left half: gray 1, opaque. Right half: black and fully transparent.
+  Image img(8, 4, 2, 0.0f);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 4; ++x) img.at(x, y, 0) = 1.0f, img.at(x, y, 1) = 1.0f;
+  const UnitTexture t({&img});
+  const int last = t.level_count(0) - 1;
+  const GrayAlpha s = t.sample(0, 0.5f, 0.5f, float(last));
+  EXPECT_NEAR(s.alpha, 0.5f, 1e-6f);
+  EXPECT_NEAR(s.gray, 1.0f, 1e-6f);  // straight gray stays 1: the transparent black adds nothing
+  // Bilinear across the edge at level 0: half coverage, still gray 1.
+  const GrayAlpha e = t.sample(0, 0.5f, 0.5f, 0.0f);
+  EXPECT_NEAR(e.alpha, 0.5f, 1e-6f);
+  EXPECT_NEAR(e.gray, 1.0f, 1e-6f);
+}
+
+TEST(UnitTexture, CoordinatesRunFromTheBottomLeft) {
+  const Image img = random_gray_alpha(4, 3, 3);
+  const UnitTexture t({&img});
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 4; ++i) {
+      // v counts from the bottom: texel row j from the bottom is image row 2 - j.
+      const GrayAlpha s = t.sample(0, (float(i) + 0.5f) / 4.0f, (float(j) + 0.5f) / 3.0f, 0.0f);
+      EXPECT_NEAR(s.alpha, img.at(i, 2 - j, 1), 1e-6f);
+      EXPECT_NEAR(s.gray * s.alpha, img.at(i, 2 - j, 0) * img.at(i, 2 - j, 1), 1e-6f);
+    }
+  // Outside the image, and NaN: nothing.
+  for (auto uv : {Vec2(-0.01f, 0.5f), Vec2(0.5f, 1.01f), Vec2(1.5f, 0.2f), Vec2(std::nanf(""), 0.5f)}) {
+    const GrayAlpha s = t.sample(0, uv.x, uv.y, 0.0f);
+    EXPECT_EQ(s.alpha, 0.0f);
+    EXPECT_EQ(s.gray, 0.0f);
+  }
+  // On the edge: clamped to the edge texels.
+  const GrayAlpha c = t.sample(0, 0.0f, 0.0f, 0.0f);
+  EXPECT_NEAR(c.alpha, img.at(0, 2, 1), 1e-6f);
+}
+
+TEST(UnitTexture, BilinearAndTrilinear) {
+  Image img(2, 1, 2, 1.0f);
+  img.at(0, 0, 0) = 0.2f, img.at(1, 0, 0) = 0.6f;
+  const UnitTexture t({&img});
+  EXPECT_NEAR(t.sample(0, 0.5f, 0.5f, 0.0f).gray, 0.4f, 1e-6f);
+  EXPECT_NEAR(t.sample(0, 0.375f, 0.5f, 0.0f).gray, 0.3f, 1e-6f);
+  // Level 1 is the 1x1 mean 0.4; lod 0.5 between the levels at u = 0.25 (level 0: 0.2).
+  EXPECT_NEAR(t.sample(0, 0.25f, 0.5f, 0.5f).gray, 0.3f, 1e-6f);
+  EXPECT_NEAR(t.sample(0, 0.25f, 0.5f, 7.0f).gray, 0.4f, 1e-6f);   // clamped to the last level
+  EXPECT_NEAR(t.sample(0, 0.25f, 0.5f, -3.0f).gray, 0.2f, 1e-6f);  // and to level 0
+  EXPECT_NEAR(t.sample_level(0, 1, 0.25f, 0.5f).gray, 0.4f, 1e-6f);
+}
+
+TEST(UnitTexture, LodFromFootprint) {
+  const Image img(64, 32, 2, 1.0f);
+  const UnitTexture t({&img});
+  EXPECT_EQ(t.lod(0, 1.0f / 64.0f, 0.0f), 0.0f);
+  EXPECT_NEAR(t.lod(0, 4.0f / 64.0f, 0.0f), 2.0f, 1e-6f);
+  EXPECT_NEAR(t.lod(0, 0.0f, 8.0f / 32.0f), 3.0f, 1e-6f);
+  EXPECT_EQ(t.lod(0, 0.1f / 64.0f, 0.0f), 0.0f);  // magnified: full resolution
+}
+
+TEST(ImageOps, ResizeKeepsAlphaLikeAMatteAlone) {
+  const Image img = random_gray_alpha(50, 31, 4);
+  Image matte(50, 31, 1);
+  for (size_t p = 0; p < img.pixel_count(); ++p) matte.data()[p] = img.data()[2 * p + 1];
+  for (auto [w, h] : {std::pair{17, 9}, std::pair{120, 70}, std::pair{50, 31}}) {
+    const Image a = resize_image(img, w, h), m = resize_image(matte, w, h);
+    for (size_t p = 0; p < a.pixel_count(); ++p) ASSERT_EQ(a.data()[2 * p + 1], m.data()[p]);
+  }
+  // Shrinking keeps the mean.
+  const Image small = resize_image(matte, 7, 5);
+  double s0 = 0, s1 = 0;
+  for (float v : matte.data()) s0 += v;
+  for (float v : small.data()) s1 += v;
+  EXPECT_NEAR(s0 / matte.pixel_count(), s1 / small.pixel_count(), 1e-5);
+}
+
+TEST(ImageOps, CropPadsWithTransparency) {
+  Image img(3, 2, 2, 1.0f);
+  const Image c = crop_image(img, {-1, 1, 3, 2});
+  ASSERT_EQ(c.width(), 3);
+  ASSERT_EQ(c.height(), 2);
+  EXPECT_EQ(c.at(0, 0, 1), 0.0f);  // left of the image
+  EXPECT_EQ(c.at(1, 0, 1), 1.0f);
+  EXPECT_EQ(c.at(2, 0, 1), 1.0f);
+  EXPECT_EQ(c.at(1, 1, 1), 0.0f);  // below it
+}
+
+}  // namespace pelt
