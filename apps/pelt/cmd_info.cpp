@@ -9,7 +9,8 @@ namespace pelt::cli {
 
 namespace {
 void register_info(CLI::App& app) {
-  auto* sub = app.add_subcommand("info", "Print a mesh's vertex and face counts, bounds, area and attributes");
+  auto* sub =
+      app.add_subcommand("info", "Print a mesh's vertex and face counts, bounds, area and attributes");
   static std::string path;
   sub->add_option("MESH", path, "OBJ, PLY, OFF or glTF mesh")->required();
   sub->callback([] {
@@ -18,7 +19,8 @@ void register_info(CLI::App& app) {
     std::printf("mesh:       %s\n", path.c_str());
     std::printf("vertices:   %zu\n", m.positions.size());
     std::printf("faces:      %zu triangles\n", m.triangles.size());
-    std::printf("bounds:     [%g, %g, %g] .. [%g, %g, %g]\n", b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z);
+    std::printf("bounds:     [%g, %g, %g] .. [%g, %g, %g]\n", b.min.x, b.min.y, b.min.z, b.max.x, b.max.y,
+                b.max.z);
     std::printf("length:     %g (largest extent)\n", b.length());
     std::printf("area:       %g\n", m.surface_area());
     std::printf("uvs:        %s\n", m.has_uvs() ? "yes" : "no");

@@ -20,7 +20,8 @@ Common& common() {
 }
 
 void add_common_options(CLI::App& sub) {
-  sub.add_option("--threads", common().threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  sub.add_option("--threads", common().threads, "Worker threads (0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
   sub.add_flag("-q,--quiet", common().quiet, "No progress output");
 }
 
@@ -31,7 +32,9 @@ std::vector<std::pair<int, RegisterFn>>& registry() {
 }
 }  // namespace
 
-Registration::Registration(int order, RegisterFn fn) { registry().emplace_back(order, fn); }
+Registration::Registration(int order, RegisterFn fn) {
+  registry().emplace_back(order, fn);
+}
 
 void register_all(CLI::App& app) {
   auto r = registry();
@@ -48,9 +51,10 @@ void apply_common_options() {
 
 int main(int argc, char** argv) {
   using namespace pelt;
-  CLI::App app{"pelt: renders fur, carpet and towel on arbitrary meshes with view-dependent micropolygons "
-               "and a low-pass-filtered BTF",
-               "pelt"};
+  CLI::App app{
+      "pelt: renders fur, carpet and towel on arbitrary meshes with view-dependent micropolygons "
+      "and a low-pass-filtered BTF",
+      "pelt"};
   app.set_version_flag("--version", std::string("pelt ") + PELT_VERSION);
   app.require_subcommand(1);
   app.fallthrough(false);

@@ -9,8 +9,10 @@
 
 namespace pelt {
 
-Image::Image(int width, int height, int channels, float fill) : width_(width), height_(height), channels_(channels) {
-  PELT_CHECK(width >= 0 && height >= 0 && channels >= 1 && channels <= 4) << width << "x" << height << "x" << channels;
+Image::Image(int width, int height, int channels, float fill)
+    : width_(width), height_(height), channels_(channels) {
+  PELT_CHECK(width >= 0 && height >= 0 && channels >= 1 && channels <= 4)
+      << width << "x" << height << "x" << channels;
   const size_t n = size_t(width) * size_t(height) * size_t(channels);
   check_allocation(n * sizeof(float), "an image buffer");
   data_.assign(n, fill);
@@ -25,17 +27,31 @@ Image Image::converted(int channels) const {
     float* d = out.data_.data() + i * channels;
     float rgb[3], a = 1.0f;
     switch (channels_) {
-      case 1: rgb[0] = rgb[1] = rgb[2] = s[0]; break;
-      case 2: rgb[0] = rgb[1] = rgb[2] = s[0]; a = s[1]; break;
+      case 1:
+        rgb[0] = rgb[1] = rgb[2] = s[0];
+        break;
+      case 2:
+        rgb[0] = rgb[1] = rgb[2] = s[0];
+        a = s[1];
+        break;
       default:
         rgb[0] = s[0], rgb[1] = s[1], rgb[2] = s[2];
         if (channels_ == 4) a = s[3];
     }
     switch (channels) {
-      case 1: d[0] = gray_from_rgb(rgb[0], rgb[1], rgb[2]); break;
-      case 2: d[0] = gray_from_rgb(rgb[0], rgb[1], rgb[2]); d[1] = a; break;
-      case 3: std::copy(rgb, rgb + 3, d); break;
-      default: std::copy(rgb, rgb + 3, d); d[3] = a;
+      case 1:
+        d[0] = gray_from_rgb(rgb[0], rgb[1], rgb[2]);
+        break;
+      case 2:
+        d[0] = gray_from_rgb(rgb[0], rgb[1], rgb[2]);
+        d[1] = a;
+        break;
+      case 3:
+        std::copy(rgb, rgb + 3, d);
+        break;
+      default:
+        std::copy(rgb, rgb + 3, d);
+        d[3] = a;
     }
   }
   return out;

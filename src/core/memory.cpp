@@ -17,10 +17,20 @@ size_t parse_size(const char* s) {
   if (end == s || !(v > 0)) return 0;
   double mult = 1;
   switch (*end) {
-    case 'k': case 'K': mult = 1024.0; break;
-    case 'm': case 'M': mult = 1024.0 * 1024; break;
-    case 'g': case 'G': mult = 1024.0 * 1024 * 1024; break;
-    default: break;
+    case 'k':
+    case 'K':
+      mult = 1024.0;
+      break;
+    case 'm':
+    case 'M':
+      mult = 1024.0 * 1024;
+      break;
+    case 'g':
+    case 'G':
+      mult = 1024.0 * 1024 * 1024;
+      break;
+    default:
+      break;
   }
   return static_cast<size_t>(v * mult);
 }
@@ -41,8 +51,12 @@ std::atomic<size_t>& ceiling() {
 
 }  // namespace
 
-size_t memory_ceiling() { return ceiling().load(); }
-void set_memory_ceiling(size_t bytes) { ceiling().store(bytes); }
+size_t memory_ceiling() {
+  return ceiling().load();
+}
+void set_memory_ceiling(size_t bytes) {
+  ceiling().store(bytes);
+}
 
 MemoryLimitError::MemoryLimitError(size_t bytes, std::string what) : bytes_(bytes) {
   message_ = what + " would need " + format_bytes(bytes) + ", more than the memory limit of " +
@@ -62,11 +76,16 @@ std::string format_bytes(size_t bytes) {
   char buf[64];
   const double b = double(bytes);
   if (bytes == std::numeric_limits<size_t>::max()) return "more than 16 EiB";
-  if (b >= 1024.0 * 1024 * 1024 * 1024) std::snprintf(buf, sizeof buf, "%.1f TiB", b / (1024.0 * 1024 * 1024 * 1024));
-  else if (b >= 1024.0 * 1024 * 1024) std::snprintf(buf, sizeof buf, "%.1f GiB", b / (1024.0 * 1024 * 1024));
-  else if (b >= 1024.0 * 1024) std::snprintf(buf, sizeof buf, "%.1f MiB", b / (1024.0 * 1024));
-  else if (b >= 1024.0) std::snprintf(buf, sizeof buf, "%.1f KiB", b / 1024.0);
-  else std::snprintf(buf, sizeof buf, "%zu B", bytes);
+  if (b >= 1024.0 * 1024 * 1024 * 1024)
+    std::snprintf(buf, sizeof buf, "%.1f TiB", b / (1024.0 * 1024 * 1024 * 1024));
+  else if (b >= 1024.0 * 1024 * 1024)
+    std::snprintf(buf, sizeof buf, "%.1f GiB", b / (1024.0 * 1024 * 1024));
+  else if (b >= 1024.0 * 1024)
+    std::snprintf(buf, sizeof buf, "%.1f MiB", b / (1024.0 * 1024));
+  else if (b >= 1024.0)
+    std::snprintf(buf, sizeof buf, "%.1f KiB", b / 1024.0);
+  else
+    std::snprintf(buf, sizeof buf, "%zu B", bytes);
   return buf;
 }
 

@@ -56,9 +56,12 @@ void parallel_for(size_t n, size_t grain, const std::function<void(size_t, size_
   }
   const size_t chunks = (n + grain - 1) / grain;
   arena().execute([&] {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
-      for (size_t c = r.begin(); c != r.end(); ++c) fn(c * grain, std::min(n, (c + 1) * grain));
-    }, tbb::simple_partitioner());
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, chunks, 1),
+        [&](const tbb::blocked_range<size_t>& r) {
+          for (size_t c = r.begin(); c != r.end(); ++c) fn(c * grain, std::min(n, (c + 1) * grain));
+        },
+        tbb::simple_partitioner());
   });
 }
 

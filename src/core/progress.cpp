@@ -12,15 +12,21 @@ std::atomic<bool> g_quiet{false};
 std::mutex g_mutex;
 }  // namespace
 
-void set_progress_quiet(bool quiet) { g_quiet = quiet; }
-bool progress_quiet() { return g_quiet; }
+void set_progress_quiet(bool quiet) {
+  g_quiet = quiet;
+}
+bool progress_quiet() {
+  return g_quiet;
+}
 
 Progress::Progress(std::string label, size_t total)
     : label_(std::move(label)), total_(total ? total : 1), tty_(isatty(STDERR_FILENO) != 0) {
   start_ = last_draw_ = std::chrono::steady_clock::now();
 }
 
-Progress::~Progress() { finish(); }
+Progress::~Progress() {
+  finish();
+}
 
 void Progress::advance(size_t n) {
   std::lock_guard lock(g_mutex);

@@ -68,8 +68,8 @@ Mesh finalize_mesh(RawMesh raw, const std::string& file) {
   }
   auto check_attr = [&](size_t n, const char* what) {
     if (n != 0 && n != nv) {
-      throw InputError(file, std::string(what) + " count (" + std::to_string(n) + ") differs from the vertex count (" +
-                                 std::to_string(nv) + ")");
+      throw InputError(file, std::string(what) + " count (" + std::to_string(n) +
+                                 ") differs from the vertex count (" + std::to_string(nv) + ")");
     }
   };
   check_attr(raw.normals.size(), "normal");
@@ -81,7 +81,8 @@ Mesh finalize_mesh(RawMesh raw, const std::string& file) {
   m.uvs = std::move(raw.uvs);
   m.tilts = std::move(raw.tilts);
   for (const Vec2& uv : m.uvs) {
-    if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) throw InputError(file, "a texture coordinate is NaN or infinite");
+    if (!std::isfinite(uv.x) || !std::isfinite(uv.y))
+      throw InputError(file, "a texture coordinate is NaN or infinite");
   }
   for (Vec3& t : m.tilts) {
     if (!all_finite(t)) throw InputError(file, "a tilt direction is NaN or infinite");
@@ -95,8 +96,8 @@ Mesh finalize_mesh(RawMesh raw, const std::string& file) {
     const auto& f = raw.polygons[fi];
     for (uint32_t idx : f) {
       if (idx >= nv) {
-        throw InputError(file, "face " + std::to_string(fi + 1) + " refers to vertex " + std::to_string(idx + 1) +
-                                   " but there are only " + std::to_string(nv));
+        throw InputError(file, "face " + std::to_string(fi + 1) + " refers to vertex " +
+                                   std::to_string(idx + 1) + " but there are only " + std::to_string(nv));
       }
     }
     if (f.size() < 3) {
@@ -115,9 +116,10 @@ Mesh finalize_mesh(RawMesh raw, const std::string& file) {
     }
   }
   if (m.triangles.empty()) {
-    throw InputError(file, m.degenerate_dropped ? "mesh has no non-degenerate faces (" +
-                                                      std::to_string(m.degenerate_dropped) + " degenerate dropped)"
-                                                : std::string("mesh has no faces"));
+    throw InputError(file, m.degenerate_dropped
+                               ? "mesh has no non-degenerate faces (" + std::to_string(m.degenerate_dropped) +
+                                     " degenerate dropped)"
+                               : std::string("mesh has no faces"));
   }
   const std::vector<Vec3> computed = angle_weighted_normals(m.positions, m.triangles);
   if (!raw.normals.empty()) {
@@ -149,7 +151,8 @@ Mesh load_mesh(const fs::path& path) {
   if (bytes.rfind("glTF", 0) == 0 || ext == ".gltf" || ext == ".glb") {
     return parse_gltf(bytes, file, path.has_parent_path() ? path.parent_path() : fs::path("."));
   }
-  if (ext == ".off" || bytes.rfind("OFF", 0) == 0 || bytes.rfind("NOFF", 0) == 0 || bytes.rfind("COFF", 0) == 0) {
+  if (ext == ".off" || bytes.rfind("OFF", 0) == 0 || bytes.rfind("NOFF", 0) == 0 ||
+      bytes.rfind("COFF", 0) == 0) {
     return parse_off(bytes, file);
   }
   if (ext == ".obj") return parse_obj(bytes, file);

@@ -61,16 +61,19 @@ Mesh parse_obj(const std::string& bytes, const std::string& file) {
     const std::string_view kw = s.token();  // a statement's keyword, past blank lines and comments
     if (kw.empty()) break;
     if (kw == "v") {
-      const double x = s.number("a vertex x", true), y = s.number("a vertex y", true), z = s.number("a vertex z", true);
+      const double x = s.number("a vertex x", true), y = s.number("a vertex y", true),
+                   z = s.number("a vertex z", true);
       v.emplace_back(float(x), float(y), float(z));
     } else if (kw == "vt") {
       const double x = s.number("a texture u", true);
       double y = 0;
       const std::string_view t = s.token_on_line();
-      if (!t.empty() && !TextScan::parse_double(t, y)) s.fail("expected a texture v, got '" + std::string(t) + "'");
+      if (!t.empty() && !TextScan::parse_double(t, y))
+        s.fail("expected a texture v, got '" + std::string(t) + "'");
       vt.emplace_back(float(x), float(y));
     } else if (kw == "vn") {
-      const double x = s.number("a normal x", true), y = s.number("a normal y", true), z = s.number("a normal z", true);
+      const double x = s.number("a normal x", true), y = s.number("a normal y", true),
+                   z = s.number("a normal z", true);
       vn.emplace_back(float(x), float(y), float(z));
     } else if (kw == "f") {
       std::vector<Corner> f;

@@ -51,14 +51,15 @@ Mesh parse_off(const std::string& bytes, const std::string& file) {
   raw.polygons.reserve(size_t(nf));
   for (int64_t f = 0; f < nf; ++f) {
     const int64_t k = s.integer("a face's vertex count");
-    if (k < 0 || k > 1000000) s.fail("face " + std::to_string(f + 1) + " has an invalid vertex count " + std::to_string(k));
+    if (k < 0 || k > 1000000)
+      s.fail("face " + std::to_string(f + 1) + " has an invalid vertex count " + std::to_string(k));
     std::vector<uint32_t> poly;
     poly.reserve(size_t(k));
     for (int64_t j = 0; j < k; ++j) {
       const int64_t idx = s.integer("a vertex index");
       if (idx < 0 || idx >= nv) {
-        s.fail("face " + std::to_string(f + 1) + " refers to vertex " + std::to_string(idx) + " but there are only " +
-               std::to_string(nv) + " (indices start at 0)");
+        s.fail("face " + std::to_string(f + 1) + " refers to vertex " + std::to_string(idx) +
+               " but there are only " + std::to_string(nv) + " (indices start at 0)");
       }
       poly.push_back(uint32_t(idx));
     }

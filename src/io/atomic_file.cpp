@@ -47,7 +47,8 @@ void refuse_if_input(const fs::path& path) {
 AtomicOutput::AtomicOutput(fs::path final_path) : final_(std::move(final_path)) {
   refuse_if_input(final_);
   std::error_code ec;
-  if (fs::is_directory(final_, ec)) throw InputError(final_.string(), "is a folder, expected a file to write");
+  if (fs::is_directory(final_, ec))
+    throw InputError(final_.string(), "is a folder, expected a file to write");
   const fs::path dir = final_.has_parent_path() ? final_.parent_path() : fs::path(".");
   if (!fs::is_directory(dir, ec)) throw InputError(final_.string(), "its folder does not exist");
   static std::atomic<unsigned> counter{0};

@@ -19,6 +19,12 @@ Json parse_json(const std::string& text, const std::string& file) {
     const auto p = msg.find("parse error");
     if (p != std::string::npos) msg = msg.substr(p);
     throw InputError(file, "invalid JSON: " + msg);
+  } catch (const Json::exception& e) {
+    // e.g. out_of_range for a number too large for a double (1e999).
+    std::string msg = e.what();
+    const auto p = msg.find("] ");
+    if (p != std::string::npos) msg = msg.substr(p + 2);
+    throw InputError(file, "invalid JSON: " + msg);
   }
 }
 
@@ -54,11 +60,13 @@ void apply_override(Json& doc, const std::string& assignment) {
       } catch (const std::exception&) {
         throw UsageError("--set " + key + ": '" + s + "' indexes an array and must be a number");
       }
-      if (idx >= node->size()) throw UsageError("--set " + key + ": index " + s + " is past the end of the array");
+      if (idx >= node->size())
+        throw UsageError("--set " + key + ": index " + s + " is past the end of the array");
       node = &(*node)[idx];
     } else {
       if (node->is_null()) *node = Json::object();
-      if (!node->is_object()) throw UsageError("--set " + key + ": '" + s + "' is inside a value that is not an object");
+      if (!node->is_object())
+        throw UsageError("--set " + key + ": '" + s + "' is inside a value that is not an object");
       node = &(*node)[s];
     }
     if (last) *node = value;
@@ -76,15 +84,20 @@ std::string describe_json(const Json& v) {
 
 JsonReader::JsonReader(const Json& value, std::string file, std::string path, fs::path base_dir,
                        std::shared_ptr<const std::set<std::string>> overridden)
-    : value_(value), file_(std::move(file)), path_(std::move(path)), base_dir_(std::move(base_dir)),
+    : value_(value),
+      file_(std::move(file)),
+      path_(std::move(path)),
+      base_dir_(std::move(base_dir)),
       overridden_(std::move(overridden)) {
   if (!value_.is_object() && !value_.is_null()) {
-    throw InputError(file_, (path_.empty() ? std::string("the document") : path_) + ": expected an object, got " +
-                                describe_json(value_));
+    throw InputError(file_, (path_.empty() ? std::string("the document") : path_) +
+                                ": expected an object, got " + describe_json(value_));
   }
 }
 
-std::string JsonReader::key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+std::string JsonReader::key_path(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
 
 std::string JsonReader::location(const std::string& key) const {
   std::string loc = key_path(key);
@@ -92,7 +105,9 @@ std::string JsonReader::location(const std::string& key) const {
   return loc;
 }
 
-bool JsonReader::has(const std::string& key) const { return value_.is_object() && value_.contains(key); }
+bool JsonReader::has(const std::string& key) const {
+  return value_.is_object() && value_.contains(key);
+}
 
 const Json* JsonReader::find(const std::string& key) {
   read_.insert(key);
@@ -139,10 +154,11 @@ int64_t JsonReader::integer(const std::string& key, int64_t fallback, int64_t mi
   };
   int64_t i = 0;
   if (v->is_number_integer()) {
-    if (v->is_number_unsigned() && v->get<uint64_t>() > uint64_t(std::numeric_limits<int64_t>::max())) fail(key, expected());
+    if (v->is_number_unsigned() && v->get<uint64_t>() > uint64_t(std::numeric_limits<int64_t>::max()))
+      fail(key, expected());
     i = v->get<int64_t>();
-  } else if (v->is_number_float() && std::isfinite(v->get<double>()) && v->get<double>() == std::floor(v->get<double>()) &&
-             std::abs(v->get<double>()) < 9e18) {
+  } else if (v->is_number_float() && std::isfinite(v->get<double>()) &&
+             v->get<double>() == std::floor(v->get<double>()) && std::abs(v->get<double>()) < 9e18) {
     i = int64_t(v->get<double>());
   } else {
     fail(key, expected());
@@ -157,8 +173,10 @@ double JsonReader::number(const std::string& key, double fallback, double min, d
   auto expected = [&] {
     std::ostringstream os;
     if (max == std::numeric_limits<double>::infinity()) {
-      if (min == 0) os << "a non-negative number";
-      else os << "a number >= " << min;
+      if (min == 0)
+        os << "a non-negative number";
+      else
+        os << "a number >= " << min;
     } else {
       os << "a number in [" << min << ", " << max << "]";
     }
@@ -218,13 +236,13 @@ std::optional<Vec3> JsonReader::direction(const std::string& key) {
   return v;
 }
 
-std::vector<double> JsonReader::numbers(const std::string& key, const std::vector<double>& fallback, double min,
-                                        double max, size_t min_count) {
+std::vector<double> JsonReader::numbers(const std::string& key, const std::vector<double>& fallback,
+                                        double min, double max, size_t min_count) {
   const Json* v = find(key);
   if (!v) return fallback;
   std::ostringstream exp;
-  exp << "an array of at least " << min_count << " number" << (min_count == 1 ? "" : "s") << " in [" << min << ", " << max
-      << "]";
+  exp << "an array of at least " << min_count << " number" << (min_count == 1 ? "" : "s") << " in [" << min
+      << ", " << max << "]";
   if (!v->is_array() || v->size() < min_count) fail(key, exp.str());
   std::vector<double> out;
   for (const Json& e : *v) {

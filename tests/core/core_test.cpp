@@ -64,7 +64,10 @@ TEST(Memory, RefusesAbsurdAllocations) {
   try {
     check_allocation(size_t(1) << 62, "a test buffer");
   } catch (const MemoryLimitError& e) {
-    EXPECT_NE(std::string(e.what()).find("a test buffer would need 4194304.0 TiB, more than the memory limit"), std::string::npos) << e.what();
+    EXPECT_NE(
+        std::string(e.what()).find("a test buffer would need 4194304.0 TiB, more than the memory limit"),
+        std::string::npos)
+        << e.what();
   }
 }
 

@@ -80,9 +80,9 @@ TEST(Normals, AngleWeightedAtACubeCorner) {
   // the normalised sum of the face normals regardless of how the faces are triangulated.
   const Mesh m = parse_obj(
       "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 0 1 1\n"
-      "f 1 4 3\nf 1 3 2\n"   // z = 0 face (normal -z), split in two at the corner
-      "f 1 2 6 5\n"           // y = 0 face (normal -y)
-      "f 1 5 7 4\n",          // x = 0 face (normal -x)
+      "f 1 4 3\nf 1 3 2\n"  // z = 0 face (normal -z), split in two at the corner
+      "f 1 2 6 5\n"         // y = 0 face (normal -y)
+      "f 1 5 7 4\n",        // x = 0 face (normal -x)
       "m.obj");
   const Vec3 n = m.normals[0];
   EXPECT_NEAR(n.x, -1 / std::sqrt(3.0f), 1e-5f);
@@ -97,7 +97,8 @@ TEST(Off, ReadsAndRejects) {
             "m.off: line 6: face 1 refers to vertex 3 but there are only 3 (indices start at 0)");
   EXPECT_EQ(off_error("OFX\n"), "m.off: line 1: expected an OFF header, got 'OFX'");
   EXPECT_EQ(off_error("OFF\n3 1 0\n0 0 0\n1 0\n"), "m.off: line 5: expected a vertex z, got ''");
-  EXPECT_NE(off_error("OFF\n999999999 1 0\n0 0 0\n").find("larger than the file can hold"), std::string::npos);
+  EXPECT_NE(off_error("OFF\n999999999 1 0\n0 0 0\n").find("larger than the file can hold"),
+            std::string::npos);
 }
 
 TEST(LoadMesh, BundledMeshesLoad) {

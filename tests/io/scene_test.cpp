@@ -76,6 +76,7 @@ TEST(Scene, ErrorsNameFileAndKeyPath) {
   EXPECT_NE(error_of("{\"mesh\": \n\"m.obj\",}").find("scene.json: invalid JSON: parse error at line 2"),
             std::string::npos)
       << error_of("{\"mesh\": \n\"m.obj\",}");
+  EXPECT_EQ(error_of(R"({"mesh": "m.obj", "exposure": 1e999})").rfind("scene.json: invalid JSON: ", 0), 0u);
   EXPECT_EQ(error_of(R"({"mesh": "m.obj", "image": {"width": 0}})"),
             "scene.json: image.width: expected an integer in [1, 16384], got 0");
   EXPECT_EQ(error_of(R"({"mesh": "m.obj", "tilt": {"direction": [0, 0, 0]}})"),

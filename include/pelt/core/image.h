@@ -49,6 +49,8 @@ uint8_t linear_to_srgb8(float v);
 // Gray from linear RGB: Rec. 709 / sRGB luminance weights (0.2126, 0.7152, 0.0722). The paper
 // (§4.1) only says colour images "are converted to gray-scaled images"; luminance of the linear
 // values keeps the gray level proportional to reflected light, which the BTF product needs.
-inline float gray_from_rgb(float r, float g, float b) { return 0.2126f * r + 0.7152f * g + 0.0722f * b; }
+inline float gray_from_rgb(float r, float g, float b) {
+  return 0.2126f * r + 0.7152f * g + 0.0722f * b;
+}
 
 }  // namespace pelt

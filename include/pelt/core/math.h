@@ -23,8 +23,12 @@ using IVec2 = glm::ivec2;
 
 inline constexpr float kPi = std::numbers::pi_v<float>;
 
-constexpr float radians(float deg) { return deg * (kPi / 180.0f); }
-constexpr float degrees(float rad) { return rad * (180.0f / kPi); }
+constexpr float radians(float deg) {
+  return deg * (kPi / 180.0f);
+}
+constexpr float degrees(float rad) {
+  return rad * (180.0f / kPi);
+}
 
 // Unit vector along v, or `fallback` when v is too short to normalise reliably.
 inline Vec3 normalize_or(const Vec3& v, const Vec3& fallback, float eps = 1e-12f) {
@@ -47,6 +51,8 @@ inline float angle_between(const Vec3& a, const Vec3& b) {
   return 2.0f * std::atan2(glm::length(a - b), glm::length(a + b));
 }
 
-inline bool all_finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+inline bool all_finite(const Vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
 }  // namespace pelt

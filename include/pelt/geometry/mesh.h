@@ -8,9 +8,9 @@
 
 #include <algorithm>
 #include <cstddef>
-#include <limits>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -47,9 +47,9 @@ struct Mesh {
 // Raw mesh data as a loader reads it, before validation.
 struct RawMesh {
   std::vector<Vec3> positions;
-  std::vector<Vec3> normals;  // optional, per vertex
-  std::vector<Vec2> uvs;      // optional, per vertex
-  std::vector<Vec3> tilts;    // optional, per vertex
+  std::vector<Vec3> normals;                    // optional, per vertex
+  std::vector<Vec2> uvs;                        // optional, per vertex
+  std::vector<Vec3> tilts;                      // optional, per vertex
   std::vector<std::vector<uint32_t>> polygons;  // faces as vertex index lists (triangulated as fans)
 };
 
@@ -60,7 +60,8 @@ struct RawMesh {
 Mesh finalize_mesh(RawMesh raw, const std::string& file);
 
 // Angle-weighted vertex normals (Thürmer & Wüthrich 1998).
-std::vector<Vec3> angle_weighted_normals(const std::vector<Vec3>& positions, const std::vector<glm::uvec3>& tris);
+std::vector<Vec3> angle_weighted_normals(const std::vector<Vec3>& positions,
+                                         const std::vector<glm::uvec3>& tris);
 
 // Loads OBJ, PLY (ASCII and binary), OFF or glTF (.gltf, .glb), chosen by the file's content and
 // extension. Throws InputError naming the file and the place (line, element) that is wrong.
