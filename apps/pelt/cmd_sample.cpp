@@ -1,0 +1,146 @@
+// pelt sample [SCENE] -o points.ply: the scene's sampling points and tilts as a PLY point cloud.
+#include <pelt/core/error.h>
+#include <pelt/geometry/mesh.h>
+#include <pelt/io/atomic_file.h>
+#include <pelt/io/image_io.h>
+#include <pelt/io/scene.h>
+#include <pelt/sampling/point_ply.h>
+#include <pelt/sampling/preview.h>
+#include <pelt/sampling/spacing.h>
+#include <pelt/sampling/surface_points.h>
+#include <pelt/sampling/tilt.h>
+
+#include "commands.h"
+
+#include <chrono>
+#include <cstdio>
+
+namespace pelt::cli {
+
+namespace {
+
+struct SampleOptions {
+  std::string scene, output, preview;
+  std::vector<std::string> sets;
+  bool ascii = false, stats = false, compare = false;
+  float zoom = 1.0f, tilt_length = 0.0f;
+  int size = 512;
+};
+
+const char* method_name(SamplingMethod m) {
+  return m == SamplingMethod::Random ? "random" : "blue_noise";
+}
+
+const char* mode_name(TiltMode m) {
+  switch (m) {
+    case TiltMode::Normal:
+      return "normal";
+    case TiltMode::Direction:
+      return "direction";
+    case TiltMode::Toward:
+      return "toward";
+    case TiltMode::Away:
+      return "away";
+    case TiltMode::Vertex:
+      return "vertex";
+  }
+  return "?";
+}
+
+void print_stats(const char* label, const SurfacePoints& pts, double area) {
+  const SpacingStats s = spacing_stats(pts.position, area);
+  std::printf(
+      "%s nearest-neighbour distance: min %.4g, mean %.4g, max %.4g, cv %.3f; min / (2 r_max) = %.3f\n",
+      label, s.min, s.mean, s.max, s.cv, s.relative_min);
+}
+
+void run_sample(const SampleOptions& o) {
+  apply_common_options();
+  const std::filesystem::path scene_path =
+      o.scene.empty() ? default_scene_path() : std::filesystem::path(o.scene);
+  const SceneDesc scene = parse_scene(scene_path, o.sets);
+  const Mesh mesh = load_mesh(scene.mesh.path);
+  check_tilt_desc(mesh, scene.tilt, scene.mesh.path.string());
+  refuse_if_input(o.output);
+  if (!o.preview.empty()) refuse_if_input(o.preview);
+  if (!o.preview.empty() &&
+      std::filesystem::weakly_canonical(o.preview) == std::filesystem::weakly_canonical(o.output))
+    throw UsageError("--preview and --output name the same file");
+
+  const auto t1 = std::chrono::steady_clock::now();
+  SurfacePoints pts = sample_surface(mesh, scene.sampling);
+  compute_tilts(mesh, scene.tilt, pts);
+  const auto t2 = std::chrono::steady_clock::now();
+
+  write_points_ply(o.output, pts, o.ascii ? PlyEncoding::Ascii : PlyEncoding::BinaryLittleEndian,
+                   "pelt sample " + scene_path.filename().string() + ": " +
+                       method_name(scene.sampling.method) + " seed " + std::to_string(scene.sampling.seed) +
+                       ", tilt " + mode_name(scene.tilt.mode));
+  const double ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+  std::printf(
+      "sampled %zu points (%s, seed %llu) on %s (%zu triangles) in %.1f ms; tilt %s, elevation %g deg, "
+      "jitter %g deg -> %s\n",
+      pts.size(), method_name(scene.sampling.method), (unsigned long long)scene.sampling.seed,
+      scene.mesh.path.filename().string().c_str(), mesh.triangles.size(), ms, mode_name(scene.tilt.mode),
+      double(scene.tilt.elevation_deg), double(scene.tilt.jitter_deg), o.output.c_str());
+
+  SurfacePoints other;
+  if (o.compare) {
+    SamplingDesc d = scene.sampling;
+    d.method = d.method == SamplingMethod::Random ? SamplingMethod::BlueNoise : SamplingMethod::Random;
+    other = sample_surface(mesh, d);
+    compute_tilts(mesh, scene.tilt, other);
+  }
+  if (o.stats) {
+    const double area = mesh.surface_area();
+    print_stats(method_name(scene.sampling.method), pts, area);
+    if (o.compare)
+      print_stats(scene.sampling.method == SamplingMethod::Random ? "blue_noise" : "random", other, area);
+  }
+  if (!o.preview.empty()) {
+    PointPreviewDesc pd;
+    pd.width = pd.height = o.size;
+    pd.azimuth_deg = scene.camera.azimuth_deg;
+    pd.elevation_deg = scene.camera.elevation_deg;
+    pd.zoom = o.zoom;
+    pd.tilt_length = o.tilt_length;
+    Image img = render_point_preview(mesh, pts, pd);
+    if (o.compare) {
+      const Image b = render_point_preview(mesh, other, pd);
+      // Random on the left, blue noise on the right, whichever the scene chose.
+      img = scene.sampling.method == SamplingMethod::Random ? side_by_side(img, b) : side_by_side(b, img);
+    }
+    write_png(o.preview, img);
+  }
+}
+
+void register_sample(CLI::App& app) {
+  auto* sub =
+      app.add_subcommand("sample", "Sample the scene's surface points and tilts and write them as PLY");
+  static SampleOptions o;
+  sub->add_option("SCENE", o.scene, "Scene file (default: the bundled bunny scene)");
+  sub->add_option("-o,--output", o.output, "Output PLY point cloud (x y z nx ny nz tx ty tz)")->required();
+  sub->add_option("--set", o.sets, "Override a scene key: key.path=value (repeatable)");
+  sub->add_flag("--ascii", o.ascii, "Write ASCII PLY instead of binary little-endian");
+  sub->add_flag("--stats", o.stats, "Print nearest-neighbour spacing statistics");
+  sub->add_option("--preview", o.preview,
+                  "Also write a PNG of the points on the mesh (orthographic, the scene "
+                  "camera's azimuth and elevation)");
+  sub->add_flag(
+      "--compare", o.compare,
+      "Also sample with the other method: --stats prints both, --preview shows random | blue noise");
+  sub->add_option("--preview-size", o.size, "Preview width and height in pixels")
+      ->check(CLI::Range(16, 8192));
+  sub->add_option("--preview-zoom", o.zoom, "Preview magnification about the mesh's centre")
+      ->check(CLI::Range(0.01, 1000.0));
+  sub->add_option("--preview-tilts", o.tilt_length,
+                  "Draw tilts as segments this long (fraction of the model's length; 0 = none)")
+      ->check(CLI::Range(0.0, 1.0));
+  add_common_options(*sub);
+  sub->callback([] { run_sample(o); });
+}
+Registration reg(20, register_sample);
+
+}  // namespace
+
+}  // namespace pelt::cli

@@ -1,0 +1,62 @@
+// Surface sampling on the full Stanford bunny (69,451 faces): the random sampler (issue target:
+// 10^6 points in under a second), blue noise by sample elimination, and tilt computation.
+#include <pelt/geometry/mesh.h>
+#include <pelt/sampling/surface_points.h>
+#include <pelt/sampling/tilt.h>
+
+#include <benchmark/benchmark.h>
+
+namespace {
+
+const pelt::Mesh& bunny() {
+  static const pelt::Mesh m = pelt::load_mesh(PELT_DATA_DIR "/meshes/bunny_full.obj");
+  return m;
+}
+
+void BM_SampleRandom(benchmark::State& state) {
+  pelt::SamplingDesc d;
+  d.method = pelt::SamplingMethod::Random;
+  d.count = state.range(0);
+  for (auto _ : state) {
+    pelt::SurfacePoints p = pelt::sample_surface(bunny(), d);
+    benchmark::DoNotOptimize(p.position.data());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_SampleRandom)->Arg(10230)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_SampleBlueNoise(benchmark::State& state) {
+  pelt::SamplingDesc d;
+  d.method = pelt::SamplingMethod::BlueNoise;
+  d.count = state.range(0);
+  for (auto _ : state) {
+    pelt::SurfacePoints p = pelt::sample_surface(bunny(), d);
+    benchmark::DoNotOptimize(p.position.data());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_SampleBlueNoise)
+    ->Arg(10230)
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_ComputeTilts(benchmark::State& state) {
+  pelt::SamplingDesc d;
+  d.method = pelt::SamplingMethod::Random;
+  d.count = state.range(0);
+  pelt::SurfacePoints p = pelt::sample_surface(bunny(), d);
+  pelt::TiltDesc t;
+  t.mode = pelt::TiltMode::Toward;
+  t.point = pelt::Vec3(0.0f, 0.1f, 0.0f);
+  t.jitter_deg = 8;
+  for (auto _ : state) {
+    pelt::compute_tilts(bunny(), t, p);
+    benchmark::DoNotOptimize(p.tilt.data());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_ComputeTilts)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace

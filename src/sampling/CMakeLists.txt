@@ -1,0 +1,1 @@
+pelt_module(sampling pelt_geometry)

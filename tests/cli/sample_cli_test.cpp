@@ -1,0 +1,111 @@
+// End-to-end tests of `pelt sample`.
+#include <pelt/io/image_io.h>
+
+#include <gtest/gtest.h>
+
+#include "testing.h"
+
+#include <cmath>
+#include <cstring>
+
+namespace pelt {
+namespace {
+
+using testing::run_pelt;
+
+std::string quoted(const std::filesystem::path& p) {
+  return "'" + p.string() + "'";
+}
+
+// A scene on the small bunny; `extra` adds keys inside the top-level object.
+std::filesystem::path write_scene(const testing::TempDir& tmp, const std::string& extra = "") {
+  const auto path = tmp / "scene.json";
+  testing::write_text(path, "{\"mesh\": \"" + (testing::data_dir() / "meshes/bunny.obj").string() +
+                                "\", \"sampling\": {\"count\": 500}, \"tilt\": {\"mode\": \"toward\", "
+                                "\"elevation_deg\": 30, \"jitter_deg\": 5}" +
+                                extra + "}");
+  return path;
+}
+
+TEST(CliSample, WritesBinaryPlyAndPrintsASummary) {
+  testing::TempDir tmp;
+  const auto scene = write_scene(tmp);
+  const auto r = run_pelt("sample " + quoted(scene) + " -o " + quoted(tmp / "p.ply") + " -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("sampled 500 points (blue_noise, seed 1) on bunny.obj (6598 triangles)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("tilt toward, elevation 30 deg, jitter 5 deg"), std::string::npos) << r.out;
+  const std::string ply = testing::read_text(tmp / "p.ply");
+  const size_t end = ply.find("end_header\n");
+  ASSERT_NE(end, std::string::npos);
+  EXPECT_EQ(ply.rfind("ply\nformat binary_little_endian 1.0\n", 0), 0u);
+  EXPECT_NE(ply.find("element vertex 500\n"), std::string::npos);
+  EXPECT_EQ(ply.size(), end + 11 + 500 * 36);
+  // Every tilt is unit length and above the surface's side of its normal.
+  for (size_t i = 0; i < 500; ++i) {
+    float rec[9];
+    std::memcpy(rec, ply.data() + end + 11 + i * 36, 36);
+    const float len = std::sqrt(rec[6] * rec[6] + rec[7] * rec[7] + rec[8] * rec[8]);
+    EXPECT_NEAR(len, 1.0f, 1e-5f);
+    EXPECT_GT(rec[3] * rec[6] + rec[4] * rec[7] + rec[5] * rec[8], 0.0f);
+  }
+}
+
+TEST(CliSample, SetOverridesAsciiAndThreadsGiveTheSameFile) {
+  testing::TempDir tmp;
+  const auto scene = write_scene(tmp);
+  auto r = run_pelt("sample " + quoted(scene) + " -o " + quoted(tmp / "a.ply") +
+                    " --set sampling.count=321 --set sampling.method=random --ascii --threads 1 -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("sampled 321 points (random"), std::string::npos) << r.out;
+  EXPECT_EQ(testing::read_text(tmp / "a.ply").rfind("ply\nformat ascii 1.0\n", 0), 0u);
+  r = run_pelt("sample " + quoted(scene) + " -o " + quoted(tmp / "b.ply") +
+               " --set sampling.count=321 --set sampling.method=random --ascii --threads 2 -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(testing::read_text(tmp / "a.ply"), testing::read_text(tmp / "b.ply"));
+}
+
+TEST(CliSample, StatsAndComparePreview) {
+  testing::TempDir tmp;
+  const auto scene = write_scene(tmp);
+  const auto r =
+      run_pelt("sample " + quoted(scene) + " -o " + quoted(tmp / "p.ply") + " --stats --compare --preview " +
+               quoted(tmp / "v.png") + " --preview-size 64 --preview-tilts 0.05 -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("blue_noise nearest-neighbour distance: min"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("random nearest-neighbour distance: min"), std::string::npos) << r.out;
+  const Image img = read_image(tmp / "v.png");
+  EXPECT_EQ(img.width(), 64 + 8 + 64);
+  EXPECT_EQ(img.height(), 64);
+  // Something was drawn: not all white.
+  float darkest = 1;
+  for (float v : img.data()) darkest = std::min(darkest, v);
+  EXPECT_LT(darkest, 0.5f);
+}
+
+TEST(CliSample, BadInputIsExitTwo) {
+  testing::TempDir tmp;
+  const auto scene = write_scene(tmp);
+  // vertex mode on a mesh without per-vertex tilts names the mesh
+  auto r = run_pelt("sample " + quoted(scene) + " -o " + quoted(tmp / "p.ply") + " --set tilt.mode=vertex");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("bunny.obj: tilt.mode is \"vertex\" but the mesh has no per-vertex tilt"),
+            std::string::npos)
+      << r.err;
+  // a bad scene value names the key
+  r = run_pelt("sample " + quoted(scene) + " -o " + quoted(tmp / "p.ply") + " --set sampling.count=-3");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("sampling.count"), std::string::npos) << r.err;
+  // never over an input
+  r = run_pelt("sample " + quoted(scene) + " -o " + quoted(scene));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("refusing to write an output over an input file"), std::string::npos) << r.err;
+  // missing -o
+  r = run_pelt("sample " + quoted(scene));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_FALSE(std::filesystem::exists(tmp / "p.ply"));
+}
+
+}  // namespace
+}  // namespace pelt
