@@ -57,6 +57,7 @@ void read_micropolygons(JsonReader r, MicropolygonDesc& d) {
   d.blend_deg = float(r.number("blend_deg", d.blend_deg, 0.0, 30.0));
   d.cull_backfacing = r.boolean("cull_backfacing", d.cull_backfacing);
   d.depth_prepass = r.boolean("depth_prepass", d.depth_prepass);
+  d.prepass_inset = float(r.number("prepass_inset", d.prepass_inset, 0.0, 4.0));
   r.finish();
 }
 

@@ -9,7 +9,7 @@
 
 namespace pelt {
 
-Image crop_image(const Image& image, const PixelRect& rect) {
+Image crop_image(const Image& image, const CropRect& rect) {
   PELT_CHECK(rect.w > 0 && rect.h > 0) << rect.w << "x" << rect.h;
   const int c = image.channels();
   check_allocation(checked_mul(checked_mul(size_t(rect.w), size_t(rect.h)), size_t(c) * sizeof(float)),

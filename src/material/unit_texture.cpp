@@ -1,12 +1,40 @@
 #include <pelt/material/unit_texture.h>
 
+#include <algorithm>
+
 #include <pelt/core/error.h>
 #include <pelt/core/memory.h>
 #include <pelt/material/image_ops.h>
 
 namespace pelt {
 
-UnitTexture::UnitTexture(const std::vector<const Image*>& images) {
+namespace {
+
+// Fraction of texels whose alpha, scaled by `s`, reaches `threshold`.
+double coverage(const Image& img, float s, float threshold) {
+  size_t n = 0;
+  const auto& d = img.data();
+  for (size_t i = 1; i < d.size(); i += 2) n += d[i] * s >= threshold;
+  return double(n) / double(img.pixel_count());
+}
+
+// The smallest alpha scale s >= 1 that brings `img`'s coverage at `threshold` up to `target`
+// (bisection; coverage grows with s in steps). Levels that already cover enough keep s = 1:
+// scaling down could only make strands vanish, which is the failure this exists to prevent.
+float coverage_scale(const Image& img, double target, float threshold) {
+  if (coverage(img, 1.0f, threshold) >= target) return 1.0f;
+  float lo = 1.0f, hi = 16.0f;
+  for (int it = 0; it < 24; ++it) {
+    const float mid = 0.5f * (lo + hi);
+    if (coverage(img, mid, threshold) < target) lo = mid;
+    else hi = mid;
+  }
+  return hi;
+}
+
+}  // namespace
+
+UnitTexture::UnitTexture(const std::vector<const Image*>& images, bool preserve_coverage) {
   size_t total = 0;
   for (const Image* img : images) {
     PELT_CHECK(img && img->channels() == 2 && !img->empty()) << "unit images are gray + alpha";
@@ -23,15 +51,19 @@ UnitTexture::UnitTexture(const std::vector<const Image*>& images) {
     first_level_.push_back(int(levels_.size()));
     // Level 0 straight from the image, flipped so rows run bottom-up, gray premultiplied.
     Image cur = *img;
+    const double coverage0 = coverage(cur, 1.0f, kCoverageThreshold);
     int n = 0;
     for (;;) {
       Level L{cur.width(), cur.height(), texels_.size()};
       levels_.push_back(L);
+      // Coarser levels: alpha scaled so the alpha test passes on the same fraction of the image
+      // as at level 0 (the next level is still averaged from the unscaled one).
+      const float s = preserve_coverage && n > 0 ? coverage_scale(cur, coverage0, kCoverageThreshold) : 1.0f;
       ++n;
       for (int j = 0; j < cur.height(); ++j) {
         const float* row = cur.pixel(0, cur.height() - 1 - j);
         for (int i = 0; i < cur.width(); ++i) {
-          const float a = row[2 * i + 1];
+          const float a = std::min(1.0f, row[2 * i + 1] * s);
           texels_.push_back(row[2 * i] * a);
           texels_.push_back(a);
         }

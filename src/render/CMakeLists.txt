@@ -1,1 +1,1 @@
-pelt_module(render pelt_raster)
+pelt_module(render pelt_raster pelt_sampling pelt_material pelt_btf)

@@ -49,7 +49,7 @@ TEST(UnitTexture, LevelSizesHalveDownToOne) {
 TEST(UnitTexture, MipsKeepTheAlphaWeightedMean) {
   // Odd sizes on purpose: the area average keeps the mean exactly even when halving rounds down.
   const Image a = random_gray_alpha(37, 23, 1), b = random_gray_alpha(64, 16, 2);
-  const UnitTexture t({&a, &b});
+  const UnitTexture t({&a, &b}, /*preserve_coverage=*/false);
   for (int v = 0; v < 2; ++v) {
     double p0, a0;
     level_means(t, v, 0, p0, a0);
@@ -146,6 +146,34 @@ TEST(ImageOps, CropPadsWithTransparency) {
   EXPECT_EQ(c.at(1, 0, 1), 1.0f);
   EXPECT_EQ(c.at(2, 0, 1), 1.0f);
   EXPECT_EQ(c.at(1, 1, 1), 0.0f);  // below it
+}
+
+}  // namespace pelt
+
+namespace pelt {
+
+TEST(UnitTexture, CoarseLevelsKeepTheAlphaTestCoverage) {
+  // Thin opaque vertical lines one texel wide every 4 texels: coverage 1/4 at level 0. Plain
+  // averaging makes level 2 a uniform alpha of 0.25, which the 0.5 test would discard entirely.
+  Image img(64, 64, 2, 0.0f);
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; x += 4) img.at(x, y, 0) = 1.0f, img.at(x, y, 1) = 1.0f;
+  const UnitTexture plain({&img}, false), kept({&img}, true);
+  auto cov = [](const UnitTexture& t, int k) {
+    const auto& L = t.level(0, k);
+    int n = 0;
+    for (int j = 0; j < L.height; ++j)
+      for (int i = 0; i < L.width; ++i)
+        n += t.sample_level(0, k, (i + 0.5f) / L.width, (j + 0.5f) / L.height).alpha >= 0.5f;
+    return double(n) / (L.width * L.height);
+  };
+  EXPECT_DOUBLE_EQ(cov(plain, 0), 0.25);
+  EXPECT_DOUBLE_EQ(cov(plain, 2), 0.0);
+  EXPECT_DOUBLE_EQ(cov(kept, 0), 0.25);
+  EXPECT_GE(cov(kept, 1), 0.25);
+  // Level 2 is uniform (one line per texel): all or nothing; the scale picks all (nearest 0.25
+  // from above is 1), so the fur keeps its presence rather than vanishing.
+  EXPECT_GT(cov(kept, 2), 0.2);
 }
 
 }  // namespace pelt

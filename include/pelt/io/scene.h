@@ -44,6 +44,9 @@ struct MicropolygonDesc {
   float blend_deg = 5.0f;     // the two rules are blended over this band above switch_deg
   bool cull_backfacing = true;
   bool depth_prepass = true;  // draw the mesh into the depth buffer first
+  // The prepass draws the mesh pushed inward by this fraction of L, so a quad centred on its
+  // point keeps its lower half (the fur's roots) instead of losing it inside the body.
+  float prepass_inset = 0.5f;
 };
 
 enum class UnitSelect { Nearest, Blend };

@@ -8,14 +8,14 @@
 namespace pelt {
 
 // An integer pixel rectangle: columns [x, x + w), rows [y, y + h) (row 0 at the top).
-struct PixelRect {
+struct CropRect {
   int x = 0, y = 0, w = 0, h = 0;
-  bool operator==(const PixelRect&) const = default;
+  bool operator==(const CropRect&) const = default;
 };
 
 // The `rect` part of `image`; pixels outside the image are 0 in every channel (transparent for
 // images with alpha, black otherwise). Throws MemoryLimitError for an absurd rectangle.
-Image crop_image(const Image& image, const PixelRect& rect);
+Image crop_image(const Image& image, const CropRect& rect);
 
 // `image` resized to `width` x `height`, each axis separately: an exact area average when the
 // axis shrinks (every source pixel contributes by the length of its overlap, so the mean is

@@ -48,7 +48,7 @@ struct UnitView {
   // Provenance, kept in unit.json when known: the source picture and the rectangle of it the
   // image was cut from (from-photos), for checking and for `pelt unit info`.
   std::string source;
-  PixelRect crop;
+  CropRect crop;
 };
 
 // Invariants after finalize(): at least one view; every image non-empty with 2 channels; angles

@@ -38,7 +38,12 @@ class UnitTexture {
 
   UnitTexture() = default;
   // Builds one pyramid per image; each image must have 2 channels (straight gray, alpha).
-  explicit UnitTexture(const std::vector<const Image*>& images);
+  // With `preserve_coverage`, each coarser level's alpha is scaled up (never down) until the fraction of its
+  // texels with alpha >= kCoverageThreshold reaches level 0's (after Castaño 2010, "Computing alpha
+  // mipmaps"): plain averaging turns thin strands into faint alpha that the alpha test (§4.4)
+  // then discards, so distant fur would thin out and vanish.
+  explicit UnitTexture(const std::vector<const Image*>& images, bool preserve_coverage = true);
+  static constexpr float kCoverageThreshold = 0.5f;
 
   int view_count() const { return int(first_level_.size()); }
   int level_count(int view) const { return count_[size_t(view)]; }

@@ -1,0 +1,95 @@
+// pelt bench [SCENE] [--frames N] [--width W --height H] [--threads N] [--json]: frames of a
+// camera orbit, timed per stage, loading excluded.
+#include <pelt/core/parallel.h>
+#include <pelt/io/scene.h>
+#include <pelt/render/renderer.h>
+
+#include "commands.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace pelt::cli {
+namespace {
+
+struct BenchOptions {
+  std::string scene;
+  std::vector<std::string> sets;
+  int frames = 30;
+  int width = 1024, height = 1024;
+  bool json = false;
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+void run(const BenchOptions& o) {
+  apply_common_options();
+  const fs::path scene_path = o.scene.empty() ? default_scene_path() : fs::path(o.scene);
+  const SceneDesc desc = parse_scene(scene_path, o.sets);
+  Renderer renderer(desc);
+  std::vector<double> total, build, surface, pattern, composite;
+  size_t mps = 0;
+  const float az0 = desc.camera.azimuth_deg;
+  for (int i = -1; i < o.frames; ++i) {  // frame -1 warms caches and buffers, not counted
+    const float az = az0 + 360.0f * float(std::max(i, 0)) / float(std::max(o.frames, 1));
+    const Camera cam = renderer.orbit(az, o.width, o.height);
+    const Frame f = renderer.render(cam);
+    if (i < 0) continue;
+    total.push_back(f.timings.total_ms), build.push_back(f.timings.build_ms),
+        surface.push_back(f.timings.surface_ms);
+    pattern.push_back(f.timings.pattern_ms), composite.push_back(f.timings.composite_ms);
+    mps = std::max(mps, f.micropolygons);
+  }
+  const double ms = median(total), fps = ms > 0 ? 1000.0 / ms : 0;
+  const size_t K = desc.pattern.thresholds.size();
+  if (o.json) {
+    std::printf(
+        "{\"scene\": \"%s\", \"backend\": \"cpu\", \"frames\": %d, \"width\": %d, \"height\": %d, "
+        "\"threads\": %d, "
+        "\"points\": %zu, \"micropolygons\": %zu, \"thresholds\": %zu, \"composite\": \"%s\", "
+        "\"ms_per_frame\": %.3f, \"fps\": %.2f, \"stages\": {\"build\": %.3f, \"surface\": %.3f, "
+        "\"pattern\": %.3f, \"composite\": %.3f}}\n",
+        scene_path.string().c_str(), o.frames, o.width, o.height, thread_count(), renderer.points().size(),
+        mps, K, desc.composite == CompositeMode::PerPixel ? "per_pixel" : "per_image", ms, fps, median(build),
+        median(surface), median(pattern), median(composite));
+    return;
+  }
+  std::printf("pelt bench: %s\n", scene_path.string().c_str());
+  std::printf(
+      "  %dx%d, %d frames of an orbit, %d threads, %zu points, up to %zu micropolygons, %zu thresholds, %s\n",
+      o.width, o.height, o.frames, thread_count(), renderer.points().size(), mps, K,
+      desc.composite == CompositeMode::PerPixel ? "per pixel" : "per image");
+  std::printf("  %-22s %10s\n", "stage", "median ms");
+  std::printf("  %-22s %10.2f\n", "micropolygon build", median(build));
+  std::printf("  %-22s %10.2f\n", "BTF (surface) pass", median(surface));
+  std::printf("  %-22s %10.2f\n", "pattern pass", median(pattern));
+  std::printf("  %-22s %10.2f\n", "composite", median(composite));
+  std::printf("  %-22s %10.2f   (%.1f fps)\n", "total", ms, fps);
+}
+
+void register_bench(CLI::App& app) {
+  static BenchOptions o;
+  auto* sub = app.add_subcommand("bench", "Time frames of a camera orbit per stage (loading excluded)");
+  sub->add_option("SCENE", o.scene, "Scene file (JSON); default: examples/bunny_fur.json");
+  sub->add_option("--frames", o.frames, "Frames to time (default 30)")->check(CLI::Range(1, 100000));
+  sub->add_option("--width", o.width, "Image width (default 1024)")->check(CLI::Range(1, 16384));
+  sub->add_option("--height", o.height, "Image height (default 1024)")->check(CLI::Range(1, 16384));
+  sub->add_option("--set", o.sets, "Override a scene key: key.path=value (repeatable)");
+  sub->add_flag("--json", o.json, "Print one JSON object");
+  add_common_options(*sub);
+  sub->callback([] { run(o); });
+}
+
+Registration reg(70, register_bench);
+
+}  // namespace
+}  // namespace pelt::cli

@@ -1,0 +1,27 @@
+#pragma once
+// The low-pass BTF as a surface shader (§3, §4.5): at each point, the view and every light are
+// expressed in the local frame z = n, x = the tilt direction projected onto the tangent plane,
+// y = z × x (NOTES.md), and the BTF is looked up by (uv, view, light). The BTF's values are the
+// radiance the material sends toward the view under a unit light from that direction (measured
+// sets include the cosine and self-shadowing), so the result is their sum weighted by each
+// light's radiance, scaled by `exposure`.
+
+#include <pelt/btf/btf.h>
+#include <pelt/render/lights.h>
+#include <pelt/render/surface_pass.h>
+
+namespace pelt {
+
+class BtfShader final : public SurfaceShader {
+ public:
+  BtfShader(const LowPassBtf& btf, std::vector<Light> lights, float uv_scale, float exposure)
+      : btf_(btf), lights_(std::move(lights)), uv_scale_(uv_scale), exposure_(exposure) {}
+  Vec3 shade(const ShadePoint& sp, const Vec3& v) const override;
+
+ private:
+  const LowPassBtf& btf_;
+  std::vector<Light> lights_;
+  float uv_scale_, exposure_;
+};
+
+}  // namespace pelt

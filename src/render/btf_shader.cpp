@@ -1,0 +1,22 @@
+#include <pelt/render/btf_shader.h>
+
+namespace pelt {
+
+Vec3 BtfShader::shade(const ShadePoint& sp, const Vec3& v) const {
+  const Vec3 z = sp.n, x = sp.x_axis, y = glm::cross(z, x);
+  const Vec3 vl(glm::dot(v, x), glm::dot(v, y), glm::dot(v, z));
+  const DirWeights vw = btf_.view_weights(vl);
+  const TexelWeights tw = btf_.texel_weights(sp.uv * uv_scale_);
+  Vec3 sum(0);
+  for (const Light& light : lights_) {
+    Vec3 l, radiance;
+    light.at(sp.p, l, radiance);
+    const Vec3 ll(glm::dot(l, x), glm::dot(l, y), glm::dot(l, z));
+    const DirWeights lw = btf_.light_weights(ll);
+    if (lw.count == 0) continue;
+    sum += radiance * btf_.eval(tw, vw, lw);
+  }
+  return sum * exposure_;
+}
+
+}  // namespace pelt

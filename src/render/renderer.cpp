@@ -1,0 +1,266 @@
+#include <pelt/render/renderer.h>
+
+#include <pelt/btf/pbtf.h>
+#include <pelt/core/error.h>
+#include <pelt/core/parallel.h>
+#include <pelt/material/unit_storage.h>
+#include <pelt/material/view_select.h>
+#include <pelt/render/btf_shader.h>
+#include <pelt/render/composite.h>
+#include <pelt/render/pattern_raster.h>
+#include <pelt/render/shaders.h>
+#include <pelt/sampling/tilt.h>
+
+#include <chrono>
+
+namespace pelt {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// The material unit's view selection behind the micropolygon builder's interface.
+class UnitSelector final : public ViewSelector {
+ public:
+  UnitSelector(const MaterialUnit& unit, UnitSelect mode) : unit_(unit), mode_(mode) {}
+  ImageChoice select(const Vec3& n, const Vec3& t, const Vec3& v) const override {
+    const ViewAngles a = view_angles(make_tilt_frame(t, n), v);
+    const ViewChoice c = choose_views(unit_, mode_, a.theta, a.phi);
+    ImageChoice out;
+    out.count = uint8_t(std::max(1, c.count));
+    for (int i = 0; i < c.count; ++i) {
+      out.image[i] = uint16_t(c.views[size_t(i)].index);
+      out.weight[i] = c.views[size_t(i)].weight;
+    }
+    return out;
+  }
+
+ private:
+  const MaterialUnit& unit_;
+  UnitSelect mode_;
+};
+
+// No unit: the builder is not run, but it needs a selector.
+class NoSelector final : public ViewSelector {
+ public:
+  ImageChoice select(const Vec3&, const Vec3&, const Vec3&) const override { return {}; }
+};
+
+// Texture fetch for the pattern pass: trilinear from the unit's mip pyramids; blended views are
+// combined premultiplied (gray · alpha), so a view where the strand is absent adds no gray.
+struct UnitSampler {
+  const UnitTexture* tex;
+  void fetch(const Micropolygon& m, float u, float v, float& g, float& a) const {
+    if (m.images.count == 1) {
+      const GrayAlpha s = tex->sample(m.images.image[0], u, v, m.lod);
+      g = s.gray, a = s.alpha;
+      return;
+    }
+    float ga = 0, aa = 0;
+    for (int i = 0; i < m.images.count; ++i) {
+      const GrayAlpha s = tex->sample(m.images.image[i], u, v, m.lod);
+      ga += m.images.weight[i] * s.gray * s.alpha;
+      aa += m.images.weight[i] * s.alpha;
+    }
+    a = aa, g = aa > 1e-6f ? ga / aa : 0.0f;
+  }
+};
+
+// Alpha-weighted mean gray of a unit's images: the colour of the fur "between strands".
+float mean_unit_gray(const MaterialUnit& unit) {
+  double ga = 0, a = 0;
+  for (const UnitView& view : unit.views) {
+    const auto& d = view.image.data();
+    for (size_t i = 0; i + 1 < d.size(); i += 2) ga += double(d[i]) * d[i + 1], a += d[i + 1];
+  }
+  return a > 0 ? float(ga / a) : 0.5f;
+}
+
+}  // namespace
+
+Renderer::~Renderer() = default;
+
+Renderer::Renderer(SceneDesc desc) : desc_(std::move(desc)) {
+  mesh_ = load_mesh(desc_.mesh.path);
+  bounds_ = mesh_.bounds();
+  check_tilt_desc(mesh_, desc_.tilt, desc_.mesh.path.string());
+  if (!desc_.unit.path.empty()) unit_ = load_unit(desc_.unit.path);
+  if (!desc_.btf.path.empty()) btf_ = read_pbtf(desc_.btf.path);
+  lights_ = make_lights(desc_.lights);
+  if (btf_)
+    shader_ = std::make_unique<BtfShader>(*btf_, lights_, desc_.btf.uv_scale, desc_.exposure);
+  else if (unit_)
+    shader_ = std::make_unique<WhiteShader>();
+  else
+    shader_ = std::make_unique<LambertShader>(lights_);
+  if (unit_)
+    selector_ = std::make_unique<UnitSelector>(*unit_, desc_.unit.select);
+  else
+    selector_ = std::make_unique<NoSelector>();
+
+  const MicropolygonDesc& md = desc_.micropolygons;
+  params_.height = md.size * bounds_.length();
+  float aspect = md.aspect;
+  if (unit_ && aspect <= 0) aspect = unit_->views.front().aspect;
+  if (aspect <= 0) aspect = 0.5f;
+  params_.width = aspect * params_.height;
+  params_.switch_rad = radians(md.switch_deg);
+  params_.blend_rad = radians(md.blend_deg);
+  params_.anchor = md.anchor;
+  params_.cull_backfacing = md.cull_backfacing;
+  if (unit_) {
+    params_.root_v = unit_->views.front().root.y;
+    params_.image_width = unit_->views.front().image.width();
+    params_.image_height = unit_->views.front().image.height();
+  }
+  pattern_.thresholds = desc_.pattern.thresholds;
+  pattern_.single_traversal = desc_.pattern.single_traversal;
+  pattern_.base_gray = desc_.pattern.body_gray;
+  if (unit_ && std::isnan(pattern_.base_gray)) pattern_.base_gray = 0.5f * mean_unit_gray(*unit_);
+
+  if (unit_) resample(desc_.sampling, desc_.tilt);
+  build_geometry();
+}
+
+void Renderer::resample(const SamplingDesc& sampling, const TiltDesc& tilt) {
+  check_tilt_desc(mesh_, tilt, desc_.mesh.path.string());
+  desc_.sampling = sampling;
+  desc_.tilt = tilt;
+  points_ = sample_surface(mesh_, sampling);
+  compute_tilts(mesh_, tilt, points_);
+  build_point_shading();
+}
+
+void Renderer::set_lights(const std::vector<LightDesc>& lights) {
+  desc_.lights = lights;
+  lights_ = make_lights(lights);
+  if (btf_)
+    shader_ = std::make_unique<BtfShader>(*btf_, lights_, desc_.btf.uv_scale, desc_.exposure);
+  else if (!unit_)
+    shader_ = std::make_unique<LambertShader>(lights_);
+}
+
+void Renderer::build_geometry() {
+  // Per-vertex BTF frame axis: the tilt field at each vertex projected onto the tangent plane.
+  SurfacePoints verts;
+  verts.resize(mesh_.positions.size());
+  std::vector<uint8_t> seen(mesh_.positions.size(), 0);
+  for (size_t f = 0; f < mesh_.triangles.size(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t vi = mesh_.triangles[f][k];
+      if (seen[vi]) continue;
+      seen[vi] = 1;
+      verts.triangle[vi] = uint32_t(f);
+      verts.bary[vi] = Vec3(k == 0, k == 1, k == 2);
+    }
+  }
+  for (size_t i = 0; i < verts.size(); ++i) {
+    verts.position[i] = mesh_.positions[i];
+    verts.normal[i] = mesh_.normals[i];
+    verts.face_normal[i] = mesh_.normals[i];
+  }
+  const TiltField field(mesh_, desc_.tilt);
+  body_geom_.positions = mesh_.positions;
+  body_geom_.normals = mesh_.normals;
+  body_geom_.uvs = mesh_.uvs;
+  body_geom_.triangles = mesh_.triangles;
+  body_geom_.x_axes.resize(verts.size());
+  for (size_t i = 0; i < verts.size(); ++i) {
+    const Vec3 n = mesh_.normals[i];
+    const Vec3 t = tilt_from_field(field.at(verts, i), n, 0.0f);
+    Vec3 x = t - glm::dot(t, n) * n;
+    if (glm::dot(x, x) < 1e-10f) {
+      Vec3 b;
+      orthonormal_basis(n, x, b);
+    }
+    body_geom_.x_axes[i] = glm::normalize(x);
+  }
+  const float offset = desc_.btf.offset * bounds_.length();
+  const float inset = desc_.micropolygons.prepass_inset * params_.height;
+  separate_prepass_ = offset != 0 || inset != 0;
+  surface_geom_ = body_geom_;
+  for (size_t i = 0; i < mesh_.positions.size(); ++i) {
+    surface_geom_.positions[i] += offset * mesh_.normals[i];
+    body_geom_.positions[i] -= inset * mesh_.normals[i];
+  }
+}
+
+void Renderer::build_point_shading() {
+  point_shade_.resize(points_.size());
+  parallel_for(points_.size(), 4096, [&](size_t b, size_t e) {
+    for (size_t i = b; i < e; ++i) {
+      ShadePoint& sp = point_shade_[i];
+      sp.p = points_.position[i];
+      sp.n = points_.normal[i];
+      const Vec3 t = points_.tilt[i];
+      Vec3 x = t - glm::dot(t, sp.n) * sp.n;
+      if (glm::dot(x, x) < 1e-10f) {
+        Vec3 bb;
+        orthonormal_basis(sp.n, x, bb);
+      }
+      sp.x_axis = glm::normalize(x);
+      sp.uv = points_.has_uv ? points_.uv[i] : Vec2(0);
+    }
+  });
+}
+
+Camera Renderer::camera(int width, int height) const {
+  return make_camera(desc_.camera, bounds_, width, height, desc_.micropolygons.size);
+}
+
+Camera Renderer::orbit(float azimuth_deg, int width, int height) const {
+  return orbit_camera(desc_.camera, bounds_, width, height, azimuth_deg, desc_.micropolygons.size);
+}
+
+Frame Renderer::render(const Camera& cam) {
+  Frame f;
+  const auto t_start = Clock::now();
+  SurfaceLayer layer;
+  surface_pass(cam, surface_geom_, *shader_, mesh_scratch_, layer);
+  const DepthImage* prepass = nullptr;
+  if (unit_ && desc_.micropolygons.depth_prepass) {
+    if (separate_prepass_) {
+      depth_pass(cam, body_geom_, mesh_scratch_, prepass_);
+      prepass = &prepass_;
+    } else {
+      prepass = &layer.depth;
+    }
+  }
+  f.timings.surface_ms = ms_since(t_start);
+  if (unit_) {
+    auto t0 = Clock::now();
+    build_micropolygons(points_.position.data(), points_.normal.data(), points_.tilt.data(), points_.size(),
+                        cam, params_, *selector_, mps_);
+    f.micropolygons = mps_.size();
+    f.timings.build_ms = ms_since(t0);
+    std::vector<Vec3> tints;
+    t0 = Clock::now();
+    const bool per_image = desc_.composite == CompositeMode::PerImage;
+    if (per_image) {
+      // The point is "visible in the surface layer" when the layer's depth there is within a
+      // fraction of the micropolygon height (plus the offset, if any) of the point's own.
+      const float tol = 0.25f * params_.height + desc_.btf.offset * bounds_.length();
+      tints = per_image_tints(cam, mps_, layer, *shader_, point_shade_, tol, &f.tints_computed_at_point);
+    }
+    f.timings.composite_ms = ms_since(t0);
+    t0 = Clock::now();
+    pattern_pass(cam, mps_, UnitSampler{&unit_->texture}, per_image ? tints.data() : nullptr, prepass,
+                 pattern_, pattern_scratch_, f.pattern);
+    f.timings.pattern_ms = ms_since(t0);
+    t0 = Clock::now();
+    f.final = per_image ? composite_over(f.pattern, desc_.image.background)
+                        : composite_per_pixel(layer.color, f.pattern, desc_.image.background);
+    f.timings.composite_ms += ms_since(t0);
+  } else {
+    const auto t0 = Clock::now();
+    f.final = composite_surface(layer.color, desc_.image.background);
+    f.timings.composite_ms = ms_since(t0);
+  }
+  f.surface = std::move(layer.color);
+  f.timings.total_ms = ms_since(t_start);
+  return f;
+}
+
+}  // namespace pelt
