@@ -18,42 +18,36 @@ void over(float* o, const Vec3& c, float cov, const Vec4& bg) {
   o[0] = rgb.x, o[1] = rgb.y, o[2] = rgb.z, o[3] = a;
 }
 
-// Fills pixels with alpha 0 from the nearest pixel with alpha 1 within `radius` (chessboard
-// distance), by repeated one-pixel dilation. Only pixels where `need` is set are filled.
+// For pixels the pattern covers where the surface was not drawn: the mean colour of the drawn
+// surface pixels at the smallest chessboard distance (up to `radius`), searched ring by ring.
+// Only those pixels are visited (a thin band around the silhouette), so the cost is small.
 Image fill_surface(const Image& surface, const Image& pattern, int radius) {
-  Image s = surface;
-  const int W = s.width(), H = s.height();
-  std::vector<uint8_t> known(size_t(W) * H), next;
-  bool any_needed = false;
+  const int W = surface.width(), H = surface.height(), pc = pattern.channels();
+  std::vector<std::pair<int, int>> need;
   for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x) {
-      known[size_t(y) * W + x] = s.at(x, y, 3) > 0;
-      any_needed |= !known[size_t(y) * W + x] && pattern.at(x, y, pattern.channels() - 1) > 0;
-    }
-  if (!any_needed) return s;
-  for (int it = 0; it < radius; ++it) {
-    next = known;
-    Image src = s;
-    for (int y = 0; y < H; ++y)
-      for (int x = 0; x < W; ++x) {
-        if (known[size_t(y) * W + x]) continue;
-        Vec3 sum(0);
-        int n = 0;
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int xx = x + dx, yy = y + dy;
-            if (xx < 0 || yy < 0 || xx >= W || yy >= H || !known[size_t(yy) * W + xx]) continue;
-            const float* p = src.pixel(xx, yy);
-            sum += Vec3(p[0], p[1], p[2]);
-            ++n;
-          }
-        if (n) {
-          float* o = s.pixel(x, y);
-          o[0] = sum.x / n, o[1] = sum.y / n, o[2] = sum.z / n, o[3] = 0;  // alpha stays 0: filled
-          next[size_t(y) * W + x] = 1;
-        }
+    for (int x = 0; x < W; ++x)
+      if (surface.at(x, y, 3) <= 0 && pattern.at(x, y, pc - 1) > 0) need.emplace_back(x, y);
+  if (need.empty()) return surface;
+  Image s = surface;
+  for (const auto& [x, y] : need) {
+    for (int d = 1; d <= radius; ++d) {
+      Vec3 sum(0);
+      int n = 0;
+      auto take = [&](int xx, int yy) {
+        if (xx < 0 || yy < 0 || xx >= W || yy >= H) return;
+        const float* p = surface.pixel(xx, yy);
+        if (p[3] <= 0) return;
+        sum += Vec3(p[0], p[1], p[2]);
+        ++n;
+      };
+      for (int k = -d; k <= d; ++k) take(x + k, y - d), take(x + k, y + d);
+      for (int k = -d + 1; k <= d - 1; ++k) take(x - d, y + k), take(x + d, y + k);
+      if (n) {
+        float* o = s.pixel(x, y);
+        o[0] = sum.x / n, o[1] = sum.y / n, o[2] = sum.z / n;  // alpha stays 0: filled, not drawn
+        break;
       }
-    known.swap(next);
+    }
   }
   return s;
 }

@@ -115,6 +115,20 @@ PatternStats pattern_pass(const Camera& cam, const std::vector<Micropolygon>& mp
     for (size_t tile = tb; tile < te; ++tile) {
       const PixelRect r = grid.tile_rect(int(tile));
       const int tw = r.x1 - r.x0;
+      const bool empty_tile = grid.begin(int(tile)) == grid.end(int(tile)) &&
+                              scratch.clipped_grid.begin(int(tile)) == scratch.clipped_grid.end(int(tile));
+      if (empty_tile) {
+        // No micropolygon touches this tile: the body (where the prepass drew it) or nothing.
+        for (int y = r.y0; y < r.y1; ++y) {
+          for (int x = r.x0; x < r.x1; ++x) {
+            const bool body = prepass && base >= 0 && std::isfinite(prepass->at(x, y, 0));
+            float* o = out.pixel(x, y);
+            for (int c = 0; c < C; ++c) o[c] = body ? base : 0.0f;
+            o[C] = body ? 1.0f : 0.0f;
+          }
+        }
+        continue;
+      }
       // Initialise every layer from the depth prepass.
       for (int y = r.y0; y < r.y1; ++y) {
         for (int x = r.x0; x < r.x1; ++x) {
