@@ -247,7 +247,7 @@ Frame Renderer::render(const Camera& cam) {
     f.timings.composite_ms = ms_since(t0);
     t0 = Clock::now();
     pattern_pass(cam, mps_, UnitSampler{&unit_->texture}, per_image ? tints.data() : nullptr, prepass,
-                 pattern_, pattern_scratch_, f.pattern);
+                 pattern_, pattern_scratch_, f.pattern, &layer.color);
     f.timings.pattern_ms = ms_since(t0);
     t0 = Clock::now();
     f.final = per_image ? composite_over(f.pattern, desc_.image.background)

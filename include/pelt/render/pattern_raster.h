@@ -33,11 +33,12 @@ struct TileBuffers {
 }  // namespace pattern_detail
 
 // Draws `mps` into `out` (gray + coverage, or RGB + coverage when `tints` is given: one linear
-// RGB per micropolygon). `prepass` may be null.
+// RGB per micropolygon). `prepass` may be null. With tints, the body between strands takes
+// `body_tint` (an RGBA image, e.g. the surface layer) times the base gray, when given.
 template <class Sampler>
 PatternStats pattern_pass(const Camera& cam, const std::vector<Micropolygon>& mps, const Sampler& sampler,
                           const Vec3* tints, const DepthImage* prepass, const PatternSettings& settings,
-                          PatternScratch& scratch, Image& out) {
+                          PatternScratch& scratch, Image& out, const Image* body_tint = nullptr) {
   using namespace pattern_detail;
   const int W = cam.width, H = cam.height;
   const int K = int(settings.thresholds.size());
@@ -123,7 +124,8 @@ PatternStats pattern_pass(const Camera& cam, const std::vector<Micropolygon>& mp
           for (int x = r.x0; x < r.x1; ++x) {
             const bool body = prepass && base >= 0 && std::isfinite(prepass->at(x, y, 0));
             float* o = out.pixel(x, y);
-            for (int c = 0; c < C; ++c) o[c] = body ? base : 0.0f;
+            for (int c = 0; c < C; ++c)
+              o[c] = body ? base * (color && body_tint ? body_tint->at(x, y, c) : 1.0f) : 0.0f;
             o[C] = body ? 1.0f : 0.0f;
           }
         }
@@ -137,7 +139,8 @@ PatternStats pattern_pass(const Camera& cam, const std::vector<Micropolygon>& mp
           const uint64_t key = std::isfinite(z) ? depth_key(z, kBodyId) : kEmpty;
           for (int k = 0; k < K; ++k) {
             keys[p * K + k] = key;
-            for (int c = 0; c < C; ++c) col[(p * K + k) * C + c] = base;
+            for (int c = 0; c < C; ++c)
+              col[(p * K + k) * C + c] = base * (color && body_tint ? body_tint->at(x, y, c) : 1.0f);
           }
         }
       }
