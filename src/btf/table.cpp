@@ -52,4 +52,52 @@ Image btf_table_image(const LowPassBtf& btf, int cell, float exposure) {
   return img;
 }
 
+Image btf_light_disc_image(const LowPassBtf& btf, const Vec3& view_local, Vec2 uv, int size, float exposure,
+                           bool marks) {
+  PELT_CHECK(!btf.empty() && size >= 8) << "size " << size;
+  const TexelWeights tw = btf.texel_weights(uv);
+  const DirWeights vw = btf.view_weights(view_local);
+  std::vector<Vec3> px(size_t(size) * size, Vec3(-1.0f));
+  float top = 0;
+  for (int y = 0; y < size; ++y) {
+    for (int x = 0; x < size; ++x) {
+      // Pixel centre to the disc [-1, 1]^2, y up.
+      const Vec2 p((x + 0.5f) / size * 2 - 1, 1 - (y + 0.5f) / size * 2);
+      const float r = glm::length(p);
+      if (r > 1) continue;
+      const float theta = r * 0.5f * kPi;
+      const Vec2 d = r > 0 ? p / r : Vec2(1, 0);
+      const Vec3 l(std::sin(theta) * d.x, std::sin(theta) * d.y, std::cos(theta));
+      const Vec3 c = btf.eval(tw, vw, btf.light_weights(l));
+      px[size_t(y) * size + x] = c;
+      top = std::max({top, c.x, c.y, c.z});
+    }
+  }
+  if (!(exposure > 0)) exposure = top > 0 ? 1.0f / top : 1.0f;
+  Image img(size, size, 3, 0.08f);
+  for (int y = 0; y < size; ++y) {
+    for (int x = 0; x < size; ++x) {
+      const Vec3 c = px[size_t(y) * size + x];
+      if (c.x < 0) continue;
+      float* q = img.pixel(x, y);
+      q[0] = c.x * exposure, q[1] = c.y * exposure, q[2] = c.z * exposure;
+    }
+  }
+  if (marks) {
+    for (const HemiDirection& d : btf.lights()) {
+      const float r = d.theta_deg / 90.0f, f = radians(d.phi_deg);
+      const int cx = int((r * std::cos(f) + 1) * 0.5f * size), cy = int((1 - r * std::sin(f)) * 0.5f * size);
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = cx + dx, y = cy + dy;
+          if (x < 0 || y < 0 || x >= size || y >= size) continue;
+          float* q = img.pixel(x, y);
+          q[0] = 0.9f, q[1] = 0.1f, q[2] = 0.1f;
+        }
+      }
+    }
+  }
+  return img;
+}
+
 }  // namespace pelt

@@ -418,6 +418,20 @@ TEST(Pbtf, RefusesGarbageWithClearMessages) {
   EXPECT_NE(message(far).find("f.pbtf: view direction 1 (theta 95.0"), std::string::npos) << message(far);
 }
 
+TEST(Pbtf, EverySingleByteCorruptionAndTruncationIsRefused) {
+  const LowPassBtf b = make_btf(2, {{0, 0}, {45, 0}}, {{0, 0}, {60, 90}, {60, 270}});
+  const std::string good = encode_pbtf(b, PbtfPrecision::Half);
+  for (size_t i = 0; i < good.size(); ++i) {
+    for (const unsigned char x : {0x01, 0x80, 0xff}) {
+      std::string bad = good;
+      bad[i] = char(uint8_t(bad[i]) ^ x);
+      EXPECT_THROW(decode_pbtf(bad, "f.pbtf"), InputError) << "byte " << i;
+    }
+  }
+  for (size_t n = 0; n < good.size(); ++n)
+    EXPECT_THROW(decode_pbtf(good.substr(0, n), "f.pbtf"), InputError) << n;
+}
+
 TEST(Pbtf, RefusesAMissingFileAndValuesBeyondHalf) {
   testing::TempDir tmp;
   EXPECT_THROW(read_pbtf(tmp / "none.pbtf"), InputError);

@@ -335,6 +335,27 @@ TEST(Import, DamagedZipsAreRefused) {
             (tmp / "bad.zip").string() + ":" + files[0].name + ": CRC-32 mismatch: the entry is damaged");
 }
 
+TEST(Import, ZipReaderSurvivesEveryByteFlip) {
+  // Any damage is either harmless (a date, say) or an InputError; never a crash or a hang.
+  testing::TempDir tmp;
+  const std::string zip = make_zip({{"a/tl000 pl000 tv000 pv000.png", std::string(40, 'x'), false},
+                                    {"b.png", std::string(300, 'y') + "abc", true}});
+  size_t refused = 0;
+  for (size_t i = 0; i < zip.size(); ++i) {
+    std::string bad = zip;
+    bad[i] = char(uint8_t(bad[i]) ^ 0x5a);
+    const fs::path p = tmp / ("z" + std::to_string(i) + ".zip");
+    testing::write_text(p, bad);
+    try {
+      ZipReader z(p);
+      for (const ZipEntry& e : z.entries()) z.read(e);
+    } catch (const InputError&) {
+      ++refused;
+    }
+  }
+  EXPECT_GT(refused, zip.size() / 3);  // all data, sizes, offsets and signatures are checked
+}
+
 TEST(Cli, BtfImportInfoEvalTable) {
   testing::TempDir tmp;
   write_ubo_png_set(tmp / "set");

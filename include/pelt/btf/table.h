@@ -12,4 +12,12 @@ namespace pelt {
 // values are multiplied by `exposure`, or by 1 / (99th percentile) when exposure is 0.
 Image btf_table_image(const LowPassBtf& btf, int cell, float exposure);
 
+// The interpolated BTF over the whole light hemisphere for one view and uv: a `size` x `size`
+// picture of the disc in the equal-angle projection of hemisphere.h (centre = the normal, rim =
+// the horizon, +x = the tilt direction to the right, +y up), so the interpolation, the anisotropy
+// and the fade towards the horizon can be seen. Outside the disc: dark gray. When `marks`, the
+// light sample directions are dotted. Values times `exposure` (0: 1 / the brightest value).
+Image btf_light_disc_image(const LowPassBtf& btf, const Vec3& view_local, Vec2 uv, int size, float exposure,
+                           bool marks);
+
 }  // namespace pelt
