@@ -2,6 +2,7 @@
 #include <pelt/btf/btf.h>
 #include <pelt/btf/import.h>
 #include <pelt/btf/pbtf.h>
+#include <pelt/btf/synth.h>
 #include <pelt/btf/table.h>
 #include <pelt/core/error.h>
 #include <pelt/core/memory.h>
@@ -116,6 +117,43 @@ void register_btf(CLI::App& app) {
     });
   }
 
+  // synth
+  {
+    auto* sub = btf->add_subcommand(
+        "synth", "Synthesise a BTF by rendering a procedural strand patch under the UBO2003 sampling");
+    static std::string preset, out, precision = "half";
+    static int k = 1, size = 64;
+    static uint64_t seed = 1;
+    sub->add_option("--preset", preset, "Material: fur, carpet or towel")
+        ->required()
+        ->check(CLI::IsMember({"fur", "carpet", "towel"}));
+    sub->add_option("-o,--output", out, "Output .pbtf file")->required();
+    sub->add_option("--lowpass", k, "Texels a side after the low-pass filter (K)")->check(CLI::Range(1, 256));
+    sub->add_option("--size", size, "Pixels a side of each rendered (view, light) image before filtering")
+        ->check(CLI::Range(8, 1024));
+    sub->add_option("--seed", seed, "Seed of the procedural patch");
+    sub->add_option("--precision", precision, "Stored values: half (float16) or float (float32)")
+        ->check(CLI::IsMember({"half", "float"}));
+    add_common_options(*sub);
+    sub->callback([] {
+      apply_common_options();
+      if (k > size)
+        throw UsageError("--lowpass " + std::to_string(k) + " exceeds --size " + std::to_string(size));
+      BtfSynthOptions o;
+      o.preset = preset;
+      o.k = k;
+      o.size = size;
+      o.seed = seed;
+      BtfSynthReport r;
+      const LowPassBtf b = synthesize_btf(o, &r);
+      write_pbtf(out, b, parse_precision(precision));
+      std::printf("rendered: %s patch, %d views x %d lights = %zu images of %d x %d pixels\n", preset.c_str(),
+                  b.view_count(), b.light_count(), r.images, size, size);
+      print_sizes(b, parse_precision(precision), r.raw_bytes, "as 8-bit RGB");
+      std::printf("wrote:    %s (%s)\n", out.c_str(), bytes_text(std::filesystem::file_size(out)).c_str());
+    });
+  }
+
   // info
   {
     auto* sub = btf->add_subcommand("info", "Print a .pbtf file's sampling, texel grid and size");
@@ -197,6 +235,33 @@ void register_btf(CLI::App& app) {
       write_image(out, img);
       std::printf("wrote: %s (%d x %d pixels: %d views down, %d lights across, K x K texels per cell)\n",
                   out.c_str(), img.width(), img.height(), b.view_count(), b.light_count());
+    });
+  }
+
+  // disc
+  {
+    auto* sub =
+        btf->add_subcommand("disc", "Render the interpolated BTF over the light hemisphere for one view");
+    static std::string file, out, view = "45,0", uv = "0.5,0.5";
+    static int size = 256;
+    static float exposure = 0;
+    static bool marks = false;
+    sub->add_option("FILE", file, ".pbtf file")->required();
+    sub->add_option("-o,--output", out, "Output PNG or EXR")->required();
+    sub->add_option("--view", view, "View direction THETA,PHI in degrees (default 45,0)");
+    sub->add_option("--uv", uv, "Texture coordinates U,V (default 0.5,0.5)");
+    sub->add_option("--size", size, "Pixels a side")->check(CLI::Range(8, 4096));
+    sub->add_option("--exposure", exposure,
+                    "Scale applied before writing (0 = the brightest value maps to 1)")
+        ->check(CLI::NonNegativeNumber);
+    sub->add_flag("--marks", marks, "Dot the sampled light directions");
+    sub->callback([] {
+      const Vec2 v = parse_pair(view, "--view", 0, 180, -360, 360);
+      const Vec2 t = parse_pair(uv, "--uv", -1e6f, 1e6f, -1e6f, 1e6f);
+      const LowPassBtf b = read_pbtf(file);
+      write_image(out, btf_light_disc_image(b, direction_from_angles(v.x, v.y), t, size, exposure, marks));
+      std::printf("wrote: %s (%d x %d pixels: light hemisphere, centre = normal, rim = horizon, +x = tilt)\n",
+                  out.c_str(), size, size);
     });
   }
 }

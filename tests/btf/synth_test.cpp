@@ -1,0 +1,135 @@
+// BTF synthesis from the strand model, the bundled BTFs, and `pelt btf synth|disc`.
+#include <gtest/gtest.h>
+
+#include <pelt/btf/pbtf.h>
+#include <pelt/btf/synth.h>
+#include <pelt/btf/table.h>
+#include <pelt/core/error.h>
+#include <pelt/io/image_io.h>
+
+#include "testing.h"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace fs = std::filesystem;
+
+namespace pelt {
+namespace {
+
+// Small renders keep the suite quick; 16 x 16 pixels per image still resolve the fibres' shading.
+LowPassBtf synth(const std::string& preset, bool shadows = true, int k = 1) {
+  BtfSynthOptions o;
+  o.preset = preset;
+  o.size = 16;
+  o.k = k;
+  o.self_shadowing = shadows;
+  return synthesize_btf(o);
+}
+
+double mean(const LowPassBtf& b) {
+  double s = 0;
+  for (float v : b.data()) s += v;
+  return s / double(b.data().size());
+}
+
+int index_of(const std::vector<HemiDirection>& d, float theta, float phi) {
+  for (size_t i = 0; i < d.size(); ++i) {
+    if (d[i].theta_deg == theta && d[i].phi_deg == phi) return int(i);
+  }
+  return -1;
+}
+
+// Each synthesis renders 6,561 images (and ctest runs every test in its own process), so the
+// checks that need the same BTFs share one test.
+TEST(Synth, FurUsesTheUboSamplingSelfShadowsAndIsAnisotropic) {
+  const LowPassBtf shadowed = synth("fur", true), lit = synth("fur", false);
+  const LowPassBtf& a = shadowed;
+  ASSERT_EQ(a.view_count(), 81);
+  ASSERT_EQ(a.light_count(), 81);
+  EXPECT_EQ(a.k(), 1);
+  EXPECT_EQ(a.views()[80].theta_deg, 75);
+  for (float v : a.data()) {
+    ASSERT_TRUE(std::isfinite(v));
+    ASSERT_GE(v, 0.0f);
+  }
+  EXPECT_GT(mean(a), 0.01);
+  EXPECT_NE(a.description.find("preset fur"), std::string::npos);
+  // Shadowing between fibres only removes light.
+  size_t darker = 0;
+  for (size_t i = 0; i < lit.data().size(); ++i) {
+    EXPECT_LE(shadowed.data()[i], lit.data()[i] + 1e-3f) << i;
+    darker += shadowed.data()[i] < lit.data()[i] - 1e-3f;
+  }
+  EXPECT_GT(darker, lit.data().size() / 2);
+  EXPECT_LT(mean(shadowed), 0.95 * mean(lit));
+  // The tilt breaks the symmetry between azimuths: the same view and light turned by 180 degrees
+  // about the normal (with the tilt along +x) look different for fur.
+  const auto& d = shadowed.views();
+  const int v0 = index_of(d, 45, 0), v1 = index_of(d, 45, 180);
+  const int l0 = index_of(d, 45, 180), l1 = index_of(d, 45, 0);
+  ASSERT_GE(std::min({v0, v1, l0, l1}), 0);
+  const Vec3 x = shadowed.sample(0, 0, v0, l0), y = shadowed.sample(0, 0, v1, l1);
+  EXPECT_GT(std::abs(x.x - y.x), 0.05f * std::max(x.x, y.x)) << x.x << " vs " << y.x;
+}
+
+TEST(Synth, CommandLineMatchesTheLibraryOnAnyThreadCount) {
+  testing::TempDir tmp;
+  const std::string out = (tmp / "towel.pbtf").string();
+  const auto r =
+      testing::run_pelt("btf synth --preset towel --size 16 --lowpass 2 --threads 1 -q -o '" + out + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("81 views x 81 lights = 6561 images of 16 x 16 pixels"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("before:   5,038,848 bytes"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("after:    157,464 bytes (153.8 KiB) as float16 at K = 2"), std::string::npos)
+      << r.out;
+  const LowPassBtf file = read_pbtf(out);
+  const LowPassBtf k2 = synth("towel", true, 2);
+  ASSERT_EQ(file.data().size(), k2.data().size());
+  for (size_t i = 0; i < k2.data().size(); ++i) {
+    ASSERT_EQ(file.data()[i], half_to_float(float_to_half(k2.data()[i]))) << "value " << i;
+  }
+}
+
+TEST(Synth, UnknownPresetIsAUsageError) {
+  BtfSynthOptions o;
+  o.preset = "velvet";
+  EXPECT_THROW(synthesize_btf(o), UsageError);
+}
+
+TEST(Bundled, FurCarpetTowelAreValidUboBtfs) {
+  for (const char* name : {"fur", "carpet", "towel"}) {
+    const fs::path p = testing::data_dir() / "btf" / (std::string(name) + ".pbtf");
+    PbtfInfo info;
+    const LowPassBtf b = read_pbtf(p, &info);
+    EXPECT_EQ(b.view_count(), 81) << name;
+    EXPECT_EQ(b.light_count(), 81) << name;
+    EXPECT_LE(info.file_bytes, 400u * 1024) << name;
+    EXPECT_NE(b.description.find(std::string("preset ") + name), std::string::npos) << b.description;
+    EXPECT_GT(mean(b), 0.02) << name;
+    // Light from overhead on a view from overhead: lit.
+    EXPECT_GT(b.eval(Vec2(0.5f), Vec3(0, 0, 1), Vec3(0, 0, 1)).y, 0.02f) << name;
+  }
+}
+
+TEST(Cli, BtfDiscAndSynthErrors) {
+  testing::TempDir tmp;
+  const std::string fur_file = (testing::data_dir() / "btf" / "fur.pbtf").string();
+  auto r = testing::run_pelt("btf disc '" + fur_file + "' --view 30,90 --size 32 --marks -o '" +
+                             (tmp / "d.png").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Image d = read_image(tmp / "d.png");
+  EXPECT_EQ(d.width(), 32);
+  EXPECT_GT(d.at(12, 12, 1), 0.02f);         // inside the disc: lit
+  EXPECT_NEAR(d.at(0, 0, 1), 0.08f, 0.01f);  // the corner, outside the hemisphere: background
+  r = testing::run_pelt("btf synth --preset velvet -o '" + (tmp / "x.pbtf").string() + "'");
+  EXPECT_EQ(r.status, 2);
+  r = testing::run_pelt("btf synth --preset fur --size 8 --lowpass 16 -o '" + (tmp / "x.pbtf").string() +
+                        "'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--lowpass 16 exceeds --size 8"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(tmp / "x.pbtf"));
+}
+
+}  // namespace
+}  // namespace pelt
