@@ -43,6 +43,7 @@ void run(const RenderOptions& o) {
     write_png(dir / "final.png", f.final);
   }
   write_image(o.output, f.final);
+  if (common().quiet) return;
   const FrameTimings& t = f.timings;
   std::printf(
       "pelt: wrote %s (%dx%d, %zu points, %zu micropolygons, %zu thresholds, %s; surface %.1f ms, "
