@@ -4,6 +4,7 @@
 #include <pelt/core/math.h>
 #include <pelt/io/image_io.h>
 #include <pelt/material/contact_sheet.h>
+#include <pelt/material/unit_photos.h>
 #include <pelt/material/unit_storage.h>
 #include <pelt/material/unit_synth.h>
 
@@ -81,6 +82,71 @@ void register_unit(CLI::App& app) {
       std::printf("wrote %s: %s unit %s, %zu views of %dx%d, in %.2f s\n", out.c_str(),
                   unit_kind_name(u.kind), u.name.c_str(), u.views.size(), u.views[0].image.width(),
                   u.views[0].image.height(), s);
+    });
+  }
+
+  {
+    auto* sub = unit->add_subcommand("from-photos", "Make a material unit from photographs of the material");
+    static std::vector<std::string> images, mattes;
+    static std::vector<float> angles, phis, root;
+    static std::string out, key = "auto", name;
+    static int size = 128;
+    sub->add_option("IMAGE", images, "Photographs, one per view")->required();
+    sub->add_option("--angles", angles, "View angle theta of each photograph, degrees")
+        ->delimiter(',')
+        ->required();
+    sub->add_option("--phi", phis, "Azimuth of each photograph, degrees: makes an anisotropic unit")
+        ->delimiter(',');
+    sub->add_option("--matte", mattes, "Alpha matte of each photograph (instead of keying)");
+    sub->add_option("--key", key,
+                    "Backdrop keying: auto (from the border), alpha (the picture's own) or #rrggbb")
+        ->capture_default_str();
+    sub->add_option("--size", size, "Output image height in pixels")->capture_default_str();
+    sub->add_option("--root", root,
+                    "Root position X,Y as fractions of the picture (x from the left, y from the top)")
+        ->delimiter(',')
+        ->expected(2);
+    sub->add_option("--name", name, "The unit's name (default: the output folder's name)");
+    sub->add_option("-o,--output", out, "Output unit folder")->required();
+    add_common_options(*sub);
+    sub->callback([] {
+      apply_common_options();
+      if (angles.size() != images.size())
+        throw UsageError("unit from-photos: " + std::to_string(images.size()) + " pictures but " +
+                         std::to_string(angles.size()) + " --angles");
+      if (!phis.empty() && phis.size() != images.size())
+        throw UsageError("unit from-photos: " + std::to_string(images.size()) + " pictures but " +
+                         std::to_string(phis.size()) + " --phi");
+      if (!mattes.empty() && mattes.size() != images.size())
+        throw UsageError("unit from-photos: " + std::to_string(images.size()) + " pictures but " +
+                         std::to_string(mattes.size()) + " --matte");
+      PhotoUnitOptions opt;
+      for (size_t i = 0; i < images.size(); ++i) {
+        PhotoView v;
+        v.image = images[i];
+        if (!mattes.empty()) v.matte = mattes[i];
+        v.theta_deg = angles[i];
+        if (!phis.empty()) v.phi_deg = phis[i];
+        if (!(v.theta_deg >= 0 && v.theta_deg <= 180))
+          throw UsageError("unit from-photos: --angles must be in [0, 180]");
+        if (!(v.phi_deg >= 0 && v.phi_deg <= 360))
+          throw UsageError("unit from-photos: --phi must be in [0, 360]");
+        opt.photos.push_back(v);
+      }
+      opt.anisotropic = !phis.empty();
+      opt.key = key;
+      opt.size = size;
+      if (!root.empty()) opt.root = Vec2(root[0], root[1]);
+      std::filesystem::path o = std::filesystem::absolute(out).lexically_normal();
+      if (o.filename().empty()) o = o.parent_path();
+      opt.name = name.empty() ? o.filename().string() : name;
+      const MaterialUnit u = unit_from_photos(opt);
+      save_unit(u, out);
+      std::printf("wrote %s: %s unit %s, %zu views of %dx%d\n", out.c_str(), unit_kind_name(u.kind),
+                  u.name.c_str(), u.views.size(), u.views[0].image.width(), u.views[0].image.height());
+      for (const UnitView& v : u.views)
+        std::printf("  %s: crop %dx%d at (%d, %d), root (%.3f, %.3f)\n", v.source.c_str(), v.crop.w, v.crop.h,
+                    v.crop.x, v.crop.y, v.root.x, v.root.y);
     });
   }
 
