@@ -107,5 +107,34 @@ TEST(CliSample, BadInputIsExitTwo) {
   EXPECT_FALSE(std::filesystem::exists(tmp / "p.ply"));
 }
 
+// tilt.mode vertex on a PLY with per-vertex tx ty tz: a unit square in z = 0 whose vertices all
+// tilt along +x gives tilts (cos 30°, 0, sin 30°) everywhere.
+TEST(CliSample, VertexTiltsFromAPly) {
+  testing::TempDir tmp;
+  testing::write_text(tmp / "quad.ply",
+                      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                      "property float z\nproperty float tx\nproperty float ty\nproperty float tz\n"
+                      "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                      "0 0 0 1 0 0\n1 0 0 2 0 0\n1 1 0 1 0 0.5\n0 1 0 1 0 -0.5\n4 0 1 2 3\n");
+  testing::write_text(tmp / "scene.json",
+                      "{\"mesh\": \"quad.ply\", \"sampling\": {\"count\": 64}, "
+                      "\"tilt\": {\"mode\": \"vertex\", \"elevation_deg\": 30}}");
+  const auto r = run_pelt("sample " + quoted(tmp / "scene.json") + " -o " + quoted(tmp / "p.ply") + " -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string ply = testing::read_text(tmp / "p.ply");
+  const size_t body = ply.find("end_header\n") + 11;
+  ASSERT_EQ(ply.size(), body + 64 * 36);
+  const float c = std::cos(30.0f * 3.14159265f / 180.0f), s = std::sin(30.0f * 3.14159265f / 180.0f);
+  for (size_t i = 0; i < 64; ++i) {
+    float rec[9];
+    std::memcpy(rec, ply.data() + body + i * 36, 36);
+    EXPECT_NEAR(rec[2], 0.0f, 1e-6f);
+    EXPECT_NEAR(rec[5], 1.0f, 1e-6f);  // normal +z
+    EXPECT_NEAR(rec[6], c, 1e-5f);
+    EXPECT_NEAR(rec[7], 0.0f, 1e-5f);
+    EXPECT_NEAR(rec[8], s, 1e-5f);
+  }
+}
+
 }  // namespace
 }  // namespace pelt
