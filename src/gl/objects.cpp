@@ -115,7 +115,7 @@ using ShaderHandle = Handle<detail::delete_shader>;
 ShaderHandle compile(GLenum stage, const std::string& program, const char* stage_name,
                      const std::vector<ShaderSource>& sources, const std::vector<std::string>& defines) {
   std::string text = "#version 430 core\n";
-  for (const std::string& d : defines) text += "#define " + d + "\n";
+  for (const std::string& d : defines) text += (d.rfind("#", 0) == 0 ? d : "#define " + d) + "\n";
   std::vector<ShaderSource> pieces{{"<header>", ""}};
   std::vector<int> starts{1};
   int line = 1 + int(1 + defines.size());

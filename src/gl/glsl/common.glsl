@@ -1,0 +1,51 @@
+// Shared by every pelt GL program: the camera, the scene's buffers, and small math helpers that
+// mirror include/pelt/core/math.h.
+
+const float kPi = 3.14159265358979;
+
+// Camera (include/pelt/raster/camera.h). Screen pixels are counted from the top-left corner as on
+// the CPU; GL framebuffer rows from the bottom, so row = height - 1 - y.
+uniform mat4 u_view_proj;
+uniform vec3 u_eye;
+uniform vec3 u_forward;
+uniform vec3 u_right;
+uniform int u_ortho;
+uniform ivec2 u_size;
+uniform float u_near;
+uniform float u_far;
+uniform float u_tan_half_fov;
+uniform float u_ortho_height;
+
+// Unit vector from p toward the viewer (Camera::view_vector).
+vec3 view_vector(vec3 p) {
+  if (u_ortho != 0) return -u_forward;
+  vec3 d = u_eye - p;
+  float l2 = dot(d, d);
+  return l2 > 1e-12 ? d / sqrt(l2) : -u_forward;
+}
+
+// Duff et al. 2017, as orthonormal_basis() on the CPU.
+void orthonormal_basis(vec3 n, out vec3 t, out vec3 b) {
+  float sgn = n.z >= 0.0 ? 1.0 : -1.0;
+  float a = -1.0 / (sgn + n.z);
+  float bb = n.x * n.y * a;
+  t = vec3(1.0 + sgn * n.x * n.x * a, sgn * bb, -sgn * n.x);
+  b = vec3(bb, sgn + n.y * n.y * a, -n.y);
+}
+
+// The per-point inputs (sampling/surface_points.h): position + u, normal + v, tilt.
+struct Point {
+  vec4 p_u;
+  vec4 n_v;
+  vec4 t;
+};
+layout(std430, binding = 0) readonly buffer Points { Point points[]; };
+
+// One micropolygon as the build pass leaves it for the pattern pass. img.w = number of images
+// (0: culled); wl.xyz: their weights, wl.w: the mip level; tint.rgb: per-image tint.
+struct Micro {
+  vec4 c[4];
+  ivec4 img;
+  vec4 wl;
+  vec4 tint;
+};

@@ -1,0 +1,211 @@
+// Surface shading (render/shaders.h, render/btf_shader.h): the low-pass BTF looked up in the
+// point's frame with the hemisphere interpolation of btf/hemisphere.h, Lambert for a bare mesh,
+// or white. Exactly one of SHADE_BTF, SHADE_LAMBERT, SHADE_WHITE is defined.
+
+struct Light {
+  vec4 dir_type;  // direction toward the light (unit); w: 0 directional, 1 point
+  vec4 pos;
+  vec4 color;
+};
+layout(std430, binding = 6) readonly buffer Lights { Light lights[]; };
+uniform int u_light_count;
+uniform float u_exposure;
+
+void light_at(int i, vec3 p, out vec3 l, out vec3 radiance) {
+  Light L = lights[i];
+  if (L.dir_type.w < 0.5) {
+    l = L.dir_type.xyz;
+    radiance = L.color.rgb;
+    return;
+  }
+  vec3 d = L.pos.xyz - p;
+  float d2 = max(dot(d, d), 1e-12);
+  l = d / sqrt(d2);
+  radiance = L.color.rgb / d2;
+}
+
+#if defined(SHADE_BTF)
+// The BTF table in the CPU layout: data[(((j * K + i) * V + view) * L + light) * 3 + c].
+layout(std430, binding = 4) readonly buffer BtfData { float btf[]; };
+// Hemisphere lookup tables (see gl_tables.cpp): the view table at 0, the light table at
+// u_light_table.
+layout(std430, binding = 5) readonly buffer Hemi { uint hemi[]; };
+uniform int u_btf_k;
+uniform int u_btf_views;
+uniform int u_btf_lights;
+uniform uint u_light_table;
+uniform float u_fade_cos;
+uniform float u_uv_scale;
+
+struct DirW {
+  int count;
+  uvec3 idx;
+  vec3 w;
+};
+
+float hf(uint i) { return uintBitsToFloat(hemi[i]); }
+
+void push(inout DirW w, uint i, float x) {
+  if (w.count == 0) {
+    w.idx.x = i, w.w.x = x;
+  } else if (w.count == 1) {
+    w.idx.y = i, w.w.y = x;
+  } else {
+    w.idx.z = i, w.w.z = x;
+  }
+  w.count++;
+}
+
+// The equal-angle disc projection (btf/hemisphere.h disc_point).
+vec2 disc_point(vec3 d) {
+  float rho = sqrt(d.x * d.x + d.y * d.y);
+  if (!(rho > 1e-12)) return d.z >= 0.0 ? vec2(0.0) : vec2(2.0, 0.0);
+  float theta = atan(rho, d.z);
+  float s = theta / (rho * (0.5 * kPi));
+  return d.xy * s;
+}
+
+// HemisphereInterpolator::weights_at: barycentric in the triangle holding p (found through a
+// grid over the disc), else clamped to the nearest boundary edge.
+DirW hemi_weights_at(uint b, vec2 p) {
+  DirW w;
+  w.count = 0;
+  w.idx = uvec3(0u);
+  w.w = vec3(0.0);
+  uint np = hemi[b], nt = hemi[b + 1u], ne = hemi[b + 2u];
+  int G = int(hemi[b + 3u]);
+  float gh = hf(b + 4u);
+  uint ot = b + hemi[b + 5u], oc = b + hemi[b + 6u], oct = b + hemi[b + 7u], oe = b + hemi[b + 8u],
+       op = b + hemi[b + 9u];
+  if (np == 1u) {
+    push(w, 0u, 1.0);
+    return w;
+  }
+  if (nt > 0u) {
+    int cx = clamp(int(floor((p.x + gh) / (2.0 * gh) * float(G))), 0, G - 1);
+    int cy = clamp(int(floor((p.y + gh) / (2.0 * gh) * float(G))), 0, G - 1);
+    uint c = uint(cy * G + cx);
+    for (uint i = hemi[oc + c]; i < hemi[oc + c + 1u]; ++i) {
+      uint o = ot + hemi[oct + i] * 9u;
+      vec2 q = p - vec2(hf(o), hf(o + 1u));
+      float b1 = hf(o + 2u) * q.x + hf(o + 3u) * q.y;
+      float b2 = hf(o + 4u) * q.x + hf(o + 5u) * q.y;
+      float b0 = 1.0 - b1 - b2;
+      const float eps = -1e-5;
+      if (b0 < eps || b1 < eps || b2 < eps) continue;
+      b0 = max(b0, 0.0), b1 = max(b1, 0.0), b2 = max(b2, 0.0);
+      float inv = 1.0 / (b0 + b1 + b2);
+      if (b0 > 0.0) push(w, hemi[o + 6u], b0 * inv);
+      if (b1 > 0.0) push(w, hemi[o + 7u], b1 * inv);
+      if (b2 > 0.0) push(w, hemi[o + 8u], b2 * inv);
+      return w;
+    }
+  }
+  float best = 1e30, best_t = 0.0;
+  uint ia = 0u, ib = 0u;
+  for (uint e = 0u; e < ne; ++e) {
+    uint a = hemi[oe + 2u * e], bb = hemi[oe + 2u * e + 1u];
+    vec2 pa = vec2(hf(op + 2u * a), hf(op + 2u * a + 1u));
+    vec2 pb = vec2(hf(op + 2u * bb), hf(op + 2u * bb + 1u));
+    vec2 ab = pb - pa;
+    float len2 = dot(ab, ab);
+    float t = len2 > 0.0 ? clamp(dot(p - pa, ab) / len2, 0.0, 1.0) : 0.0;
+    vec2 cpt = pa + t * ab;
+    float d2 = dot(p - cpt, p - cpt);
+    if (d2 < best) best = d2, best_t = t, ia = a, ib = bb;
+  }
+  if (best_t < 1.0) push(w, ia, 1.0 - best_t);
+  if (best_t > 0.0) push(w, ib, best_t);
+  return w;
+}
+
+// LowPassBtf::view_weights: below the horizon, the horizon direction with the same azimuth.
+DirW view_weights(vec3 v) {
+  if (v.z >= 0.0) return hemi_weights_at(0u, disc_point(v));
+  float rho = sqrt(v.x * v.x + v.y * v.y);
+  return hemi_weights_at(0u, rho > 1e-12 ? v.xy / rho : vec2(1.0, 0.0));
+}
+
+// LowPassBtf::light_weights: none below the horizon, faded between the top sample and it.
+DirW light_weights(vec3 l) {
+  DirW w;
+  w.count = 0;
+  float len = length(l);
+  if (!(len > 0.0) || !(l.z > 0.0)) return w;
+  w = hemi_weights_at(u_light_table, disc_point(l));
+  float c = l.z / len;
+  if (c < u_fade_cos) {
+    float t = c / u_fade_cos;
+    w.w *= t * t * (3.0 - 2.0 * t);
+  }
+  return w;
+}
+
+// LowPassBtf::texel_weights: bilinear over the K x K grid, wrapping.
+void texel_axis(float c, out int i0, out int i1, out float f) {
+  if (isnan(c) || isinf(c)) c = 0.0;
+  float x = (c - floor(c)) * float(u_btf_k) - 0.5;
+  float fl = floor(x);
+  f = x - fl;
+  // GLSL leaves % of negative operands undefined: wrap with floor instead.
+  i0 = int(fl - float(u_btf_k) * floor(fl / float(u_btf_k)));
+  i0 = clamp(i0, 0, u_btf_k - 1);
+  i1 = i0 + 1 == u_btf_k ? 0 : i0 + 1;
+}
+
+vec3 btf_eval(vec2 uv, DirW vw, DirW lw) {
+  int x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  float fx = 0.0, fy = 0.0;
+  if (u_btf_k > 1) {
+    texel_axis(uv.x, x0, x1, fx);
+    texel_axis(uv.y, y0, y1, fy);
+  }
+  uint vstride = uint(u_btf_lights) * 3u, tstride = uint(u_btf_views) * vstride;
+  vec3 sum = vec3(0.0);
+  for (int k = 0; k < 4; ++k) {
+    float wt = ((k & 1) == 0 ? 1.0 - fx : fx) * ((k & 2) == 0 ? 1.0 - fy : fy);
+    if (!(wt > 0.0)) continue;
+    int xi = (k & 1) == 0 ? x0 : x1, yi = (k & 2) == 0 ? y0 : y1;
+    uint base = uint(yi * u_btf_k + xi) * tstride;
+    for (int b = 0; b < vw.count; ++b) {
+      uint row = base + vw.idx[b] * vstride;
+      float wv = wt * vw.w[b];
+      for (int c = 0; c < lw.count; ++c) {
+        uint o = row + lw.idx[c] * 3u;
+        sum += (wv * lw.w[c]) * vec3(btf[o], btf[o + 1u], btf[o + 2u]);
+      }
+    }
+  }
+  return sum;
+}
+
+// BtfShader::shade: view and lights in the frame z = n, x = x_axis, y = z × x.
+vec3 shade(vec3 p, vec3 n, vec3 x_axis, vec2 uv, vec3 v) {
+  vec3 z = n, x = x_axis, y = cross(z, x);
+  vec3 vl = vec3(dot(v, x), dot(v, y), dot(v, z));
+  DirW vw = view_weights(vl);
+  vec3 sum = vec3(0.0);
+  for (int i = 0; i < u_light_count; ++i) {
+    vec3 l, rad;
+    light_at(i, p, l, rad);
+    DirW lw = light_weights(vec3(dot(l, x), dot(l, y), dot(l, z)));
+    if (lw.count == 0) continue;
+    sum += rad * btf_eval(uv * u_uv_scale, vw, lw);
+  }
+  return sum * u_exposure;
+}
+#elif defined(SHADE_LAMBERT)
+// LambertShader with its default albedo and ambient.
+const float kAlbedo = 0.8, kAmbient = 0.08;
+vec3 shade(vec3 p, vec3 n, vec3 x_axis, vec2 uv, vec3 v) {
+  vec3 c = vec3(kAmbient * kAlbedo);
+  for (int i = 0; i < u_light_count; ++i) {
+    vec3 l, rad;
+    light_at(i, p, l, rad);
+    c += kAlbedo * max(0.0, dot(n, l)) * rad;
+  }
+  return c;
+}
+#else
+vec3 shade(vec3 p, vec3 n, vec3 x_axis, vec2 uv, vec3 v) { return vec3(1.0); }
+#endif

@@ -1,0 +1,20 @@
+// Per-pixel shading of the nearest surface (interpolate() and surface_pass() on the CPU): the
+// interpolated normal renormalised, the x axis projected onto the tangent plane, two-sided.
+in vec3 v_position;
+in vec3 v_normal;
+in vec3 v_x_axis;
+in vec2 v_uv;
+layout(location = 0) out vec4 o_color;
+void main() {
+  vec3 n = v_normal;
+  n = dot(n, n) > 1e-12 ? normalize(n) : vec3(0.0, 0.0, 1.0);
+  vec3 xp = v_x_axis - dot(v_x_axis, n) * n;
+  if (dot(xp, xp) < 1e-12) {
+    vec3 b;
+    orthonormal_basis(n, xp, b);
+  }
+  xp = normalize(xp);
+  vec3 v = view_vector(v_position);
+  if (dot(n, v) < 0.0) n = -n;  // a back face seen through a hole
+  o_color = vec4(shade(v_position, n, xp, v_uv, v), 1.0);
+}
