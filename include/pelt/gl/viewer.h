@@ -1,0 +1,37 @@
+#pragma once
+// `pelt view [SCENE]`: the scene in a window (GLFW), rendered every frame by the GL backend,
+// with an orbit camera and a Dear ImGui panel.
+//
+//   drag (left button)      orbit around the target      wheel, + / -    zoom
+//   arrow keys              orbit in 5° steps             S               screenshot (PNG)
+//   Q, Escape               quit
+//
+// The panel changes the micropolygon count (resamples the surface), their size, the tilt's
+// elevation and jitter (recomputes the tilts), the alpha thresholds, the composite mode and the
+// first light's direction, and shows the frame rate and the GPU's time per frame.
+//
+// For automation (tests, docs) `frames` > 0 closes the window after that many frames and writes
+// `screenshot` first; `orbit_step_deg` turns the camera by that much each frame.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace pelt::gl {
+
+struct ViewerOptions {
+  std::filesystem::path scene;    // empty: the bundled default scene
+  std::vector<std::string> sets;  // --set overrides
+  int width = 1024, height = 768;  // window size (the framebuffer may differ on HiDPI screens)
+  int frames = 0;                  // > 0: quit after this many frames
+  std::filesystem::path screenshot;  // with frames: written after the last frame
+  bool hide_panel = false;           // no ImGui panel (the scene alone)
+  float orbit_step_deg = 0;          // camera azimuth step per frame
+  std::filesystem::path screenshot_dir = ".";  // where S saves pelt-view-NNN.png
+};
+
+// Runs the viewer until the window closes (or `frames` have been drawn). Throws GlUnavailable
+// when no window with an OpenGL 4.3 context can be opened (no display, no driver).
+void run_viewer(const ViewerOptions& options);
+
+}  // namespace pelt::gl

@@ -1,0 +1,531 @@
+#include <pelt/gl/gl_renderer.h>
+
+#include <pelt/core/error.h>
+#include <pelt/core/memory.h>
+#include <pelt/gl/tables.h>
+
+#include "programs.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace pelt::gl {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// Storage-buffer and texture bindings shared with the GLSL sources.
+enum SsboBinding : GLuint {
+  kPoints = 0,
+  kMicros = 1,
+  kViews = 2,
+  kByTheta = 3,
+  kBtf = 4,
+  kHemi = 5,
+  kLights = 6,
+};
+
+constexpr int kMaxLayers = 8;
+constexpr int kFillRadius = 8;  // composite_per_pixel's default
+
+Texture make_2d(GLenum format, int w, int h) {
+  Texture t = make_texture(GL_TEXTURE_2D);
+  glTextureStorage2D(t.id(), 1, format, w, h);
+  glTextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTextureParameteri(t.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(t.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  return t;
+}
+
+Texture make_array(GLenum format, int w, int h, int layers) {
+  Texture t = make_texture(GL_TEXTURE_2D_ARRAY);
+  glTextureStorage3D(t.id(), 1, format, w, h, layers);
+  glTextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  return t;
+}
+
+Framebuffer color_fbo(const Texture& color, const Texture* depth, const char* what) {
+  Framebuffer f = make_framebuffer();
+  glNamedFramebufferTexture(f.id(), GL_COLOR_ATTACHMENT0, color.id(), 0);
+  if (depth) glNamedFramebufferTexture(f.id(), GL_DEPTH_ATTACHMENT, depth->id(), 0);
+  const GLenum s = glCheckNamedFramebufferStatus(f.id(), GL_DRAW_FRAMEBUFFER);
+  if (s != GL_FRAMEBUFFER_COMPLETE) throw GlError(std::string(what) + ": framebuffer incomplete");
+  return f;
+}
+
+// Image (rows top-down, `channels` of the RGBA texels) from a GL RGBA32F texture (rows bottom-up).
+Image read_texture(GLuint tex, int w, int h, int channels) {
+  std::vector<float> px(size_t(w) * h * 4);
+  glGetTextureImage(tex, 0, GL_RGBA, GL_FLOAT, GLsizei(px.size() * sizeof(float)), px.data());
+  check_gl("reading back a layer");
+  Image out(w, h, channels);
+  for (int y = 0; y < h; ++y) {
+    const float* row = px.data() + size_t(h - 1 - y) * w * 4;
+    for (int x = 0; x < w; ++x) {
+      float* o = out.pixel(x, y);
+      const float* s = row + size_t(x) * 4;
+      if (channels == 2) {
+        o[0] = s[0], o[1] = s[3];  // gray + coverage
+      } else {
+        for (int c = 0; c < channels; ++c) o[c] = s[c];
+      }
+    }
+  }
+  return out;
+}
+
+void set_camera(const Program& p, const Camera& cam) {
+  glProgramUniformMatrix4fv(p.id(), p.uniform("u_view_proj"), 1, GL_FALSE, &cam.view_proj[0][0]);
+  glProgramUniform3f(p.id(), p.uniform("u_eye"), cam.eye.x, cam.eye.y, cam.eye.z);
+  glProgramUniform3f(p.id(), p.uniform("u_forward"), cam.forward.x, cam.forward.y, cam.forward.z);
+  glProgramUniform3f(p.id(), p.uniform("u_right"), cam.right.x, cam.right.y, cam.right.z);
+  glProgramUniform1i(p.id(), p.uniform("u_ortho"), cam.orthographic() ? 1 : 0);
+  glProgramUniform2i(p.id(), p.uniform("u_size"), cam.width, cam.height);
+  glProgramUniform1f(p.id(), p.uniform("u_near"), cam.near_plane);
+  glProgramUniform1f(p.id(), p.uniform("u_far"), cam.far_plane);
+  glProgramUniform1f(p.id(), p.uniform("u_tan_half_fov"), std::tan(0.5f * cam.fov_y));
+  glProgramUniform1f(p.id(), p.uniform("u_ortho_height"), cam.ortho_height);
+}
+
+// One mesh on the GPU: vertex attributes and triangles.
+struct GpuMesh {
+  VertexArray vao;
+  Buffer positions, normals, x_axes, uvs, indices;
+  GLsizei index_count = 0;
+
+  void upload(const SurfaceGeometry& g, bool shading_attributes) {
+    vao = make_vertex_array();
+    positions = make_buffer(), indices = make_buffer();
+    buffer_data(positions, g.positions);
+    buffer_data(indices, g.triangles);
+    index_count = GLsizei(g.triangles.size() * 3);
+    auto attrib = [&](GLuint loc, const Buffer& b, int comps, GLsizei stride) {
+      glVertexArrayVertexBuffer(vao.id(), loc, b.id(), 0, stride);
+      glVertexArrayAttribFormat(vao.id(), loc, comps, GL_FLOAT, GL_FALSE, 0);
+      glVertexArrayAttribBinding(vao.id(), loc, loc);
+      glEnableVertexArrayAttrib(vao.id(), loc);
+    };
+    attrib(0, positions, 3, sizeof(Vec3));
+    if (shading_attributes) {
+      normals = make_buffer(), x_axes = make_buffer();
+      buffer_data(normals, g.normals);
+      buffer_data(x_axes, g.x_axes);
+      attrib(1, normals, 3, sizeof(Vec3));
+      attrib(2, x_axes, 3, sizeof(Vec3));
+      if (g.uvs.size() == g.positions.size() && !g.uvs.empty()) {
+        uvs = make_buffer();
+        buffer_data(uvs, g.uvs);
+        attrib(3, uvs, 2, sizeof(Vec2));
+      }
+      // Without uvs attribute 3 is disabled and reads the default (0, 0).
+    }
+    glVertexArrayElementBuffer(vao.id(), indices.id());
+    check_gl("uploading a mesh");
+  }
+  void draw(GLsizei instances = 1) const {
+    glBindVertexArray(vao.id());
+    glDrawElementsInstanced(GL_TRIANGLES, index_count, GL_UNSIGNED_INT, nullptr, instances);
+  }
+};
+
+}  // namespace
+
+struct GlRenderer::Impl {
+  Shading shading = Shading::White;
+  Programs prog;
+  GpuMesh surface, body;
+  VertexArray empty_vao;
+  Buffer points, micros, views, by_theta, btf, hemi, lights, counters;
+  size_t point_count = 0;
+  uint32_t light_table = 0;
+  float fade_cos = 0;
+  Texture unit_images;
+  int unit_levels = 0;
+
+  // Per-size targets.
+  int width = 0, height = 0, layers = 0;
+  Texture surface_color, surface_depth, layer_color, layer_depth, pattern, fill[2], final_color;
+  Framebuffer surface_fbo, layers_fbo, pattern_fbo, fill_fbo[2], final_fbo;
+  std::vector<Framebuffer> layer_fbo;  // one per layer, for the K-call mode
+  int filled = 0;                      // which fill[] holds the dilated surface
+
+  void resize(int w, int h, int k) {
+    if (w == width && h == height && k == layers) return;
+    width = w, height = h, layers = k;
+    surface_color = make_2d(GL_RGBA32F, w, h);
+    surface_depth = make_2d(GL_DEPTH_COMPONENT32F, w, h);
+    surface_fbo = color_fbo(surface_color, &surface_depth, "surface pass");
+    layer_color = make_array(GL_RGBA32F, w, h, k);
+    layer_depth = make_array(GL_DEPTH_COMPONENT32F, w, h, k);
+    layers_fbo = color_fbo(layer_color, &layer_depth, "pattern layers");
+    layer_fbo.clear();
+    for (int i = 0; i < k; ++i) {
+      Framebuffer f = make_framebuffer();
+      glNamedFramebufferTextureLayer(f.id(), GL_COLOR_ATTACHMENT0, layer_color.id(), 0, i);
+      glNamedFramebufferTextureLayer(f.id(), GL_DEPTH_ATTACHMENT, layer_depth.id(), 0, i);
+      if (glCheckNamedFramebufferStatus(f.id(), GL_DRAW_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        throw GlError("pattern layer: framebuffer incomplete");
+      layer_fbo.push_back(std::move(f));
+    }
+    pattern = make_2d(GL_RGBA32F, w, h);
+    pattern_fbo = color_fbo(pattern, nullptr, "pattern resolve");
+    for (int i = 0; i < 2; ++i) {
+      fill[i] = make_2d(GL_RGBA32F, w, h);
+      fill_fbo[i] = color_fbo(fill[i], nullptr, "surface fill");
+    }
+    final_color = make_2d(GL_RGBA32F, w, h);
+    final_fbo = color_fbo(final_color, nullptr, "composite");
+    check_gl("allocating the frame's targets");
+  }
+
+  void fullscreen(const Program& p) const {
+    p.use();
+    glBindVertexArray(empty_vao.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+  }
+};
+
+GlScene gl_scene(const Renderer& r) {
+  GlScene s;
+  s.surface = r.surface_geometry();
+  s.body = r.body_geometry();
+  const SurfacePoints& pts = r.points();
+  s.positions = pts.position;
+  s.normals = pts.normal;
+  s.tilts = pts.tilt;
+  if (pts.has_uv) s.uvs = pts.uv;
+  s.unit = r.unit();
+  s.btf = r.btf();
+  const SceneDesc& d = r.desc();
+  s.select = d.unit.select;
+  s.uv_scale = d.btf.uv_scale;
+  s.exposure = d.exposure;
+  s.lights = r.lights();
+  s.micropolygons = r.micropolygon_params();
+  s.pattern = r.pattern_settings();
+  s.depth_prepass = d.micropolygons.depth_prepass;
+  s.composite = d.composite;
+  s.background = d.image.background;
+  s.tint_depth_tolerance = r.tint_depth_tolerance();
+  return s;
+}
+
+GlRenderer::GlRenderer(GlScene scene) : scene_(std::move(scene)), impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.shading = scene_.btf ? Shading::Btf : scene_.unit ? Shading::White : Shading::Lambert;
+  layered_ = has_vertex_layer();
+  m.prog = compile_programs(m.shading, layered_);
+  m.empty_vao = make_vertex_array();
+  m.points = make_buffer(), m.micros = make_buffer(), m.views = make_buffer(), m.by_theta = make_buffer();
+  m.btf = make_buffer(), m.hemi = make_buffer(), m.lights = make_buffer(), m.counters = make_buffer();
+  buffer_data(m.counters, 16, nullptr);
+  geometry_changed();
+  points_changed();
+
+  if (scene_.btf) {
+    const LowPassBtf& b = *scene_.btf;
+    buffer_data(m.btf, b.data());
+    std::vector<uint32_t> table = hemisphere_table(HemisphereInterpolator(b.views()));
+    m.light_table = uint32_t(table.size());
+    const std::vector<uint32_t> lt = hemisphere_table(HemisphereInterpolator(b.lights()));
+    table.insert(table.end(), lt.begin(), lt.end());
+    buffer_data(m.hemi, table);
+    m.fade_cos = std::cos(radians(b.light_fade_start_deg()));
+  } else {
+    buffer_data(m.btf, 16, nullptr);
+    buffer_data(m.hemi, 16, nullptr);
+  }
+
+  if (scene_.unit) {
+    const MaterialUnit& u = *scene_.unit;
+    PELT_CHECK(u.finalized()) << "GlRenderer needs a finalized material unit";
+    const UnitTexture& tex = u.texture;
+    const int n = tex.view_count();
+    const UnitTexture::Level& l0 = tex.level(0, 0);
+    for (int v = 1; v < n; ++v) {
+      const UnitTexture::Level& lv = tex.level(v, 0);
+      if (lv.width != l0.width || lv.height != l0.height) {
+        throw InputError(u.name.empty() ? "material unit" : u.name,
+                         "the GL backend keeps a unit's views in one texture array, so they must all be the same "
+                         "size: view 0 is " +
+                             std::to_string(l0.width) + "x" + std::to_string(l0.height) + ", view " +
+                             std::to_string(v) + " is " + std::to_string(lv.width) + "x" + std::to_string(lv.height));
+      }
+    }
+    m.unit_levels = tex.level_count(0);
+    m.unit_images = make_texture(GL_TEXTURE_2D_ARRAY);
+    glTextureStorage3D(m.unit_images.id(), m.unit_levels, GL_RG32F, l0.width, l0.height, n);
+    // The CPU's pyramids as they are: premultiplied gray + alpha, rows bottom-up like GL's.
+    for (int v = 0; v < n; ++v) {
+      for (int k = 0; k < m.unit_levels; ++k) {
+        const UnitTexture::Level& L = tex.level(v, k);
+        glTextureSubImage3D(m.unit_images.id(), k, 0, 0, v, L.width, L.height, 1, GL_RG, GL_FLOAT,
+                            tex.texels().data() + L.offset);
+      }
+    }
+    glTextureParameteri(m.unit_images.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTextureParameteri(m.unit_images.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTextureParameteri(m.unit_images.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(m.unit_images.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(m.unit_images.id(), GL_TEXTURE_MAX_LEVEL, m.unit_levels - 1);
+    std::vector<Vec4> views;
+    for (int v = 0; v < n; ++v) views.emplace_back(u.directions[size_t(v)], u.views[size_t(v)].theta);
+    buffer_data(m.views, views);
+    buffer_data(m.by_theta, u.by_theta);
+  } else {
+    buffer_data(m.views, 16, nullptr);
+    buffer_data(m.by_theta, 16, nullptr);
+  }
+  check_gl("uploading the scene");
+}
+
+GlRenderer::~GlRenderer() = default;
+
+void GlRenderer::geometry_changed() {
+  impl_->surface.upload(scene_.surface, true);
+  impl_->body.upload(scene_.body, false);
+}
+
+void GlRenderer::points_changed() {
+  Impl& m = *impl_;
+  const size_t n = scene_.positions.size();
+  PELT_CHECK(scene_.normals.size() == n && scene_.tilts.size() == n) << "points: inconsistent attribute counts";
+  PELT_CHECK(scene_.uvs.empty() || scene_.uvs.size() == n) << "points: " << scene_.uvs.size() << " uvs for " << n;
+  check_allocation(n * 48, "GL point buffer");
+  std::vector<float> data;
+  data.reserve(n * 12);
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3 p = scene_.positions[i], nn = scene_.normals[i], t = scene_.tilts[i];
+    const Vec2 uv = scene_.uvs.empty() ? Vec2(0) : scene_.uvs[i];
+    data.insert(data.end(), {p.x, p.y, p.z, uv.x, nn.x, nn.y, nn.z, uv.y, t.x, t.y, t.z, 0.0f});
+  }
+  buffer_data(m.points, data);
+  buffer_data(m.micros, n * 112, nullptr);  // sizeof(Micro) in std430
+  m.point_count = n;
+  check_gl("uploading the points");
+}
+
+GLuint GlRenderer::final_texture() const { return impl_->final_color.id(); }
+
+void GlRenderer::draw(const Camera& cam, FrameTimings* timings, bool finish) {
+  Impl& m = *impl_;
+  const GlScene& s = scene_;
+  const bool has_unit = s.unit != nullptr && m.point_count > 0;
+  const int K = has_unit ? int(s.pattern.thresholds.size()) : 1;
+  PELT_CHECK(K >= 1 && K <= kMaxLayers) << K << " thresholds";
+  m.resize(cam.width, cam.height, K);
+  FrameTimings t;
+  const auto t_start = Clock::now();
+  auto sync = [&] {
+    if (finish) glFinish();
+  };
+
+  // Lights: a few, uploaded every frame (the viewer moves them).
+  std::vector<float> lights;
+  for (const Light& l : s.lights) {
+    lights.insert(lights.end(), {l.direction.x, l.direction.y, l.direction.z,
+                                 l.type == LightType::Point ? 1.0f : 0.0f, l.position.x, l.position.y, l.position.z,
+                                 1.0f, l.color.x, l.color.y, l.color.z, 0.0f});
+  }
+  buffer_data(m.lights, lights);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kPoints, m.points.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kMicros, m.micros.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kViews, m.views.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kByTheta, m.by_theta.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kBtf, m.btf.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kHemi, m.hemi.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kLights, m.lights.id());
+  glBindBufferBase(GL_ATOMIC_COUNTER_BUFFER, 0, m.counters.id());
+  auto shading_uniforms = [&](const Program& p) {
+    glProgramUniform1i(p.id(), p.uniform("u_light_count"), GLint(s.lights.size()));
+    glProgramUniform1f(p.id(), p.uniform("u_exposure"), s.exposure);
+    if (s.btf) {
+      glProgramUniform1i(p.id(), p.uniform("u_btf_k"), s.btf->k());
+      glProgramUniform1i(p.id(), p.uniform("u_btf_views"), s.btf->view_count());
+      glProgramUniform1i(p.id(), p.uniform("u_btf_lights"), s.btf->light_count());
+      glProgramUniform1ui(p.id(), p.uniform("u_light_table"), m.light_table);
+      glProgramUniform1f(p.id(), p.uniform("u_fade_cos"), m.fade_cos);
+      glProgramUniform1f(p.id(), p.uniform("u_uv_scale"), s.uv_scale);
+    }
+  };
+
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  glDisable(GL_SCISSOR_TEST);
+  glViewport(0, 0, cam.width, cam.height);
+  glDepthMask(GL_TRUE);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  const float zero[4] = {0, 0, 0, 0};
+  const float one = 1.0f;
+
+  // 1. Surface pass (two-sided, nearest surface shaded per pixel).
+  glBindFramebuffer(GL_FRAMEBUFFER, m.surface_fbo.id());
+  glClearNamedFramebufferfv(m.surface_fbo.id(), GL_COLOR, 0, zero);
+  glClearNamedFramebufferfv(m.surface_fbo.id(), GL_DEPTH, 0, &one);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  set_camera(m.prog.surface, cam);
+  shading_uniforms(m.prog.surface);
+  m.prog.surface.use();
+  m.surface.draw();
+
+  // 2. Depth prepass into every threshold layer.
+  const bool use_layered = layered_ && s.pattern.single_traversal;
+  const Program& body = use_layered ? m.prog.body_layered : m.prog.body;
+  set_camera(body, cam);
+  glProgramUniform1f(body.id(), body.uniform("u_body_gray"), s.pattern.base_gray);
+  auto clear_and_prepass = [&](GLuint fbo, int instances) {
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glClearNamedFramebufferfv(fbo, GL_COLOR, 0, zero);
+    glClearNamedFramebufferfv(fbo, GL_DEPTH, 0, &one);
+    if (has_unit && s.depth_prepass) {
+      body.use();
+      m.body.draw(instances);
+    }
+  };
+  if (use_layered) {
+    clear_and_prepass(m.layers_fbo.id(), K);
+  } else {
+    for (int k = 0; k < K; ++k) clear_and_prepass(m.layer_fbo[size_t(k)].id(), 1);
+  }
+  sync();
+  t.surface_ms = ms_since(t_start);
+
+  // 3. Micropolygons built from the points (and per-image tints from the surface layer).
+  const bool per_image = s.composite == CompositeMode::PerImage;
+  uint32_t counts[4] = {0, 0, 0, 0};
+  if (has_unit) {
+    const auto t0 = Clock::now();
+    glClearNamedBufferData(m.counters.id(), GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, nullptr);
+    const Program& p = m.prog.build;
+    const MicropolygonParams& mp = s.micropolygons;
+    set_camera(p, cam);
+    shading_uniforms(p);
+    glProgramUniform1ui(p.id(), p.uniform("u_count"), GLuint(m.point_count));
+    glProgramUniform1f(p.id(), p.uniform("u_height"), mp.height);
+    glProgramUniform1f(p.id(), p.uniform("u_width"), mp.width);
+    glProgramUniform1f(p.id(), p.uniform("u_switch"), mp.switch_rad);
+    glProgramUniform1f(p.id(), p.uniform("u_blend"), mp.blend_rad);
+    glProgramUniform1f(p.id(), p.uniform("u_root_v"), mp.root_v);
+    glProgramUniform1i(p.id(), p.uniform("u_anchor_base"), mp.anchor == Anchor::Base ? 1 : 0);
+    glProgramUniform1i(p.id(), p.uniform("u_cull"), mp.cull_backfacing ? 1 : 0);
+    glProgramUniform2f(p.id(), p.uniform("u_image_size"), float(std::max(1, mp.image_width)),
+                       float(std::max(1, mp.image_height)));
+    glProgramUniform1i(p.id(), p.uniform("u_view_count"), GLint(s.unit->views.size()));
+    glProgramUniform1i(p.id(), p.uniform("u_anisotropic"), s.unit->kind == UnitKind::Anisotropic ? 1 : 0);
+    glProgramUniform1i(p.id(), p.uniform("u_blend_views"), s.select == UnitSelect::Blend ? 1 : 0);
+    glProgramUniform1i(p.id(), p.uniform("u_per_image"), per_image ? 1 : 0);
+    glProgramUniform1f(p.id(), p.uniform("u_depth_tolerance"), s.tint_depth_tolerance);
+    glBindTextureUnit(1, m.surface_color.id());
+    glBindTextureUnit(2, m.surface_depth.id());
+    p.use();
+    glDispatchCompute(GLuint((m.point_count + 63) / 64), 1, 1);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_ATOMIC_COUNTER_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+    sync();
+    t.build_ms = ms_since(t0);
+
+    // 4. Pattern pass: alpha-tested micropolygons into the K layers, then averaged.
+    const auto t1 = Clock::now();
+    glBindTextureUnit(0, m.unit_images.id());
+    const Program& pat = use_layered ? m.prog.pattern_layered : m.prog.pattern;
+    set_camera(pat, cam);
+    glProgramUniform1ui(pat.id(), pat.uniform("u_count"), GLuint(m.point_count));
+    glBindVertexArray(m.empty_vao.id());
+    pat.use();
+    if (use_layered) {
+      float thr[kMaxLayers] = {};
+      for (int k = 0; k < K; ++k) thr[k] = s.pattern.thresholds[size_t(k)];
+      glProgramUniform1fv(pat.id(), pat.uniform("u_thresholds"), kMaxLayers, thr);
+      glBindFramebuffer(GL_FRAMEBUFFER, m.layers_fbo.id());
+      glDrawArraysInstanced(GL_TRIANGLES, 0, 6, GLsizei(m.point_count * size_t(K)));
+    } else {
+      for (int k = 0; k < K; ++k) {
+        glProgramUniform1f(pat.id(), pat.uniform("u_threshold"), s.pattern.thresholds[size_t(k)]);
+        glBindFramebuffer(GL_FRAMEBUFFER, m.layer_fbo[size_t(k)].id());
+        glDrawArraysInstanced(GL_TRIANGLES, 0, 6, GLsizei(m.point_count));
+      }
+    }
+    glDisable(GL_DEPTH_TEST);
+    glBindFramebuffer(GL_FRAMEBUFFER, m.pattern_fbo.id());
+    glProgramUniform1i(m.prog.resolve.id(), m.prog.resolve.uniform("u_layer_count"), K);
+    glBindTextureUnit(0, m.layer_color.id());
+    m.fullscreen(m.prog.resolve);
+    sync();
+    t.pattern_ms = ms_since(t1);
+  }
+  glDisable(GL_DEPTH_TEST);
+
+  // 5. Composite.
+  const auto t2 = Clock::now();
+  GLuint surface_for_composite = m.surface_color.id();
+  int mode = 2;
+  if (has_unit && !per_image) {
+    mode = 0;
+    // composite_per_pixel's fill: the surface dilated under the fur's silhouette.
+    GLuint src = m.surface_color.id();
+    for (int i = 0; i < kFillRadius; ++i) {
+      glBindFramebuffer(GL_FRAMEBUFFER, m.fill_fbo[i % 2].id());
+      glBindTextureUnit(0, src);
+      m.fullscreen(m.prog.fill);
+      src = m.fill[i % 2].id();
+    }
+    surface_for_composite = src;
+  } else if (has_unit) {
+    mode = 1;
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, m.final_fbo.id());
+  glBindTextureUnit(0, surface_for_composite);
+  glBindTextureUnit(1, m.pattern.id());
+  const Program& c = m.prog.composite;
+  glProgramUniform1i(c.id(), c.uniform("u_mode"), mode);
+  glProgramUniform4f(c.id(), c.uniform("u_background"), s.background.x, s.background.y, s.background.z,
+                     s.background.w);
+  m.fullscreen(c);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  if (has_unit) glGetNamedBufferSubData(m.counters.id(), 0, sizeof counts, counts);
+  sync();
+  t.composite_ms = ms_since(t2);
+  check_gl("rendering a frame");
+  last_kept_ = counts[0];
+  t.total_ms = ms_since(t_start);
+  if (timings) {
+    *timings = t;
+  }
+  last_tints_at_point_ = counts[1];
+}
+
+Frame GlRenderer::render(const Camera& cam) {
+  Frame f;
+  draw(cam, &f.timings, true);
+  const auto t0 = Clock::now();
+  Impl& m = *impl_;
+  f.surface = read_texture(m.surface_color.id(), cam.width, cam.height, 4);
+  if (scene_.unit && m.point_count > 0)
+    f.pattern =
+        read_texture(m.pattern.id(), cam.width, cam.height, scene_.composite == CompositeMode::PerImage ? 4 : 2);
+  f.final = read_texture(m.final_color.id(), cam.width, cam.height, 4);
+  f.micropolygons = last_kept_;
+  f.tints_computed_at_point = last_tints_at_point_;
+  f.timings.composite_ms += ms_since(t0);  // the read-back is part of producing the images
+  f.timings.total_ms += ms_since(t0);
+  return f;
+}
+
+void GlRenderer::present(int width, int height, const Vec3& backdrop) {
+  Impl& m = *impl_;
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_BLEND);
+  glViewport(0, 0, width, height);
+  glBindTextureUnit(0, m.final_color.id());
+  glProgramUniform3f(m.prog.display.id(), m.prog.display.uniform("u_backdrop"), backdrop.x, backdrop.y, backdrop.z);
+  m.fullscreen(m.prog.display);
+}
+
+}  // namespace pelt::gl

@@ -1,0 +1,334 @@
+#include <pelt/gl/viewer.h>
+
+#include <pelt/core/error.h>
+#include <pelt/gl/context.h>
+#include <pelt/gl/gl_renderer.h>
+#include <pelt/io/atomic_file.h>
+#include <pelt/io/image_io.h>
+#include <pelt/io/scene.h>
+#include <pelt/render/renderer.h>
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace pelt::gl {
+
+namespace {
+
+std::string g_glfw_error;
+void on_glfw_error(int code, const char* what) {
+  g_glfw_error = std::string(what ? what : "?") + " (GLFW error " + std::to_string(code) + ")";
+}
+
+// The orbit: azimuth and elevation around the scene camera's target, at a distance.
+struct Orbit {
+  float azimuth = 0, elevation = 10, distance = 1, base_distance = 1;
+  bool dragging = false;
+  double last_x = 0, last_y = 0;
+  bool screenshot = false, toggle_panel = false;
+  void zoom(float factor) { distance = std::clamp(distance * factor, 0.05f * base_distance, 20.0f * base_distance); }
+};
+
+// GLFW input callbacks, installed before ImGui's (which chains to them); they ignore input the
+// panel takes.
+void on_key(GLFWwindow* w, int key, int, int action, int) {
+  if (action != GLFW_PRESS && action != GLFW_REPEAT) return;
+  if (ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureKeyboard) return;
+  Orbit& o = *static_cast<Orbit*>(glfwGetWindowUserPointer(w));
+  switch (key) {
+    case GLFW_KEY_LEFT: o.azimuth += 5; break;
+    case GLFW_KEY_RIGHT: o.azimuth -= 5; break;
+    case GLFW_KEY_UP: o.elevation = std::min(89.0f, o.elevation + 5); break;
+    case GLFW_KEY_DOWN: o.elevation = std::max(-89.0f, o.elevation - 5); break;
+    case GLFW_KEY_EQUAL:
+    case GLFW_KEY_KP_ADD: o.zoom(0.9f); break;
+    case GLFW_KEY_MINUS:
+    case GLFW_KEY_KP_SUBTRACT: o.zoom(1 / 0.9f); break;
+    case GLFW_KEY_S:
+      if (action == GLFW_PRESS) o.screenshot = true;
+      break;
+    case GLFW_KEY_H:
+      if (action == GLFW_PRESS) o.toggle_panel = true;
+      break;
+    case GLFW_KEY_Q:
+    case GLFW_KEY_ESCAPE: glfwSetWindowShouldClose(w, GLFW_TRUE); break;
+    default: break;
+  }
+}
+
+void on_scroll(GLFWwindow* w, double, double dy) {
+  if (ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureMouse) return;
+  static_cast<Orbit*>(glfwGetWindowUserPointer(w))->zoom(std::pow(0.9f, float(dy)));
+}
+
+// The framebuffer's back buffer as a linear RGBA image (top row first).
+Image read_window(int w, int h) {
+  std::vector<unsigned char> px(size_t(w) * h * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadBuffer(GL_BACK);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, px.data());
+  Image out(w, h, 4);
+  for (int y = 0; y < h; ++y) {
+    const unsigned char* row = px.data() + size_t(h - 1 - y) * w * 4;
+    for (int x = 0; x < w; ++x) {
+      float* o = out.pixel(x, y);
+      for (int c = 0; c < 3; ++c) o[c] = srgb8_to_linear(row[x * 4 + c]);
+      o[3] = 1.0f;
+    }
+  }
+  return out;
+}
+
+fs::path next_screenshot(const fs::path& dir) {
+  for (int i = 1; i < 10000; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "pelt-view-%03d.png", i);
+    if (!fs::exists(dir / name)) return dir / name;
+  }
+  return dir / "pelt-view.png";
+}
+
+// The GL scene's settings from the CPU renderer's (which the panel edits).
+void sync_settings(GlRenderer& gl, const Renderer& cpu) {
+  GlScene& s = gl.scene();
+  s.micropolygons = cpu.micropolygon_params();
+  s.pattern = cpu.pattern_settings();
+  s.composite = cpu.desc().composite;
+  s.lights = cpu.lights();
+  s.tint_depth_tolerance = cpu.tint_depth_tolerance();
+}
+
+void sync_points(GlRenderer& gl, const Renderer& cpu) {
+  GlScene& s = gl.scene();
+  const SurfacePoints& p = cpu.points();
+  s.positions = p.position, s.normals = p.normal, s.tilts = p.tilt;
+  s.uvs.clear();
+  if (p.has_uv) s.uvs = p.uv;
+  gl.points_changed();
+}
+
+}  // namespace
+
+void run_viewer(const ViewerOptions& o) {
+  const fs::path scene_path = o.scene.empty() ? default_scene_path() : o.scene;
+  SceneDesc desc = parse_scene(scene_path, o.sets);
+  if (!o.screenshot.empty()) refuse_if_input(o.screenshot);
+  Renderer cpu(desc);
+
+  glfwSetErrorCallback(on_glfw_error);
+  if (!glfwInit()) throw GlUnavailable("cannot open a window: " + g_glfw_error);
+  struct GlfwGuard {
+    ~GlfwGuard() { glfwTerminate(); }
+  } glfw_guard;
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  const std::string title = "pelt view: " + scene_path.filename().string();
+  GLFWwindow* win = glfwCreateWindow(o.width, o.height, title.c_str(), nullptr, nullptr);
+  if (!win) throw GlUnavailable("cannot open an OpenGL 4.3 window: " + g_glfw_error);
+  struct WindowGuard {
+    GLFWwindow* w;
+    ~WindowGuard() { glfwDestroyWindow(w); }
+  } window_guard{win};
+  glfwMakeContextCurrent(win);
+  glfwSwapInterval(o.frames > 0 ? 0 : 1);
+  Orbit orbit;
+  glfwSetWindowUserPointer(win, &orbit);
+  glfwSetKeyCallback(win, on_key);
+  glfwSetScrollCallback(win, on_scroll);
+  const DriverInfo driver = current_driver();
+
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini in the user's folder
+  ImGui::StyleColorsDark();
+  ImGui_ImplGlfw_InitForOpenGL(win, true);
+  ImGui_ImplOpenGL3_Init("#version 430");
+  struct ImGuiGuard {
+    ~ImGuiGuard() {
+      ImGui_ImplOpenGL3_Shutdown();
+      ImGui_ImplGlfw_Shutdown();
+      ImGui::DestroyContext();
+    }
+  } imgui_guard;
+
+  // Everything GL-side lives in this scope so it dies while the context is current.
+  {
+    GlRenderer gl(gl_scene(cpu));
+    const Bounds bounds = cpu.mesh().bounds();
+    {
+      // Start where the scene's camera is.
+      const Camera c0 = cpu.camera(o.width, o.height);
+      const Vec3 d = c0.eye - c0.target;
+      orbit.distance = glm::length(d);
+      const Vec3 up = glm::normalize(desc.camera.up);
+      const float el = std::asin(std::clamp(glm::dot(d, up) / orbit.distance, -1.0f, 1.0f));
+      orbit.elevation = degrees(el);
+      // Azimuth as make_camera measures it: from the reference forward towards the reference right.
+      Vec3 ref_fwd = std::abs(up.z) < 0.9f ? Vec3(0, 0, 1) : Vec3(1, 0, 0);
+      ref_fwd = glm::normalize(ref_fwd - glm::dot(ref_fwd, up) * up);
+      const Vec3 ref_right = glm::cross(up, ref_fwd);
+      orbit.azimuth = degrees(std::atan2(glm::dot(d, ref_right), glm::dot(d, ref_fwd)));
+      desc.camera.target = c0.target;
+    }
+    orbit.base_distance = orbit.distance;
+
+    // Panel state.
+    int count = int(cpu.desc().sampling.count);
+    float size = cpu.desc().micropolygons.size;
+    float elevation = cpu.desc().tilt.elevation_deg, jitter = cpu.desc().tilt.jitter_deg;
+    std::vector<float> thresholds = cpu.pattern_settings().thresholds;
+    int composite = cpu.desc().composite == CompositeMode::PerImage ? 1 : 0;
+    std::vector<LightDesc> lights = cpu.desc().lights;
+    float light_az = 0, light_el = 45;
+    if (!lights.empty()) {
+      const Vec3 l = glm::normalize(lights[0].direction);
+      light_el = degrees(std::asin(std::clamp(l.y, -1.0f, 1.0f)));
+      light_az = degrees(std::atan2(l.x, l.z));
+    }
+    bool show_panel = !o.hide_panel;
+    double gpu_ms = 0;
+    std::string status;
+
+    auto camera_for = [&](int w, int h) {
+      CameraDesc cd = desc.camera;
+      cd.eye.reset();
+      cd.azimuth_deg = orbit.azimuth;
+      cd.elevation_deg = orbit.elevation;
+      cd.distance = orbit.distance;
+      return make_camera(cd, bounds, w, h, desc.micropolygons.size);
+    };
+    auto save = [&](const fs::path& path, int w, int h) {
+      write_png(path, read_window(w, h));
+      status = "saved " + path.string();
+      std::printf("pelt view: saved %s (%dx%d)\n", path.string().c_str(), w, h);
+      std::fflush(stdout);
+    };
+
+    int frame = 0;
+    while (!glfwWindowShouldClose(win)) {
+      glfwPollEvents();
+      ImGuiIO& io = ImGui::GetIO();
+
+      // Input: mouse drag orbits (keys and wheel arrive through the callbacks).
+      double mx, my;
+      glfwGetCursorPos(win, &mx, &my);
+      const bool down = glfwGetMouseButton(win, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+      if (down && !orbit.dragging && !io.WantCaptureMouse) orbit.dragging = true;
+      if (!down) orbit.dragging = false;
+      if (orbit.dragging) {
+        orbit.azimuth -= 0.3f * float(mx - orbit.last_x);
+        orbit.elevation = std::clamp(orbit.elevation + 0.3f * float(my - orbit.last_y), -89.0f, 89.0f);
+      }
+      orbit.last_x = mx, orbit.last_y = my;
+      if (orbit.toggle_panel) show_panel = !show_panel, orbit.toggle_panel = false;
+      orbit.azimuth += o.orbit_step_deg;
+
+      // The panel.
+      ImGui_ImplOpenGL3_NewFrame();
+      ImGui_ImplGlfw_NewFrame();
+      ImGui::NewFrame();
+      if (show_panel) {
+        ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_Always);
+        ImGui::SetNextWindowSize(ImVec2(330, 0), ImGuiCond_Always);
+        ImGui::Begin("pelt", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize);
+        ImGui::Text("%.1f fps  (GPU frame %.1f ms)", io.Framerate, gpu_ms);
+        ImGui::TextWrapped("%s", driver.renderer.c_str());
+        ImGui::Text("%zu points, %zu micropolygons", cpu.points().size(), gl.last_micropolygons());
+        ImGui::Separator();
+        if (cpu.has_unit()) {
+          ImGui::SliderInt("count", &count, 100, 500000, "%d", ImGuiSliderFlags_Logarithmic);
+          if (ImGui::IsItemDeactivatedAfterEdit()) {
+            SamplingDesc sd = cpu.desc().sampling;
+            sd.count = count;
+            cpu.resample(sd, cpu.desc().tilt);
+            sync_points(gl, cpu);
+          }
+          if (ImGui::SliderFloat("size", &size, 0.005f, 0.2f, "%.3f x length", ImGuiSliderFlags_Logarithmic)) {
+            MicropolygonParams& mp = cpu.micropolygon_params();
+            const float aspect = mp.height > 0 ? mp.width / mp.height : 0.5f;
+            mp.height = size * bounds.length();
+            mp.width = aspect * mp.height;
+          }
+          bool retilt = false;
+          ImGui::SliderFloat("tilt elevation", &elevation, 0.0f, 90.0f, "%.0f deg");
+          retilt |= ImGui::IsItemDeactivatedAfterEdit();
+          ImGui::SliderFloat("tilt jitter", &jitter, 0.0f, 45.0f, "%.0f deg");
+          retilt |= ImGui::IsItemDeactivatedAfterEdit();
+          if (retilt) {
+            TiltDesc td = cpu.desc().tilt;
+            td.elevation_deg = elevation, td.jitter_deg = jitter;
+            cpu.resample(cpu.desc().sampling, td);
+            sync_points(gl, cpu);
+          }
+          ImGui::Text("alpha thresholds (%zu)", thresholds.size());
+          for (size_t k = 0; k < thresholds.size(); ++k) {
+            ImGui::PushID(int(k));
+            ImGui::SliderFloat("##thr", &thresholds[k], 0.01f, 1.0f, "%.2f");
+            ImGui::PopID();
+          }
+          if (ImGui::Button("fewer") && thresholds.size() > 1) thresholds.pop_back();
+          ImGui::SameLine();
+          if (ImGui::Button("more") && thresholds.size() < 8) thresholds.push_back(thresholds.back());
+          cpu.pattern_settings().thresholds = thresholds;
+          ImGui::RadioButton("per pixel", &composite, 0);
+          ImGui::SameLine();
+          ImGui::RadioButton("per image", &composite, 1);
+          cpu.set_composite(composite == 1 ? CompositeMode::PerImage : CompositeMode::PerPixel);
+        }
+        if (!lights.empty()) {
+          bool moved = ImGui::SliderFloat("light azimuth", &light_az, -180.0f, 180.0f, "%.0f deg");
+          moved |= ImGui::SliderFloat("light elevation", &light_el, -89.0f, 89.0f, "%.0f deg");
+          if (moved) {
+            const float a = radians(light_az), e = radians(light_el);
+            lights[0].type = LightType::Directional;
+            lights[0].direction = Vec3(std::cos(e) * std::sin(a), std::sin(e), std::cos(e) * std::cos(a));
+            cpu.set_lights(lights);
+          }
+        }
+        ImGui::Separator();
+        ImGui::TextWrapped("drag: orbit, wheel: zoom, arrows: orbit, S: screenshot, H: panel, Q: quit");
+        if (!status.empty()) ImGui::TextWrapped("%s", status.c_str());
+        ImGui::End();
+      }
+      ImGui::Render();
+      sync_settings(gl, cpu);
+
+      // The frame.
+      int fw = 0, fh = 0;
+      glfwGetFramebufferSize(win, &fw, &fh);
+      if (fw > 0 && fh > 0) {
+        FrameTimings t;
+        gl.draw(camera_for(fw, fh), &t, false);
+        gpu_ms = t.total_ms;
+        const Vec4 bg = desc.image.background;
+        gl.present(fw, fh, Vec3(bg) * bg.w + Vec3(0.5f) * (1 - bg.w));
+        ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+        ++frame;
+        if (orbit.screenshot) {
+          orbit.screenshot = false;
+          save(next_screenshot(o.screenshot_dir), fw, fh);
+        }
+        if (o.frames > 0 && frame >= o.frames) {
+          if (!o.screenshot.empty()) save(o.screenshot, fw, fh);
+          glfwSetWindowShouldClose(win, GLFW_TRUE);
+        }
+      }
+      glfwSwapBuffers(win);
+    }
+  }
+}
+
+}  // namespace pelt::gl
