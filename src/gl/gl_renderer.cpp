@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 
 namespace pelt::gl {
 
@@ -516,6 +517,36 @@ Frame GlRenderer::render(const Camera& cam) {
   f.timings.composite_ms += ms_since(t0);  // the read-back is part of producing the images
   f.timings.total_ms += ms_since(t0);
   return f;
+}
+
+std::vector<Micropolygon> GlRenderer::read_micropolygons(std::vector<Vec3>* tints) const {
+  const Impl& m = *impl_;
+  std::vector<float> raw(m.point_count * 28);
+  glFinish();
+  if (!raw.empty()) glGetNamedBufferSubData(m.micros.id(), 0, GLsizeiptr(raw.size() * sizeof(float)), raw.data());
+  check_gl("reading back micropolygons");
+  std::vector<Micropolygon> out;
+  if (tints) tints->clear();
+  for (size_t i = 0; i < m.point_count; ++i) {
+    const float* r = raw.data() + i * 28;
+    int32_t img[4];
+    std::memcpy(img, r + 16, sizeof img);
+    if (img[3] == 0) continue;
+    Micropolygon mp;
+    for (int k = 0; k < 4; ++k) mp.corner[k] = Vec3(r[4 * k], r[4 * k + 1], r[4 * k + 2]);
+    mp.point = scene_.positions[i];
+    mp.images.count = uint8_t(img[3]);
+    for (int k = 0; k < 3; ++k) {
+      mp.images.image[k] = uint16_t(k < img[3] ? img[k] : 0);
+      mp.images.weight[k] = k < img[3] ? r[20 + k] : 0.0f;
+    }
+    mp.lod = r[23];
+    mp.id = uint32_t(i);
+    mp.second_rule = r[7] < 1.0f;  // corner 1's w holds the first rule's weight
+    out.push_back(mp);
+    if (tints && scene_.composite == CompositeMode::PerImage) tints->emplace_back(r[24], r[25], r[26]);
+  }
+  return out;
 }
 
 void GlRenderer::present(int width, int height, const Vec3& backdrop) {

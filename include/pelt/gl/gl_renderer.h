@@ -106,6 +106,12 @@ class GlRenderer {
 
   bool layered() const { return layered_; }  // whether single_traversal can use one draw call
 
+  // The micropolygons the GPU built for the last frame, read back in point order with the culled
+  // ones left out (as build_micropolygons returns them; `second_rule` set where the first rule's
+  // weight is below 1), and their per-image tints (empty unless the composite is per image).
+  // For tests and tools: it stalls the pipeline.
+  std::vector<Micropolygon> read_micropolygons(std::vector<Vec3>* tints = nullptr) const;
+
  private:
   struct Impl;
   GlScene scene_;

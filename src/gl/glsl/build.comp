@@ -126,13 +126,18 @@ void choose_views(float theta, float phi, out ivec3 img, out vec3 w, out int cou
       img.x = by_theta[n - 1];
       return;
     }
+    // th(k - 1) < theta <= th(k), the θ values read once each.
     int k = 1;
-    while (views[by_theta[k]].w < theta) ++k;
-    if (views[by_theta[k]].w == theta) {
+    float t0 = views[by_theta[0]].w, t1 = views[by_theta[1]].w;
+    while (t1 < theta) {
+      ++k;
+      t0 = t1;
+      t1 = views[by_theta[k]].w;
+    }
+    if (t1 == theta) {
       img.x = by_theta[k];
       return;
     }
-    float t0 = views[by_theta[k - 1]].w, t1 = views[by_theta[k]].w;
     float f = (theta - t0) / (t1 - t0);
     float wa = 1.0 - f, wb = f;
     count = 2;
@@ -243,7 +248,7 @@ void main() {
   float v0 = u_anchor_base == 0 ? -0.5 : -u_root_v;
   vec3 base = p + v0 * pv - 0.5 * ph;
   m.c[0] = vec4(base, 1.0);
-  m.c[1] = vec4(base + ph, 1.0);
+  m.c[1] = vec4(base + ph, w1);  // w: the first rule's weight (for read-back; drawing uses xyz)
   m.c[2] = vec4(base + ph + pv, 1.0);
   m.c[3] = vec4(base + pv, 1.0);
   float theta, phi;

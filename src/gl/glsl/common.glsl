@@ -41,8 +41,9 @@ struct Point {
 };
 layout(std430, binding = 0) readonly buffer Points { Point points[]; };
 
-// One micropolygon as the build pass leaves it for the pattern pass. img.w = number of images
-// (0: culled); wl.xyz: their weights, wl.w: the mip level; tint.rgb: per-image tint.
+// One micropolygon as the build pass leaves it for the pattern pass: corners c (c[1].w holds the
+// first creation rule's weight); img.xyz its images, img.w their number (0: culled); wl.xyz
+// their weights, wl.w the mip level; tint.rgb the per-image tint.
 struct Micro {
   vec4 c[4];
   ivec4 img;

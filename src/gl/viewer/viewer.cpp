@@ -242,8 +242,9 @@ void run_viewer(const ViewerOptions& o) {
       ImGui::NewFrame();
       if (show_panel) {
         ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_Always);
-        ImGui::SetNextWindowSize(ImVec2(330, 0), ImGuiCond_Always);
+        ImGui::SetNextWindowSize(ImVec2(300, 0), ImGuiCond_Always);
         ImGui::Begin("pelt", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize);
+        ImGui::PushItemWidth(160);
         ImGui::Text("%.1f fps  (GPU frame %.1f ms)", io.Framerate, gpu_ms);
         ImGui::TextWrapped("%s", driver.renderer.c_str());
         ImGui::Text("%zu points, %zu micropolygons", cpu.points().size(), gl.last_micropolygons());
@@ -301,6 +302,7 @@ void run_viewer(const ViewerOptions& o) {
         ImGui::Separator();
         ImGui::TextWrapped("drag: orbit, wheel: zoom, arrows: orbit, S: screenshot, H: panel, Q: quit");
         if (!status.empty()) ImGui::TextWrapped("%s", status.c_str());
+        ImGui::PopItemWidth();
         ImGui::End();
       }
       ImGui::Render();

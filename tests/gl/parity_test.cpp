@@ -1,0 +1,226 @@
+// The GL backend against the CPU path: the same scene, the same camera, the final images compared
+// (PSNR on the sRGB-encoded colour, as the PNG files show it) and the coverage masks (pixels the
+// pattern, or without a unit the surface, covers at all) compared pixel by pixel.
+#include "gl_testing.h"
+
+#ifdef PELT_HAVE_GL
+#include <pelt/btf/btf.h>
+#include <pelt/btf/pbtf.h>
+#include <pelt/gl/gl_renderer.h>
+#include <pelt/io/scene.h>
+#include <pelt/render/renderer.h>
+
+#include "testing.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+namespace fs = std::filesystem;
+
+namespace pelt::gl {
+namespace {
+
+constexpr float kMinPsnr = 35.0f;      // dB, issue 10
+constexpr float kMinMaskAgree = 0.99f;  // fraction of pixels
+
+struct Parity {
+  double psnr = 0, mask_agree = 0;
+  size_t mps_cpu = 0, mps_gl = 0;
+};
+
+double psnr(const Image& a, const Image& b) {
+  double se = 0;
+  size_t n = 0;
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x) {
+      const float *p = a.pixel(x, y), *q = b.pixel(x, y);
+      for (int c = 0; c < 3; ++c) {
+        // Straight colour over the alpha, as a viewer shows it over black.
+        const double d = double(linear_to_srgb(std::clamp(p[c] * p[3], 0.0f, 1.0f))) -
+                         double(linear_to_srgb(std::clamp(q[c] * q[3], 0.0f, 1.0f)));
+        se += d * d;
+        ++n;
+      }
+    }
+  const double mse = se / double(n);
+  return mse <= 0 ? 99.0 : 10.0 * std::log10(1.0 / mse);
+}
+
+double mask_agreement(const Frame& a, const Frame& b) {
+  const Image& ma = a.pattern.empty() ? a.surface : a.pattern;
+  const Image& mb = b.pattern.empty() ? b.surface : b.pattern;
+  const int ca = ma.channels() - 1, cb = mb.channels() - 1;
+  size_t agree = 0;
+  for (int y = 0; y < ma.height(); ++y)
+    for (int x = 0; x < ma.width(); ++x) agree += (ma.at(x, y, ca) > 0) == (mb.at(x, y, cb) > 0);
+  return double(agree) / double(ma.pixel_count());
+}
+
+Parity compare(const SceneDesc& desc, const char* label, int size = 256) {
+  Renderer cpu(desc);
+  const Camera cam = cpu.camera(size, size);
+  const Frame fc = cpu.render(cam);
+  GlRenderer gl(gl_scene(cpu));
+  const Frame fg = gl.render(cam);
+  EXPECT_EQ(fc.final.width(), fg.final.width());
+  EXPECT_EQ(fc.pattern.channels(), fg.pattern.channels()) << label;
+  Parity p;
+  p.psnr = psnr(fc.final, fg.final);
+  p.mask_agree = mask_agreement(fc, fg);
+  p.mps_cpu = fc.micropolygons, p.mps_gl = fg.micropolygons;
+  std::printf("parity %-34s PSNR %5.1f dB, masks agree %.4f, micropolygons cpu %zu gl %zu\n", label, p.psnr,
+              p.mask_agree, p.mps_cpu, p.mps_gl);
+  EXPECT_GE(p.psnr, kMinPsnr) << label;
+  EXPECT_GE(p.mask_agree, kMinMaskAgree) << label;
+  // Culling is the same test on both sides; points exactly on the edge may go either way.
+  EXPECT_NEAR(double(p.mps_gl), double(p.mps_cpu), 2.0 + 1e-3 * double(p.mps_cpu)) << label;
+  return p;
+}
+
+// A synthetic anisotropic BTF: coloured texels, diffuse falloff and a highlight that follows the
+// strand direction (the local x axis), on the UBO2003 sampling.
+fs::path write_test_btf(const fs::path& dir, int k) {
+  LowPassBtf b(ubo2003_directions(), ubo2003_directions(), k);
+  for (int j = 0; j < k; ++j)
+    for (int i = 0; i < k; ++i) {
+      const Vec3 albedo(0.55f + 0.3f * float(i) / float(k), 0.4f + 0.2f * float(j) / float(k), 0.3f);
+      for (int v = 0; v < b.view_count(); ++v)
+        for (int l = 0; l < b.light_count(); ++l) {
+          const Vec3 vd = b.views()[size_t(v)].vector(), ld = b.lights()[size_t(l)].vector();
+          const Vec3 h = glm::normalize(vd + ld);
+          const float spec = std::pow(std::sqrt(std::max(0.0f, 1.0f - h.x * h.x)), 40.0f);
+          b.set_sample(i, j, v, l, albedo * (0.1f + 0.9f * ld.z) + Vec3(0.5f * spec * ld.z));
+        }
+    }
+  const fs::path path = dir / ("test_k" + std::to_string(k) + ".pbtf");
+  write_pbtf(path, b);
+  return path;
+}
+
+SceneDesc fur_scene(const fs::path& btf = {}) {
+  SceneDesc d = parse_scene_text(R"({"mesh": "meshes/bunny.obj", "unit": {"path": "units/fur"},
+      "sampling": {"count": 6000}, "tilt": {"mode": "toward", "point": [0.75, -0.2, 0.0], "elevation_deg": 30,
+      "jitter_deg": 8}, "image": {"width": 256, "height": 256}})",
+                                 "<parity>", pelt::testing::data_dir());
+  d.btf.path = btf;
+  return d;
+}
+
+}  // namespace
+
+TEST(GlParity, DefaultScene) {
+  PELT_REQUIRE_GL();
+  compare(parse_scene(default_scene_path()), "default scene (examples/bunny_fur.json)");
+}
+
+TEST(GlParity, Examples) {
+  PELT_REQUIRE_GL();
+  const fs::path dir = fs::path(PELT_SOURCE_DIR) / "examples";
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".json") continue;
+    SceneDesc d = parse_scene(e.path());
+    // Keep llvmpipe quick: at most 20,000 points at 256 x 256.
+    d.sampling.count = std::min<int64_t>(d.sampling.count, 20000);
+    compare(d, ("examples/" + e.path().filename().string()).c_str());
+    ++n;
+  }
+  EXPECT_GT(n, 0);
+}
+
+TEST(GlParity, FurWithoutBtfBothCompositeModes) {
+  PELT_REQUIRE_GL();
+  SceneDesc d = fur_scene();
+  compare(d, "fur, white surface, per pixel");
+  d.composite = CompositeMode::PerImage;
+  compare(d, "fur, white surface, per image");
+}
+
+TEST(GlParity, FurWithBtfPerPixelAndPerImage) {
+  PELT_REQUIRE_GL();
+  pelt::testing::TempDir tmp;
+  SceneDesc d = fur_scene(write_test_btf(tmp.path(), 4));
+  compare(d, "fur + BTF (K=4), per pixel");
+  d.composite = CompositeMode::PerImage;
+  compare(d, "fur + BTF (K=4), per image");
+  d.btf.offset = 0.02f;  // the offset surface: hidden points computed at the point
+  compare(d, "fur + BTF, offset, per image");
+  d.composite = CompositeMode::PerPixel;
+  compare(d, "fur + BTF, offset, per pixel");
+}
+
+TEST(GlParity, BtfSurfaceAloneWithPointLight) {
+  PELT_REQUIRE_GL();
+  pelt::testing::TempDir tmp;
+  SceneDesc d = fur_scene(write_test_btf(tmp.path(), 1));
+  d.unit.path.clear();
+  d.lights = {LightDesc{}, LightDesc{LightType::Point, Vec3(0), Vec3(-0.3f, 0.4f, 0.5f), Vec3(0.1f, 0.1f, 0.2f)}};
+  compare(d, "BTF surface alone, two lights");
+}
+
+TEST(GlParity, VariantsOfTheCreationAndSelection) {
+  PELT_REQUIRE_GL();
+  SceneDesc d = fur_scene();
+  d.unit.select = UnitSelect::Blend;
+  compare(d, "blended views");
+  d = fur_scene();
+  d.unit.path = pelt::testing::data_dir() / "units/fur_aniso";
+  compare(d, "anisotropic unit");
+  d.unit.select = UnitSelect::Blend;
+  compare(d, "anisotropic unit, blended");
+  d = fur_scene();
+  d.micropolygons.anchor = Anchor::Base;
+  d.micropolygons.cull_backfacing = false;
+  d.micropolygons.depth_prepass = false;
+  d.image.background = Vec4(0, 0, 0, 0);
+  compare(d, "base anchor, no culling, no prepass, transparent");
+  d = fur_scene();
+  d.tilt.elevation_deg = 85;  // tilts near the normal: the second rule and its blend band
+  d.camera.elevation_deg = 60;
+  d.camera.projection = Projection::Orthographic;
+  compare(d, "second rule, orthographic");
+  d = fur_scene();
+  d.pattern.thresholds = {0.2f, 0.35f, 0.5f, 0.65f, 0.8f};
+  d.pattern.body_gray = -1;
+  compare(d, "five thresholds, no body gray");
+}
+
+TEST(GlParity, LambertMesh) {
+  PELT_REQUIRE_GL();
+  SceneDesc d = fur_scene();
+  d.unit.path.clear();
+  compare(d, "bare mesh, Lambert");
+}
+
+// The one-draw layered scheme gives the same image as K separate passes.
+TEST(GlPattern, LayeredDrawEqualsKPasses) {
+  PELT_REQUIRE_GL();
+  Renderer cpu(fur_scene());
+  GlRenderer gl(gl_scene(cpu));
+  if (!gl.layered()) GTEST_SKIP() << "no gl_Layer in vertex shaders on this driver";
+  const Camera cam = cpu.camera(200, 160);
+  const Frame one = gl.render(cam);
+  gl.scene().pattern.single_traversal = false;
+  const Frame k = gl.render(cam);
+  EXPECT_EQ(one.pattern.data(), k.pattern.data());
+  EXPECT_EQ(one.final.data(), k.final.data());
+}
+
+// Rendering twice gives the same image (no state leaks between frames), and a second camera
+// size reallocates cleanly.
+TEST(GlPattern, RepeatableAcrossFramesAndSizes) {
+  PELT_REQUIRE_GL();
+  Renderer cpu(fur_scene());
+  GlRenderer gl(gl_scene(cpu));
+  const Frame a = gl.render(cpu.camera(128, 128));
+  const Frame b = gl.render(cpu.camera(96, 64));
+  const Frame c = gl.render(cpu.camera(128, 128));
+  EXPECT_EQ(b.final.width(), 96);
+  EXPECT_EQ(b.final.height(), 64);
+  EXPECT_EQ(a.final.data(), c.final.data());
+  EXPECT_GT(a.micropolygons, 0u);
+}
+
+}  // namespace pelt::gl
+#endif

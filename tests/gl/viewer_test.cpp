@@ -1,0 +1,88 @@
+// pelt view under Xvfb: a few frames, a screenshot, compared with the headless GL render of the
+// same camera; and the panel drawn over it.
+#include "gl_testing.h"
+
+#ifdef PELT_HAVE_VIEWER
+#include <pelt/io/image_io.h>
+
+#include "testing.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace pelt::gl {
+namespace {
+
+bool have_xvfb() { return std::system("command -v xvfb-run >/dev/null 2>&1 && command -v Xvfb >/dev/null 2>&1") == 0; }
+
+// Runs `pelt view ARGS` in a virtual X server; returns the exit status, stderr in *err.
+int run_view(const std::string& args, const fs::path& log, std::string* err) {
+  const std::string cmd = "xvfb-run -a -s '-screen 0 800x600x24' '" + std::string(PELT_BINARY) + "' view " + args +
+                          " >'" + log.string() + "' 2>&1 </dev/null";
+  const int rc = std::system(cmd.c_str());
+  *err = pelt::testing::read_text(log);
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : 128;
+}
+
+double psnr_region(const Image& a, const Image& b, int x0, int y0, int x1, int y1) {
+  double se = 0;
+  size_t n = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const double d = double(linear_to_srgb(a.at(x, y, c))) - double(linear_to_srgb(b.at(x, y, c)));
+        se += d * d, ++n;
+      }
+  return se <= 0 ? 99.0 : 10.0 * std::log10(double(n) / se);
+}
+
+}  // namespace
+
+TEST(GlViewer, ScreenshotUnderXvfbShowsTheScene) {
+  PELT_REQUIRE_GL();
+  if (!have_xvfb()) GTEST_SKIP() << "xvfb-run / Xvfb not installed (scripts/setup.sh installs xvfb and xauth)";
+  pelt::testing::TempDir tmp;
+  const std::string scene = (fs::path(PELT_SOURCE_DIR) / "examples/bunny_fur.json").string();
+  const std::string common = "'" + scene + "' --width 400 --height 300 --set sampling.count=4000";
+  std::string err;
+  ASSERT_EQ(run_view(common + " --frames 3 --no-panel --screenshot '" + (tmp / "scene.png").string() + "'",
+                     tmp / "log1", &err),
+            0)
+      << err;
+  EXPECT_NE(err.find("saved"), std::string::npos) << err;
+  ASSERT_EQ(run_view(common + " --frames 3 --screenshot '" + (tmp / "panel.png").string() + "'", tmp / "log2", &err),
+            0)
+      << err;
+  const auto r = pelt::testing::run_pelt("render " + common + " --backend gl -o '" + (tmp / "gl.png").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+
+  const Image shot = read_image(tmp / "scene.png"), panel = read_image(tmp / "panel.png"), ref = read_image(tmp / "gl.png");
+  ASSERT_EQ(shot.width(), 400);
+  ASSERT_EQ(shot.height(), 300);
+  // The window shows the scene: the same picture as the headless render of the same camera.
+  const double p = psnr_region(shot, ref, 0, 0, 400, 300);
+  std::printf("viewer screenshot vs headless GL render: PSNR %.1f dB\n", p);
+  EXPECT_GE(p, 35.0);
+  // ... and not an empty window: the bunny covers a good part of it.
+  size_t object = 0;
+  for (int y = 0; y < 300; ++y)
+    for (int x = 0; x < 400; ++x) object += linear_to_srgb(ref.at(x, y, 0)) < 0.9f;
+  EXPECT_GT(object, size_t(400 * 300 / 10));
+  // With the panel: it is drawn at the top left (300 pixels wide), the rest of the window unchanged.
+  EXPECT_LT(psnr_region(panel, shot, 8, 8, 300, 60), 30.0);
+  EXPECT_GE(psnr_region(panel, shot, 320, 0, 400, 300), 35.0);
+}
+
+TEST(GlViewer, ScreenshotWithoutFramesIsAUsageError) {
+  const auto r = pelt::testing::run_pelt("view --screenshot x.png");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("--frames"), std::string::npos) << r.err;
+}
+
+}  // namespace pelt::gl
+#endif
