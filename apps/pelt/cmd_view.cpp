@@ -44,13 +44,15 @@ void run(const ViewOptions& o) {
 
 void register_view(CLI::App& app) {
   static ViewOptions o;
-  auto* sub = app.add_subcommand(
-      "view", "Show a scene in a window (OpenGL): drag to orbit, wheel to zoom, S for a screenshot, a panel of settings");
+  auto* sub = app.add_subcommand("view",
+                                 "Show a scene in a window (OpenGL): drag to orbit, wheel to zoom, S for a "
+                                 "screenshot, a panel of settings");
   sub->add_option("SCENE", o.scene, "Scene file (JSON); default: examples/bunny_fur.json");
   sub->add_option("--set", o.sets, "Override a scene key: key.path=value (repeatable)");
   sub->add_option("--width", o.width, "Window width (default 1024)")->check(CLI::Range(64, 16384));
   sub->add_option("--height", o.height, "Window height (default 768)")->check(CLI::Range(64, 16384));
-  sub->add_option("--frames", o.frames, "Close after N frames (for scripts and tests)")->check(CLI::Range(1, 1000000));
+  sub->add_option("--frames", o.frames, "Close after N frames (for scripts and tests)")
+      ->check(CLI::Range(1, 1000000));
   sub->add_option("--screenshot", o.screenshot, "With --frames: save the last frame to this PNG");
   sub->add_flag("--no-panel", o.hide_panel, "Start with the settings panel hidden (H toggles it)");
   sub->add_option("--orbit-step", o.orbit_step, "Turn the camera by this many degrees per frame");

@@ -152,10 +152,9 @@ struct GlRenderer::Impl {
 
   // Per-size targets.
   int width = 0, height = 0, layers = 0;
-  Texture surface_color, surface_depth, layer_color, layer_depth, pattern, fill[2], final_color;
-  Framebuffer surface_fbo, layers_fbo, pattern_fbo, fill_fbo[2], final_fbo;
+  Texture surface_color, surface_depth, layer_color, layer_depth, pattern, fill, final_color;
+  Framebuffer surface_fbo, layers_fbo, pattern_fbo, fill_fbo, final_fbo;
   std::vector<Framebuffer> layer_fbo;  // one per layer, for the K-call mode
-  int filled = 0;                      // which fill[] holds the dilated surface
 
   void resize(int w, int h, int k) {
     if (w == width && h == height && k == layers) return;
@@ -177,10 +176,8 @@ struct GlRenderer::Impl {
     }
     pattern = make_2d(GL_RGBA32F, w, h);
     pattern_fbo = color_fbo(pattern, nullptr, "pattern resolve");
-    for (int i = 0; i < 2; ++i) {
-      fill[i] = make_2d(GL_RGBA32F, w, h);
-      fill_fbo[i] = color_fbo(fill[i], nullptr, "surface fill");
-    }
+    fill = make_2d(GL_RGBA32F, w, h);
+    fill_fbo = color_fbo(fill, nullptr, "surface fill");
     final_color = make_2d(GL_RGBA32F, w, h);
     final_fbo = color_fbo(final_color, nullptr, "composite");
     check_gl("allocating the frame's targets");
@@ -253,11 +250,12 @@ GlRenderer::GlRenderer(GlScene scene) : scene_(std::move(scene)), impl_(std::mak
     for (int v = 1; v < n; ++v) {
       const UnitTexture::Level& lv = tex.level(v, 0);
       if (lv.width != l0.width || lv.height != l0.height) {
-        throw InputError(u.name.empty() ? "material unit" : u.name,
-                         "the GL backend keeps a unit's views in one texture array, so they must all be the same "
-                         "size: view 0 is " +
-                             std::to_string(l0.width) + "x" + std::to_string(l0.height) + ", view " +
-                             std::to_string(v) + " is " + std::to_string(lv.width) + "x" + std::to_string(lv.height));
+        throw InputError(
+            u.name.empty() ? "material unit" : u.name,
+            "the GL backend keeps a unit's views in one texture array, so they must all be the same "
+            "size: view 0 is " +
+                std::to_string(l0.width) + "x" + std::to_string(l0.height) + ", view " + std::to_string(v) +
+                " is " + std::to_string(lv.width) + "x" + std::to_string(lv.height));
       }
     }
     m.unit_levels = tex.level_count(0);
@@ -297,8 +295,10 @@ void GlRenderer::geometry_changed() {
 void GlRenderer::points_changed() {
   Impl& m = *impl_;
   const size_t n = scene_.positions.size();
-  PELT_CHECK(scene_.normals.size() == n && scene_.tilts.size() == n) << "points: inconsistent attribute counts";
-  PELT_CHECK(scene_.uvs.empty() || scene_.uvs.size() == n) << "points: " << scene_.uvs.size() << " uvs for " << n;
+  PELT_CHECK(scene_.normals.size() == n && scene_.tilts.size() == n)
+      << "points: inconsistent attribute counts";
+  PELT_CHECK(scene_.uvs.empty() || scene_.uvs.size() == n)
+      << "points: " << scene_.uvs.size() << " uvs for " << n;
   check_allocation(n * 48, "GL point buffer");
   std::vector<float> data;
   data.reserve(n * 12);
@@ -313,7 +313,9 @@ void GlRenderer::points_changed() {
   check_gl("uploading the points");
 }
 
-GLuint GlRenderer::final_texture() const { return impl_->final_color.id(); }
+GLuint GlRenderer::final_texture() const {
+  return impl_->final_color.id();
+}
 
 void GlRenderer::draw(const Camera& cam, FrameTimings* timings, bool finish) {
   Impl& m = *impl_;
@@ -331,9 +333,9 @@ void GlRenderer::draw(const Camera& cam, FrameTimings* timings, bool finish) {
   // Lights: a few, uploaded every frame (the viewer moves them).
   std::vector<float> lights;
   for (const Light& l : s.lights) {
-    lights.insert(lights.end(), {l.direction.x, l.direction.y, l.direction.z,
-                                 l.type == LightType::Point ? 1.0f : 0.0f, l.position.x, l.position.y, l.position.z,
-                                 1.0f, l.color.x, l.color.y, l.color.z, 0.0f});
+    lights.insert(lights.end(),
+                  {l.direction.x, l.direction.y, l.direction.z, l.type == LightType::Point ? 1.0f : 0.0f,
+                   l.position.x, l.position.y, l.position.z, 1.0f, l.color.x, l.color.y, l.color.z, 0.0f});
   }
   buffer_data(m.lights, lights);
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kPoints, m.points.id());
@@ -382,6 +384,9 @@ void GlRenderer::draw(const Camera& cam, FrameTimings* timings, bool finish) {
   const Program& body = use_layered ? m.prog.body_layered : m.prog.body;
   set_camera(body, cam);
   glProgramUniform1f(body.id(), body.uniform("u_body_gray"), s.pattern.base_gray);
+  // Per image the body between strands is tinted by the surface layer (pattern_pass's body_tint).
+  glProgramUniform1i(body.id(), body.uniform("u_body_tint"), s.composite == CompositeMode::PerImage ? 1 : 0);
+  glBindTextureUnit(1, m.surface_color.id());
   auto clear_and_prepass = [&](GLuint fbo, int instances) {
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
     glClearNamedFramebufferfv(fbo, GL_COLOR, 0, zero);
@@ -428,7 +433,8 @@ void GlRenderer::draw(const Camera& cam, FrameTimings* timings, bool finish) {
     glBindTextureUnit(2, m.surface_depth.id());
     p.use();
     glDispatchCompute(GLuint((m.point_count + 63) / 64), 1, 1);
-    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_ATOMIC_COUNTER_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_ATOMIC_COUNTER_BARRIER_BIT |
+                    GL_BUFFER_UPDATE_BARRIER_BIT);
     sync();
     t.build_ms = ms_since(t0);
 
@@ -469,14 +475,13 @@ void GlRenderer::draw(const Camera& cam, FrameTimings* timings, bool finish) {
   int mode = 2;
   if (has_unit && !per_image) {
     mode = 0;
-    // composite_per_pixel's fill: the surface dilated under the fur's silhouette.
-    GLuint src = m.surface_color.id();
-    for (int i = 0; i < kFillRadius; ++i) {
-      glBindFramebuffer(GL_FRAMEBUFFER, m.fill_fbo[i % 2].id());
-      glBindTextureUnit(0, src);
-      m.fullscreen(m.prog.fill);
-      src = m.fill[i % 2].id();
-    }
+    // composite_per_pixel's fill: the nearest drawn surface colour under the fur's silhouette.
+    glBindFramebuffer(GL_FRAMEBUFFER, m.fill_fbo.id());
+    glBindTextureUnit(0, m.surface_color.id());
+    glBindTextureUnit(1, m.pattern.id());
+    glProgramUniform1i(m.prog.fill.id(), m.prog.fill.uniform("u_radius"), kFillRadius);
+    m.fullscreen(m.prog.fill);
+    const GLuint src = m.fill.id();
     surface_for_composite = src;
   } else if (has_unit) {
     mode = 1;
@@ -509,8 +514,8 @@ Frame GlRenderer::render(const Camera& cam) {
   Impl& m = *impl_;
   f.surface = read_texture(m.surface_color.id(), cam.width, cam.height, 4);
   if (scene_.unit && m.point_count > 0)
-    f.pattern =
-        read_texture(m.pattern.id(), cam.width, cam.height, scene_.composite == CompositeMode::PerImage ? 4 : 2);
+    f.pattern = read_texture(m.pattern.id(), cam.width, cam.height,
+                             scene_.composite == CompositeMode::PerImage ? 4 : 2);
   f.final = read_texture(m.final_color.id(), cam.width, cam.height, 4);
   f.micropolygons = last_kept_;
   f.tints_computed_at_point = last_tints_at_point_;
@@ -523,7 +528,8 @@ std::vector<Micropolygon> GlRenderer::read_micropolygons(std::vector<Vec3>* tint
   const Impl& m = *impl_;
   std::vector<float> raw(m.point_count * 28);
   glFinish();
-  if (!raw.empty()) glGetNamedBufferSubData(m.micros.id(), 0, GLsizeiptr(raw.size() * sizeof(float)), raw.data());
+  if (!raw.empty())
+    glGetNamedBufferSubData(m.micros.id(), 0, GLsizeiptr(raw.size() * sizeof(float)), raw.data());
   check_gl("reading back micropolygons");
   std::vector<Micropolygon> out;
   if (tints) tints->clear();
@@ -555,7 +561,8 @@ void GlRenderer::present(int width, int height, const Vec3& backdrop) {
   glDisable(GL_BLEND);
   glViewport(0, 0, width, height);
   glBindTextureUnit(0, m.final_color.id());
-  glProgramUniform3f(m.prog.display.id(), m.prog.display.uniform("u_backdrop"), backdrop.x, backdrop.y, backdrop.z);
+  glProgramUniform3f(m.prog.display.id(), m.prog.display.uniform("u_backdrop"), backdrop.x, backdrop.y,
+                     backdrop.z);
   m.fullscreen(m.prog.display);
 }
 

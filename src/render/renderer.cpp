@@ -239,10 +239,8 @@ Frame Renderer::render(const Camera& cam) {
     t0 = Clock::now();
     const bool per_image = desc_.composite == CompositeMode::PerImage;
     if (per_image) {
-      // The point is "visible in the surface layer" when the layer's depth there is within a
-      // fraction of the micropolygon height (plus the offset, if any) of the point's own.
-      const float tol = 0.25f * params_.height + desc_.btf.offset * bounds_.length();
-      tints = per_image_tints(cam, mps_, layer, *shader_, point_shade_, tol, &f.tints_computed_at_point);
+      tints = per_image_tints(cam, mps_, layer, *shader_, point_shade_, tint_depth_tolerance(),
+                              &f.tints_computed_at_point);
     }
     f.timings.composite_ms = ms_since(t0);
     t0 = Clock::now();

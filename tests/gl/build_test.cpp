@@ -48,8 +48,8 @@ void check(const SceneDesc& d, const char* label) {
   const std::vector<Micropolygon> g = gl.read_micropolygons();
   std::vector<Micropolygon> c;
   const SurfacePoints& p = cpu.points();
-  build_micropolygons(p.position.data(), p.normal.data(), p.tilt.data(), p.size(), cam, cpu.micropolygon_params(),
-                      UnitChoice(*cpu.unit(), d.unit.select), c);
+  build_micropolygons(p.position.data(), p.normal.data(), p.tilt.data(), p.size(), cam,
+                      cpu.micropolygon_params(), UnitChoice(*cpu.unit(), d.unit.select), c);
   ASSERT_NEAR(double(g.size()), double(c.size()), 2.0) << label;
   const float L = cpu.micropolygon_params().height;
   size_t gi = 0, compared = 0, choice_differs = 0, second = 0, corner_differs = 0;
@@ -70,13 +70,15 @@ void check(const SceneDesc& d, const char* label) {
     EXPECT_NEAR(mc.lod, mg.lod, 1e-3f) << label << " point " << mc.id;
     bool same = mc.images.count == mg.images.count;
     for (int k = 0; k < mc.images.count && same; ++k) {
-      same = mc.images.image[k] == mg.images.image[k] && std::abs(mc.images.weight[k] - mg.images.weight[k]) < 2e-3f;
+      same = mc.images.image[k] == mg.images.image[k] &&
+             std::abs(mc.images.weight[k] - mg.images.weight[k]) < 2e-3f;
     }
     choice_differs += !same;
   }
-  std::printf("build %-28s %zu micropolygons compared, %zu by the second rule, %zu choices differ, %zu corners "
-              "beyond 1e-3 L (largest %.2g L)\n",
-              label, compared, second, choice_differs, corner_differs, worst / L);
+  std::printf(
+      "build %-28s %zu micropolygons compared, %zu by the second rule, %zu choices differ, %zu corners "
+      "beyond 1e-3 L (largest %.2g L)\n",
+      label, compared, second, choice_differs, corner_differs, worst / L);
   // The blend band amplifies llvmpipe's sin/asin rounding (w1 has slope 1/blend): within 2% of L
   // everywhere (a fraction of a pixel at the test's size), within 0.1% for 95% of them.
   EXPECT_LE(corner_differs, compared / 20) << label;

@@ -21,8 +21,9 @@ std::string small_scene() {
 TEST(GlCli, RenderBackendGlWritesTheImage) {
   PELT_REQUIRE_GL();
   pelt::testing::TempDir tmp;
-  const auto r = pelt::testing::run_pelt("render " + small_scene() + " --backend gl -o '" + (tmp / "gl.png").string() +
-                                         "' --layers '" + (tmp / "layers").string() + "'");
+  const auto r =
+      pelt::testing::run_pelt("render " + small_scene() + " --backend gl -o '" + (tmp / "gl.png").string() +
+                              "' --layers '" + (tmp / "layers").string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("gl: "), std::string::npos) << r.out;  // names the GL renderer
   const Image img = read_image(tmp / "gl.png");
@@ -34,8 +35,10 @@ TEST(GlCli, RenderBackendGlWritesTheImage) {
 TEST(GlCli, NoDriverSaysSoAndTheCpuPathStillWorks) {
   pelt::testing::TempDir tmp;
   setenv("PELT_GL_DISABLE", "1", 1);
-  const auto gl = pelt::testing::run_pelt("render " + small_scene() + " --backend gl -o '" + (tmp / "gl.png").string() + "'");
-  const auto cpu = pelt::testing::run_pelt("render " + small_scene() + " -o '" + (tmp / "cpu.png").string() + "'");
+  const auto gl = pelt::testing::run_pelt("render " + small_scene() + " --backend gl -o '" +
+                                          (tmp / "gl.png").string() + "'");
+  const auto cpu =
+      pelt::testing::run_pelt("render " + small_scene() + " -o '" + (tmp / "cpu.png").string() + "'");
   unsetenv("PELT_GL_DISABLE");
   EXPECT_NE(gl.status, 0);
 #ifdef PELT_HAVE_GL

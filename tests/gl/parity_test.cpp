@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 namespace pelt::gl {
 namespace {
 
-constexpr float kMinPsnr = 35.0f;      // dB, issue 10
+constexpr float kMinPsnr = 35.0f;       // dB, issue 10
 constexpr float kMinMaskAgree = 0.99f;  // fraction of pixels
 
 struct Parity {
@@ -150,12 +150,21 @@ TEST(GlParity, FurWithBtfPerPixelAndPerImage) {
   compare(d, "fur + BTF, offset, per pixel");
 }
 
+TEST(GlParity, BundledFurBtf) {
+  PELT_REQUIRE_GL();
+  SceneDesc d = fur_scene(pelt::testing::data_dir() / "btf/fur.pbtf");
+  compare(d, "fur + bundled fur.pbtf, per pixel");
+  d.composite = CompositeMode::PerImage;
+  compare(d, "fur + bundled fur.pbtf, per image");
+}
+
 TEST(GlParity, BtfSurfaceAloneWithPointLight) {
   PELT_REQUIRE_GL();
   pelt::testing::TempDir tmp;
   SceneDesc d = fur_scene(write_test_btf(tmp.path(), 1));
   d.unit.path.clear();
-  d.lights = {LightDesc{}, LightDesc{LightType::Point, Vec3(0), Vec3(-0.3f, 0.4f, 0.5f), Vec3(0.1f, 0.1f, 0.2f)}};
+  d.lights = {LightDesc{},
+              LightDesc{LightType::Point, Vec3(0), Vec3(-0.3f, 0.4f, 0.5f), Vec3(0.1f, 0.1f, 0.2f)}};
   compare(d, "BTF surface alone, two lights");
 }
 

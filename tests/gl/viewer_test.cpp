@@ -18,12 +18,14 @@ namespace fs = std::filesystem;
 namespace pelt::gl {
 namespace {
 
-bool have_xvfb() { return std::system("command -v xvfb-run >/dev/null 2>&1 && command -v Xvfb >/dev/null 2>&1") == 0; }
+bool have_xvfb() {
+  return std::system("command -v xvfb-run >/dev/null 2>&1 && command -v Xvfb >/dev/null 2>&1") == 0;
+}
 
 // Runs `pelt view ARGS` in a virtual X server; returns the exit status, stderr in *err.
 int run_view(const std::string& args, const fs::path& log, std::string* err) {
-  const std::string cmd = "xvfb-run -a -s '-screen 0 800x600x24' '" + std::string(PELT_BINARY) + "' view " + args +
-                          " >'" + log.string() + "' 2>&1 </dev/null";
+  const std::string cmd = "xvfb-run -a -s '-screen 0 800x600x24' '" + std::string(PELT_BINARY) + "' view " +
+                          args + " >'" + log.string() + "' 2>&1 </dev/null";
   const int rc = std::system(cmd.c_str());
   *err = pelt::testing::read_text(log);
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : 128;
@@ -45,7 +47,8 @@ double psnr_region(const Image& a, const Image& b, int x0, int y0, int x1, int y
 
 TEST(GlViewer, ScreenshotUnderXvfbShowsTheScene) {
   PELT_REQUIRE_GL();
-  if (!have_xvfb()) GTEST_SKIP() << "xvfb-run / Xvfb not installed (scripts/setup.sh installs xvfb and xauth)";
+  if (!have_xvfb())
+    GTEST_SKIP() << "xvfb-run / Xvfb not installed (scripts/setup.sh installs xvfb and xauth)";
   pelt::testing::TempDir tmp;
   const std::string scene = (fs::path(PELT_SOURCE_DIR) / "examples/bunny_fur.json").string();
   const std::string common = "'" + scene + "' --width 400 --height 300 --set sampling.count=4000";
@@ -55,13 +58,16 @@ TEST(GlViewer, ScreenshotUnderXvfbShowsTheScene) {
             0)
       << err;
   EXPECT_NE(err.find("saved"), std::string::npos) << err;
-  ASSERT_EQ(run_view(common + " --frames 3 --screenshot '" + (tmp / "panel.png").string() + "'", tmp / "log2", &err),
+  ASSERT_EQ(run_view(common + " --frames 3 --screenshot '" + (tmp / "panel.png").string() + "'", tmp / "log2",
+                     &err),
             0)
       << err;
-  const auto r = pelt::testing::run_pelt("render " + common + " --backend gl -o '" + (tmp / "gl.png").string() + "'");
+  const auto r =
+      pelt::testing::run_pelt("render " + common + " --backend gl -o '" + (tmp / "gl.png").string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;
 
-  const Image shot = read_image(tmp / "scene.png"), panel = read_image(tmp / "panel.png"), ref = read_image(tmp / "gl.png");
+  const Image shot = read_image(tmp / "scene.png"), panel = read_image(tmp / "panel.png"),
+              ref = read_image(tmp / "gl.png");
   ASSERT_EQ(shot.width(), 400);
   ASSERT_EQ(shot.height(), 300);
   // The window shows the scene: the same picture as the headless render of the same camera.

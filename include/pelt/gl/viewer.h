@@ -20,13 +20,13 @@
 namespace pelt::gl {
 
 struct ViewerOptions {
-  std::filesystem::path scene;    // empty: the bundled default scene
-  std::vector<std::string> sets;  // --set overrides
-  int width = 1024, height = 768;  // window size (the framebuffer may differ on HiDPI screens)
-  int frames = 0;                  // > 0: quit after this many frames
-  std::filesystem::path screenshot;  // with frames: written after the last frame
-  bool hide_panel = false;           // no ImGui panel (the scene alone)
-  float orbit_step_deg = 0;          // camera azimuth step per frame
+  std::filesystem::path scene;                 // empty: the bundled default scene
+  std::vector<std::string> sets;               // --set overrides
+  int width = 1024, height = 768;              // window size (the framebuffer may differ on HiDPI screens)
+  int frames = 0;                              // > 0: quit after this many frames
+  std::filesystem::path screenshot;            // with frames: written after the last frame
+  bool hide_panel = false;                     // no ImGui panel (the scene alone)
+  float orbit_step_deg = 0;                    // camera azimuth step per frame
   std::filesystem::path screenshot_dir = ".";  // where S saves pelt-view-NNN.png
 };
 

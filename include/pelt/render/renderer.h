@@ -66,6 +66,17 @@ class Renderer {
 
   Frame render(const Camera& cam);
 
+  // What the passes read, for the GL backend (gl/gl_renderer.h).
+  const LowPassBtf* btf() const { return btf_ ? &*btf_ : nullptr; }
+  const std::vector<Light>& lights() const { return lights_; }
+  const SurfaceGeometry& surface_geometry() const { return surface_geom_; }  // offset surface, if any
+  const SurfaceGeometry& body_geometry() const { return body_geom_; }        // the (inset) prepass mesh
+  const PatternSettings& pattern_settings() const { return pattern_; }
+  const MicropolygonParams& micropolygon_params() const { return params_; }
+  // Per image: a point is "visible in the surface layer" when the layer's depth there is within
+  // this distance of its own: a fraction of the micropolygon height, plus the offset, if any.
+  float tint_depth_tolerance() const { return 0.25f * params_.height + desc_.btf.offset * bounds_.length(); }
+
   // Changes that do not need reloading (used by the viewer and benchmarks).
   PatternSettings& pattern_settings() { return pattern_; }
   MicropolygonParams& micropolygon_params() { return params_; }

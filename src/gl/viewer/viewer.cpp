@@ -37,7 +37,9 @@ struct Orbit {
   bool dragging = false;
   double last_x = 0, last_y = 0;
   bool screenshot = false, toggle_panel = false;
-  void zoom(float factor) { distance = std::clamp(distance * factor, 0.05f * base_distance, 20.0f * base_distance); }
+  void zoom(float factor) {
+    distance = std::clamp(distance * factor, 0.05f * base_distance, 20.0f * base_distance);
+  }
 };
 
 // GLFW input callbacks, installed before ImGui's (which chains to them); they ignore input the
@@ -47,14 +49,26 @@ void on_key(GLFWwindow* w, int key, int, int action, int) {
   if (ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureKeyboard) return;
   Orbit& o = *static_cast<Orbit*>(glfwGetWindowUserPointer(w));
   switch (key) {
-    case GLFW_KEY_LEFT: o.azimuth += 5; break;
-    case GLFW_KEY_RIGHT: o.azimuth -= 5; break;
-    case GLFW_KEY_UP: o.elevation = std::min(89.0f, o.elevation + 5); break;
-    case GLFW_KEY_DOWN: o.elevation = std::max(-89.0f, o.elevation - 5); break;
+    case GLFW_KEY_LEFT:
+      o.azimuth += 5;
+      break;
+    case GLFW_KEY_RIGHT:
+      o.azimuth -= 5;
+      break;
+    case GLFW_KEY_UP:
+      o.elevation = std::min(89.0f, o.elevation + 5);
+      break;
+    case GLFW_KEY_DOWN:
+      o.elevation = std::max(-89.0f, o.elevation - 5);
+      break;
     case GLFW_KEY_EQUAL:
-    case GLFW_KEY_KP_ADD: o.zoom(0.9f); break;
+    case GLFW_KEY_KP_ADD:
+      o.zoom(0.9f);
+      break;
     case GLFW_KEY_MINUS:
-    case GLFW_KEY_KP_SUBTRACT: o.zoom(1 / 0.9f); break;
+    case GLFW_KEY_KP_SUBTRACT:
+      o.zoom(1 / 0.9f);
+      break;
     case GLFW_KEY_S:
       if (action == GLFW_PRESS) o.screenshot = true;
       break;
@@ -62,8 +76,11 @@ void on_key(GLFWwindow* w, int key, int, int action, int) {
       if (action == GLFW_PRESS) o.toggle_panel = true;
       break;
     case GLFW_KEY_Q:
-    case GLFW_KEY_ESCAPE: glfwSetWindowShouldClose(w, GLFW_TRUE); break;
-    default: break;
+    case GLFW_KEY_ESCAPE:
+      glfwSetWindowShouldClose(w, GLFW_TRUE);
+      break;
+    default:
+      break;
   }
 }
 
@@ -257,7 +274,8 @@ void run_viewer(const ViewerOptions& o) {
             cpu.resample(sd, cpu.desc().tilt);
             sync_points(gl, cpu);
           }
-          if (ImGui::SliderFloat("size", &size, 0.005f, 0.2f, "%.3f x length", ImGuiSliderFlags_Logarithmic)) {
+          if (ImGui::SliderFloat("size", &size, 0.005f, 0.2f, "%.3f x length",
+                                 ImGuiSliderFlags_Logarithmic)) {
             MicropolygonParams& mp = cpu.micropolygon_params();
             const float aspect = mp.height > 0 ? mp.width / mp.height : 0.5f;
             mp.height = size * bounds.length();
