@@ -81,6 +81,7 @@ void read_btf(JsonReader r, BtfDesc& d) {
   d.path = r.file_path("path");
   d.offset = float(r.number("offset", d.offset, 0.0, 1.0));
   d.uv_scale = float(r.number("uv_scale", d.uv_scale, 1e-6, 1e6));
+  d.shading_rate = int(r.integer("shading_rate", d.shading_rate, 1, 2));
   r.finish();
 }
 

@@ -218,7 +218,7 @@ Frame Renderer::render(const Camera& cam) {
   Frame f;
   const auto t_start = Clock::now();
   SurfaceLayer layer;
-  surface_pass(cam, surface_geom_, *shader_, mesh_scratch_, layer);
+  surface_pass(cam, surface_geom_, *shader_, mesh_scratch_, layer, 64, desc_.btf.shading_rate);
   const DepthImage* prepass = nullptr;
   if (unit_ && desc_.micropolygons.depth_prepass) {
     if (separate_prepass_) {

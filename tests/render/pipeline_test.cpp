@@ -133,3 +133,16 @@ INSTANTIATE_TEST_SUITE_P(Examples, Golden,
                                            "carpet_spot", "towel_torus"));
 
 }  // namespace pelt
+
+namespace pelt {
+
+TEST(Pipeline, HalfRateShadingMatchesPerPixel) {
+  const Frame full = render_example("fig6_btf", {"btf.shading_rate=1"}, 256);
+  const Frame half = render_example("fig6_btf", {"btf.shading_rate=2"}, 256);
+  EXPECT_EQ(full.surface.data().size(), half.surface.data().size());
+  for (size_t i = 0; i < full.surface.pixel_count(); ++i)
+    ASSERT_EQ(full.surface.data()[i * 4 + 3], half.surface.data()[i * 4 + 3]);  // same coverage
+  EXPECT_GE(psnr(full.final, half.final), 40.0);
+}
+
+}  // namespace pelt

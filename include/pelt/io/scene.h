@@ -67,6 +67,7 @@ struct BtfDesc {
   std::filesystem::path path;  // a .pbtf file; empty = no BTF pass (white shading)
   float offset = 0.0f;         // offset surface distance, fraction of the model's length
   float uv_scale = 1.0f;       // texture repeats per unit of mesh uv
+  int shading_rate = 2;        // 1: shade every pixel; 2: once per 2x2 block on one triangle
 };
 
 enum class LightType { Directional, Point };

@@ -121,4 +121,78 @@ inline void rasterize(const ScreenTriangle& t, const PixelRect& rect, Frag&& fra
   }
 }
 
+// Rasterizes a planar quad whose corners (fixed point, kSubpixelBits) project to a convex
+// polygon, with texture coordinates (0,0), (1,0), (1,1), (0,1) at corners 0..3, calling
+// frag(x, y, z, u, v) with perspective-correct (u, v). One pass over the quad's box with four edge
+// functions (the same fill rule as triangles): half the work of two triangles, and the plane
+// equations of z, 1/w, u/w and v/w hold over the whole quad because it is planar. Returns false,
+// drawing nothing, when the corners are not a proper convex quad (the caller then draws two
+// triangles).
+template <class Frag>
+inline bool rasterize_quad(const int32_t qx[4], const int32_t qy[4], const float qz[4], const float qw[4],
+                           const PixelRect& bounds, const PixelRect& rect, Frag&& frag) {
+  int64_t x[4], y[4];
+  for (int k = 0; k < 4; ++k) x[k] = qx[k], y[k] = qy[k];
+  // Orientation from the corner cross products; all must agree (strictly) for a convex quad.
+  int sign = 0;
+  for (int k = 0; k < 4; ++k) {
+    const int a = k, b = (k + 1) & 3, c = (k + 2) & 3;
+    const int64_t cr = (x[b] - x[a]) * (y[c] - y[a]) - (y[b] - y[a]) * (x[c] - x[a]);
+    const int s = cr > 0 ? 1 : cr < 0 ? -1 : 0;
+    if (s == 0 || (sign != 0 && s != sign)) return false;
+    sign = s;
+  }
+  const int xa = std::max(bounds.x0, rect.x0), xb = std::min(bounds.x1, rect.x1);
+  const int ya = std::max(bounds.y0, rect.y0), yb = std::min(bounds.y1, rect.y1);
+  if (xa >= xb || ya >= yb) return true;
+  // Edges k -> k+1 (or reversed for negative orientation), E > 0 inside, top-left keeps E == 0.
+  int64_t A[4], B[4], C[4];
+  for (int k = 0; k < 4; ++k) {
+    int a = k, b = (k + 1) & 3;
+    if (sign < 0) std::swap(a, b);
+    const int64_t dx = x[b] - x[a], dy = y[b] - y[a];
+    A[k] = -dy;
+    B[k] = dx;
+    const bool top_left = dy < 0 || (dy == 0 && dx > 0);
+    C[k] = dy * x[a] - dx * y[a] - (top_left ? 0 : 1);
+  }
+  // Plane equations f(px, py) = f0 + fx (px - x0) + fy (py - y0) from corners 0, 1, 2 (pixels).
+  const double s = 1.0 / kSubpixel;
+  const double x0 = x[0] * s, y0 = y[0] * s, e1x = (x[1] - x[0]) * s, e1y = (y[1] - y[0]) * s;
+  const double e2x = (x[2] - x[0]) * s, e2y = (y[2] - y[0]) * s;
+  const double det = e1x * e2y - e2x * e1y;
+  auto plane = [&](double f0, double f1, double f2, double& fx, double& fy) {
+    const double d1 = f1 - f0, d2 = f2 - f0;
+    fx = (d1 * e2y - d2 * e1y) / det;
+    fy = (e1x * d2 - e2x * d1) / det;
+  };
+  double zx, zy, qxg, qyg, ux, uy, vx, vy;
+  plane(qz[0], qz[1], qz[2], zx, zy);
+  plane(qw[0], qw[1], qw[2], qxg, qyg);
+  plane(0.0, qw[1], qw[2], ux, uy);  // u/w: u = 0, 1, 1 at corners 0, 1, 2
+  plane(0.0, 0.0, qw[2], vx, vy);    // v/w: v = 0, 0, 1
+  // Attributes are evaluated from absolute pixel positions (not accumulated), so the result does
+  // not depend on where a tile starts: identical images for any tile size and thread count.
+  const float fzx = float(zx), fqx = float(qxg), fux = float(ux), fvx = float(vx);
+  const int64_t px0 = int64_t(xa) * kSubpixel + kSubpixel / 2, py0 = int64_t(ya) * kSubpixel + kSubpixel / 2;
+  int64_t row[4];
+  for (int k = 0; k < 4; ++k) row[k] = A[k] * px0 + B[k] * py0 + C[k];
+  for (int py = ya; py < yb; ++py) {
+    int64_t e0 = row[0], e1 = row[1], e2 = row[2], e3 = row[3];
+    const double cy = py + 0.5 - y0;
+    const float z0 = float(qz[0] + zy * cy), q0 = float(qw[0] + qyg * cy), u0 = float(uy * cy),
+                v0 = float(vy * cy);
+    for (int px = xa; px < xb; ++px) {
+      if ((e0 | e1 | e2 | e3) >= 0) {
+        const float cx = float(px + 0.5 - x0);
+        const float iq = 1.0f / (q0 + fqx * cx);
+        frag(px, py, z0 + fzx * cx, (u0 + fux * cx) * iq, (v0 + fvx * cx) * iq);
+      }
+      e0 += A[0] * kSubpixel, e1 += A[1] * kSubpixel, e2 += A[2] * kSubpixel, e3 += A[3] * kSubpixel;
+    }
+    for (int k = 0; k < 4; ++k) row[k] += B[k] * kSubpixel;
+  }
+  return true;
+}
+
 }  // namespace pelt

@@ -146,34 +146,44 @@ PatternStats pattern_pass(const Camera& cam, const std::vector<Micropolygon>& mp
       }
       // Layers [k0, k1) in one traversal: all of them, or one per traversal for the reference.
       auto traverse = [&](int k0, int k1) {
+        // One fragment of micropolygon m at (x, y), depth z, texture (u, v).
+        auto fragment = [&](const Micropolygon& m, const Vec3& tint, int x, int y, float z, float u,
+                            float v) {
+          const uint64_t key = depth_key(z, m.id);
+          uint64_t* kp = keys.data() + (size_t(y - r.y0) * tw + (x - r.x0)) * K;
+          bool any = false;
+          for (int k = k0; k < k1; ++k) any |= key < kp[k];
+          if (!any) return;  // early depth rejection: no texture fetch
+          float g, a;
+          sampler.fetch(m, u, v, g, a);
+          float* cp = col.data() + (size_t(y - r.y0) * tw + (x - r.x0)) * K * C;
+          for (int k = k0; k < k1; ++k) {
+            if (a >= thr[k] && key < kp[k]) {
+              kp[k] = key;
+              if (color) {
+                cp[k * 3 + 0] = g * tint.x, cp[k * 3 + 1] = g * tint.y, cp[k * 3 + 2] = g * tint.z;
+              } else {
+                cp[k] = g;
+              }
+            }
+          }
+        };
         auto shade = [&](const Micropolygon& m, uint32_t id, const ScreenTriangle& t, int half) {
           const Vec3 tint = color ? tints[id] : Vec3(1);
           rasterize(t, r, [&](int x, int y, float z, float b1, float b2) {
-            const uint64_t key = depth_key(z, m.id);
-            uint64_t* kp = keys.data() + (size_t(y - r.y0) * tw + (x - r.x0)) * K;
-            bool any = false;
-            for (int k = k0; k < k1; ++k) any |= key < kp[k];
-            if (!any) return;  // early depth rejection: no texture fetch
-            const float u = half == 0 ? b1 + b2 : b1, v = half == 0 ? b2 : b1 + b2;
-            float g, a;
-            sampler.fetch(m, u, v, g, a);
-            float* cp = col.data() + (size_t(y - r.y0) * tw + (x - r.x0)) * K * C;
-            for (int k = k0; k < k1; ++k) {
-              if (a >= thr[k] && key < kp[k]) {
-                kp[k] = key;
-                if (color) {
-                  cp[k * 3 + 0] = g * tint.x, cp[k * 3 + 1] = g * tint.y, cp[k * 3 + 2] = g * tint.z;
-                } else {
-                  cp[k] = g;
-                }
-              }
-            }
+            fragment(m, tint, x, y, z, half == 0 ? b1 + b2 : b1, half == 0 ? b2 : b1 + b2);
           });
         };
         for (const uint32_t* it = grid.begin(int(tile)); it != grid.end(int(tile)); ++it) {
           const PatternScratch::Quad& q = quads[*it];
           const Micropolygon& m = mps[q.mp];
-          for (int half = 0; half < 2; ++half) {
+          const Vec3 tint = color ? tints[q.mp] : Vec3(1);
+          if (rasterize_quad(
+                  q.x, q.y, q.z, q.inv_w, q.bounds, r,
+                  [&](int x, int y, float z, float u, float v) { fragment(m, tint, x, y, z, u, v); })) {
+            continue;
+          }
+          for (int half = 0; half < 2; ++half) {  // not a proper convex quad on screen: two triangles
             const int idx[3] = {0, half == 0 ? 1 : 2, half == 0 ? 2 : 3};
             int64_t x[3], y[3];
             float z[3], iw[3];

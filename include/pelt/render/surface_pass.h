@@ -44,9 +44,13 @@ struct SurfaceLayer {
 void depth_pass(const Camera& cam, const SurfaceGeometry& g, MeshRasterScratch& scratch, DepthImage& depth,
                 int tile_size = 64);
 
-// The shaded surface. Two-sided (back faces shaded with the flipped normal).
+// The shaded surface. Two-sided (back faces shaded with the flipped normal). With
+// `shading_rate` 2, a 2x2 block of pixels that all see the same triangle is shaded once, at the
+// block's mean barycentrics (the BTF is low-pass filtered, so its shading varies slowly); blocks
+// that straddle triangle edges or silhouettes are shaded per pixel. Blocks are aligned to even
+// pixel coordinates, so the image does not depend on the tile size.
 void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShader& shader,
-                  MeshRasterScratch& scratch, SurfaceLayer& out, int tile_size = 64);
+                  MeshRasterScratch& scratch, SurfaceLayer& out, int tile_size = 64, int shading_rate = 1);
 
 // The shading inputs at barycentric (b1, b2) of triangle `face`.
 ShadePoint interpolate(const SurfaceGeometry& g, uint32_t face, float b1, float b2);
