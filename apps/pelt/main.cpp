@@ -8,6 +8,8 @@
 
 #include "commands.h"
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <exception>
@@ -51,6 +53,12 @@ void apply_common_options() {
 
 int main(int argc, char** argv) {
   using namespace pelt;
+  // Frames allocate and free the same large image and tile buffers every time. By default glibc
+  // serves blocks above 128 KiB with fresh mmaps, so every frame paid a page fault (and the
+  // kernel's zeroing) for every 4 KiB of every buffer; keeping them in the heap lets frames reuse
+  // the memory. Measured: see docs/performance.md.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   CLI::App app{
       "pelt: renders fur, carpet and towel on arbitrary meshes with view-dependent micropolygons "
       "and a low-pass-filtered BTF",
