@@ -38,6 +38,7 @@ if command -v convert >/dev/null && convert -version 2>/dev/null | grep -q Image
   strip selection "nearest view (paper)" "unit.select=nearest camera.azimuth_deg=35" \
     "blended views" "unit.select=blend camera.azimuth_deg=35"
   strip prepass "no depth prepass" "micropolygons.depth_prepass=false" "depth prepass (default)" "micropolygons.depth_prepass=true"
+  strip culling "back-facing points drawn" "micropolygons.cull_backfacing=false camera.elevation_deg=40" "culled (default)" "micropolygons.cull_backfacing=true camera.elevation_deg=40"
   strip anchor "centred quads (paper)" "micropolygons.anchor=center" "root on the point" "micropolygons.anchor=base"
   strip sampling "random points" "sampling.method=random" "blue-noise points (default)" "sampling.method=blue_noise"
   strip composite "per pixel" "composite=per_pixel" "per image" "composite=per_image btf.offset=0"
