@@ -145,8 +145,7 @@ struct GlRenderer::Impl {
   VertexArray empty_vao;
   Buffer points, micros, views, by_theta, btf, hemi, lights, counters;
   size_t point_count = 0;
-  uint32_t light_table = 0;
-  float fade_cos = 0;
+  BtfTables tables;
   Texture unit_images;
   int unit_levels = 0;
 
@@ -230,12 +229,8 @@ GlRenderer::GlRenderer(GlScene scene) : scene_(std::move(scene)), impl_(std::mak
   if (scene_.btf) {
     const LowPassBtf& b = *scene_.btf;
     buffer_data(m.btf, b.data());
-    std::vector<uint32_t> table = hemisphere_table(HemisphereInterpolator(b.views()));
-    m.light_table = uint32_t(table.size());
-    const std::vector<uint32_t> lt = hemisphere_table(HemisphereInterpolator(b.lights()));
-    table.insert(table.end(), lt.begin(), lt.end());
-    buffer_data(m.hemi, table);
-    m.fade_cos = std::cos(radians(b.light_fade_start_deg()));
+    m.tables = btf_tables(b);
+    buffer_data(m.hemi, m.tables.words);
   } else {
     buffer_data(m.btf, 16, nullptr);
     buffer_data(m.hemi, 16, nullptr);
@@ -349,14 +344,7 @@ void GlRenderer::draw(const Camera& cam, FrameTimings* timings, bool finish) {
   auto shading_uniforms = [&](const Program& p) {
     glProgramUniform1i(p.id(), p.uniform("u_light_count"), GLint(s.lights.size()));
     glProgramUniform1f(p.id(), p.uniform("u_exposure"), s.exposure);
-    if (s.btf) {
-      glProgramUniform1i(p.id(), p.uniform("u_btf_k"), s.btf->k());
-      glProgramUniform1i(p.id(), p.uniform("u_btf_views"), s.btf->view_count());
-      glProgramUniform1i(p.id(), p.uniform("u_btf_lights"), s.btf->light_count());
-      glProgramUniform1ui(p.id(), p.uniform("u_light_table"), m.light_table);
-      glProgramUniform1f(p.id(), p.uniform("u_fade_cos"), m.fade_cos);
-      glProgramUniform1f(p.id(), p.uniform("u_uv_scale"), s.uv_scale);
-    }
+    if (s.btf) set_btf_uniforms(p, *s.btf, m.tables, s.uv_scale);
   };
 
   glDisable(GL_CULL_FACE);
@@ -373,11 +361,23 @@ void GlRenderer::draw(const Camera& cam, FrameTimings* timings, bool finish) {
   glClearNamedFramebufferfv(m.surface_fbo.id(), GL_COLOR, 0, zero);
   glClearNamedFramebufferfv(m.surface_fbo.id(), GL_DEPTH, 0, &one);
   glEnable(GL_DEPTH_TEST);
+  // Depth first, then shading where the depth is the nearest: each pixel is shaded once, as on
+  // the CPU (deferred), instead of once per overlapping fragment (the BTF lookup is the cost).
   glDepthFunc(GL_LESS);
+  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  set_camera(m.prog.body, cam);
+  glProgramUniform1f(m.prog.body.id(), m.prog.body.uniform("u_body_gray"), -1.0f);
+  m.prog.body.use();
+  m.surface.draw();
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glDepthMask(GL_FALSE);
+  glDepthFunc(GL_EQUAL);
   set_camera(m.prog.surface, cam);
   shading_uniforms(m.prog.surface);
   m.prog.surface.use();
   m.surface.draw();
+  glDepthMask(GL_TRUE);
+  glDepthFunc(GL_LESS);
 
   // 2. Depth prepass into every threshold layer.
   const bool use_layered = layered_ && s.pattern.single_traversal;

@@ -2,6 +2,7 @@
 
 #include "glsl.h"
 
+#include <cmath>
 #include <cstring>
 
 namespace pelt::gl {
@@ -16,6 +17,16 @@ bool has_vertex_layer() {
       return true;
   }
   return false;
+}
+
+void set_btf_uniforms(const Program& p, const LowPassBtf& btf, const BtfTables& t, float uv_scale) {
+  glProgramUniform1i(p.id(), p.uniform("u_btf_k"), btf.k());
+  glProgramUniform1i(p.id(), p.uniform("u_btf_views"), btf.view_count());
+  glProgramUniform1i(p.id(), p.uniform("u_btf_lights"), btf.light_count());
+  glProgramUniform1uiv(p.id(), p.uniform("u_hemi_header"), 24, t.header);
+  glProgramUniform1uiv(p.id(), p.uniform("u_hemi_base"), 2, t.base);
+  glProgramUniform1f(p.id(), p.uniform("u_fade_cos"), std::cos(radians(btf.light_fade_start_deg())));
+  glProgramUniform1f(p.id(), p.uniform("u_uv_scale"), uv_scale);
 }
 
 Programs compile_programs(Shading shading, bool layered) {

@@ -8,6 +8,7 @@
 #include <pelt/gl/tables.h>
 
 #include "../../src/gl/glsl.h"
+#include "../../src/gl/programs.h"
 
 namespace pelt::gl {
 namespace {
@@ -34,10 +35,7 @@ std::vector<Vec3> gpu_eval(const LowPassBtf& btf, const std::vector<Vec2>& uv, c
                                 {"shading.glsl", glsl("shading.glsl")},
                                 {"eval.comp", kEvalComp}},
                                {"SHADE_BTF"});
-  std::vector<uint32_t> table = hemisphere_table(HemisphereInterpolator(btf.views()));
-  const uint32_t light_base = uint32_t(table.size());
-  const std::vector<uint32_t> lt = hemisphere_table(HemisphereInterpolator(btf.lights()));
-  table.insert(table.end(), lt.begin(), lt.end());
+  const BtfTables tables = btf_tables(btf);
   std::vector<float> q;
   for (size_t i = 0; i < uv.size(); ++i) {
     q.insert(q.end(), {uv[i].x, uv[i].y, 0, 0, view[i].x, view[i].y, view[i].z, 0, light[i].x, light[i].y,
@@ -45,16 +43,12 @@ std::vector<Vec3> gpu_eval(const LowPassBtf& btf, const std::vector<Vec2>& uv, c
   }
   Buffer bt = make_buffer(), bh = make_buffer(), bq = make_buffer(), br = make_buffer();
   buffer_data(bt, btf.data());
-  buffer_data(bh, table);
+  buffer_data(bh, tables.words);
   buffer_data(bq, q);
   buffer_data(br, uv.size() * 16, nullptr);
   p.use();
   glUniform1ui(p.uniform("u_n"), GLuint(uv.size()));
-  glUniform1i(p.uniform("u_btf_k"), btf.k());
-  glUniform1i(p.uniform("u_btf_views"), btf.view_count());
-  glUniform1i(p.uniform("u_btf_lights"), btf.light_count());
-  glUniform1ui(p.uniform("u_light_table"), light_base);
-  glUniform1f(p.uniform("u_fade_cos"), std::cos(radians(btf.light_fade_start_deg())));
+  set_btf_uniforms(p, btf, tables, 1.0f);
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, bt.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, bh.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 7, bq.id());

@@ -27,13 +27,11 @@ void light_at(int i, vec3 p, out vec3 l, out vec3 radiance) {
 #if defined(SHADE_BTF)
 // The BTF table in the CPU layout: data[(((j * K + i) * V + view) * L + light) * 3 + c].
 layout(std430, binding = 4) readonly buffer BtfData { float btf[]; };
-// Hemisphere lookup tables (see gl_tables.cpp): the view table at 0, the light table at
-// u_light_table.
+// Hemisphere lookup tables (gl/tables.h): the view table, then the light table.
 layout(std430, binding = 5) readonly buffer Hemi { uint hemi[]; };
 uniform int u_btf_k;
 uniform int u_btf_views;
 uniform int u_btf_lights;
-uniform uint u_light_table;
 uniform float u_fade_cos;
 uniform float u_uv_scale;
 
@@ -67,16 +65,23 @@ vec2 disc_point(vec3 d) {
 
 // HemisphereInterpolator::weights_at: barycentric in the triangle holding p (found through a
 // grid over the disc), else clamped to the nearest boundary edge.
-DirW hemi_weights_at(uint b, vec2 p) {
+// The tables' headers (their first 12 words) as uniforms: the same for every invocation, so
+// read once instead of gathered per lane. Table t (0 views, 1 lights) starts at u_hemi_base[t].
+uniform uint u_hemi_header[24];
+uniform uint u_hemi_base[2];
+
+DirW hemi_weights_at(int table, vec2 p) {
   DirW w;
   w.count = 0;
   w.idx = uvec3(0u);
   w.w = vec3(0.0);
-  uint np = hemi[b], nt = hemi[b + 1u], ne = hemi[b + 2u];
-  int G = int(hemi[b + 3u]);
-  float gh = hf(b + 4u);
-  uint ot = b + hemi[b + 5u], oc = b + hemi[b + 6u], oct = b + hemi[b + 7u], oe = b + hemi[b + 8u],
-       op = b + hemi[b + 9u];
+  int h = 12 * table;
+  uint b = u_hemi_base[table];
+  uint np = u_hemi_header[h], nt = u_hemi_header[h + 1], ne = u_hemi_header[h + 2];
+  int G = int(u_hemi_header[h + 3]);
+  float gh = uintBitsToFloat(u_hemi_header[h + 4]);
+  uint ot = b + u_hemi_header[h + 5], oc = b + u_hemi_header[h + 6], oct = b + u_hemi_header[h + 7],
+       oe = b + u_hemi_header[h + 8], op = b + u_hemi_header[h + 9];
   if (np == 1u) {
     push(w, 0u, 1.0);
     return w;
@@ -101,9 +106,16 @@ DirW hemi_weights_at(uint b, vec2 p) {
       return w;
     }
   }
+  // The nearest boundary edge, among the cell's candidates (all of them outside the grid).
+  uint oce = b + u_hemi_header[h + 10], ocl = b + u_hemi_header[h + 11];
+  int gx = int(floor((p.x + gh) / (2.0 * gh) * float(G))), gy = int(floor((p.y + gh) / (2.0 * gh) * float(G)));
+  bool in_grid = gx >= 0 && gy >= 0 && gx < G && gy < G;
+  uint c = in_grid ? uint(gy * G + gx) : 0u;
+  uint e0 = in_grid ? hemi[oce + c] : 0u, e1 = in_grid ? hemi[oce + c + 1u] : ne;
   float best = 1e30, best_t = 0.0;
   uint ia = 0u, ib = 0u;
-  for (uint e = 0u; e < ne; ++e) {
+  for (uint k = e0; k < e1; ++k) {
+    uint e = in_grid ? hemi[ocl + k] : k;
     uint a = hemi[oe + 2u * e], bb = hemi[oe + 2u * e + 1u];
     vec2 pa = vec2(hf(op + 2u * a), hf(op + 2u * a + 1u));
     vec2 pb = vec2(hf(op + 2u * bb), hf(op + 2u * bb + 1u));
@@ -121,9 +133,9 @@ DirW hemi_weights_at(uint b, vec2 p) {
 
 // LowPassBtf::view_weights: below the horizon, the horizon direction with the same azimuth.
 DirW view_weights(vec3 v) {
-  if (v.z >= 0.0) return hemi_weights_at(0u, disc_point(v));
+  if (v.z >= 0.0) return hemi_weights_at(0, disc_point(v));
   float rho = sqrt(v.x * v.x + v.y * v.y);
-  return hemi_weights_at(0u, rho > 1e-12 ? v.xy / rho : vec2(1.0, 0.0));
+  return hemi_weights_at(0, rho > 1e-12 ? v.xy / rho : vec2(1.0, 0.0));
 }
 
 // LowPassBtf::light_weights: none below the horizon, faded between the top sample and it.
@@ -132,7 +144,7 @@ DirW light_weights(vec3 l) {
   w.count = 0;
   float len = length(l);
   if (!(len > 0.0) || !(l.z > 0.0)) return w;
-  w = hemi_weights_at(u_light_table, disc_point(l));
+  w = hemi_weights_at(1, disc_point(l));
   float c = l.z / len;
   if (c < u_fade_cos) {
     float t = c / u_fade_cos;

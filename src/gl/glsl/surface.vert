@@ -7,6 +7,7 @@ out vec3 v_position;
 out vec3 v_normal;
 out vec3 v_x_axis;
 out vec2 v_uv;
+invariant gl_Position;  // the depth-only pass (body.vert) must give the same depths
 void main() {
   v_position = a_position;
   v_normal = a_normal;

@@ -235,6 +235,9 @@ void run_viewer(const ViewerOptions& o) {
     };
 
     int frame = 0;
+    // Frame rate over the run, the first two frames (shader compilation) left out.
+    using Clock = std::chrono::steady_clock;
+    Clock::time_point fps_start;
     while (!glfwWindowShouldClose(win)) {
       glfwPollEvents();
       ImGuiIO& io = ImGui::GetIO();
@@ -337,6 +340,7 @@ void run_viewer(const ViewerOptions& o) {
         gl.present(fw, fh, Vec3(bg) * bg.w + Vec3(0.5f) * (1 - bg.w));
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
         ++frame;
+        if (frame == 2) fps_start = Clock::now();
         if (orbit.screenshot) {
           orbit.screenshot = false;
           save(next_screenshot(o.screenshot_dir), fw, fh);
@@ -347,6 +351,11 @@ void run_viewer(const ViewerOptions& o) {
         }
       }
       glfwSwapBuffers(win);
+    }
+    if (frame > 2) {
+      const double s = std::chrono::duration<double>(Clock::now() - fps_start).count();
+      std::printf("pelt view: %d frames at %dx%d, %.2f fps (%s)\n", frame, o.width, o.height,
+                  double(frame - 2) / s, driver.renderer.c_str());
     }
   }
 }
