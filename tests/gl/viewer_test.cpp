@@ -84,6 +84,36 @@ TEST(GlViewer, ScreenshotUnderXvfbShowsTheScene) {
   EXPECT_GE(psnr_region(panel, shot, 320, 0, 400, 300), 35.0);
 }
 
+// --orbit-step turns the camera each frame: after 3 frames of 30° the window shows the scene from
+// azimuth 90°, as the headless render with that camera does.
+TEST(GlViewer, OrbitStepTurnsTheCamera) {
+  PELT_REQUIRE_GL();
+  if (!have_xvfb())
+    GTEST_SKIP() << "xvfb-run / Xvfb not installed (scripts/setup.sh installs xvfb and xauth)";
+  pelt::testing::TempDir tmp;
+  const std::string scene = (fs::path(PELT_SOURCE_DIR) / "examples/bunny_fur.json").string();
+  const std::string common = "'" + scene + "' --width 200 --height 160 --set sampling.count=3000";
+  std::string err;
+  ASSERT_EQ(run_view(common + " --frames 3 --orbit-step 30 --no-panel --screenshot '" +
+                         (tmp / "turned.png").string() + "'",
+                     tmp / "log", &err),
+            0)
+      << err;
+  const auto r90 =
+      pelt::testing::run_pelt("render " + common + " --set camera.azimuth_deg=90 --backend gl -o '" +
+                              (tmp / "r90.png").string() + "'");
+  const auto r0 =
+      pelt::testing::run_pelt("render " + common + " --backend gl -o '" + (tmp / "r0.png").string() + "'");
+  ASSERT_EQ(r90.status, 0) << r90.err;
+  ASSERT_EQ(r0.status, 0) << r0.err;
+  const Image turned = read_image(tmp / "turned.png");
+  const double at90 = psnr_region(turned, read_image(tmp / "r90.png"), 0, 0, 200, 160);
+  const double at0 = psnr_region(turned, read_image(tmp / "r0.png"), 0, 0, 200, 160);
+  std::printf("orbit: screenshot vs azimuth 90: %.1f dB, vs azimuth 0: %.1f dB\n", at90, at0);
+  EXPECT_GE(at90, 35.0);
+  EXPECT_LT(at0, 30.0);
+}
+
 TEST(GlViewer, ScreenshotWithoutFramesIsAUsageError) {
   const auto r = pelt::testing::run_pelt("view --screenshot x.png");
   EXPECT_EQ(r.status, 2) << r.err;
