@@ -2,13 +2,13 @@
 
 #include <unistd.h>
 
+#include <sys/wait.h>
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <random>
 #include <sstream>
-#include <sys/wait.h>
 
 namespace fs = std::filesystem;
 
@@ -17,8 +17,8 @@ namespace pelt::testing {
 TempDir::TempDir() {
   static std::atomic<int> counter{0};
   std::random_device rd;
-  path_ = fs::temp_directory_path() /
-          ("pelt-test-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + "-" + std::to_string(rd() % 100000));
+  path_ = fs::temp_directory_path() / ("pelt-test-" + std::to_string(getpid()) + "-" +
+                                       std::to_string(counter++) + "-" + std::to_string(rd() % 100000));
   fs::create_directories(path_);
 }
 
@@ -40,10 +40,15 @@ std::string read_text(const fs::path& path) {
 }
 
 RunResult run_pelt(const std::string& args) {
+  return run_pelt_in({}, args);
+}
+
+RunResult run_pelt_in(const fs::path& cwd, const std::string& args) {
   TempDir tmp;
   const fs::path out = tmp / "out", err = tmp / "err";
-  const std::string cmd = std::string("'") + PELT_BINARY + "' " + args + " >'" + out.string() + "' 2>'" + err.string() +
-                          "' </dev/null";
+  const std::string cd = cwd.empty() ? std::string() : "cd '" + cwd.string() + "' && ";
+  const std::string cmd =
+      cd + "'" + PELT_BINARY + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "' </dev/null";
   const int rc = std::system(cmd.c_str());
   RunResult r;
   r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + WTERMSIG(rc);
@@ -52,7 +57,11 @@ RunResult run_pelt(const std::string& args) {
   return r;
 }
 
-fs::path data_dir() { return PELT_DATA_DIR; }
-fs::path test_data_dir() { return PELT_TEST_DATA; }
+fs::path data_dir() {
+  return PELT_DATA_DIR;
+}
+fs::path test_data_dir() {
+  return PELT_TEST_DATA;
+}
 
 }  // namespace pelt::testing

@@ -27,6 +27,8 @@ struct RunResult {
 };
 // Runs the built pelt binary with `args` (a shell-quoted string), capturing stdout and stderr.
 RunResult run_pelt(const std::string& args);
+// The same with `cwd` as the working folder (so messages name files as relative paths).
+RunResult run_pelt_in(const std::filesystem::path& cwd, const std::string& args);
 
 std::filesystem::path data_dir();       // the project's data/ folder
 std::filesystem::path test_data_dir();  // tests/data/

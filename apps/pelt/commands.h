@@ -28,6 +28,8 @@ void register_all(CLI::App& app);
 
 // Adds --threads and --quiet to a subcommand.
 void add_common_options(CLI::App& sub);
+// Adds --memory-limit to `app` and all its subcommands, recursively (main.cpp does it once).
+void add_memory_limit_option(CLI::App& app);
 // Applies the common options (thread count, progress) before work starts.
 void apply_common_options();
 

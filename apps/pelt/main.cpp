@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 
 namespace pelt::cli {
@@ -44,6 +45,29 @@ void register_all(CLI::App& app) {
   for (const auto& [order, fn] : r) fn(app);
 }
 
+// --memory-limit BYTES, on the top level and on every subcommand (so it may come before or after
+// the subcommand's name): the ceiling large allocations are checked against (core/memory.h).
+void add_memory_limit_option(CLI::App& app) {
+  static const CLI::Validator kBytes(
+      [](std::string& v) {
+        size_t b = 0;
+        return parse_byte_size(v, b) ? std::string()
+                                     : "expected a byte count such as 4G, 512M or 1000000, got '" + v + "'";
+      },
+      "BYTES");
+  app.add_option_function<std::string>(
+         "--memory-limit",
+         [](const std::string& v) {
+           size_t b = 0;
+           parse_byte_size(v, b);
+           set_memory_ceiling(b);
+         },
+         "Refuse work that would need more memory than this (K, M, G suffixes; default: 80% of RAM, or "
+         "PELT_MEMORY_LIMIT)")
+      ->check(kBytes);
+  for (CLI::App* sub : app.get_subcommands({})) add_memory_limit_option(*sub);
+}
+
 void apply_common_options() {
   set_thread_count(common().threads);
   set_progress_quiet(common().quiet);
@@ -67,7 +91,15 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.fallthrough(false);
   cli::register_all(app);
+  cli::add_memory_limit_option(app);
   try {
+    if (const char* env = std::getenv("PELT_MEMORY_LIMIT")) {
+      size_t b = 0;
+      if (!parse_byte_size(env, b))
+        throw UsageError(
+            std::string("PELT_MEMORY_LIMIT: expected a byte count such as 4G, 512M or 1000000, got '") + env +
+            "'");
+    }
     app.parse(argc, argv);
     return 0;
   } catch (const CLI::CallForHelp& e) {

@@ -1,8 +1,10 @@
 #include <pelt/btf/import.h>
 
 #include <pelt/btf/lowpass.h>
+#include <pelt/btf/pbtf.h>
 #include <pelt/btf/zip.h>
 #include <pelt/core/error.h>
+#include <pelt/core/memory.h>
 #include <pelt/core/parallel.h>
 #include <pelt/core/progress.h>
 #include <pelt/io/image_io.h>
@@ -226,6 +228,11 @@ LowPassBtf import_btf(const fs::path& source, const BtfImportOptions& options, B
     std::vector<HemiDirection> dirs;
     std::vector<size_t> example;
     for (const auto& [k, i] : first) dirs.push_back({k.first, k.second}), example.push_back(i);
+    if (dirs.size() > kPbtfMaxDirections) {
+      throw InputError(src, "the image names give " + std::to_string(dirs.size()) + " different " +
+                                (light ? "light" : "view") + " directions, more than the " +
+                                std::to_string(kPbtfMaxDirections) + " a BTF can hold");
+    }
     for (size_t a = 0; a < dirs.size(); ++a) {
       for (size_t b = a + 1; b < dirs.size(); ++b) {
         if (angle_between(dirs[a].vector(), dirs[b].vector()) < 1e-4f) {
@@ -246,6 +253,7 @@ LowPassBtf import_btf(const fs::path& source, const BtfImportOptions& options, B
     return size_t(it - t.begin());
   };
   const size_t nv = views.size(), nl = lights.size();
+  check_allocation(checked_mul(checked_mul(nv, nl), sizeof(long)), "the BTF set's image grid");
   std::vector<long> slot(nv * nl, -1);
   bool utia = false;
   for (size_t i = 0; i < items.size(); ++i) {

@@ -43,6 +43,16 @@ ZipReader::ZipReader(const std::filesystem::path& path) : path_(path) {
   if (::fstat(fd_, &st) != 0) throw InputError(file, std::string("cannot stat: ") + std::strerror(errno));
   size_ = uint64_t(st.st_size);
   note_input(path);
+  read_directory();
+}
+
+ZipReader::ZipReader(std::string bytes, const std::string& name) : path_(name), memory_(std::move(bytes)) {
+  size_ = memory_.size();
+  read_directory();
+}
+
+void ZipReader::read_directory() {
+  const std::string file = path_.string();
   if (size_ < 22)
     throw InputError(file, "not a zip archive (too short for an end-of-central-directory record)");
   // The end-of-central-directory record sits in the last 22 + up to 65,535 comment bytes.
@@ -136,6 +146,12 @@ ZipReader::~ZipReader() {
 
 void ZipReader::pread_exact(void* buf, size_t n, uint64_t offset, const std::string& what) const {
   auto* out = static_cast<char*>(buf);
+  if (fd_ < 0) {
+    if (offset > memory_.size() || n > memory_.size() - offset)
+      throw InputError(path_.string(), "cannot read " + what + ": truncated");
+    std::memcpy(out, memory_.data() + offset, n);
+    return;
+  }
   while (n > 0) {
     const ssize_t r = ::pread(fd_, out, n, off_t(offset));
     if (r < 0 && errno == EINTR) continue;

@@ -3,6 +3,9 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -11,33 +14,10 @@
 namespace pelt {
 namespace {
 
-size_t parse_size(const char* s) {
-  char* end = nullptr;
-  const double v = std::strtod(s, &end);
-  if (end == s || !(v > 0)) return 0;
-  double mult = 1;
-  switch (*end) {
-    case 'k':
-    case 'K':
-      mult = 1024.0;
-      break;
-    case 'm':
-    case 'M':
-      mult = 1024.0 * 1024;
-      break;
-    case 'g':
-    case 'G':
-      mult = 1024.0 * 1024 * 1024;
-      break;
-    default:
-      break;
-  }
-  return static_cast<size_t>(v * mult);
-}
-
 size_t default_ceiling() {
   if (const char* env = std::getenv("PELT_MEMORY_LIMIT")) {
-    if (size_t v = parse_size(env)) return v;
+    size_t v = 0;
+    if (parse_byte_size(env, v)) return v;  // apps/ refuses a malformed value with a message
   }
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
   if (pages > 0 && page > 0) return static_cast<size_t>(double(pages) * double(page) * 0.8);
@@ -51,6 +31,35 @@ std::atomic<size_t>& ceiling() {
 
 }  // namespace
 
+bool parse_byte_size(const std::string& text, size_t& bytes) {
+  const char* s = text.c_str();
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(s, &end);
+  if (end == s || errno != 0 || !(v > 0) || !std::isfinite(v) ||
+      !std::isdigit(static_cast<unsigned char>(*s)))
+    return false;
+  std::string unit(end);
+  for (char& c : unit) c = char(std::toupper(static_cast<unsigned char>(c)));
+  double mult = 0;
+  if (unit.empty() || unit == "B")
+    mult = 1;
+  else if (unit == "K" || unit == "KB" || unit == "KIB")
+    mult = 1024.0;
+  else if (unit == "M" || unit == "MB" || unit == "MIB")
+    mult = 1024.0 * 1024;
+  else if (unit == "G" || unit == "GB" || unit == "GIB")
+    mult = 1024.0 * 1024 * 1024;
+  else if (unit == "T" || unit == "TB" || unit == "TIB")
+    mult = 1024.0 * 1024 * 1024 * 1024;
+  else
+    return false;
+  const double b = v * mult;
+  if (b < 1 || b >= 1.8e19) return false;
+  bytes = static_cast<size_t>(b);
+  return true;
+}
+
 size_t memory_ceiling() {
   return ceiling().load();
 }
@@ -60,7 +69,7 @@ void set_memory_ceiling(size_t bytes) {
 
 MemoryLimitError::MemoryLimitError(size_t bytes, std::string what) : bytes_(bytes) {
   message_ = what + " would need " + format_bytes(bytes) + ", more than the memory limit of " +
-             format_bytes(memory_ceiling()) + " (set PELT_MEMORY_LIMIT to change it)";
+             format_bytes(memory_ceiling()) + " (--memory-limit or PELT_MEMORY_LIMIT changes it)";
 }
 
 void check_allocation(size_t bytes, const char* what) {

@@ -85,7 +85,15 @@ void write_file_atomic(const fs::path& path, std::string_view bytes) {
 void require_regular_file(const fs::path& path) {
   std::error_code ec;
   const auto st = fs::status(path, ec);
-  if (ec || !fs::exists(st)) throw InputError(path.string(), "no such file");
+  if (ec || !fs::exists(st)) {
+    // Name the culprit when a folder on the way is a file ("a.obj/b.obj").
+    for (fs::path p = path.parent_path(); !p.empty() && p != p.parent_path(); p = p.parent_path()) {
+      std::error_code ec2;
+      if (fs::is_regular_file(p, ec2))
+        throw InputError(path.string(), "no such file (" + p.string() + " is a file, not a folder)");
+    }
+    throw InputError(path.string(), "no such file");
+  }
   if (fs::is_directory(st)) throw InputError(path.string(), "is a folder, expected a file");
   if (!fs::is_regular_file(st)) throw InputError(path.string(), "is not a regular file");
 }

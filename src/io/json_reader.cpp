@@ -73,9 +73,31 @@ void apply_override(Json& doc, const std::string& assignment) {
   }
 }
 
+namespace {
+// Whether `v` is small enough to show whole: at most `budget` values, nested at most 4 deep.
+// Bounded, so a hostile document nested a million deep is never walked (dump() recurses).
+bool small_json(const Json& v, int depth, int& budget) {
+  if (--budget < 0 || depth > 4) return false;
+  if (!v.is_structured()) return !v.is_string() || v.get_ref<const std::string&>().size() <= 40;
+  if (v.size() > 16) return false;
+  for (const Json& e : v) {
+    if (!small_json(e, depth + 1, budget)) return false;
+  }
+  return true;
+}
+}  // namespace
+
 std::string describe_json(const Json& v) {
   if (v.is_null()) return "null";
-  std::string s = v.dump();
+  int budget = 32;
+  if (!small_json(v, 0, budget)) {
+    if (v.is_object()) return "an object";
+    if (v.is_array()) return "an array";
+  }
+  std::string s = v.is_string() && v.get_ref<const std::string&>().size() > 40
+                      ? Json(v.get_ref<const std::string&>().substr(0, 40))
+                            .dump(-1, ' ', false, Json::error_handler_t::replace)
+                      : v.dump(-1, ' ', false, Json::error_handler_t::replace);
   if (v.is_object() && s.size() > 40) return "an object";
   if (v.is_array() && s.size() > 40) return "an array";
   if (s.size() > 40) s = s.substr(0, 37) + "...";

@@ -1,6 +1,7 @@
 #include <pelt/material/unit_storage.h>
 
 #include <pelt/core/error.h>
+#include <pelt/core/memory.h>
 #include <pelt/io/atomic_file.h>
 #include <pelt/io/image_io.h>
 #include <pelt/io/json_reader.h>
@@ -38,8 +39,12 @@ MaterialUnit load_unit(const fs::path& where) {
     json_path = where;
     dir = where.has_parent_path() ? where.parent_path() : fs::path(".");
   }
-  const std::string file = json_path.string();
-  const Json doc = parse_json(read_file(json_path), file);
+  return parse_unit(read_file(json_path), json_path.string(), dir, read_image);
+}
+
+MaterialUnit parse_unit(const std::string& json_text, const std::string& file, const fs::path& dir,
+                        const UnitImageReader& read_view_image) {
+  const Json doc = parse_json(json_text, file);
   if (!doc.is_object()) throw InputError(file, "expected a JSON object, got " + describe_json(doc));
   JsonReader r(doc, file, "", dir);
   MaterialUnit unit;
@@ -56,7 +61,10 @@ MaterialUnit load_unit(const fs::path& where) {
   if (!r.has("views")) r.fail("views", "an array of view objects");
   std::vector<JsonReader> views = r.object_array("views");
   if (views.empty()) r.fail("views", "an array of at least one view object");
+  if (views.size() > kMaxUnitViews)
+    r.fail("views", "an array of at most " + std::to_string(kMaxUnitViews) + " view objects");
   r.finish();
+  size_t image_bytes = 0;  // all views' images, against the memory ceiling
   for (size_t i = 0; i < views.size(); ++i) {
     JsonReader& v = views[i];
     UnitView uv;
@@ -103,7 +111,10 @@ MaterialUnit load_unit(const fs::path& where) {
       }
     }
     try {
-      uv.image = read_image(image_path);
+      uv.image = read_view_image(image_path);
+      // The converted copy and the mipmaps take about as much again as the decoded images.
+      image_bytes += uv.image.data().size() * sizeof(float);
+      check_allocation(checked_mul(image_bytes, 2), "the unit's view images");
     } catch (const InputError& e) {
       throw InputError(e.file(), e.detail() + " (image of views." + std::to_string(i) + " in " + file + ")");
     }

@@ -25,6 +25,8 @@ class ZipReader {
   // Opens the archive and reads its central directory; throws InputError naming the file when it
   // is not a zip, damaged, split over several disks, or absurdly large.
   explicit ZipReader(const std::filesystem::path& path);
+  // An archive already in memory (a fuzzer's input); `name` appears in messages.
+  ZipReader(std::string bytes, const std::string& name);
   ~ZipReader();
   ZipReader(const ZipReader&) = delete;
   ZipReader& operator=(const ZipReader&) = delete;
@@ -36,9 +38,11 @@ class ZipReader {
   std::string read(const ZipEntry& entry) const;
 
  private:
+  void read_directory();
   void pread_exact(void* buf, size_t n, uint64_t offset, const std::string& what) const;
   std::filesystem::path path_;
   int fd_ = -1;
+  std::string memory_;  // the archive's bytes when it was given in memory (fd_ < 0)
   uint64_t size_ = 0;
   std::vector<ZipEntry> entries_;
 };

@@ -12,6 +12,10 @@ namespace pelt {
 size_t memory_ceiling();
 void set_memory_ceiling(size_t bytes);
 
+// Parses a byte count: a positive number with an optional K, M, G or T suffix (powers of 1024;
+// "KiB", "MB", ... are accepted too), e.g. "4G", "1.5G", "512M", "1000000". False when malformed.
+bool parse_byte_size(const std::string& text, size_t& bytes);
+
 // Thrown when an allocation estimate exceeds the ceiling. apps/ reports it as bad input (exit 2)
 // when it came from input, naming the file.
 class MemoryLimitError : public std::exception {

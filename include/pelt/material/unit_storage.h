@@ -24,13 +24,25 @@
 #include <pelt/material/material_unit.h>
 
 #include <filesystem>
+#include <functional>
+#include <string>
 
 namespace pelt {
+
+// At most this many views per unit (unit.json is refused beyond it, before any image is read).
+inline constexpr size_t kMaxUnitViews = 4096;
 
 // Reads a unit folder (or its unit.json) and finalizes the unit. Throws InputError naming
 // unit.json and the key path for a malformed file, naming the image for a missing or unreadable
 // image, and for duplicate views.
 MaterialUnit load_unit(const std::filesystem::path& dir);
+
+// The same from unit.json text already in memory (`json_file` names it in messages, `dir` is the
+// folder image paths resolve against); each view's image is loaded through `read_view_image`
+// (load_unit passes read_image; the fuzzer a stand-in that reads nothing).
+using UnitImageReader = std::function<Image(const std::filesystem::path&)>;
+MaterialUnit parse_unit(const std::string& json_text, const std::string& json_file,
+                        const std::filesystem::path& dir, const UnitImageReader& read_view_image);
 
 // Writes `unit` as a folder `dir` (images and unit.json), assembled in a temporary folder beside
 // it and renamed into place, so a failed run leaves `dir` as it was. An existing `dir` is
