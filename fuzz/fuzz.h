@@ -33,9 +33,12 @@ void run(F&& parse) {
 
 }  // namespace pelt::fuzz
 
-#define PELT_FUZZ_TARGET(body)                                              \
+// A target whose inputs may allocate up to `ceiling` bytes (decoders: a small ceiling keeps the
+// fuzzer fast, since every allowed image is decoded in full).
+#define PELT_FUZZ_TARGET_CEILING(ceiling, body)                             \
   extern "C" int LLVMFuzzerInitialize(int*, char***) {                      \
     pelt::fuzz::init();                                                     \
+    pelt::set_memory_ceiling(ceiling);                                      \
     return 0;                                                               \
   }                                                                         \
   extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) { \
@@ -43,3 +46,5 @@ void run(F&& parse) {
     pelt::fuzz::run([&] { body; });                                         \
     return 0;                                                               \
   }
+
+#define PELT_FUZZ_TARGET(body) PELT_FUZZ_TARGET_CEILING(size_t(64) << 20, body)

@@ -3,4 +3,4 @@
 
 #include "fuzz.h"
 
-PELT_FUZZ_TARGET(pelt::decode_image(bytes, "fuzz.img"))
+PELT_FUZZ_TARGET_CEILING(size_t(4) << 20, pelt::decode_image(bytes, "fuzz.img"))

@@ -146,6 +146,7 @@ ZipReader::~ZipReader() {
 
 void ZipReader::pread_exact(void* buf, size_t n, uint64_t offset, const std::string& what) const {
   auto* out = static_cast<char*>(buf);
+  if (n == 0) return;
   if (fd_ < 0) {
     if (offset > memory_.size() || n > memory_.size() - offset)
       throw InputError(path_.string(), "cannot read " + what + ": truncated");

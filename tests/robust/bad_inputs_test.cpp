@@ -94,6 +94,7 @@ TEST(BadInputs, EveryFileHasACase) {
     if (!e.is_regular_file()) continue;
     const std::string rel = fs::relative(e.path(), corpus_dir()).string();
     if (rel == "cases.json" || rel == "make_inputs.py" || e.path().filename() == ".keep") continue;
+    if (rel.rfind("fuzz/", 0) == 0) continue;  // fuzz_regressions_test.cpp runs these
     bool used = false;
     for (fs::path p = rel; !p.empty() && !used; p = p.parent_path()) {
       for (const Case& c : cases) used |= c.run.find(p.string()) != std::string::npos;
