@@ -12,9 +12,11 @@
 
 #include "commands.h"
 
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -37,8 +39,34 @@ void run(const RenderOptions& o) {
   if (o.width > 0) sets.push_back("image.width=" + std::to_string(o.width));
   if (o.height > 0) sets.push_back("image.height=" + std::to_string(o.height));
   const SceneDesc desc = parse_scene(scene_path, sets);
-  refuse_if_input(o.output);
+  // Every output is checked before the (possibly long) render: a known format, an existing
+  // folder, not a folder itself, and not one of the inputs (checked again once the renderer has
+  // read the mesh, unit and BTF).
+  const fs::path layers = o.layers;
+  std::vector<fs::path> outputs{o.output};
+  auto check_outputs = [&] {
+    for (const fs::path& p : outputs) {
+      std::string e = p.extension().string();
+      for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+      if (e != ".png" && e != ".exr")
+        throw InputError(p.string(), "unknown output format '" + e + "' (use .png or .exr)");
+      std::error_code ec;
+      if (p.parent_path() == layers && !fs::exists(layers, ec)) {
+        refuse_if_input(p);
+        continue;  // the layers folder is made after the render
+      }
+      AtomicOutput probe(p);  // refuses inputs, folders and missing folders; creates nothing
+    }
+  };
+  if (!layers.empty()) {
+    std::error_code ec;
+    if (fs::exists(layers, ec) && !fs::is_directory(layers, ec))
+      throw InputError(layers.string(), "exists and is not a folder (--layers names a folder)");
+    for (const char* name : {"pattern.png", "btf.png", "final.png"}) outputs.push_back(layers / name);
+  }
+  check_outputs();
   Renderer renderer(desc);
+  check_outputs();
   Frame f;
   std::string device;
   if (o.backend == "gl") {
@@ -54,16 +82,29 @@ void run(const RenderOptions& o) {
   } else {
     f = renderer.render(renderer.camera());
   }
-  if (!o.layers.empty()) {
-    const fs::path dir = o.layers;
+  // All or nothing: when a later write fails, the files written before it (and a layers folder
+  // this run made) are removed again.
+  std::vector<fs::path> written;
+  bool made_layers = false;
+  try {
+    write_image(o.output, f.final);
+    written.push_back(o.output);
+    if (!layers.empty()) {
+      std::error_code ec;
+      made_layers = !fs::exists(layers, ec);
+      fs::create_directories(layers, ec);
+      if (ec) throw InputError(layers.string(), "cannot create the layers folder: " + ec.message());
+      if (!f.pattern.empty())
+        write_png(layers / "pattern.png", f.pattern), written.push_back(layers / "pattern.png");
+      write_png(layers / "btf.png", f.surface), written.push_back(layers / "btf.png");
+      write_png(layers / "final.png", f.final), written.push_back(layers / "final.png");
+    }
+  } catch (...) {
     std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec) throw InputError(dir.string(), "cannot create the layers folder: " + ec.message());
-    if (!f.pattern.empty()) write_png(dir / "pattern.png", f.pattern);
-    write_png(dir / "btf.png", f.surface);
-    write_png(dir / "final.png", f.final);
+    for (const fs::path& p : written) fs::remove(p, ec);
+    if (made_layers) fs::remove(layers, ec);
+    throw;
   }
-  write_image(o.output, f.final);
   if (common().quiet) return;
   const FrameTimings& t = f.timings;
   std::printf(

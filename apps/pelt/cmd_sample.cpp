@@ -1,5 +1,6 @@
 // pelt sample [SCENE] -o points.ply: the scene's sampling points and tilts as a PLY point cloud.
 #include <pelt/core/error.h>
+#include <pelt/core/memory.h>
 #include <pelt/geometry/mesh.h>
 #include <pelt/io/atomic_file.h>
 #include <pelt/io/image_io.h>
@@ -61,14 +62,20 @@ void run_sample(const SampleOptions& o) {
   const SceneDesc scene = parse_scene(scene_path, o.sets);
   const Mesh mesh = load_mesh(scene.mesh.path);
   check_tilt_desc(mesh, scene.tilt, scene.mesh.path.string());
-  refuse_if_input(o.output);
-  if (!o.preview.empty()) refuse_if_input(o.preview);
+  // Both outputs are checked before sampling (inputs, folders, missing folders; nothing is made).
+  { AtomicOutput probe(o.output); }
+  if (!o.preview.empty()) AtomicOutput probe(o.preview);
   if (!o.preview.empty() &&
       std::filesystem::weakly_canonical(o.preview) == std::filesystem::weakly_canonical(o.output))
     throw UsageError("--preview and --output name the same file");
 
   const auto t1 = std::chrono::steady_clock::now();
-  SurfacePoints pts = sample_surface(mesh, scene.sampling);
+  SurfacePoints pts;
+  try {
+    pts = sample_surface(mesh, scene.sampling);
+  } catch (const MemoryLimitError& e) {
+    throw InputError(scene_path.string(), std::string("sampling.count: ") + e.what());
+  }
   compute_tilts(mesh, scene.tilt, pts);
   const auto t2 = std::chrono::steady_clock::now();
 
@@ -110,7 +117,13 @@ void run_sample(const SampleOptions& o) {
       // Random on the left, blue noise on the right, whichever the scene chose.
       img = scene.sampling.method == SamplingMethod::Random ? side_by_side(img, b) : side_by_side(b, img);
     }
-    write_png(o.preview, img);
+    try {
+      write_png(o.preview, img);
+    } catch (...) {
+      std::error_code ec;
+      std::filesystem::remove(o.output, ec);  // all or nothing
+      throw;
+    }
   }
 }
 

@@ -1,8 +1,13 @@
 #include <pelt/raster/tiles.h>
 
+#include <pelt/core/error.h>
+#include <pelt/core/memory.h>
 #include <pelt/core/parallel.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <string>
 
 namespace pelt {
 
@@ -22,6 +27,7 @@ void TileGrid::bin_impl(size_t n, const std::vector<PixelRect>& boxes) {
   constexpr size_t kChunk = 8192;
   const size_t chunks = (n + kChunk - 1) / kChunk;
   // Pass 1: per-chunk counts per tile.
+  check_allocation(checked_mul(checked_mul(chunks, tiles), sizeof(uint32_t)), "the tile counts");
   chunk_counts_.assign(chunks * tiles, 0);
   parallel_for(chunks, 1, [&](size_t cb, size_t ce) {
     for (size_t c = cb; c < ce; ++c) {
@@ -35,6 +41,15 @@ void TileGrid::bin_impl(size_t n, const std::vector<PixelRect>& boxes) {
     }
   });
   // Prefix sums: tile-major, chunk-minor, so each tile's list is in item order.
+  // Entries are indexed with 32 bits: more than 2^32 (huge micropolygons covering many tiles,
+  // many times over) is refused instead of wrapping around.
+  uint64_t sum = 0;
+  for (size_t i = 0; i < chunks * tiles; ++i) sum += chunk_counts_[i];
+  check_allocation(checked_mul(size_t(sum), sizeof(uint32_t)), "the tile lists");
+  if (sum > std::numeric_limits<uint32_t>::max()) {
+    throw InputError("", "the micropolygons cover " + std::to_string(sum) +
+                             " tile entries, more than 2^32; use fewer or smaller micropolygons");
+  }
   offsets_.assign(tiles + 1, 0);
   uint32_t total = 0;
   for (size_t t = 0; t < tiles; ++t) {

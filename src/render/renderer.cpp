@@ -2,6 +2,7 @@
 
 #include <pelt/btf/pbtf.h>
 #include <pelt/core/error.h>
+#include <pelt/core/memory.h>
 #include <pelt/core/parallel.h>
 #include <pelt/material/unit_storage.h>
 #include <pelt/material/view_select.h>
@@ -128,6 +129,17 @@ void Renderer::resample(const SamplingDesc& sampling, const TiltDesc& tilt) {
   check_tilt_desc(mesh_, tilt, desc_.mesh.path.string());
   desc_.sampling = sampling;
   desc_.tilt = tilt;
+  // What a frame keeps per point: the point, its shading, its micropolygon (and its keep flag),
+  // its screen box and at least one tile entry. Refused up front, before sampling starts, with
+  // the scene and the key to blame (sample_surface checks its own, smaller, share too).
+  try {
+    const std::string what = std::to_string(sampling.count) + " micropolygons";
+    check_allocation(
+        checked_mul(size_t(sampling.count), sizeof(Micropolygon) + 1 + sizeof(ShadePoint) + 64 + 32),
+        what.c_str());
+  } catch (const MemoryLimitError& e) {
+    throw InputError(desc_.file.string(), std::string("sampling.count: ") + e.what());
+  }
   points_ = sample_surface(mesh_, sampling);
   compute_tilts(mesh_, tilt, points_);
   build_point_shading();

@@ -171,9 +171,9 @@ put("btf/bad_image/tl045 pl000 tv000 pv000.png", px[:30])
 put("btf/elevation_95/tl095 pl000 tv000 pv000.png", px)
 put("btf/no_images/readme.txt", "nothing here\n")
 mem = io.BytesIO()
-with zipfile.ZipFile(mem, "w") as z:
-    z.writestr("tl000 pl000 tv000 pv000.png", px, compress_type=zipfile.ZIP_DEFLATED)
-    z.writestr("tl045 pl000 tv000 pv000.png", px, compress_type=zipfile.ZIP_DEFLATED)
+with zipfile.ZipFile(mem, "w") as z:  # fixed dates, so the files come out the same every time
+    for name in ["tl000 pl000 tv000 pv000.png", "tl045 pl000 tv000 pv000.png"]:
+        z.writestr(zipfile.ZipInfo(name, date_time=(2020, 1, 1, 0, 0, 0)), px, compress_type=zipfile.ZIP_DEFLATED)
 good_zip = mem.getvalue()
 put("btf/not_a_zip.zip", "PK but not really a zip archive\n")
 put("btf/truncated.zip", good_zip[: len(good_zip) // 2])
@@ -205,3 +205,37 @@ put("tfx/truncated_points.tfx", tfx(2, 4)[:-7])
 put("tfx/trailing_bytes.tfx", tfx(2, 4) + b"\0" * 24)
 put("tfx/nan_point.tfx", tfx(2, 4, pts=[(0, 0, 0)] * 5 + [(0, float("nan"), 0)] + [(0, 0, 0)] * 2))
 put("tfx/one_point_strands.tfx", tfx(2, 1))
+
+# Scenes (pelt render, pelt sample): paths relative to the scene file, so ../../../data/ is data/.
+import json as _json
+
+
+def scene(name, doc):
+    put("scenes/" + name, doc if isinstance(doc, str) else _json.dumps(doc, indent=1) + "\n")
+
+
+sphere = "../../../data/meshes/sphere.obj"
+fur = "../../../data/units/fur"
+scene("not_json.json", '{"mesh": "%s", "sampling": {"count": 10,}}\n' % sphere)
+scene("not_object.json", "[1, 2, 3]\n")
+scene("count_wrong_type.json", {"mesh": sphere, "sampling": {"count": "many"}})
+scene("count_negative.json", {"mesh": sphere, "sampling": {"count": -5}})
+scene("count_too_large_for_parser.json", {"mesh": sphere, "sampling": {"count": 2 ** 41}})
+scene("count_2e40_render.json", {"mesh": sphere, "unit": {"path": fur}, "sampling": {"count": 2 ** 40, "method": "random"}})
+scene("count_2e40_blue_noise.json", {"mesh": sphere, "unit": {"path": fur}, "sampling": {"count": 2 ** 40}})
+scene("unknown_key.json", {"mesh": sphere, "camera": {"fov": 40}})
+scene("nan_literal.json", '{"mesh": "%s", "exposure": NaN}\n' % sphere)
+scene("number_overflow.json", '{"mesh": "%s", "exposure": 1e400}\n' % sphere)
+scene("missing_mesh.json", {"mesh": "no_such_mesh.obj"})
+scene("mesh_is_folder.json", {"mesh": "."})
+scene("bad_mesh.json", {"mesh": "../meshes/obj_nan.obj"})
+scene("missing_unit.json", {"mesh": sphere, "unit": {"path": "no_such_unit"}})
+scene("bad_unit.json", {"mesh": sphere, "unit": {"path": "../units/truncated_png"}})
+scene("bad_btf.json", {"mesh": sphere, "btf": {"path": "../pbtf/bad_data_crc.pbtf"}})
+scene("zero_direction.json", {"mesh": sphere, "tilt": {"mode": "direction", "direction": [0, 0, 0]}})
+scene("eye_on_target.json", {"mesh": sphere, "camera": {"eye": [1, 1, 1], "target": [1, 1, 1]}})
+scene("image_too_wide.json", {"mesh": sphere, "image": {"width": 100000}})
+scene("deeply_nested.json", '{"mesh": ' + "[" * 100000 + "]" * 100000 + "}\n")
+scene("empty.json", "")
+scene("valid.json", {"mesh": sphere, "sampling": {"count": 50}, "image": {"width": 32, "height": 32}})
+put("scenes/valid_scene_named.png", _json.dumps({"mesh": sphere, "image": {"width": 32, "height": 32}}) + "\n")

@@ -27,7 +27,9 @@ namespace pt = pelt::testing;
 
 namespace {
 
-Image stand_in(const fs::path&) { return Image(8, 12, 2); }
+Image stand_in(const fs::path&) {
+  return Image(8, 12, 2);
+}
 
 const std::map<std::string, std::function<void(const std::string&)>>& parsers() {
   static const std::map<std::string, std::function<void(const std::string&)>> m = {
@@ -37,7 +39,8 @@ const std::map<std::string, std::function<void(const std::string&)>>& parsers() 
       {"gltf", [](const std::string& b) { parse_gltf(b, "f.gltf", "/nonexistent/pelt-fuzz"); }},
       {"image", [](const std::string& b) { decode_image(b, "f.img"); }},
       {"scene", [](const std::string& b) { parse_scene_text(b, "f.json", "/nonexistent/pelt-fuzz"); }},
-      {"unit", [](const std::string& b) { parse_unit(b, "f/unit.json", "/nonexistent/pelt-fuzz", stand_in); }},
+      {"unit",
+       [](const std::string& b) { parse_unit(b, "f/unit.json", "/nonexistent/pelt-fuzz", stand_in); }},
       {"pbtf", [](const std::string& b) { decode_pbtf(b, "f.pbtf"); }},
       {"tfx", [](const std::string& b) { parse_tfx(b, "f.tfx"); }},
       {"zip",

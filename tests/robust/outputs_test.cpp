@@ -122,3 +122,42 @@ TEST(Outputs, OutputIntoAMissingFolderOrOntoAFolder) {
   expect_refused("unit sheet " + q(tmp / "fur") + " -o " + q(tmp / "dir.png"), tmp / "fur/unit.json",
                  "dir.png: is a folder, expected a file to write", tmp.path(), listing(tmp.path()));
 }
+
+namespace {
+// A small scene in `dir`: the sphere with a copy of the fur unit, 64 x 64 pixels.
+fs::path small_scene(const fs::path& dir) {
+  copy_unit(dir / "fur");
+  const fs::path scene = dir / "scene.json";
+  pt::write_text(scene, "{\"mesh\": \"" + (pt::data_dir() / "meshes/sphere.obj").string() +
+                            "\", \"unit\": {\"path\": \"fur\"}, \"sampling\": {\"count\": 200}, "
+                            "\"image\": {\"width\": 64, \"height\": 64}}");
+  return scene;
+}
+}  // namespace
+
+TEST(Outputs, RenderRefusesToOverwriteAnInputBeforeRendering) {
+  pt::TempDir tmp;
+  const fs::path scene = small_scene(tmp.path());
+  const std::string before = listing(tmp.path());
+  const fs::path img = tmp / "fur/view01_t130.png";
+  expect_refused("render -q " + q(scene) + " -o " + q(img), img,
+                 "pelt: error: " + img.string() + ": refusing to write an output over an input file",
+                 tmp.path(), before);
+}
+
+TEST(Outputs, RenderWithABadLayersFolderWritesNothing) {
+  pt::TempDir tmp;
+  const fs::path scene = small_scene(tmp.path());
+  fs::create_directories(tmp / "layers/btf.png");  // a folder where a layer goes
+  const std::string before = listing(tmp.path());
+  expect_refused("render -q " + q(scene) + " -o " + q(tmp / "out.png") + " --layers " + q(tmp / "layers"),
+                 scene, (tmp / "layers/btf.png").string() + ": is a folder, expected a file to write",
+                 tmp.path(), before);
+  // The same folder without the obstacle: the image and all three layers.
+  fs::remove(tmp / "layers/btf.png");
+  const auto r =
+      pt::run_pelt("render -q " + q(scene) + " -o " + q(tmp / "out.png") + " --layers " + q(tmp / "layers"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* f : {"out.png", "layers/pattern.png", "layers/btf.png", "layers/final.png"})
+    EXPECT_TRUE(fs::is_regular_file(tmp / f)) << f;
+}
