@@ -145,23 +145,24 @@ std::string image_name(const MaterialUnit& unit, size_t i) {
   return buf;
 }
 
-// Refuses to replace `dir` unless it is an empty folder or a unit folder holding no input.
-void check_replaceable(const fs::path& dir) {
+// Refuses to replace `dir` unless it is an empty folder or a unit folder holding no input;
+// messages name it as `shown` (the path as the user gave it).
+void check_replaceable(const fs::path& dir, const std::string& shown) {
   std::error_code ec;
   if (!fs::exists(dir, ec)) return;
   if (!fs::is_directory(dir, ec))
-    throw InputError(dir.string(), "exists and is not a folder; refusing to replace it");
+    throw InputError(shown, "exists and is not a folder; refusing to replace it");
   const bool empty = fs::is_empty(dir, ec);
   if (!empty && !fs::exists(dir / "unit.json", ec)) {
-    throw InputError(dir.string(),
+    throw InputError(shown,
                      "exists and is not a material unit folder (no unit.json); refusing to replace it");
   }
   for (const auto& e : fs::recursive_directory_iterator(dir, ec)) {
     try {
       refuse_if_input(e.path());
     } catch (const InputError&) {
-      throw InputError(dir.string(), "holds " + e.path().filename().string() +
-                                         ", an input of this run; refusing to replace the folder");
+      throw InputError(shown, "holds " + e.path().filename().string() +
+                                  ", an input of this run; refusing to replace the folder");
     }
   }
 }
@@ -175,7 +176,7 @@ void save_unit(const MaterialUnit& unit, const fs::path& where) {
   const fs::path parent = dir.parent_path();
   std::error_code ec;
   if (!fs::is_directory(parent, ec)) throw InputError(where.string(), "its parent folder does not exist");
-  check_replaceable(dir);
+  check_replaceable(dir, where.string());
   static std::atomic<unsigned> counter{0};
   const std::string tag = std::to_string(getpid()) + "-" + std::to_string(counter++);
   const std::string base = dir.filename().string();

@@ -48,7 +48,7 @@ std::vector<double> grouped(const std::vector<double>& v, size_t groups) {
 
 template <class T>
 bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
 bool identical(const SurfacePoints& a, const SurfacePoints& b) {
