@@ -78,7 +78,7 @@ void check_png_header(const fs::path& path, const std::string& bytes) {
 
 // The data window of an EXR's (first) header, read by hand so that an absurd size is refused,
 // saying what it would need, before OpenEXR allocates anything for it. nullopt when not found.
-std::optional<std::pair<long long, long long>> exr_data_window(const std::string& b) {
+std::optional<std::pair<long long, long long>> exr_data_window(const fs::path& path, const std::string& b) {
   size_t pos = 8;  // magic and version
   for (int attr = 0; attr < 1000; ++attr) {
     const size_t name_end = b.find('\0', pos);
@@ -87,7 +87,11 @@ std::optional<std::pair<long long, long long>> exr_data_window(const std::string
     if (type_end == std::string::npos || b.size() - type_end < 5) return std::nullopt;
     const uint32_t size = le32(b, type_end + 1);
     const size_t value = type_end + 5;
-    if (size > b.size() - value) return std::nullopt;
+    // OpenEXR would allocate the claimed size before finding the file too short.
+    if (size > b.size() - value) {
+      throw InputError(path.string(), "damaged EXR header: an attribute claims " + std::to_string(size) +
+                                          " bytes but only " + std::to_string(b.size() - value) + " remain");
+    }
     if (b.compare(pos, name_end - pos, "dataWindow") == 0 && size == 16 &&
         b.compare(name_end + 1, type_end - name_end - 1, "box2i") == 0) {
       const long long x0 = int32_t(le32(b, value)), y0 = int32_t(le32(b, value + 4)),
@@ -158,7 +162,7 @@ class MemIStream : public Imf::IStream {
 };
 
 Image read_exr(const fs::path& path, const std::string& bytes) {
-  if (const auto dw = exr_data_window(bytes)) check_dims(path, dw->first, dw->second, 4);
+  if (const auto dw = exr_data_window(path, bytes)) check_dims(path, dw->first, dw->second, 4);
   try {
     // Multi-part files or headers the scan above missed: OpenEXR itself refuses what exceeds this.
     static const bool limited = [] {

@@ -239,3 +239,8 @@ scene("deeply_nested.json", '{"mesh": ' + "[" * 100000 + "]" * 100000 + "}\n")
 scene("empty.json", "")
 scene("valid.json", {"mesh": sphere, "sampling": {"count": 50}, "image": {"width": 32, "height": 32}})
 put("scenes/valid_scene_named.png", _json.dumps({"mesh": sphere, "image": {"width": 32, "height": 32}}) + "\n")
+
+# An EXR whose channel list claims 16 MiB in a file of 300 bytes (OpenEXR would allocate it first).
+bad = bytearray(exr(2, 1, [0.5, 0.5]))
+struct.pack_into("<I", bad, 8 + len("channels\0chlist\0"), 1 << 24)
+unit("units/exr_attribute_overrun", [{"image": "overrun.exr", "theta_deg": 90}], {"overrun.exr": bytes(bad)})
