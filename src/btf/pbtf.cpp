@@ -1,5 +1,7 @@
 #include <pelt/btf/pbtf.h>
 
+#include <pelt/core/bytes.h>
+
 #include <pelt/core/error.h>
 #include <pelt/core/memory.h>
 #include <pelt/io/atomic_file.h>
@@ -29,22 +31,6 @@ void put_f32(std::string& s, float f) {
 }
 void set_u32(std::string& s, size_t at, uint32_t v) {
   for (int i = 0; i < 4; ++i) s[at + i] = char((v >> (8 * i)) & 0xff);
-}
-uint32_t get_u32(const std::string& s, size_t at) {
-  uint32_t v = 0;
-  for (int i = 0; i < 4; ++i) v |= uint32_t(uint8_t(s[at + i])) << (8 * i);
-  return v;
-}
-uint64_t get_u64(const std::string& s, size_t at) {
-  uint64_t v = 0;
-  for (int i = 0; i < 8; ++i) v |= uint64_t(uint8_t(s[at + i])) << (8 * i);
-  return v;
-}
-float get_f32(const std::string& s, size_t at) {
-  const uint32_t v = get_u32(s, at);
-  float f;
-  std::memcpy(&f, &v, 4);
-  return f;
 }
 
 std::string hex(uint32_t v) {
@@ -162,24 +148,24 @@ LowPassBtf decode_pbtf(const std::string& s, const std::string& name, PbtfInfo* 
     throw fail("truncated: " + std::to_string(s.size()) + " bytes, shorter than the " +
                std::to_string(kPbtfHeaderBytes) + "-byte header");
   }
-  const uint32_t version = get_u32(s, 8);
+  const uint32_t version = le_u32(s, 8);
   if (version != kPbtfVersion) {
     throw fail("unsupported .pbtf version " + std::to_string(version) + " (this pelt reads version " +
                std::to_string(kPbtfVersion) + ")");
   }
-  const uint32_t header_crc = get_u32(s, 60), header_crc_now = crc32_of(s.data(), 60);
+  const uint32_t header_crc = le_u32(s, 60), header_crc_now = crc32_of(s.data(), 60);
   if (header_crc != header_crc_now) {
     throw fail("header checksum mismatch (stored " + hex(header_crc) + ", computed " + hex(header_crc_now) +
                "): the file is damaged");
   }
-  const uint32_t header_bytes = get_u32(s, 12), flags = get_u32(s, 16);
-  const uint32_t nv = get_u32(s, 20), nl = get_u32(s, 24), k = get_u32(s, 28), channels = get_u32(s, 32);
-  const uint32_t desc_bytes = get_u32(s, 36);
-  const uint64_t data_bytes = get_u64(s, 40);
+  const uint32_t header_bytes = le_u32(s, 12), flags = le_u32(s, 16);
+  const uint32_t nv = le_u32(s, 20), nl = le_u32(s, 24), k = le_u32(s, 28), channels = le_u32(s, 32);
+  const uint32_t desc_bytes = le_u32(s, 36);
+  const uint64_t data_bytes = le_u64(s, 40);
   if (header_bytes != kPbtfHeaderBytes)
     throw fail("header size " + std::to_string(header_bytes) + " is not 64");
   if (flags & ~kFlagFloat32) throw fail("unknown flags " + hex(flags));
-  if (get_u32(s, 52) != 0 || get_u32(s, 56) != 0) throw fail("reserved header fields are not zero");
+  if (le_u32(s, 52) != 0 || le_u32(s, 56) != 0) throw fail("reserved header fields are not zero");
   if (channels != 3) throw fail(std::to_string(channels) + " channels (expected 3, RGB)");
   auto count = [&](uint32_t v, uint32_t max, const char* what) {
     if (v < 1 || v > max) {
@@ -211,7 +197,7 @@ LowPassBtf decode_pbtf(const std::string& s, const std::string& name, PbtfInfo* 
   } catch (const MemoryLimitError& e) {
     throw fail(e.what());
   }
-  const uint32_t crc = get_u32(s, 48),
+  const uint32_t crc = le_u32(s, 48),
                  crc_now = crc32_of(s.data() + kPbtfHeaderBytes, s.size() - kPbtfHeaderBytes);
   if (crc != crc_now) {
     throw fail("data checksum mismatch (stored " + hex(crc) + ", computed " + hex(crc_now) +
@@ -221,7 +207,7 @@ LowPassBtf decode_pbtf(const std::string& s, const std::string& name, PbtfInfo* 
   auto read_dirs = [&](uint32_t n, const char* what) {
     std::vector<HemiDirection> d(n);
     for (uint32_t i = 0; i < n; ++i, at += 8) {
-      d[i].theta_deg = get_f32(s, at), d[i].phi_deg = get_f32(s, at + 4);
+      d[i].theta_deg = le_f32(s, at), d[i].phi_deg = le_f32(s, at + 4);
       if (!(d[i].theta_deg >= 0 && d[i].theta_deg <= 90) || !(d[i].phi_deg >= 0 && d[i].phi_deg < 360)) {
         throw fail(std::string(what) + " direction " + std::to_string(i) + " (theta " +
                    std::to_string(d[i].theta_deg) + ", phi " + std::to_string(d[i].phi_deg) +
@@ -247,7 +233,7 @@ LowPassBtf decode_pbtf(const std::string& s, const std::string& name, PbtfInfo* 
   for (size_t i = 0; i < values; ++i) {
     float v;
     if (f32) {
-      v = get_f32(s, at), at += 4;
+      v = le_f32(s, at), at += 4;
     } else {
       v = half_to_float(uint16_t(uint8_t(s[at]) | (uint16_t(uint8_t(s[at + 1])) << 8))), at += 2;
     }

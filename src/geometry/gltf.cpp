@@ -20,6 +20,8 @@
 
 #include <pelt/geometry/mesh.h>
 
+#include <pelt/core/bytes.h>
+
 #include <pelt/core/error.h>
 #include <pelt/core/memory.h>
 #include <pelt/io/atomic_file.h>
@@ -45,9 +47,6 @@ uint64_t sat_mul(uint64_t a, uint64_t b) {
   return a != 0 && b > kMax / a ? kMax : a * b;
 }
 
-uint32_t le32(const unsigned char* p) {
-  return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
-}
 uint16_t le16(const unsigned char* p) {
   return uint16_t(p[0] | p[1] << 8);
 }
@@ -124,7 +123,7 @@ struct Accessor {
     const unsigned char* p = data + i * stride + c * component_size;
     switch (component) {
       case 5126:
-        return std::bit_cast<float>(le32(p));
+        return std::bit_cast<float>(le_u32(p));
       case 5121:
         return normalized ? float(p[0]) / 255.0f : float(p[0]);
       case 5120:
@@ -134,14 +133,14 @@ struct Accessor {
       case 5122:
         return normalized ? std::max(float(int16_t(le16(p))) / 32767.0f, -1.0f) : float(int16_t(le16(p)));
       default:
-        return normalized ? float(double(le32(p)) / 4294967295.0) : float(le32(p));
+        return normalized ? float(double(le_u32(p)) / 4294967295.0) : float(le_u32(p));
     }
   }
   uint32_t index(size_t i) const {
     const unsigned char* p = data + i * stride;
     if (component == 5121) return p[0];
     if (component == 5123) return le16(p);
-    return le32(p);
+    return le_u32(p);
   }
 };
 
@@ -610,7 +609,7 @@ std::string_view split_glb(const std::string& bytes, const std::string& file,
                            std::optional<std::string_view>& bin) {
   const auto* b = reinterpret_cast<const unsigned char*>(bytes.data());
   if (bytes.size() < 12) throw InputError(file, "GLB file ends inside its 12-byte header");
-  const uint32_t version = le32(b + 4), length = le32(b + 8);
+  const uint32_t version = le_u32(b + 4), length = le_u32(b + 8);
   if (version != 2)
     throw InputError(file, "GLB version " + std::to_string(version) + " is not supported (expected 2)");
   if (length > bytes.size()) {
@@ -622,7 +621,7 @@ std::string_view split_glb(const std::string& bytes, const std::string& file,
   for (int chunk = 0; pos < length; ++chunk) {
     if (length - pos < 8)
       throw InputError(file, "GLB file ends inside the header of chunk " + std::to_string(chunk));
-    const uint32_t clen = le32(b + pos), type = le32(b + pos + 4);
+    const uint32_t clen = le_u32(b + pos), type = le_u32(b + pos + 4);
     pos += 8;
     if (clen > length - pos) {
       throw InputError(file, "GLB chunk " + std::to_string(chunk) + " says it holds " + std::to_string(clen) +

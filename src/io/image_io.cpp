@@ -1,5 +1,7 @@
 #include <pelt/io/image_io.h>
 
+#include <pelt/core/bytes.h>
+
 #include <pelt/core/error.h>
 #include <pelt/core/memory.h>
 #include <pelt/io/atomic_file.h>
@@ -60,10 +62,6 @@ uint32_t be32(const std::string& b, size_t at) {
   return uint32_t(uint8_t(b[at])) << 24 | uint32_t(uint8_t(b[at + 1])) << 16 |
          uint32_t(uint8_t(b[at + 2])) << 8 | uint32_t(uint8_t(b[at + 3]));
 }
-uint32_t le32(const std::string& b, size_t at) {
-  return uint32_t(uint8_t(b[at])) | uint32_t(uint8_t(b[at + 1])) << 8 | uint32_t(uint8_t(b[at + 2])) << 16 |
-         uint32_t(uint8_t(b[at + 3])) << 24;
-}
 
 // A PNG's size from its IHDR chunk, checked before stb_image sees it: stb refuses sizes above
 // 2^24 with only "too large", and the message should say what the image would need.
@@ -85,7 +83,7 @@ std::optional<std::pair<long long, long long>> exr_data_window(const fs::path& p
     if (name_end == std::string::npos || name_end == pos) return std::nullopt;  // end of the header
     const size_t type_end = b.find('\0', name_end + 1);
     if (type_end == std::string::npos || b.size() - type_end < 5) return std::nullopt;
-    const uint32_t size = le32(b, type_end + 1);
+    const uint32_t size = le_u32(b, type_end + 1);
     const size_t value = type_end + 5;
     // OpenEXR would allocate the claimed size before finding the file too short.
     if (size > b.size() - value) {
@@ -94,8 +92,8 @@ std::optional<std::pair<long long, long long>> exr_data_window(const fs::path& p
     }
     if (b.compare(pos, name_end - pos, "dataWindow") == 0 && size == 16 &&
         b.compare(name_end + 1, type_end - name_end - 1, "box2i") == 0) {
-      const long long x0 = int32_t(le32(b, value)), y0 = int32_t(le32(b, value + 4)),
-                      x1 = int32_t(le32(b, value + 8)), y1 = int32_t(le32(b, value + 12));
+      const long long x0 = int32_t(le_u32(b, value)), y0 = int32_t(le_u32(b, value + 4)),
+                      x1 = int32_t(le_u32(b, value + 8)), y1 = int32_t(le_u32(b, value + 12));
       return std::make_pair(x1 - x0 + 1, y1 - y0 + 1);
     }
     pos = value + size;

@@ -1,5 +1,7 @@
 #include <pelt/material/tfx.h>
 
+#include <pelt/core/bytes.h>
+
 #include <pelt/core/error.h>
 #include <pelt/core/memory.h>
 #include <pelt/io/atomic_file.h>
@@ -9,21 +11,6 @@
 #include <cstring>
 
 namespace pelt {
-namespace {
-
-uint32_t get_u32(const std::string& s, size_t at) {
-  uint32_t v = 0;
-  for (int i = 0; i < 4; ++i) v |= uint32_t(uint8_t(s[at + size_t(i)])) << (8 * i);
-  return v;
-}
-float get_f32(const std::string& s, size_t at) {
-  const uint32_t v = get_u32(s, at);
-  float f;
-  std::memcpy(&f, &v, 4);
-  return f;
-}
-
-}  // namespace
 
 double StrandSet::strand_length(size_t i) const {
   const Vec3* p = strand(i);
@@ -38,7 +25,7 @@ StrandSet parse_tfx(const std::string& s, const std::string& file) {
                                std::to_string(kTfxHeaderBytes) + "-byte TressFX header");
   }
   StrandSet set;
-  set.version = get_f32(s, 0);
+  set.version = le_f32(s, 0);
   // TressFX 2.x to 4.x write this layout; anything else (or text) is not a .tfx file.
   if (!(set.version >= 2.0f && set.version < 5.0f)) {
     char buf[32];
@@ -46,7 +33,7 @@ StrandSet parse_tfx(const std::string& s, const std::string& file) {
     throw InputError(
         file, std::string("not a TressFX file (version field reads ") + buf + ", expected 2.x to 4.x)");
   }
-  const uint32_t strands = get_u32(s, 4), per = get_u32(s, 8), offset = get_u32(s, 144);
+  const uint32_t strands = le_u32(s, 4), per = le_u32(s, 8), offset = le_u32(s, 144);
   if (strands == 0) throw InputError(file, "the header says the file holds no strands");
   if (per < 2 || per > kTfxMaxPointsPerStrand) {
     throw InputError(file, "absurd point count per strand " + std::to_string(per) + " (expected 2 to " +
@@ -68,7 +55,7 @@ StrandSet parse_tfx(const std::string& s, const std::string& file) {
   }
   bool other_sections = false;
   for (size_t at = 12; at < kTfxHeaderBytes; at += 4) {
-    if (at != 144 && get_u32(s, at) != 0) other_sections = true;
+    if (at != 144 && le_u32(s, at) != 0) other_sections = true;
   }
   if (need < have && !other_sections) {
     throw InputError(file, std::to_string(have - need) +
@@ -80,7 +67,7 @@ StrandSet parse_tfx(const std::string& s, const std::string& file) {
   set.points.resize(npoints);
   for (size_t i = 0; i < npoints; ++i) {
     const size_t at = offset + 12 * i;
-    const Vec3 p(get_f32(s, at), get_f32(s, at + 4), get_f32(s, at + 8));
+    const Vec3 p(le_f32(s, at), le_f32(s, at + 4), le_f32(s, at + 8));
     if (!all_finite(p)) {
       throw InputError(file, "strand " + std::to_string(i / per) + ", point " + std::to_string(i % per) +
                                  " has a NaN or infinite coordinate");

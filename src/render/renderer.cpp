@@ -10,6 +10,7 @@
 #include <pelt/render/composite.h>
 #include <pelt/render/pattern_raster.h>
 #include <pelt/render/shaders.h>
+#include <pelt/render/unit_selector.h>
 #include <pelt/sampling/tilt.h>
 
 #include <chrono>
@@ -21,27 +22,6 @@ using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
-
-// The material unit's view selection behind the micropolygon builder's interface.
-class UnitSelector final : public ViewSelector {
- public:
-  UnitSelector(const MaterialUnit& unit, UnitSelect mode) : unit_(unit), mode_(mode) {}
-  ImageChoice select(const Vec3& n, const Vec3& t, const Vec3& v) const override {
-    const ViewAngles a = view_angles(make_tilt_frame(t, n), v);
-    const ViewChoice c = choose_views(unit_, mode_, a.theta, a.phi);
-    ImageChoice out;
-    out.count = uint8_t(std::max(1, c.count));
-    for (int i = 0; i < c.count; ++i) {
-      out.image[i] = uint16_t(c.views[size_t(i)].index);
-      out.weight[i] = c.views[size_t(i)].weight;
-    }
-    return out;
-  }
-
- private:
-  const MaterialUnit& unit_;
-  UnitSelect mode_;
-};
 
 // No unit: the builder is not run, but it needs a selector.
 class NoSelector final : public ViewSelector {

@@ -7,28 +7,13 @@
 #include <pelt/material/view_select.h>
 #include <pelt/render/composite.h>
 #include <pelt/render/renderer.h>
+#include <pelt/render/unit_selector.h>
 
 #include "testing.h"
 
 namespace pelt::gl {
 namespace {
 
-struct UnitChoice final : ViewSelector {
-  const MaterialUnit& unit;
-  UnitSelect mode;
-  UnitChoice(const MaterialUnit& u, UnitSelect m) : unit(u), mode(m) {}
-  ImageChoice select(const Vec3& n, const Vec3& t, const Vec3& v) const override {
-    const ViewAngles a = view_angles(make_tilt_frame(t, n), v);
-    const ViewChoice c = choose_views(unit, mode, a.theta, a.phi);
-    ImageChoice out;
-    out.count = uint8_t(std::max(1, c.count));
-    for (int i = 0; i < c.count; ++i) {
-      out.image[i] = uint16_t(c.views[size_t(i)].index);
-      out.weight[i] = c.views[size_t(i)].weight;
-    }
-    return out;
-  }
-};
 
 SceneDesc scene(const char* unit, UnitSelect select, float elevation) {
   SceneDesc d = parse_scene_text(R"({"mesh": "meshes/bunny.obj", "sampling": {"count": 4000},
@@ -49,7 +34,7 @@ void check(const SceneDesc& d, const char* label) {
   std::vector<Micropolygon> c;
   const SurfacePoints& p = cpu.points();
   build_micropolygons(p.position.data(), p.normal.data(), p.tilt.data(), p.size(), cam,
-                      cpu.micropolygon_params(), UnitChoice(*cpu.unit(), d.unit.select), c);
+                      cpu.micropolygon_params(), UnitSelector(*cpu.unit(), d.unit.select), c);
   ASSERT_NEAR(double(g.size()), double(c.size()), 2.0) << label;
   const float L = cpu.micropolygon_params().height;
   size_t gi = 0, compared = 0, choice_differs = 0, second = 0, corner_differs = 0;
