@@ -33,19 +33,29 @@ class NoSelector final : public ViewSelector {
 // combined premultiplied (gray · alpha), so a view where the strand is absent adds no gray.
 struct UnitSampler {
   const UnitTexture* tex;
-  void fetch(const Micropolygon& m, float u, float v, float& g, float& a) const {
-    if (m.images.count == 1) {
-      const GrayAlpha s = tex->sample(m.images.image[0], u, v, m.lod);
-      g = s.gray, a = s.alpha;
-      return;
+  struct Fetcher {
+    UnitTexture::Fetcher view[3];
+    float weight[3];
+    int count;
+    void operator()(float u, float v, float& ga, float& a) const {
+      view[0](u, v, ga, a);
+      if (count == 1) return;
+      ga *= weight[0], a *= weight[0];
+      for (int i = 1; i < count; ++i) {
+        float g1, a1;
+        view[i](u, v, g1, a1);
+        ga += weight[i] * g1, a += weight[i] * a1;
+      }
     }
-    float ga = 0, aa = 0;
-    for (int i = 0; i < m.images.count; ++i) {
-      const GrayAlpha s = tex->sample(m.images.image[i], u, v, m.lod);
-      ga += m.images.weight[i] * s.gray * s.alpha;
-      aa += m.images.weight[i] * s.alpha;
+  };
+  Fetcher prepare(const Micropolygon& m) const {
+    Fetcher f;
+    f.count = std::clamp<int>(m.images.count, 1, 3);
+    for (int i = 0; i < f.count; ++i) {
+      f.view[i] = tex->fetcher(m.images.image[i], m.lod);
+      f.weight[i] = m.images.weight[i];
     }
-    a = aa, g = aa > 1e-6f ? ga / aa : 0.0f;
+    return f;
   }
 };
 

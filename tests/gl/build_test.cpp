@@ -48,10 +48,10 @@ void check(const SceneDesc& d, const char* label) {
     EXPECT_EQ(mc.second_rule, mg.second_rule) << label << " point " << mc.id;
     // Float rounding in sin, asin and normalisations: far below a pixel; more only where the
     // tilt is nearly parallel to the view (the edge L / sin α is ill-conditioned there).
-    float d = 0;
-    for (int k = 0; k < 4; ++k) d = std::max(d, glm::length(mc.corner[k] - mg.corner[k]));
-    worst = std::max(worst, d);
-    corner_differs += d > 1e-3f * L;
+    float dist = 0;
+    for (int k = 0; k < 4; ++k) dist = std::max(dist, glm::length(mc.corner[k] - mg.corner[k]));
+    worst = std::max(worst, dist);
+    corner_differs += dist > 1e-3f * L;
     EXPECT_NEAR(mc.lod, mg.lod, 1e-3f) << label << " point " << mc.id;
     bool same = mc.images.count == mg.images.count;
     for (int k = 0; k < mc.images.count && same; ++k) {

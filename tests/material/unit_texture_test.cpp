@@ -112,6 +112,27 @@ TEST(UnitTexture, BilinearAndTrilinear) {
   EXPECT_NEAR(t.sample_level(0, 1, 0.25f, 0.5f).gray, 0.4f, 1e-6f);
 }
 
+TEST(UnitTexture, FetcherIsSampleWithTheLevelChosenOnce) {
+  // The pattern pass's per-micropolygon fetcher must give sample()'s values bit for bit (gray
+  // premultiplied), at every level of detail, inside and outside the image.
+  const Image a = random_gray_alpha(29, 64, 3), b = random_gray_alpha(17, 9, 4);
+  const UnitTexture t({&a, &b});
+  Rng rng(9);
+  for (int view = 0; view < 2; ++view) {
+    for (float lod : {-1.0f, 0.0f, 0.3f, 1.0f, 1.75f, 4.5f, 30.0f, std::nanf("")}) {
+      const UnitTexture::Fetcher f = t.fetcher(view, lod);
+      for (int i = 0; i < 200; ++i) {
+        const float u = rng.uniform() * 1.2f - 0.1f, v = rng.uniform() * 1.2f - 0.1f;
+        const GrayAlpha s = t.sample(view, u, v, lod);
+        float ga, al;
+        f(u, v, ga, al);
+        ASSERT_EQ(al, s.alpha) << view << " " << lod << " " << u << " " << v;
+        ASSERT_EQ(al > 1e-6f ? ga / al : 0.0f, s.gray) << view << " " << lod << " " << u << " " << v;
+      }
+    }
+  }
+}
+
 TEST(UnitTexture, LodFromFootprint) {
   const Image img(64, 32, 2, 1.0f);
   const UnitTexture t({&img});

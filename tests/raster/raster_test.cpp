@@ -165,3 +165,50 @@ TEST(Tiles, BinsEveryOverlapInOrder) {
 }
 
 }  // namespace pelt
+
+namespace pelt {
+
+TEST(Rasterizer, QuadSpansCoverExactlyItsTwoTriangles) {
+  // rasterize_quad walks exact spans from the edge functions; its pixels must be the union of
+  // the quad's two triangles under the same fill rule, for convex quads of any orientation,
+  // with corners on pixel centres and edges, and clipped to a rectangle anywhere.
+  Rng rng(11);
+  int tested = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const Vec2 c(16 + rng.uniform() * 8, 16 + rng.uniform() * 8);
+    const float a = rng.uniform() * 6.2832f, r0 = 2 + rng.uniform() * 12, r1 = 2 + rng.uniform() * 12;
+    Vec2 p[4];
+    for (int k = 0; k < 4; ++k) {
+      const float ang = a + k * 1.5708f + (rng.uniform() - 0.5f) * 0.6f;
+      const float rad = (k % 2 ? r1 : r0) * (0.8f + 0.4f * rng.uniform());
+      p[k] = c + rad * Vec2(std::cos(ang), std::sin(ang));
+      if (trial % 3 == 0) p[k] = glm::floor(p[k]) + 0.5f;  // corners on pixel centres
+    }
+    if (trial % 2) std::swap(p[1], p[3]);  // the other orientation
+    int32_t qx[4], qy[4];
+    float qz[4] = {0.5f, 0.5f, 0.5f, 0.5f}, qw[4] = {1, 1, 1, 1};
+    for (int k = 0; k < 4; ++k) qx[k] = int32_t(snap(p[k].x)), qy[k] = int32_t(snap(p[k].y));
+    const PixelRect rect{int(rng.uniform() * 20), int(rng.uniform() * 20), 24 + int(rng.uniform() * 16),
+                         24 + int(rng.uniform() * 16)};
+    std::set<std::pair<int, int>> quad;
+    const bool convex =
+        rasterize_quad(qx, qy, qz, qw, PixelRect{0, 0, 48, 48}, rect, [&](int x, int y, float, float, float) {
+          EXPECT_TRUE(quad.insert({x, y}).second) << "pixel drawn twice";
+        });
+    if (!convex) continue;
+    ++tested;
+    std::set<std::pair<int, int>> tris;
+    for (int half = 0; half < 2; ++half) {
+      const int i1 = half == 0 ? 1 : 2, i2 = half == 0 ? 2 : 3;
+      int64_t x[3] = {qx[0], qx[i1], qx[i2]}, y[3] = {qy[0], qy[i1], qy[i2]};
+      float z[3] = {0.5f, 0.5f, 0.5f}, iw[3] = {1, 1, 1};
+      ScreenTriangle t;
+      if (setup_fixed(48, 48, x, y, z, iw, t))
+        rasterize(t, rect, [&](int xx, int yy, float, float, float) { tris.insert({xx, yy}); });
+    }
+    EXPECT_EQ(quad, tris) << "trial " << trial;
+  }
+  EXPECT_GT(tested, 300);
+}
+
+}  // namespace pelt

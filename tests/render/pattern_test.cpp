@@ -13,12 +13,16 @@ namespace {
 
 // A strand-like test texture: an opaque stripe narrowing toward the tip, soft edges.
 struct StripeSampler {
-  void fetch(const Micropolygon& m, float u, float v, float& g, float& a) const {
-    const float half = 0.35f * (1.0f - 0.7f * v);
-    const float d = std::abs(u - 0.5f);
-    a = std::clamp((half - d) / 0.15f + 0.5f, 0.0f, 1.0f);
-    g = 0.2f + 0.8f * v + 0.01f * float(m.images.image[0]);
-  }
+  struct Fetcher {
+    int image;
+    void operator()(float u, float v, float& ga, float& a) const {
+      const float half = 0.35f * (1.0f - 0.7f * v);
+      const float d = std::abs(u - 0.5f);
+      a = std::clamp((half - d) / 0.15f + 0.5f, 0.0f, 1.0f);
+      ga = a * (0.2f + 0.8f * v + 0.01f * float(image));
+    }
+  };
+  Fetcher prepare(const Micropolygon& m) const { return {m.images.image[0]}; }
 };
 
 struct FixedSelector : ViewSelector {
@@ -84,7 +88,10 @@ TEST(Pattern, OneQuadFillsExactlyTheExpectedPixels) {
   m.corner[0] = o, m.corner[1] = o + Vec3(0.4f, 0, 0), m.corner[2] = o + Vec3(0.4f, 0.3f, 0),
   m.corner[3] = o + Vec3(0, 0.3f, 0);
   struct Opaque {
-    void fetch(const Micropolygon&, float, float, float& g, float& a) const { g = 0.5f, a = 1.0f; }
+    struct Fetcher {
+      void operator()(float, float, float& ga, float& a) const { ga = 0.5f, a = 1.0f; }
+    };
+    Fetcher prepare(const Micropolygon&) const { return {}; }
   };
   PatternScratch scratch;
   Image out;

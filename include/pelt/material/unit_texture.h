@@ -74,6 +74,47 @@ class UnitTexture {
     return {a > 1e-6f ? g / a : 0.0f, a};
   }
 
+  // The trilinear lookup of sample() with the level selection done once, for the many fetches
+  // of one micropolygon (its view and level of detail are fixed). Returns gray premultiplied by
+  // alpha, so a caller that rejects most fetches by alpha never divides. Bit for bit
+  // sample()'s values: sample() = {a > 1e-6 ? ga / a : 0, a}.
+  class Fetcher {
+   public:
+    void operator()(float u, float v, float& ga, float& a) const {
+      if (!(u >= 0.0f && u <= 1.0f && v >= 0.0f && v <= 1.0f)) {
+        ga = a = 0.0f;
+        return;
+      }
+      tex_->bilinear(*l0_, u, v, ga, a);
+      if (l1_) {
+        float g1, a1;
+        tex_->bilinear(*l1_, u, v, g1, a1);
+        ga += f_ * (g1 - ga);
+        a += f_ * (a1 - a);
+      }
+    }
+
+   private:
+    friend class UnitTexture;
+    const UnitTexture* tex_ = nullptr;
+    const Level* l0_ = nullptr;
+    const Level* l1_ = nullptr;  // null when the lookup uses one level
+    float f_ = 0.0f;
+  };
+  Fetcher fetcher(int view, float lod) const {
+    const int n = count_[size_t(view)];
+    const Level* lv = levels_.data() + first_level_[size_t(view)];
+    float l = lod > 0.0f ? lod : 0.0f;  // also maps NaN to 0
+    if (l > float(n - 1)) l = float(n - 1);
+    const int k = int(l);
+    Fetcher f;
+    f.tex_ = this;
+    f.l0_ = lv + k;
+    f.f_ = l - float(k);
+    if (f.f_ > 0.0f && k + 1 < n) f.l1_ = lv + k + 1;
+    return f;
+  }
+
   // Bilinear sample of one level (same conventions as sample()).
   GrayAlpha sample_level(int view, int k, float u, float v) const {
     if (!(u >= 0.0f && u <= 1.0f && v >= 0.0f && v <= 1.0f)) return {};

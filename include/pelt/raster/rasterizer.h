@@ -121,77 +121,130 @@ inline void rasterize(const ScreenTriangle& t, const PixelRect& rect, Frag&& fra
   }
 }
 
-// Rasterizes a planar quad whose corners (fixed point, kSubpixelBits) project to a convex
-// polygon, with texture coordinates (0,0), (1,0), (1,1), (0,1) at corners 0..3, calling
-// frag(x, y, z, u, v) with perspective-correct (u, v). One pass over the quad's box with four edge
-// functions (the same fill rule as triangles): half the work of two triangles, and the plane
-// equations of z, 1/w, u/w and v/w hold over the whole quad because it is planar. Returns false,
-// drawing nothing, when the corners are not a proper convex quad (the caller then draws two
-// triangles).
+// Integer division rounding toward minus infinity (d > 0).
+inline int64_t floor_div(int64_t n, int64_t d) {
+  return n >= 0 ? n / d : -((-n + d - 1) / d);
+}
+
+// A planar quad whose corners (fixed point, kSubpixelBits) project to a convex polygon, with
+// texture coordinates (0,0), (1,0), (1,1), (0,1) at corners 0..3, set up for rasterization: four
+// edge functions (the same top-left fill rule as triangles) and the plane equations of z, 1/w,
+// u/w and v/w, which hold over the whole quad because it is planar. One quad is half the set-up
+// and coverage work of two triangles.
+//
+// Coverage is walked as exact spans: for each pixel row the first and last covered pixel follow
+// from the four edge functions by integer division, so the inner loop over a span has no edge
+// test and no mispredicted branch at the quad's border. Attributes are evaluated from absolute
+// pixel positions (not accumulated), so the result does not depend on where a tile starts:
+// identical images for any tile size and thread count.
+struct QuadRaster {
+  int64_t A[4], B[4], C[4];  // E_k(X, Y) = A X + B Y + C >= 0 inside (X, Y fixed point)
+  PixelRect bounds;
+  double x0, y0;          // corner 0 in pixels
+  double zy, qy, uy, vy;  // d/dy of z, 1/w, u/w, v/w (per pixel)
+  float zx, qx, ux, vx;   // d/dx
+  float z0, q0;           // z and 1/w at corner 0
+
+  // The attributes of one row, at pixel centre offset cx = px + 0.5 - x0 from corner 0.
+  struct Row {
+    float z0, q0, u0, v0;
+  };
+  Row row(int py) const {
+    const double cy = py + 0.5 - y0;
+    return {float(double(z0) + zy * cy), float(double(q0) + qy * cy), float(uy * cy), float(vy * cy)};
+  }
+  float cx(int px) const { return float(px + 0.5 - x0); }
+
+  // Sets up the quad; false when the corners are not a proper convex quad (the caller then
+  // draws two triangles).
+  bool setup(const int32_t cx_fixed[4], const int32_t cy_fixed[4], const float qz[4], const float qw[4],
+             const PixelRect& box) {
+    int64_t x[4], y[4];
+    for (int k = 0; k < 4; ++k) x[k] = cx_fixed[k], y[k] = cy_fixed[k];
+    // Orientation from the corner cross products; all must agree (strictly) for a convex quad.
+    int sign = 0;
+    for (int k = 0; k < 4; ++k) {
+      const int a = k, b = (k + 1) & 3, c = (k + 2) & 3;
+      const int64_t cr = (x[b] - x[a]) * (y[c] - y[a]) - (y[b] - y[a]) * (x[c] - x[a]);
+      const int s = cr > 0 ? 1 : cr < 0 ? -1 : 0;
+      if (s == 0 || (sign != 0 && s != sign)) return false;
+      sign = s;
+    }
+    bounds = box;
+    // Edges k -> k+1 (or reversed for negative orientation), E > 0 inside, top-left keeps E == 0.
+    for (int k = 0; k < 4; ++k) {
+      int a = k, b = (k + 1) & 3;
+      if (sign < 0) std::swap(a, b);
+      const int64_t dx = x[b] - x[a], dy = y[b] - y[a];
+      A[k] = -dy;
+      B[k] = dx;
+      const bool top_left = dy < 0 || (dy == 0 && dx > 0);
+      C[k] = dy * x[a] - dx * y[a] - (top_left ? 0 : 1);
+    }
+    // Plane equations f(px, py) = f0 + fx (px - x0) + fy (py - y0) from corners 0, 1, 2 (pixels).
+    const double s = 1.0 / kSubpixel;
+    x0 = x[0] * s, y0 = y[0] * s;
+    const double e1x = (x[1] - x[0]) * s, e1y = (y[1] - y[0]) * s;
+    const double e2x = (x[2] - x[0]) * s, e2y = (y[2] - y[0]) * s;
+    const double det = e1x * e2y - e2x * e1y;
+    auto plane = [&](double f0, double f1, double f2, double& fx, double& fy) {
+      const double d1 = f1 - f0, d2 = f2 - f0;
+      fx = (d1 * e2y - d2 * e1y) / det;
+      fy = (e1x * d2 - e2x * d1) / det;
+    };
+    double dzx, dqx, dux, dvx;
+    plane(qz[0], qz[1], qz[2], dzx, zy);
+    plane(qw[0], qw[1], qw[2], dqx, qy);
+    plane(0.0, qw[1], qw[2], dux, uy);  // u/w: u = 0, 1, 1 at corners 0, 1, 2
+    plane(0.0, 0.0, qw[2], dvx, vy);    // v/w: v = 0, 0, 1
+    zx = float(dzx), qx = float(dqx), ux = float(dux), vx = float(dvx);
+    z0 = qz[0], q0 = qw[0];
+    return true;
+  }
+
+  // Calls span(py, xa, xb) for every row of `rect` the quad covers, with [xa, xb) its covered
+  // pixels, top to bottom.
+  template <class Span>
+  void spans(const PixelRect& rect, Span&& span) const {
+    const int xa = std::max(bounds.x0, rect.x0), xb = std::min(bounds.x1, rect.x1);
+    const int ya = std::max(bounds.y0, rect.y0), yb = std::min(bounds.y1, rect.y1);
+    if (xa >= xb || ya >= yb) return;
+    const int64_t px0 = int64_t(xa) * kSubpixel + kSubpixel / 2;
+    for (int py = ya; py < yb; ++py) {
+      const int64_t Y = int64_t(py) * kSubpixel + kSubpixel / 2;
+      int lo = xa, hi = xb;
+      for (int k = 0; k < 4 && lo < hi; ++k) {
+        // E at pixel xa + i is e + S i; the edge keeps the pixels where that is >= 0.
+        const int64_t e = A[k] * px0 + B[k] * Y + C[k], S = A[k] * kSubpixel;
+        if (S > 0) {
+          if (e < 0) lo = int(std::clamp<int64_t>(int64_t(xa) - floor_div(e, S), lo, xb));
+        } else if (S < 0) {
+          hi = int(std::clamp<int64_t>(int64_t(xa) + floor_div(e, -S) + 1, xa, hi));
+        } else if (e < 0) {
+          hi = lo;
+        }
+      }
+      if (lo < hi) span(py, lo, hi);
+    }
+  }
+};
+
+// Rasterizes a planar convex quad (see QuadRaster), calling frag(x, y, z, u, v) with
+// perspective-correct (u, v) for every covered pixel inside `rect`, in scanline order. Returns
+// false, drawing nothing, when the corners are not a proper convex quad.
 template <class Frag>
 inline bool rasterize_quad(const int32_t qx[4], const int32_t qy[4], const float qz[4], const float qw[4],
                            const PixelRect& bounds, const PixelRect& rect, Frag&& frag) {
-  int64_t x[4], y[4];
-  for (int k = 0; k < 4; ++k) x[k] = qx[k], y[k] = qy[k];
-  // Orientation from the corner cross products; all must agree (strictly) for a convex quad.
-  int sign = 0;
-  for (int k = 0; k < 4; ++k) {
-    const int a = k, b = (k + 1) & 3, c = (k + 2) & 3;
-    const int64_t cr = (x[b] - x[a]) * (y[c] - y[a]) - (y[b] - y[a]) * (x[c] - x[a]);
-    const int s = cr > 0 ? 1 : cr < 0 ? -1 : 0;
-    if (s == 0 || (sign != 0 && s != sign)) return false;
-    sign = s;
-  }
-  const int xa = std::max(bounds.x0, rect.x0), xb = std::min(bounds.x1, rect.x1);
-  const int ya = std::max(bounds.y0, rect.y0), yb = std::min(bounds.y1, rect.y1);
-  if (xa >= xb || ya >= yb) return true;
-  // Edges k -> k+1 (or reversed for negative orientation), E > 0 inside, top-left keeps E == 0.
-  int64_t A[4], B[4], C[4];
-  for (int k = 0; k < 4; ++k) {
-    int a = k, b = (k + 1) & 3;
-    if (sign < 0) std::swap(a, b);
-    const int64_t dx = x[b] - x[a], dy = y[b] - y[a];
-    A[k] = -dy;
-    B[k] = dx;
-    const bool top_left = dy < 0 || (dy == 0 && dx > 0);
-    C[k] = dy * x[a] - dx * y[a] - (top_left ? 0 : 1);
-  }
-  // Plane equations f(px, py) = f0 + fx (px - x0) + fy (py - y0) from corners 0, 1, 2 (pixels).
-  const double s = 1.0 / kSubpixel;
-  const double x0 = x[0] * s, y0 = y[0] * s, e1x = (x[1] - x[0]) * s, e1y = (y[1] - y[0]) * s;
-  const double e2x = (x[2] - x[0]) * s, e2y = (y[2] - y[0]) * s;
-  const double det = e1x * e2y - e2x * e1y;
-  auto plane = [&](double f0, double f1, double f2, double& fx, double& fy) {
-    const double d1 = f1 - f0, d2 = f2 - f0;
-    fx = (d1 * e2y - d2 * e1y) / det;
-    fy = (e1x * d2 - e2x * d1) / det;
-  };
-  double zx, zy, qxg, qyg, ux, uy, vx, vy;
-  plane(qz[0], qz[1], qz[2], zx, zy);
-  plane(qw[0], qw[1], qw[2], qxg, qyg);
-  plane(0.0, qw[1], qw[2], ux, uy);  // u/w: u = 0, 1, 1 at corners 0, 1, 2
-  plane(0.0, 0.0, qw[2], vx, vy);    // v/w: v = 0, 0, 1
-  // Attributes are evaluated from absolute pixel positions (not accumulated), so the result does
-  // not depend on where a tile starts: identical images for any tile size and thread count.
-  const float fzx = float(zx), fqx = float(qxg), fux = float(ux), fvx = float(vx);
-  const int64_t px0 = int64_t(xa) * kSubpixel + kSubpixel / 2, py0 = int64_t(ya) * kSubpixel + kSubpixel / 2;
-  int64_t row[4];
-  for (int k = 0; k < 4; ++k) row[k] = A[k] * px0 + B[k] * py0 + C[k];
-  for (int py = ya; py < yb; ++py) {
-    int64_t e0 = row[0], e1 = row[1], e2 = row[2], e3 = row[3];
-    const double cy = py + 0.5 - y0;
-    const float z0 = float(qz[0] + zy * cy), q0 = float(qw[0] + qyg * cy), u0 = float(uy * cy),
-                v0 = float(vy * cy);
+  QuadRaster q;
+  if (!q.setup(qx, qy, qz, qw, bounds)) return false;
+  q.spans(rect, [&](int py, int xa, int xb) {
+    const QuadRaster::Row r = q.row(py);
     for (int px = xa; px < xb; ++px) {
-      if ((e0 | e1 | e2 | e3) >= 0) {
-        const float cx = float(px + 0.5 - x0);
-        const float iq = 1.0f / (q0 + fqx * cx);
-        frag(px, py, z0 + fzx * cx, (u0 + fux * cx) * iq, (v0 + fvx * cx) * iq);
-      }
-      e0 += A[0] * kSubpixel, e1 += A[1] * kSubpixel, e2 += A[2] * kSubpixel, e3 += A[3] * kSubpixel;
+      const float cx = q.cx(px);
+      const float iq = 1.0f / (r.q0 + q.qx * cx);
+      frag(px, py, r.z0 + q.zx * cx, (r.u0 + q.ux * cx) * iq, (r.v0 + q.vx * cx) * iq);
     }
-    for (int k = 0; k < 4; ++k) row[k] += B[k] * kSubpixel;
-  }
+  });
   return true;
 }
 

@@ -42,6 +42,7 @@ struct PatternScratch {
   struct Quad {
     int32_t x[4], y[4];  // fixed point screen corners
     float z[4], inv_w[4];
+    float zmin;  // nearest corner: tiles draw their quads nearest first
     PixelRect bounds;
     uint32_t mp;
   };

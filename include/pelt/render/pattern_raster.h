@@ -1,9 +1,11 @@
 #pragma once
 // The pattern pass's implementation, templated on the texture sampler so the per-fragment fetch
 // inlines. A Sampler provides
-//   void fetch(const Micropolygon& m, float u, float v, float& gray, float& alpha) const;
-// (u, v in [0, 1], v = 0 at the root end; the mip level is m.lod). See pattern_pass.h for what
-// the pass computes.
+//   Fetcher prepare(const Micropolygon& m) const;
+// and a Fetcher, set up once per micropolygon (its images and mip level m.lod are fixed), is
+//   void operator()(float u, float v, float& gray_times_alpha, float& alpha) const;
+// (u, v in [0, 1], v = 0 at the root end; gray premultiplied by alpha, so the many fetches the
+// alpha test rejects never divide). See pattern_pass.h for what the pass computes.
 
 #include <pelt/core/error.h>
 #include <pelt/core/parallel.h>
@@ -24,11 +26,175 @@ inline uint64_t depth_key(float z, uint32_t id) {
   return (uint64_t(std::bit_cast<uint32_t>(std::max(z, 0.0f))) << 32) | id;
 }
 
-template <bool kColor>
-struct TileBuffers {
-  std::vector<uint64_t> keys;  // [pixel][layer]
-  std::vector<float> color;    // [pixel][layer][1 or 3]
+}  // namespace pattern_detail
+
+namespace pattern_detail {
+
+// What every tile reads.
+struct PatternTileContext {
+  const Camera& cam;
+  const std::vector<Micropolygon>& mps;
+  const std::vector<PatternScratch::Quad>& quads;
+  const PatternScratch& scratch;
+  const Vec3* tints;
+  const DepthImage* prepass;
+  const PatternSettings& settings;
+  const Image* body_tint;
+  Image& out;
 };
+
+// One tile: K layers initialised from the depth prepass, every micropolygon binned to the tile
+// drawn into them (nearest first, which lets the early depth test skip more fetches; the
+// result does not depend on the order), then resolved into `out`. KT is K when known at compile
+// time (the layer loops unroll), 0 otherwise; kColor: RGB layers (per-image tints).
+template <int KT, bool kColor, class Sampler>
+void pattern_tile(const PatternTileContext& c, const Sampler& sampler, int tile, int K_dyn, uint64_t* keys,
+                  float* col, std::vector<uint32_t>& order) {
+  const int K = KT > 0 ? KT : K_dyn;
+  constexpr int C = kColor ? 3 : 1;
+  const TileGrid& grid = c.scratch.grid;
+  const TileGrid& cgrid = c.scratch.clipped_grid;
+  const PixelRect r = grid.tile_rect(tile);
+  const int tw = r.x1 - r.x0;
+  const float base = c.settings.base_gray;
+  const DepthImage* prepass = c.prepass;
+  const Image* body_tint = kColor ? c.body_tint : nullptr;
+  auto body_value = [&](int x, int y, int ch) { return base * (body_tint ? body_tint->at(x, y, ch) : 1.0f); };
+
+  if (grid.begin(tile) == grid.end(tile) && cgrid.begin(tile) == cgrid.end(tile)) {
+    // No micropolygon touches this tile: the body (where the prepass drew it) or nothing.
+    for (int y = r.y0; y < r.y1; ++y) {
+      for (int x = r.x0; x < r.x1; ++x) {
+        const bool body = prepass && base >= 0 && std::isfinite(prepass->at(x, y, 0));
+        float* o = c.out.pixel(x, y);
+        for (int ch = 0; ch < C; ++ch) o[ch] = body ? body_value(x, y, ch) : 0.0f;
+        o[C] = body ? 1.0f : 0.0f;
+      }
+    }
+    return;
+  }
+  // Every layer starts at the depth prepass (the body), or empty. Colours are written only with
+  // a micropolygon's key: a layer still holding the body's key takes the body's colour at the
+  // resolve.
+  for (int y = r.y0; y < r.y1; ++y) {
+    uint64_t* kp = keys + size_t(y - r.y0) * tw * K;
+    for (int x = r.x0; x < r.x1; ++x, kp += K) {
+      const float z = prepass ? prepass->at(x, y, 0) : std::numeric_limits<float>::infinity();
+      const uint64_t key = std::isfinite(z) ? depth_key(z, kBodyId) : kEmpty;
+      for (int k = 0; k < K; ++k) kp[k] = key;
+    }
+  }
+  float thr[8];
+  float thr_min = 1e30f;
+  for (int k = 0; k < K; ++k) thr[k] = c.settings.thresholds[size_t(k)], thr_min = std::min(thr_min, thr[k]);
+
+  // Layers [k0, k1): all of them in one traversal, or one per traversal for the reference.
+  auto traverse = [&](int k0, int k1) {
+    // A fragment of micropolygon `id` at pixel p with depth key `key`, whose texture sample is
+    // fetched only when the key is nearer than some layer's (early depth rejection).
+    auto fragment = [&](uint64_t* kp, float* cp, uint64_t key, const Vec3& tint, auto&& sample) {
+      bool any = false;
+      for (int k = k0; k < k1; ++k) any |= key < kp[k];
+      if (!any) return;
+      float ga, a;
+      sample(ga, a);
+      if (!(a >= thr_min)) return;
+      const float g = a > 1e-6f ? ga / a : 0.0f;
+      for (int k = k0; k < k1; ++k) {
+        if (a >= thr[k] && key < kp[k]) {
+          kp[k] = key;
+          if constexpr (kColor) {
+            cp[k * 3 + 0] = g * tint.x, cp[k * 3 + 1] = g * tint.y, cp[k * 3 + 2] = g * tint.z;
+          } else {
+            cp[k] = g;
+          }
+        }
+      }
+    };
+    auto at = [&](int x, int y) { return size_t(y - r.y0) * tw + size_t(x - r.x0); };
+    auto shade_triangle = [&](uint32_t mi, const ScreenTriangle& t, int half) {
+      const Micropolygon& m = c.mps[mi];
+      const Vec3 tint = kColor ? c.tints[mi] : Vec3(1);
+      const auto fetch = sampler.prepare(m);
+      rasterize(t, r, [&](int x, int y, float z, float b1, float b2) {
+        const float u = half == 0 ? b1 + b2 : b1, v = half == 0 ? b2 : b1 + b2;
+        const size_t p = at(x, y);
+        fragment(keys + p * K, col + p * K * C, depth_key(z, m.id), tint,
+                 [&](float& ga, float& a) { fetch(u, v, ga, a); });
+      });
+    };
+    // Quads nearest first.
+    order.assign(grid.begin(tile), grid.end(tile));
+    std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+      const float za = c.quads[a].zmin, zb = c.quads[b].zmin;
+      return za < zb || (za == zb && a < b);
+    });
+    for (const uint32_t qi : order) {
+      const PatternScratch::Quad& q = c.quads[qi];
+      const Micropolygon& m = c.mps[q.mp];
+      const Vec3 tint = kColor ? c.tints[q.mp] : Vec3(1);
+      QuadRaster qr;
+      if (qr.setup(q.x, q.y, q.z, q.inv_w, q.bounds)) {
+        const auto fetch = sampler.prepare(m);
+        const uint32_t id = m.id;
+        qr.spans(r, [&](int py, int xa, int xb) {
+          const QuadRaster::Row row = qr.row(py);
+          const size_t p0 = at(xa, py);
+          uint64_t* kp = keys + p0 * K;
+          float* cp = col + p0 * K * C;
+          for (int px = xa; px < xb; ++px, kp += K, cp += K * C) {
+            const float cx = qr.cx(px);
+            fragment(kp, cp, depth_key(row.z0 + qr.zx * cx, id), tint, [&](float& ga, float& a) {
+              const float iq = 1.0f / (row.q0 + qr.qx * cx);
+              fetch((row.u0 + qr.ux * cx) * iq, (row.v0 + qr.vx * cx) * iq, ga, a);
+            });
+          }
+        });
+        continue;
+      }
+      for (int half = 0; half < 2; ++half) {  // not a proper convex quad on screen: two triangles
+        const int idx[3] = {0, half == 0 ? 1 : 2, half == 0 ? 2 : 3};
+        int64_t x[3], y[3];
+        float z[3], iw[3];
+        for (int j = 0; j < 3; ++j)
+          x[j] = q.x[idx[j]], y[j] = q.y[idx[j]], z[j] = q.z[idx[j]], iw[j] = q.inv_w[idx[j]];
+        ScreenTriangle t;
+        if (setup_fixed(c.cam.width, c.cam.height, x, y, z, iw, t)) shade_triangle(q.mp, t, half);
+      }
+    }
+    for (const uint32_t* it = cgrid.begin(tile); it != cgrid.end(tile); ++it)
+      shade_triangle(c.scratch.clipped_mp[*it], c.scratch.clipped[*it], c.scratch.clipped_half[*it]);
+  };
+  if (c.settings.single_traversal) {
+    traverse(0, K);
+  } else {
+    for (int k = 0; k < K; ++k) traverse(k, k + 1);
+  }
+
+  // Resolve: mean of the layers that drew, coverage = fraction that drew.
+  for (int y = r.y0; y < r.y1; ++y) {
+    for (int x = r.x0; x < r.x1; ++x) {
+      const size_t p = size_t(y - r.y0) * tw + size_t(x - r.x0);
+      float sum[3] = {0, 0, 0};
+      int drew = 0;
+      for (int k = 0; k < K; ++k) {
+        const uint64_t key = keys[p * K + k];
+        if (key == kEmpty) continue;
+        if (uint32_t(key) == kBodyId) {
+          if (base < 0) continue;
+          for (int ch = 0; ch < C; ++ch) sum[ch] += body_value(x, y, ch);
+        } else {
+          for (int ch = 0; ch < C; ++ch) sum[ch] += col[(p * K + k) * C + ch];
+        }
+        ++drew;
+      }
+      float* o = c.out.pixel(x, y);
+      const float inv = drew ? 1.0f / float(drew) : 0.0f;
+      for (int ch = 0; ch < C; ++ch) o[ch] = sum[ch] * inv;
+      o[C] = float(drew) / float(K);
+    }
+  }
+}
 
 }  // namespace pattern_detail
 
@@ -44,7 +210,6 @@ PatternStats pattern_pass(const Camera& cam, const std::vector<Micropolygon>& mp
   const int K = int(settings.thresholds.size());
   PELT_CHECK(K >= 1 && K <= 8) << K;
   const bool color = tints != nullptr;
-  const int C = color ? 3 : 1;
   PatternStats stats;
 
   // 1. Corners to screen space; near-plane crossings go to the clipped list.
@@ -72,6 +237,7 @@ PatternStats pattern_pass(const Camera& cam, const std::vector<Micropolygon>& mp
         minx = std::min(minx, x), maxx = std::max(maxx, x), miny = std::min(miny, y),
         maxy = std::max(maxy, y);
       }
+      q.zmin = std::min(std::min(q.z[0], q.z[1]), std::min(q.z[2], q.z[3]));
       auto lo = [](int64_t v) { return int((v - kSubpixel / 2 + kSubpixel - 1) >> kSubpixelBits); };
       auto hi = [](int64_t v) { return int(((v - kSubpixel / 2) >> kSubpixelBits) + 1); };
       q.bounds = {std::max(0, lo(minx)), std::max(0, lo(miny)), std::min(W, hi(maxx)), std::min(H, hi(maxy))};
@@ -104,129 +270,40 @@ PatternStats pattern_pass(const Camera& cam, const std::vector<Micropolygon>& mp
 
   // 3. Tiles in parallel.
   out = Image(W, H, color ? 4 : 2);
-  const float base = settings.base_gray;
-  const TileGrid& grid = scratch.grid;
-  float thr[8];
-  for (int k = 0; k < K; ++k) thr[k] = settings.thresholds[size_t(k)];
+  const PatternTileContext ctx{cam, mps, quads, scratch, tints, prepass, settings, body_tint, out};
   const int T = settings.tile_size;
-
-  parallel_for(size_t(grid.tile_count()), 1, [&](size_t tb, size_t te) {
-    std::vector<uint64_t> keys(size_t(T) * T * K);
-    std::vector<float> col(size_t(T) * T * K * C);
-    for (size_t tile = tb; tile < te; ++tile) {
-      const PixelRect r = grid.tile_rect(int(tile));
-      const int tw = r.x1 - r.x0;
-      const bool empty_tile = grid.begin(int(tile)) == grid.end(int(tile)) &&
-                              scratch.clipped_grid.begin(int(tile)) == scratch.clipped_grid.end(int(tile));
-      if (empty_tile) {
-        // No micropolygon touches this tile: the body (where the prepass drew it) or nothing.
-        for (int y = r.y0; y < r.y1; ++y) {
-          for (int x = r.x0; x < r.x1; ++x) {
-            const bool body = prepass && base >= 0 && std::isfinite(prepass->at(x, y, 0));
-            float* o = out.pixel(x, y);
-            for (int c = 0; c < C; ++c)
-              o[c] = body ? base * (color && body_tint ? body_tint->at(x, y, c) : 1.0f) : 0.0f;
-            o[C] = body ? 1.0f : 0.0f;
-          }
-        }
-        continue;
-      }
-      // Initialise every layer from the depth prepass.
-      for (int y = r.y0; y < r.y1; ++y) {
-        for (int x = r.x0; x < r.x1; ++x) {
-          const size_t p = size_t(y - r.y0) * tw + (x - r.x0);
-          const float z = prepass ? prepass->at(x, y, 0) : std::numeric_limits<float>::infinity();
-          const uint64_t key = std::isfinite(z) ? depth_key(z, kBodyId) : kEmpty;
-          for (int k = 0; k < K; ++k) {
-            keys[p * K + k] = key;
-            for (int c = 0; c < C; ++c)
-              col[(p * K + k) * C + c] = base * (color && body_tint ? body_tint->at(x, y, c) : 1.0f);
-          }
-        }
-      }
-      // Layers [k0, k1) in one traversal: all of them, or one per traversal for the reference.
-      auto traverse = [&](int k0, int k1) {
-        // One fragment of micropolygon m at (x, y), depth z, texture (u, v).
-        auto fragment = [&](const Micropolygon& m, const Vec3& tint, int x, int y, float z, float u,
-                            float v) {
-          const uint64_t key = depth_key(z, m.id);
-          uint64_t* kp = keys.data() + (size_t(y - r.y0) * tw + (x - r.x0)) * K;
-          bool any = false;
-          for (int k = k0; k < k1; ++k) any |= key < kp[k];
-          if (!any) return;  // early depth rejection: no texture fetch
-          float g, a;
-          sampler.fetch(m, u, v, g, a);
-          float* cp = col.data() + (size_t(y - r.y0) * tw + (x - r.x0)) * K * C;
-          for (int k = k0; k < k1; ++k) {
-            if (a >= thr[k] && key < kp[k]) {
-              kp[k] = key;
-              if (color) {
-                cp[k * 3 + 0] = g * tint.x, cp[k * 3 + 1] = g * tint.y, cp[k * 3 + 2] = g * tint.z;
-              } else {
-                cp[k] = g;
-              }
-            }
-          }
-        };
-        auto shade = [&](const Micropolygon& m, uint32_t id, const ScreenTriangle& t, int half) {
-          const Vec3 tint = color ? tints[id] : Vec3(1);
-          rasterize(t, r, [&](int x, int y, float z, float b1, float b2) {
-            fragment(m, tint, x, y, z, half == 0 ? b1 + b2 : b1, half == 0 ? b2 : b1 + b2);
-          });
-        };
-        for (const uint32_t* it = grid.begin(int(tile)); it != grid.end(int(tile)); ++it) {
-          const PatternScratch::Quad& q = quads[*it];
-          const Micropolygon& m = mps[q.mp];
-          const Vec3 tint = color ? tints[q.mp] : Vec3(1);
-          if (rasterize_quad(
-                  q.x, q.y, q.z, q.inv_w, q.bounds, r,
-                  [&](int x, int y, float z, float u, float v) { fragment(m, tint, x, y, z, u, v); })) {
-            continue;
-          }
-          for (int half = 0; half < 2; ++half) {  // not a proper convex quad on screen: two triangles
-            const int idx[3] = {0, half == 0 ? 1 : 2, half == 0 ? 2 : 3};
-            int64_t x[3], y[3];
-            float z[3], iw[3];
-            for (int j = 0; j < 3; ++j)
-              x[j] = q.x[idx[j]], y[j] = q.y[idx[j]], z[j] = q.z[idx[j]], iw[j] = q.inv_w[idx[j]];
-            ScreenTriangle t;
-            if (setup_fixed(W, H, x, y, z, iw, t)) shade(m, q.mp, t, half);
-          }
-        }
-        for (const uint32_t* it = scratch.clipped_grid.begin(int(tile));
-             it != scratch.clipped_grid.end(int(tile)); ++it) {
-          const uint32_t mi = scratch.clipped_mp[*it];
-          shade(mps[mi], mi, scratch.clipped[*it], scratch.clipped_half[*it]);
-        }
-      };
-      if (settings.single_traversal) {
-        traverse(0, K);
-      } else {
-        for (int k = 0; k < K; ++k) traverse(k, k + 1);
-      }
-      // Resolve: mean of the layers that drew, coverage = fraction that drew.
-      for (int y = r.y0; y < r.y1; ++y) {
-        for (int x = r.x0; x < r.x1; ++x) {
-          const size_t p = size_t(y - r.y0) * tw + (x - r.x0);
-          float sum[3] = {0, 0, 0};
-          int drew = 0;
-          for (int k = 0; k < K; ++k) {
-            const uint64_t key = keys[p * K + k];
-            if (key == kEmpty || (uint32_t(key) == kBodyId && base < 0)) continue;
-            ++drew;
-            for (int c = 0; c < C; ++c) sum[c] += col[(p * K + k) * C + c];
-          }
-          float* o = out.pixel(x, y);
-          const float inv = drew ? 1.0f / float(drew) : 0.0f;
-          if (color) {
-            o[0] = sum[0] * inv, o[1] = sum[1] * inv, o[2] = sum[2] * inv, o[3] = float(drew) / float(K);
-          } else {
-            o[0] = sum[0] * inv, o[1] = float(drew) / float(K);
-          }
-        }
-      }
+  auto run = [&]<int KT, bool kColor>() {
+    parallel_for(size_t(scratch.grid.tile_count()), 1, [&](size_t tb, size_t te) {
+      thread_local std::vector<uint64_t> keys;
+      thread_local std::vector<float> col;
+      thread_local std::vector<uint32_t> order;
+      keys.resize(size_t(T) * T * K);
+      col.resize(size_t(T) * T * K * (kColor ? 3 : 1));
+      for (size_t tile = tb; tile < te; ++tile)
+        pattern_tile<KT, kColor>(ctx, sampler, int(tile), K, keys.data(), col.data(), order);
+    });
+  };
+  if (color) {
+    K == 3 ? run.template operator()<3, true>() : run.template operator()<0, true>();
+  } else {
+    switch (K) {
+      case 1:
+        run.template operator()<1, false>();
+        break;
+      case 2:
+        run.template operator()<2, false>();
+        break;
+      case 3:
+        run.template operator()<3, false>();
+        break;
+      case 4:
+        run.template operator()<4, false>();
+        break;
+      default:
+        run.template operator()<0, false>();
+        break;
     }
-  });
+  }
   return stats;
 }
 
