@@ -46,7 +46,10 @@ void run(const BenchOptions& o) {
   const SceneDesc desc = parse_scene(scene_path, o.sets);
   Renderer renderer(desc);
   // The backend: the CPU renderer, or the GL one fed from it (the same scene, points and settings).
-  std::function<Frame(const Camera&)> render = [&](const Camera& cam) { return renderer.render(cam); };
+  // One Frame reused for every frame of the orbit, as an interactive loop would.
+  std::function<void(const Camera&, Frame&)> render = [&](const Camera& cam, Frame& f) {
+    renderer.render(cam, f);
+  };
   std::string device = "cpu";
 #ifdef PELT_HAVE_GL
   std::unique_ptr<gl::GlContext> context;
@@ -54,7 +57,7 @@ void run(const BenchOptions& o) {
   if (o.backend == "gl") {
     context = std::make_unique<gl::GlContext>();  // "no OpenGL 4.x driver found: ..." where there is none
     gpu = std::make_unique<gl::GlRenderer>(gl::gl_scene(renderer));
-    render = [&](const Camera& cam) { return gpu->render(cam); };
+    render = [&](const Camera& cam, Frame& f) { f = gpu->render(cam); };
     device = context->driver().renderer;
   }
 #else
@@ -65,10 +68,11 @@ void run(const BenchOptions& o) {
   std::vector<double> total, build, surface, pattern, composite;
   size_t mps = 0;
   const float az0 = desc.camera.azimuth_deg;
+  Frame f;
   for (int i = -1; i < o.frames; ++i) {  // frame -1 warms caches and buffers, not counted
     const float az = az0 + 360.0f * float(std::max(i, 0)) / float(std::max(o.frames, 1));
     const Camera cam = renderer.orbit(az, o.width, o.height);
-    const Frame f = render(cam);
+    render(cam, f);
     if (i < 0) continue;
     total.push_back(f.timings.total_ms), build.push_back(f.timings.build_ms),
         surface.push_back(f.timings.surface_ms);

@@ -18,6 +18,15 @@ Image::Image(int width, int height, int channels, float fill)
   data_.assign(n, fill);
 }
 
+void Image::reshape(int width, int height, int channels) {
+  PELT_CHECK(width >= 0 && height >= 0 && channels >= 1 && channels <= 4)
+      << width << "x" << height << "x" << channels;
+  const size_t n = size_t(width) * size_t(height) * size_t(channels);
+  check_allocation(n * sizeof(float), "an image buffer");
+  width_ = width, height_ = height, channels_ = channels;
+  data_.resize(n);
+}
+
 Image Image::converted(int channels) const {
   if (channels == channels_) return *this;
   Image out(width_, height_, channels);

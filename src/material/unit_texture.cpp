@@ -26,8 +26,10 @@ float coverage_scale(const Image& img, double target, float threshold) {
   float lo = 1.0f, hi = 16.0f;
   for (int it = 0; it < 24; ++it) {
     const float mid = 0.5f * (lo + hi);
-    if (coverage(img, mid, threshold) < target) lo = mid;
-    else hi = mid;
+    if (coverage(img, mid, threshold) < target)
+      lo = mid;
+    else
+      hi = mid;
   }
   return hi;
 }
@@ -73,6 +75,20 @@ UnitTexture::UnitTexture(const std::vector<const Image*>& images, bool preserve_
       cur = resize_image(cur, std::max(1, cur.width() / 2), std::max(1, cur.height() / 2));
     }
     count_.push_back(n);
+  }
+  // Per level, the largest alpha among the (clamped) 2 x 2 texels a bilinear lookup with corner
+  // texel (i, j) reads, i, j from -1: (w + 1) x (h + 1) entries.
+  for (Level& L : levels_) {
+    L.amax_offset = amax_.size();
+    const float* t = texels_.data() + L.offset;
+    auto alpha = [&](int i, int j) {
+      i = std::clamp(i, 0, L.width - 1), j = std::clamp(j, 0, L.height - 1);
+      return t[2 * (size_t(j) * L.width + i) + 1];
+    };
+    for (int j = -1; j < L.height; ++j)
+      for (int i = -1; i < L.width; ++i)
+        amax_.push_back(
+            std::max(std::max(alpha(i, j), alpha(i + 1, j)), std::max(alpha(i, j + 1), alpha(i + 1, j + 1))));
   }
 }
 

@@ -18,73 +18,84 @@ void over(float* o, const Vec3& c, float cov, const Vec4& bg) {
   o[0] = rgb.x, o[1] = rgb.y, o[2] = rgb.z, o[3] = a;
 }
 
-// For pixels the pattern covers where the surface was not drawn: the mean colour of the drawn
-// surface pixels at the smallest chessboard distance (up to `radius`), searched ring by ring.
-// Only those pixels are visited (a thin band around the silhouette), so the cost is small.
-Image fill_surface(const Image& surface, const Image& pattern, int radius) {
-  const int W = surface.width(), H = surface.height(), pc = pattern.channels();
-  std::vector<std::pair<int, int>> need;
-  for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x)
-      if (surface.at(x, y, 3) <= 0 && pattern.at(x, y, pc - 1) > 0) need.emplace_back(x, y);
-  if (need.empty()) return surface;
-  Image s = surface;
-  for (const auto& [x, y] : need) {
-    for (int d = 1; d <= radius; ++d) {
-      Vec3 sum(0);
-      int n = 0;
-      auto take = [&](int xx, int yy) {
-        if (xx < 0 || yy < 0 || xx >= W || yy >= H) return;
-        const float* p = surface.pixel(xx, yy);
-        if (p[3] <= 0) return;
-        sum += Vec3(p[0], p[1], p[2]);
-        ++n;
-      };
-      for (int k = -d; k <= d; ++k) take(x + k, y - d), take(x + k, y + d);
-      for (int k = -d + 1; k <= d - 1; ++k) take(x - d, y + k), take(x + d, y + k);
-      if (n) {
-        float* o = s.pixel(x, y);
-        o[0] = sum.x / n, o[1] = sum.y / n, o[2] = sum.z / n;  // alpha stays 0: filled, not drawn
-        break;
-      }
+// For a pixel the pattern covers where the surface was not drawn: the mean colour of the drawn
+// surface pixels at the smallest chessboard distance (up to `radius`), searched ring by ring;
+// false when there is none. Only such pixels search (a thin band around the silhouette).
+bool fill_colour(const Image& surface, int x, int y, int radius, Vec3& out) {
+  const int W = surface.width(), H = surface.height();
+  for (int d = 1; d <= radius; ++d) {
+    Vec3 sum(0);
+    int n = 0;
+    auto take = [&](int xx, int yy) {
+      if (xx < 0 || yy < 0 || xx >= W || yy >= H) return;
+      const float* p = surface.pixel(xx, yy);
+      if (p[3] <= 0) return;
+      sum += Vec3(p[0], p[1], p[2]);
+      ++n;
+    };
+    for (int k = -d; k <= d; ++k) take(x + k, y - d), take(x + k, y + d);
+    for (int k = -d + 1; k <= d - 1; ++k) take(x - d, y + k), take(x + d, y + k);
+    if (n) {
+      out = Vec3(sum.x / n, sum.y / n, sum.z / n);
+      return true;
     }
   }
-  return s;
+  return false;
 }
 
 }  // namespace
 
+void composite_per_pixel(const Image& surface, const Image& pattern, const Vec4& background, Image& out,
+                         int fill_radius) {
+  out.reshape(pattern.width(), pattern.height(), 4);
+  const int pc = pattern.channels();
+  const bool opaque = background.w == 1.0f;  // the common case: alpha 1, no division
+  const Vec3 bg(background);
+  parallel_for(size_t(out.height()), 16, [&](size_t yb, size_t ye) {
+    for (int y = int(yb); y < int(ye); ++y) {
+      const float* p = pattern.pixel(0, y);
+      const float* c = surface.pixel(0, y);
+      float* o = out.pixel(0, y);
+      for (int x = 0; x < out.width(); ++x, p += pc, c += 4, o += 4) {
+        const float cov = p[pc - 1];
+        Vec3 s(c[0], c[1], c[2]);
+        if (fill_radius > 0 && c[3] <= 0 && cov > 0) fill_colour(surface, x, y, fill_radius, s);
+        const Vec3 col = s * (pc >= 3 ? Vec3(p[0], p[1], p[2]) : Vec3(p[0]));
+        if (opaque) {
+          const float k = 1 - cov;
+          o[0] = cov * col.x + k * bg.x, o[1] = cov * col.y + k * bg.y, o[2] = cov * col.z + k * bg.z,
+          o[3] = 1;
+        } else {
+          over(o, col, cov, background);
+        }
+      }
+    }
+  });
+}
+
 Image composite_per_pixel(const Image& surface, const Image& pattern, const Vec4& background,
                           int fill_radius) {
-  const Image s = fill_radius > 0 ? fill_surface(surface, pattern, fill_radius) : surface;
-  Image out(pattern.width(), pattern.height(), 4);
+  Image out;
+  composite_per_pixel(surface, pattern, background, out, fill_radius);
+  return out;
+}
+
+void composite_over(const Image& pattern, const Vec4& background, Image& out) {
+  out.reshape(pattern.width(), pattern.height(), 4);
   const int pc = pattern.channels();
   parallel_for(size_t(out.height()), 16, [&](size_t yb, size_t ye) {
     for (int y = int(yb); y < int(ye); ++y)
       for (int x = 0; x < out.width(); ++x) {
         const float* p = pattern.pixel(x, y);
-        const float* c = s.pixel(x, y);
-        const float cov = p[pc - 1];
-        const Vec3 pat = pc >= 3 ? Vec3(p[0], p[1], p[2]) : Vec3(p[0]);
-        over(out.pixel(x, y), Vec3(c[0], c[1], c[2]) * pat, cov, background);
+        over(out.pixel(x, y), pc >= 3 ? Vec3(p[0], p[1], p[2]) : Vec3(p[0]), p[pc - 1], background);
       }
   });
-  return out;
 }
 
 Image composite_over(const Image& pattern, const Vec4& background) {
-  Image out(pattern.width(), pattern.height(), 4);
-  const int pc = pattern.channels();
-  for (int y = 0; y < out.height(); ++y)
-    for (int x = 0; x < out.width(); ++x) {
-      const float* p = pattern.pixel(x, y);
-      over(out.pixel(x, y), pc >= 3 ? Vec3(p[0], p[1], p[2]) : Vec3(p[0]), p[pc - 1], background);
-    }
+  Image out;
+  composite_over(pattern, background, out);
   return out;
-}
-
-Image composite_surface(const Image& surface, const Vec4& background) {
-  return composite_over(surface, background);
 }
 
 std::vector<Vec3> per_image_tints(const Camera& cam, const std::vector<Micropolygon>& mps,

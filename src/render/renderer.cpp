@@ -37,11 +37,13 @@ struct UnitSampler {
     UnitTexture::Fetcher view[3];
     float weight[3];
     int count;
-    void operator()(float u, float v, float& ga, float& a) const {
-      view[0](u, v, ga, a);
-      if (count == 1) return;
-      ga *= weight[0], a *= weight[0];
-      for (int i = 1; i < count; ++i) {
+    PELT_INLINE void operator()(float u, float v, float cutoff, float& ga, float& a) const {
+      if (count == 1) return view[0](u, v, cutoff, ga, a);
+      ga = a = 0.0f;
+      float bound = 0.0f;  // the blend's alpha is at most its views' largest
+      for (int i = 0; i < count; ++i) bound = std::max(bound, view[i].alpha_bound(u, v));
+      if (bound + 1e-6f < cutoff) return;
+      for (int i = 0; i < count; ++i) {
         float g1, a1;
         view[i](u, v, g1, a1);
         ga += weight[i] * g1, a += weight[i] * a1;
@@ -218,8 +220,18 @@ Camera Renderer::orbit(float azimuth_deg, int width, int height) const {
 
 Frame Renderer::render(const Camera& cam) {
   Frame f;
+  render(cam, f);
+  return f;
+}
+
+void Renderer::render(const Camera& cam, Frame& f) {
+  f.timings = {};
+  f.micropolygons = 0;
+  f.tints_computed_at_point = 0;
   const auto t_start = Clock::now();
   SurfaceLayer layer;
+  layer.color = std::move(f.surface);
+  layer.depth = std::move(surface_depth_);
   surface_pass(cam, surface_geom_, *shader_, mesh_scratch_, layer, 64, desc_.btf.shading_rate);
   const DepthImage* prepass = nullptr;
   if (unit_ && desc_.micropolygons.depth_prepass) {
@@ -250,17 +262,20 @@ Frame Renderer::render(const Camera& cam) {
                  pattern_, pattern_scratch_, f.pattern, &layer.color);
     f.timings.pattern_ms = ms_since(t0);
     t0 = Clock::now();
-    f.final = per_image ? composite_over(f.pattern, desc_.image.background)
-                        : composite_per_pixel(layer.color, f.pattern, desc_.image.background);
+    if (per_image)
+      composite_over(f.pattern, desc_.image.background, f.final);
+    else
+      composite_per_pixel(layer.color, f.pattern, desc_.image.background, f.final);
     f.timings.composite_ms += ms_since(t0);
   } else {
+    f.pattern = Image();
     const auto t0 = Clock::now();
-    f.final = composite_surface(layer.color, desc_.image.background);
+    composite_over(layer.color, desc_.image.background, f.final);
     f.timings.composite_ms = ms_since(t0);
   }
   f.surface = std::move(layer.color);
+  surface_depth_ = std::move(layer.depth);
   f.timings.total_ms = ms_since(t_start);
-  return f;
 }
 
 }  // namespace pelt

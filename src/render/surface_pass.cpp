@@ -29,8 +29,9 @@ ShadePoint interpolate(const SurfaceGeometry& g, uint32_t face, float b1, float 
 void depth_pass(const Camera& cam, const SurfaceGeometry& g, MeshRasterScratch& scratch, DepthImage& depth,
                 int tile_size) {
   prepare_mesh_raster(cam, g.positions, g.triangles, false, tile_size, scratch);
-  depth = Image(cam.width, cam.height, 1, kInf);
-  for_each_mesh_tile(cam, scratch, [&](const PixelRect&, auto&& fragments) {
+  depth.reshape(cam.width, cam.height, 1);
+  for_each_mesh_tile(cam, scratch, [&](const PixelRect& r, auto&& fragments) {
+    for (int y = r.y0; y < r.y1; ++y) std::fill(depth.pixel(r.x0, y), depth.pixel(r.x1, y), kInf);
     fragments([&](uint32_t, int x, int y, float z, float, float) {
       float& d = depth.at(x, y, 0);
       if (z < d) d = z;
@@ -42,15 +43,20 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
                   MeshRasterScratch& scratch, SurfaceLayer& out, int tile_size, int shading_rate) {
   if (tile_size % 2) ++tile_size;  // keep 2x2 blocks aligned to even pixels
   prepare_mesh_raster(cam, g.positions, g.triangles, false, tile_size, scratch);
-  out.color = Image(cam.width, cam.height, 4, 0.0f);
-  out.depth = Image(cam.width, cam.height, 1, kInf);
+  out.color.reshape(cam.width, cam.height, 4);
+  out.depth.reshape(cam.width, cam.height, 1);
   struct Hit {
     uint32_t face;
     float b1, b2;
   };
   for_each_mesh_tile(cam, scratch, [&](const PixelRect& r, auto&& fragments) {
     const int tw = r.x1 - r.x0;
-    std::vector<Hit> hits(size_t(tw) * size_t(r.y1 - r.y0), Hit{~0u, 0, 0});
+    for (int y = r.y0; y < r.y1; ++y) {
+      std::fill(out.color.pixel(r.x0, y), out.color.pixel(r.x1, y), 0.0f);
+      std::fill(out.depth.pixel(r.x0, y), out.depth.pixel(r.x1, y), kInf);
+    }
+    thread_local std::vector<Hit> hits;
+    hits.assign(size_t(tw) * size_t(r.y1 - r.y0), Hit{~0u, 0, 0});
     // Nearest fragment per pixel; ties go to the lower face index, so the result is order-free.
     fragments([&](uint32_t f, int x, int y, float z, float b1, float b2) {
       float& d = out.depth.at(x, y, 0);
@@ -60,10 +66,17 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
         h = Hit{f, b1, b2};
       }
     });
-    auto shade_at = [&](uint32_t face, float b1, float b2) {
+    // The shading inputs at a hit, the normal turned toward the eye (a back face seen through a
+    // hole is shaded as seen).
+    auto point_at = [&](uint32_t face, float b1, float b2, Vec3& v) {
       ShadePoint sp = interpolate(g, face, b1, b2);
-      const Vec3 v = cam.view_vector(sp.p);
-      if (glm::dot(sp.n, v) < 0) sp.n = -sp.n;  // a back face seen through a hole
+      v = cam.view_vector(sp.p);
+      if (glm::dot(sp.n, v) < 0) sp.n = -sp.n;
+      return sp;
+    };
+    auto shade_at = [&](uint32_t face, float b1, float b2) {
+      Vec3 v;
+      const ShadePoint sp = point_at(face, b1, b2, v);
       return shader.shade(sp, v);
     };
     auto put = [&](int x, int y, const Vec3& c) {
@@ -71,6 +84,35 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
       o[0] = c.x, o[1] = c.y, o[2] = c.z, o[3] = 1.0f;
     };
     auto hit = [&](int x, int y) -> const Hit& { return hits[size_t(y - r.y0) * tw + (x - r.x0)]; };
+    // A block seeing several triangles is still one smooth piece of surface when its four points
+    // lie within a few pixels' footprint of each other and their normals and texture coordinates
+    // agree: it is then shaded once at the mean of the four (with ~6-pixel triangles, as on the
+    // bunny at 1024 x 1024, most blocks straddle a triangle edge). Silhouettes, creases, depth
+    // steps and uv seams fail the test and are shaded per pixel.
+    constexpr float kMinNormalDot = 0.98f;  // about 11 degrees
+    constexpr float kMaxUvSpread = 1.0f / 64.0f;
+    auto shade_block = [&](const Hit* const h[4], Vec3& col) {
+      ShadePoint sp[4];
+      Vec3 v[4];
+      for (int i = 0; i < 4; ++i) sp[i] = point_at(h[i]->face, h[i]->b1, h[i]->b2, v[i]);
+      ShadePoint m;
+      m.p = 0.25f * (sp[0].p + sp[1].p + sp[2].p + sp[3].p);
+      m.n = normalize_or(sp[0].n + sp[1].n + sp[2].n + sp[3].n, sp[0].n);
+      m.uv = 0.25f * (sp[0].uv + sp[1].uv + sp[2].uv + sp[3].uv);
+      const float reach = 2.0f * cam.pixel_size_at(glm::dot(m.p - cam.eye, cam.forward));
+      for (int i = 0; i < 4; ++i) {
+        const Vec2 du = glm::abs(sp[i].uv - m.uv);
+        if (glm::dot(sp[i].n, m.n) < kMinNormalDot || glm::length(sp[i].p - m.p) > reach ||
+            std::max(du.x, du.y) > kMaxUvSpread)
+          return false;
+      }
+      Vec3 x = sp[0].x_axis + sp[1].x_axis + sp[2].x_axis + sp[3].x_axis;
+      x -= glm::dot(x, m.n) * m.n;
+      if (glm::dot(x, x) < 1e-12f) return false;
+      m.x_axis = glm::normalize(x);
+      col = shader.shade(m, cam.view_vector(m.p));
+      return true;
+    };
     const int step = shading_rate >= 2 ? 2 : 1;
     for (int y = r.y0; y < r.y1; y += step) {
       for (int x = r.x0; x < r.x1; x += step) {
@@ -79,6 +121,12 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
           if (a.face != ~0u && a.face == b.face && a.face == c.face && a.face == d.face) {
             const Vec3 col =
                 shade_at(a.face, 0.25f * (a.b1 + b.b1 + c.b1 + d.b1), 0.25f * (a.b2 + b.b2 + c.b2 + d.b2));
+            put(x, y, col), put(x + 1, y, col), put(x, y + 1, col), put(x + 1, y + 1, col);
+            continue;
+          }
+          const Hit* const four[4] = {&a, &b, &c, &d};
+          Vec3 col;
+          if (a.face != ~0u && b.face != ~0u && c.face != ~0u && d.face != ~0u && shade_block(four, col)) {
             put(x, y, col), put(x + 1, y, col), put(x, y + 1, col), put(x + 1, y + 1, col);
             continue;
           }

@@ -43,7 +43,8 @@ TEST(UnitTexture, LevelSizesHalveDownToOne) {
   EXPECT_EQ(t.level(0, 1).height, 1);
   EXPECT_EQ(t.level(0, 2).width, 1);
   EXPECT_EQ(t.level(0, 2).height, 1);
-  EXPECT_EQ(t.memory_bytes(), (15 + 2 + 1) * 2 * sizeof(float));
+  // Gray and alpha per texel, and one alpha bound per (w + 1) x (h + 1) bilinear lookup corner.
+  EXPECT_EQ(t.memory_bytes(), ((15 + 2 + 1) * 2 + (6 * 4 + 3 * 2 + 2 * 2)) * sizeof(float));
 }
 
 TEST(UnitTexture, MipsKeepTheAlphaWeightedMean) {
@@ -114,7 +115,8 @@ TEST(UnitTexture, BilinearAndTrilinear) {
 
 TEST(UnitTexture, FetcherIsSampleWithTheLevelChosenOnce) {
   // The pattern pass's per-micropolygon fetcher must give sample()'s values bit for bit (gray
-  // premultiplied), at every level of detail, inside and outside the image.
+  // premultiplied), at every level of detail, inside and outside the image; with a cutoff it may
+  // skip only lookups whose alpha is below it.
   const Image a = random_gray_alpha(29, 64, 3), b = random_gray_alpha(17, 9, 4);
   const UnitTexture t({&a, &b});
   Rng rng(9);
@@ -128,6 +130,15 @@ TEST(UnitTexture, FetcherIsSampleWithTheLevelChosenOnce) {
         f(u, v, ga, al);
         ASSERT_EQ(al, s.alpha) << view << " " << lod << " " << u << " " << v;
         ASSERT_EQ(al > 1e-6f ? ga / al : 0.0f, s.gray) << view << " " << lod << " " << u << " " << v;
+        // With a cutoff: skipped (alpha 0) only where the alpha is below it, exact elsewhere.
+        const float cutoff = rng.uniform();
+        f(u, v, cutoff, ga, al);
+        if (al == 0.0f && s.alpha != 0.0f) {
+          ASSERT_LT(s.alpha, cutoff) << view << " " << lod << " " << u << " " << v;
+        } else {
+          ASSERT_EQ(al, s.alpha);
+        }
+        ASSERT_GE(f.alpha_bound(u, v) + 1e-6f, s.alpha);
       }
     }
   }

@@ -15,7 +15,7 @@ namespace {
 struct StripeSampler {
   struct Fetcher {
     int image;
-    void operator()(float u, float v, float& ga, float& a) const {
+    void operator()(float u, float v, float, float& ga, float& a) const {
       const float half = 0.35f * (1.0f - 0.7f * v);
       const float d = std::abs(u - 0.5f);
       a = std::clamp((half - d) / 0.15f + 0.5f, 0.0f, 1.0f);
@@ -89,7 +89,7 @@ TEST(Pattern, OneQuadFillsExactlyTheExpectedPixels) {
   m.corner[3] = o + Vec3(0, 0.3f, 0);
   struct Opaque {
     struct Fetcher {
-      void operator()(float, float, float& ga, float& a) const { ga = 0.5f, a = 1.0f; }
+      void operator()(float, float, float, float& ga, float& a) const { ga = 0.5f, a = 1.0f; }
     };
     Fetcher prepare(const Micropolygon&) const { return {}; }
   };

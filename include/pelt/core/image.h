@@ -15,6 +15,10 @@ class Image {
   Image() = default;
   Image(int width, int height, int channels, float fill = 0.0f);
 
+  // Makes this a width x height x channels image, keeping the buffer when it is large enough:
+  // the pixel values are then unspecified (for per-frame buffers whose every pixel is written).
+  void reshape(int width, int height, int channels);
+
   int width() const { return width_; }
   int height() const { return height_; }
   int channels() const { return channels_; }

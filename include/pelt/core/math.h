@@ -11,6 +11,10 @@
 #include <cmath>
 #include <numbers>
 
+// For the few per-fragment helpers the compiler's inliner gives up on inside large templates
+// (measured: the texture fetch of the pattern pass).
+#define PELT_INLINE [[gnu::always_inline]] inline
+
 namespace pelt {
 
 using Vec2 = glm::vec2;

@@ -15,7 +15,9 @@
 // down, at least 1) with an exact area average of level k, down to 1 x 1.
 
 #include <pelt/core/image.h>
+#include <pelt/core/math.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -33,7 +35,8 @@ class UnitTexture {
  public:
   struct Level {
     int width = 0, height = 0;
-    size_t offset = 0;  // index of the level's first float in texels()
+    size_t offset = 0;       // index of the level's first float in texels()
+    size_t amax_offset = 0;  // index of the level's first entry in the alpha bounds
   };
 
   UnitTexture() = default;
@@ -49,7 +52,7 @@ class UnitTexture {
   int level_count(int view) const { return count_[size_t(view)]; }
   const Level& level(int view, int k) const { return levels_[size_t(first_level_[size_t(view)] + k)]; }
   const std::vector<float>& texels() const { return texels_; }
-  size_t memory_bytes() const { return texels_.size() * sizeof(float); }
+  size_t memory_bytes() const { return (texels_.size() + amax_.size()) * sizeof(float); }
 
   // Trilinear sample of `view` at (u, v) and level of detail `lod` (0 = full resolution; clamped
   // to the pyramid). Outside [0,1] x [0,1] (or for NaN coordinates) returns {0, 0}: nothing of
@@ -80,18 +83,33 @@ class UnitTexture {
   // sample()'s values: sample() = {a > 1e-6 ? ga / a : 0, a}.
   class Fetcher {
    public:
-    void operator()(float u, float v, float& ga, float& a) const {
-      if (!(u >= 0.0f && u <= 1.0f && v >= 0.0f && v <= 1.0f)) {
-        ga = a = 0.0f;
-        return;
-      }
-      tex_->bilinear(*l0_, u, v, ga, a);
+    PELT_INLINE void operator()(float u, float v, float& ga, float& a) const { (*this)(u, v, 0.0f, ga, a); }
+    // The same, except that where the alpha is certainly below `cutoff` (the largest alpha of the
+    // texels the lookup would read is, with a margin for rounding), it returns ga = a = 0 without
+    // reading them: the pattern pass's alpha test rejects most fetches this way. Exact otherwise.
+    PELT_INLINE void operator()(float u, float v, float cutoff, float& ga, float& a) const {
+      ga = a = 0.0f;
+      if (!(u >= 0.0f && u <= 1.0f && v >= 0.0f && v <= 1.0f)) return;
+      const Tap t0 = tap(*l0_, u, v);
       if (l1_) {
+        const Tap t1 = tap(*l1_, u, v);
+        if (cutoff > 0.0f && tex_->amax(*l0_, t0) + 1e-6f < cutoff && tex_->amax(*l1_, t1) + 1e-6f < cutoff)
+          return;
+        tex_->bilinear(*l0_, t0, ga, a);
         float g1, a1;
-        tex_->bilinear(*l1_, u, v, g1, a1);
+        tex_->bilinear(*l1_, t1, g1, a1);
         ga += f_ * (g1 - ga);
         a += f_ * (a1 - a);
+      } else {
+        if (cutoff > 0.0f && tex_->amax(*l0_, t0) + 1e-6f < cutoff) return;
+        tex_->bilinear(*l0_, t0, ga, a);
       }
+    }
+    // An upper bound of the alpha at (u, v) (0 outside the image).
+    float alpha_bound(float u, float v) const {
+      if (!(u >= 0.0f && u <= 1.0f && v >= 0.0f && v <= 1.0f)) return 0.0f;
+      const float b0 = tex_->amax(*l0_, tap(*l0_, u, v));
+      return l1_ ? std::max(b0, tex_->amax(*l1_, tap(*l1_, u, v))) : b0;
     }
 
    private:
@@ -132,11 +150,23 @@ class UnitTexture {
   }
 
  private:
-  void bilinear(const Level& L, float u, float v, float& g, float& a) const {
+  // A bilinear lookup's lower-left texel (from -1) and weights. u, v in [0, 1]: x, y >= -0.5, so
+  // floor is truncation less one below zero.
+  struct Tap {
+    int x0, y0;
+    float fx, fy;
+  };
+  PELT_INLINE static Tap tap(const Level& L, float u, float v) {
     const float x = u * float(L.width) - 0.5f, y = v * float(L.height) - 0.5f;
-    const float xf = std::floor(x), yf = std::floor(y);
-    const float fx = x - xf, fy = y - yf;
-    int x0 = int(xf), y0 = int(yf), x1 = x0 + 1, y1 = y0 + 1;
+    const int x0 = int(x) - (x < 0.0f), y0 = int(y) - (y < 0.0f);
+    return {x0, y0, x - float(x0), y - float(y0)};
+  }
+  PELT_INLINE float amax(const Level& L, const Tap& t) const {
+    return amax_[L.amax_offset + size_t(t.y0 + 1) * size_t(L.width + 1) + size_t(t.x0 + 1)];
+  }
+  PELT_INLINE void bilinear(const Level& L, const Tap& tp, float& g, float& a) const {
+    const float fx = tp.fx, fy = tp.fy;
+    int x0 = tp.x0, y0 = tp.y0, x1 = x0 + 1, y1 = y0 + 1;
     x0 = x0 < 0 ? 0 : x0, y0 = y0 < 0 ? 0 : y0;
     x1 = x1 >= L.width ? L.width - 1 : x1, y1 = y1 >= L.height ? L.height - 1 : y1;
     const float* t = texels_.data() + L.offset;
@@ -149,8 +179,12 @@ class UnitTexture {
     g = g0 + fy * (g1 - g0);
     a = a0 + fy * (a1 - a0);
   }
+  PELT_INLINE void bilinear(const Level& L, float u, float v, float& g, float& a) const {
+    bilinear(L, tap(L, u, v), g, a);
+  }
 
   std::vector<float> texels_;
+  std::vector<float> amax_;  // per level, the alpha bounds of its bilinear lookups (see the constructor)
   std::vector<Level> levels_;
   std::vector<int> first_level_;  // per view: index of its level 0 in levels_
   std::vector<int> count_;        // per view: number of levels

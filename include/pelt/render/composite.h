@@ -21,12 +21,13 @@ namespace pelt {
 // colour within `fill_radius` pixels, so no black fringe appears even without an offset surface.
 Image composite_per_pixel(const Image& surface, const Image& pattern, const Vec4& background,
                           int fill_radius = 8);
+// The same into `out` (RGBA, reshaped; its buffer is reused from frame to frame).
+void composite_per_pixel(const Image& surface, const Image& pattern, const Vec4& background, Image& out,
+                         int fill_radius = 8);
 
 // `pattern`: RGB + coverage (already tinted per micropolygon) or gray + coverage.
 Image composite_over(const Image& pattern, const Vec4& background);
-
-// The surface alone over the background (no pattern pass).
-Image composite_surface(const Image& surface, const Vec4& background);
+void composite_over(const Image& pattern, const Vec4& background, Image& out);
 
 // Per-image tints (§4.5): the surface shading at each micropolygon's sampling point, read from
 // the surface layer at the point's projection when the point is visible there (its depth matches

@@ -3,9 +3,11 @@
 // inlines. A Sampler provides
 //   Fetcher prepare(const Micropolygon& m) const;
 // and a Fetcher, set up once per micropolygon (its images and mip level m.lod are fixed), is
-//   void operator()(float u, float v, float& gray_times_alpha, float& alpha) const;
+//   void operator()(float u, float v, float cutoff, float& gray_times_alpha, float& alpha) const;
 // (u, v in [0, 1], v = 0 at the root end; gray premultiplied by alpha, so the many fetches the
-// alpha test rejects never divide). See pattern_pass.h for what the pass computes.
+// alpha test rejects never divide). Where the alpha is certainly below `cutoff` (the smallest
+// threshold) it may return alpha 0 without looking the texels up. See pattern_pass.h for what the pass
+// computes.
 
 #include <pelt/core/error.h>
 #include <pelt/core/parallel.h>
@@ -120,7 +122,7 @@ void pattern_tile(const PatternTileContext& c, const Sampler& sampler, int tile,
         const float u = half == 0 ? b1 + b2 : b1, v = half == 0 ? b2 : b1 + b2;
         const size_t p = at(x, y);
         fragment(keys + p * K, col + p * K * C, depth_key(z, m.id), tint,
-                 [&](float& ga, float& a) { fetch(u, v, ga, a); });
+                 [&](float& ga, float& a) { fetch(u, v, thr_min, ga, a); });
       });
     };
     // Quads nearest first.
@@ -146,7 +148,7 @@ void pattern_tile(const PatternTileContext& c, const Sampler& sampler, int tile,
             const float cx = qr.cx(px);
             fragment(kp, cp, depth_key(row.z0 + qr.zx * cx, id), tint, [&](float& ga, float& a) {
               const float iq = 1.0f / (row.q0 + qr.qx * cx);
-              fetch((row.u0 + qr.ux * cx) * iq, (row.v0 + qr.vx * cx) * iq, ga, a);
+              fetch((row.u0 + qr.ux * cx) * iq, (row.v0 + qr.vx * cx) * iq, thr_min, ga, a);
             });
           }
         });
@@ -269,7 +271,7 @@ PatternStats pattern_pass(const Camera& cam, const std::vector<Micropolygon>& mp
   stats.bin_entries = scratch.grid.total_entries() + scratch.clipped_grid.total_entries();
 
   // 3. Tiles in parallel.
-  out = Image(W, H, color ? 4 : 2);
+  out.reshape(W, H, color ? 4 : 2);  // every tile writes all its pixels
   const PatternTileContext ctx{cam, mps, quads, scratch, tints, prepass, settings, body_tint, out};
   const int T = settings.tile_size;
   auto run = [&]<int KT, bool kColor>() {

@@ -65,6 +65,9 @@ class Renderer {
   Camera orbit(float azimuth_deg, int width, int height) const;
 
   Frame render(const Camera& cam);
+  // The same into `frame`, reusing its buffers (what an interactive loop or a benchmark does:
+  // no per-frame allocation of the frame's images).
+  void render(const Camera& cam, Frame& frame);
 
   // What the passes read, for the GL backend (gl/gl_renderer.h).
   const LowPassBtf* btf() const { return btf_ ? &*btf_ : nullptr; }
@@ -109,6 +112,7 @@ class Renderer {
   PatternScratch pattern_scratch_;
   MeshRasterScratch mesh_scratch_;
   DepthImage prepass_;
+  DepthImage surface_depth_;
 };
 
 }  // namespace pelt
