@@ -92,4 +92,25 @@ UnitTexture::UnitTexture(const std::vector<const Image*>& images, bool preserve_
   }
 }
 
+UnitTexture::UvBox UnitTexture::support(int view, int k, float cutoff) const {
+  UvBox box;
+  if (cutoff <= 0.0f) return box;
+  const Level& L = level(view, k);
+  const LevelView lv = level_view(L);
+  int i0 = L.width, i1 = -2, j0 = L.height, j1 = -2;
+  for (int j = -1; j < L.height; ++j)
+    for (int i = -1; i < L.width; ++i)
+      if (lv.bound(Tap{i, j, 0, 0}) + kBoundMargin >= cutoff)
+        i0 = std::min(i0, i), i1 = std::max(i1, i), j0 = std::min(j0, j), j1 = std::max(j1, j);
+  if (i1 < i0) return UvBox{0, 0, 0, 0};  // nowhere
+  // A lookup with corner texel i reads x = u w - 0.5 in [i, i + 1): u in [(i + 0.5) / w, (i + 1.5) / w).
+  // Widened by a margin for the rounding of the coordinates a cropped quad interpolates.
+  constexpr float kMargin = 1e-3f;
+  box.u0 = std::max(0.0f, (float(i0) + 0.5f) / float(L.width) - kMargin);
+  box.u1 = std::min(1.0f, (float(i1) + 1.5f) / float(L.width) + kMargin);
+  box.v0 = std::max(0.0f, (float(j0) + 0.5f) / float(L.height) - kMargin);
+  box.v1 = std::min(1.0f, (float(j1) + 1.5f) / float(L.height) + kMargin);
+  return box;
+}
+
 }  // namespace pelt

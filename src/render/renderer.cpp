@@ -33,6 +33,26 @@ class NoSelector final : public ViewSelector {
 // combined premultiplied (gray · alpha), so a view where the strand is absent adds no gray.
 struct UnitSampler {
   const UnitTexture* tex;
+  // Per view and level, the support at `support_cutoff` (UnitTexture::support).
+  const std::vector<std::vector<UnitTexture::UvBox>>* supports;
+  float support_cutoff;
+  // The union of the supports of the levels m's lookups read, for the smallest threshold.
+  UnitTexture::UvBox support(const Micropolygon& m, float cutoff) const {
+    if (cutoff != support_cutoff) return {};
+    UnitTexture::UvBox b{1, 0, 1, 0};
+    auto add = [&](const UnitTexture::UvBox& o) {
+      if (!(o.u1 > o.u0 && o.v1 > o.v0)) return;
+      b.u0 = std::min(b.u0, o.u0), b.u1 = std::max(b.u1, o.u1);
+      b.v0 = std::min(b.v0, o.v0), b.v1 = std::max(b.v1, o.v1);
+    };
+    for (int i = 0; i < std::clamp<int>(m.images.count, 1, 3); ++i) {
+      const UnitTexture::Fetcher f = tex->fetcher(m.images.image[i], m.lod);
+      const auto& levels = (*supports)[m.images.image[i]];
+      add(levels[size_t(f.level())]);
+      if (f.blends_two_levels()) add(levels[size_t(f.level()) + 1]);
+    }
+    return b;
+  }
   struct Fetcher {
     UnitTexture::Fetcher view[3];
     float weight[3];
@@ -258,8 +278,18 @@ void Renderer::render(const Camera& cam, Frame& f) {
     }
     f.timings.composite_ms = ms_since(t0);
     t0 = Clock::now();
-    pattern_pass(cam, mps_, UnitSampler{&unit_->texture}, per_image ? tints.data() : nullptr, prepass,
-                 pattern_, pattern_scratch_, f.pattern, &layer.color);
+    const float cutoff = *std::min_element(pattern_.thresholds.begin(), pattern_.thresholds.end());
+    if (cutoff != support_cutoff_) {
+      const UnitTexture& tex = unit_->texture;
+      supports_.assign(size_t(tex.view_count()), {});
+      for (int v = 0; v < tex.view_count(); ++v)
+        for (int k = 0; k < tex.level_count(v); ++k)
+          supports_[size_t(v)].push_back(tex.support(v, k, cutoff));
+      support_cutoff_ = cutoff;
+    }
+    pattern_pass(cam, mps_, UnitSampler{&unit_->texture, &supports_, support_cutoff_},
+                 per_image ? tints.data() : nullptr, prepass, pattern_, pattern_scratch_, f.pattern,
+                 &layer.color);
     f.timings.pattern_ms = ms_since(t0);
     t0 = Clock::now();
     if (per_image)

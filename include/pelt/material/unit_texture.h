@@ -33,6 +33,43 @@ struct GrayAlpha {
 
 class UnitTexture {
  public:
+  // Margin for rounding in the bilinear weights when comparing an alpha bound with a cutoff.
+  static constexpr float kBoundMargin = 1e-6f;
+
+  // A bilinear lookup's lower-left texel (from -1) and weights.
+  struct Tap {
+    int x0, y0;
+    float fx, fy;
+  };
+  // One level as the fetch reads it: its texels, its alpha bounds and its size, in one place.
+  struct LevelView {
+    const float* texels = nullptr;  // 2 floats per texel, rows bottom-up
+    const float* amax = nullptr;    // (w + 1) x (h + 1)
+    int w = 1, h = 1;
+    float fw = 1, fh = 1;
+    // u, v in [0, 1]: x, y >= -0.5, so floor is truncation less one below zero.
+    PELT_INLINE Tap tap(float u, float v) const {
+      const float x = u * fw - 0.5f, y = v * fh - 0.5f;
+      const int x0 = int(x) - (x < 0.0f), y0 = int(y) - (y < 0.0f);
+      return {x0, y0, x - float(x0), y - float(y0)};
+    }
+    PELT_INLINE float bound(const Tap& t) const { return amax[(t.y0 + 1) * (w + 1) + (t.x0 + 1)]; }
+    PELT_INLINE void bilinear(const Tap& tp, float& g, float& a) const {
+      const float fx = tp.fx, fy = tp.fy;
+      int x0 = tp.x0, y0 = tp.y0, x1 = x0 + 1, y1 = y0 + 1;
+      x0 = x0 < 0 ? 0 : x0, y0 = y0 < 0 ? 0 : y0;
+      x1 = x1 >= w ? w - 1 : x1, y1 = y1 >= h ? h - 1 : y1;
+      const float* p00 = texels + 2 * (y0 * w + x0);
+      const float* p10 = texels + 2 * (y0 * w + x1);
+      const float* p01 = texels + 2 * (y1 * w + x0);
+      const float* p11 = texels + 2 * (y1 * w + x1);
+      const float g0 = p00[0] + fx * (p10[0] - p00[0]), g1 = p01[0] + fx * (p11[0] - p01[0]);
+      const float a0 = p00[1] + fx * (p10[1] - p00[1]), a1 = p01[1] + fx * (p11[1] - p01[1]);
+      g = g0 + fy * (g1 - g0);
+      a = a0 + fy * (a1 - a0);
+    }
+  };
+
   struct Level {
     int width = 0, height = 0;
     size_t offset = 0;       // index of the level's first float in texels()
@@ -77,6 +114,11 @@ class UnitTexture {
     return {a > 1e-6f ? g / a : 0.0f, a};
   }
 
+  // A rectangle of texture coordinates.
+  struct UvBox {
+    float u0 = 0, u1 = 1, v0 = 0, v1 = 1;
+  };
+
   // The trilinear lookup of sample() with the level selection done once, for the many fetches
   // of one micropolygon (its view and level of detail are fixed). Returns gray premultiplied by
   // alpha, so a caller that rejects most fetches by alpha never divides. Bit for bit
@@ -90,34 +132,36 @@ class UnitTexture {
     PELT_INLINE void operator()(float u, float v, float cutoff, float& ga, float& a) const {
       ga = a = 0.0f;
       if (!(u >= 0.0f && u <= 1.0f && v >= 0.0f && v <= 1.0f)) return;
-      const Tap t0 = tap(*l0_, u, v);
-      if (l1_) {
-        const Tap t1 = tap(*l1_, u, v);
-        if (cutoff > 0.0f && tex_->amax(*l0_, t0) + 1e-6f < cutoff && tex_->amax(*l1_, t1) + 1e-6f < cutoff)
-          return;
-        tex_->bilinear(*l0_, t0, ga, a);
+      const Tap t0 = l0_.tap(u, v);
+      if (two_) {
+        const Tap t1 = l1_.tap(u, v);
+        if (l0_.bound(t0) + kBoundMargin < cutoff && l1_.bound(t1) + kBoundMargin < cutoff) return;
+        l0_.bilinear(t0, ga, a);
         float g1, a1;
-        tex_->bilinear(*l1_, t1, g1, a1);
+        l1_.bilinear(t1, g1, a1);
         ga += f_ * (g1 - ga);
         a += f_ * (a1 - a);
       } else {
-        if (cutoff > 0.0f && tex_->amax(*l0_, t0) + 1e-6f < cutoff) return;
-        tex_->bilinear(*l0_, t0, ga, a);
+        if (l0_.bound(t0) + kBoundMargin < cutoff) return;
+        l0_.bilinear(t0, ga, a);
       }
     }
     // An upper bound of the alpha at (u, v) (0 outside the image).
     float alpha_bound(float u, float v) const {
       if (!(u >= 0.0f && u <= 1.0f && v >= 0.0f && v <= 1.0f)) return 0.0f;
-      const float b0 = tex_->amax(*l0_, tap(*l0_, u, v));
-      return l1_ ? std::max(b0, tex_->amax(*l1_, tap(*l1_, u, v))) : b0;
+      const float b0 = l0_.bound(l0_.tap(u, v));
+      return two_ ? std::max(b0, l1_.bound(l1_.tap(u, v))) : b0;
     }
+    // The levels this fetcher reads (k, and k + 1 when it blends two).
+    int level() const { return k_; }
+    bool blends_two_levels() const { return two_; }
 
    private:
     friend class UnitTexture;
-    const UnitTexture* tex_ = nullptr;
-    const Level* l0_ = nullptr;
-    const Level* l1_ = nullptr;  // null when the lookup uses one level
+    LevelView l0_, l1_;
     float f_ = 0.0f;
+    bool two_ = false;
+    int k_ = 0;
   };
   Fetcher fetcher(int view, float lod) const {
     const int n = count_[size_t(view)];
@@ -126,12 +170,18 @@ class UnitTexture {
     if (l > float(n - 1)) l = float(n - 1);
     const int k = int(l);
     Fetcher f;
-    f.tex_ = this;
-    f.l0_ = lv + k;
+    f.k_ = k;
+    f.l0_ = level_view(lv[k]);
     f.f_ = l - float(k);
-    if (f.f_ > 0.0f && k + 1 < n) f.l1_ = lv + k + 1;
+    f.two_ = f.f_ > 0.0f && k + 1 < n;
+    if (f.two_) f.l1_ = level_view(lv[k + 1]);
     return f;
   }
+
+  // The part of the image where a lookup at level k of `view` can return alpha >= cutoff (a
+  // conservative box; the whole image for cutoff <= 0). Fragments outside it fail an alpha test
+  // at cutoff, so a micropolygon can be drawn cropped to it.
+  UvBox support(int view, int k, float cutoff) const;
 
   // Bilinear sample of one level (same conventions as sample()).
   GrayAlpha sample_level(int view, int k, float u, float v) const {
@@ -150,37 +200,17 @@ class UnitTexture {
   }
 
  private:
-  // A bilinear lookup's lower-left texel (from -1) and weights. u, v in [0, 1]: x, y >= -0.5, so
-  // floor is truncation less one below zero.
-  struct Tap {
-    int x0, y0;
-    float fx, fy;
-  };
-  PELT_INLINE static Tap tap(const Level& L, float u, float v) {
-    const float x = u * float(L.width) - 0.5f, y = v * float(L.height) - 0.5f;
-    const int x0 = int(x) - (x < 0.0f), y0 = int(y) - (y < 0.0f);
-    return {x0, y0, x - float(x0), y - float(y0)};
-  }
-  PELT_INLINE float amax(const Level& L, const Tap& t) const {
-    return amax_[L.amax_offset + size_t(t.y0 + 1) * size_t(L.width + 1) + size_t(t.x0 + 1)];
-  }
-  PELT_INLINE void bilinear(const Level& L, const Tap& tp, float& g, float& a) const {
-    const float fx = tp.fx, fy = tp.fy;
-    int x0 = tp.x0, y0 = tp.y0, x1 = x0 + 1, y1 = y0 + 1;
-    x0 = x0 < 0 ? 0 : x0, y0 = y0 < 0 ? 0 : y0;
-    x1 = x1 >= L.width ? L.width - 1 : x1, y1 = y1 >= L.height ? L.height - 1 : y1;
-    const float* t = texels_.data() + L.offset;
-    const float* p00 = t + 2 * (size_t(y0) * L.width + x0);
-    const float* p10 = t + 2 * (size_t(y0) * L.width + x1);
-    const float* p01 = t + 2 * (size_t(y1) * L.width + x0);
-    const float* p11 = t + 2 * (size_t(y1) * L.width + x1);
-    const float g0 = p00[0] + fx * (p10[0] - p00[0]), g1 = p01[0] + fx * (p11[0] - p01[0]);
-    const float a0 = p00[1] + fx * (p10[1] - p00[1]), a1 = p01[1] + fx * (p11[1] - p01[1]);
-    g = g0 + fy * (g1 - g0);
-    a = a0 + fy * (a1 - a0);
+  LevelView level_view(const Level& L) const {
+    return {texels_.data() + L.offset,
+            amax_.data() + L.amax_offset,
+            L.width,
+            L.height,
+            float(L.width),
+            float(L.height)};
   }
   PELT_INLINE void bilinear(const Level& L, float u, float v, float& g, float& a) const {
-    bilinear(L, tap(L, u, v), g, a);
+    const LevelView lv = level_view(L);
+    lv.bilinear(lv.tap(u, v), g, a);
   }
 
   std::vector<float> texels_;

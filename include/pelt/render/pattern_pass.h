@@ -44,6 +44,9 @@ struct PatternScratch {
     float z[4], inv_w[4];
     float zmin;  // nearest corner: tiles draw their quads nearest first
     PixelRect bounds;
+    // The part [u0, u0 + du] x [v0, v0 + dv] of the micropolygon drawn (its texture's support;
+    // all of it, 0 and 1, when the sampler gives none); the corners above are that part's.
+    float u0, du, v0, dv;
     uint32_t mp;
   };
   std::vector<Quad> quads;

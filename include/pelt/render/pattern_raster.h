@@ -6,11 +6,16 @@
 //   void operator()(float u, float v, float cutoff, float& gray_times_alpha, float& alpha) const;
 // (u, v in [0, 1], v = 0 at the root end; gray premultiplied by alpha, so the many fetches the
 // alpha test rejects never divide). Where the alpha is certainly below `cutoff` (the smallest
-// threshold) it may return alpha 0 without looking the texels up. See pattern_pass.h for what the pass
+// threshold) it may return alpha 0 without looking the texels up. A Sampler may also provide
+//   UvBox support(const Micropolygon& m, float cutoff) const;
+// the (u, v) rectangle outside which m's alpha is below cutoff: m is then drawn cropped to it
+// (micropolygons are parallelograms, so the crop is exact), which skips the fragments that would
+// fail the alpha test anyway (the strand images are mostly transparent). See pattern_pass.h for what the pass
 // computes.
 
 #include <pelt/core/error.h>
 #include <pelt/core/parallel.h>
+#include <pelt/material/unit_texture.h>
 #include <pelt/render/pattern_pass.h>
 
 #include <algorithm>
@@ -28,9 +33,24 @@ inline uint64_t depth_key(float z, uint32_t id) {
   return (uint64_t(std::bit_cast<uint32_t>(std::max(z, 0.0f))) << 32) | id;
 }
 
-}  // namespace pattern_detail
+// The part of m the sampler says can pass an alpha test at `cutoff` (everything by default).
+template <class Sampler>
+UnitTexture::UvBox support_of(const Sampler& sampler, const Micropolygon& m, float cutoff) {
+  if constexpr (requires { sampler.support(m, cutoff); }) {
+    return sampler.support(m, cutoff);
+  } else {
+    return {};
+  }
+}
 
-namespace pattern_detail {
+// The corners of the part [b.u0, b.u1] x [b.v0, b.v1] of a parallelogram micropolygon.
+inline void cropped_corners(const Micropolygon& m, const UnitTexture::UvBox& b, Vec3 out[4]) {
+  const Vec3 o = m.corner[0], eu = m.corner[1] - m.corner[0], ev = m.corner[3] - m.corner[0];
+  out[0] = o + b.u0 * eu + b.v0 * ev;
+  out[1] = o + b.u1 * eu + b.v0 * ev;
+  out[2] = o + b.u1 * eu + b.v1 * ev;
+  out[3] = o + b.u0 * eu + b.v1 * ev;
+}
 
 // What every tile reads.
 struct PatternTileContext {
@@ -116,10 +136,12 @@ void pattern_tile(const PatternTileContext& c, const Sampler& sampler, int tile,
     auto at = [&](int x, int y) { return size_t(y - r.y0) * tw + size_t(x - r.x0); };
     auto shade_triangle = [&](uint32_t mi, const ScreenTriangle& t, int half) {
       const Micropolygon& m = c.mps[mi];
+      const PatternScratch::Quad& q = c.quads[mi];
       const Vec3 tint = kColor ? c.tints[mi] : Vec3(1);
       const auto fetch = sampler.prepare(m);
       rasterize(t, r, [&](int x, int y, float z, float b1, float b2) {
-        const float u = half == 0 ? b1 + b2 : b1, v = half == 0 ? b2 : b1 + b2;
+        const float u = q.u0 + q.du * (half == 0 ? b1 + b2 : b1),
+                    v = q.v0 + q.dv * (half == 0 ? b2 : b1 + b2);
         const size_t p = at(x, y);
         fragment(keys + p * K, col + p * K * C, depth_key(z, m.id), tint,
                  [&](float& ga, float& a) { fetch(u, v, thr_min, ga, a); });
@@ -148,7 +170,8 @@ void pattern_tile(const PatternTileContext& c, const Sampler& sampler, int tile,
             const float cx = qr.cx(px);
             fragment(kp, cp, depth_key(row.z0 + qr.zx * cx, id), tint, [&](float& ga, float& a) {
               const float iq = 1.0f / (row.q0 + qr.qx * cx);
-              fetch((row.u0 + qr.ux * cx) * iq, (row.v0 + qr.vx * cx) * iq, thr_min, ga, a);
+              fetch(q.u0 + q.du * ((row.u0 + qr.ux * cx) * iq), q.v0 + q.dv * ((row.v0 + qr.vx * cx) * iq),
+                    thr_min, ga, a);
             });
           }
         });
@@ -211,6 +234,7 @@ PatternStats pattern_pass(const Camera& cam, const std::vector<Micropolygon>& mp
   const int W = cam.width, H = cam.height;
   const int K = int(settings.thresholds.size());
   PELT_CHECK(K >= 1 && K <= 8) << K;
+  const float cutoff = *std::min_element(settings.thresholds.begin(), settings.thresholds.end());
   const bool color = tints != nullptr;
   PatternStats stats;
 
@@ -223,8 +247,16 @@ PatternStats pattern_pass(const Camera& cam, const std::vector<Micropolygon>& mp
       const Micropolygon& m = mps[i];
       PatternScratch::Quad& q = quads[i];
       q.mp = uint32_t(i);
+      const UnitTexture::UvBox box = support_of(sampler, m, cutoff);
+      q.u0 = box.u0, q.du = box.u1 - box.u0, q.v0 = box.v0, q.dv = box.v1 - box.v0;
+      if (!(q.du > 0.0f && q.dv > 0.0f)) {  // nothing of it can pass the alpha test
+        q.bounds = PixelRect{};
+        continue;
+      }
+      Vec3 corner[4];
+      cropped_corners(m, box, corner);
       Vec4 c[4];
-      for (int k = 0; k < 4; ++k) c[k] = cam.to_clip(m.corner[k]);
+      for (int k = 0; k < 4; ++k) c[k] = cam.to_clip(corner[k]);
       if (!inside_guard_band(c[0], c[1], c[2]) || !inside_guard_band(c[0], c[2], c[3])) {
         needs_clip[i] = 1;
         q.bounds = PixelRect{};
@@ -248,11 +280,13 @@ PatternStats pattern_pass(const Camera& cam, const std::vector<Micropolygon>& mp
   scratch.clipped.clear(), scratch.clipped_mp.clear(), scratch.clipped_half.clear();
   for (size_t i = 0; i < mps.size(); ++i) {
     if (!needs_clip[i]) continue;
-    const Micropolygon& m = mps[i];
+    const PatternScratch::Quad& q = quads[i];
+    Vec3 corner[4];
+    cropped_corners(mps[i], {q.u0, q.u0 + q.du, q.v0, q.v0 + q.dv}, corner);
     for (int half = 0; half < 2; ++half) {
       const int a = 0, b = half == 0 ? 1 : 2, c = half == 0 ? 2 : 3;
       const size_t before = scratch.clipped.size();
-      setup_triangle(cam, cam.to_clip(m.corner[a]), cam.to_clip(m.corner[b]), cam.to_clip(m.corner[c]),
+      setup_triangle(cam, cam.to_clip(corner[a]), cam.to_clip(corner[b]), cam.to_clip(corner[c]),
                      scratch.clipped);
       for (size_t k = before; k < scratch.clipped.size(); ++k) {
         scratch.clipped_mp.push_back(uint32_t(i));

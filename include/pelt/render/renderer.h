@@ -113,6 +113,9 @@ class Renderer {
   MeshRasterScratch mesh_scratch_;
   DepthImage prepass_;
   DepthImage surface_depth_;
+  // The unit's alpha supports per view and level for the smallest threshold (pattern pass crop).
+  std::vector<std::vector<UnitTexture::UvBox>> supports_;
+  float support_cutoff_ = -1.0f;
 };
 
 }  // namespace pelt
