@@ -121,6 +121,36 @@ bool triangulate(const std::vector<D2>& p, std::vector<Tri3>& tris, std::vector<
   return true;
 }
 
+double point_segment(D2 p, D2 a, D2 b) {
+  const D2 ab = b - a;
+  const double len2 = glm::dot(ab, ab);
+  const double t = len2 > 0 ? std::clamp(glm::dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+  return glm::length(p - (a + t * ab));
+}
+
+bool segments_cross(D2 a, D2 b, D2 c, D2 d) {
+  const double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+  return ((o1 > 0) != (o2 > 0)) && ((o3 > 0) != (o4 > 0));
+}
+
+// Smallest and largest distance from the segment (a, b) to the points of the rectangle [lo, hi].
+double min_distance(D2 a, D2 b, D2 lo, D2 hi) {
+  auto inside = [&](D2 q) { return q.x >= lo.x && q.x <= hi.x && q.y >= lo.y && q.y <= hi.y; };
+  if (inside(a) || inside(b)) return 0;
+  const D2 c[4] = {lo, D2(hi.x, lo.y), hi, D2(lo.x, hi.y)};
+  double d = 1e300;
+  for (int k = 0; k < 4; ++k) {
+    if (segments_cross(a, b, c[k], c[(k + 1) % 4])) return 0;
+    d = std::min(d, point_segment(c[k], a, b));
+  }
+  auto to_rect = [&](D2 q) { return glm::length(q - glm::clamp(q, lo, hi)); };
+  return std::min({d, to_rect(a), to_rect(b)});
+}
+double max_distance(D2 a, D2 b, D2 lo, D2 hi) {  // convex in the point: largest at a corner
+  return std::max({point_segment(lo, a, b), point_segment(hi, a, b), point_segment(D2(hi.x, lo.y), a, b),
+                   point_segment(D2(lo.x, hi.y), a, b)});
+}
+
 }  // namespace
 
 Vec3 direction_from_angles(float theta_deg, float phi_deg) {
@@ -156,18 +186,33 @@ HemisphereInterpolator::HemisphereInterpolator(const std::vector<HemiDirection>&
       PELT_CHECK(glm::length(p[i] - p[j]) > 1e-6) << "directions " << i << " and " << j << " coincide";
     }
   }
+  double extent = 1.0;
+  for (const D2& q : p) extent = std::max({extent, std::abs(q.x), std::abs(q.y)});
+  grid_half_ = float(extent * 1.001);
+  const int G = kGrid;
+  const double half = grid_half_, cell_size = 2.0 * half / G;
+  auto cell_lo = [&](int x, int y) { return D2(-half + x * cell_size, -half + y * cell_size); };
+  auto cell = [&](double v) { return std::clamp(int(std::floor((v + half) / (2.0 * half) * G)), 0, G - 1); };
+  std::vector<std::vector<uint16_t>> cells(size_t(G) * G), cell_edges(size_t(G) * G);
+  auto flatten = [](const std::vector<std::vector<uint16_t>>& lists, std::vector<uint32_t>& starts,
+                    std::vector<uint16_t>& items) {
+    starts.assign(1, 0);
+    for (const auto& c : lists) {
+      items.insert(items.end(), c.begin(), c.end());
+      starts.push_back(uint32_t(items.size()));
+    }
+  };
   if (p.size() == 1) {
     hull_ = {0};
+    flatten(cells, cell_start_, cell_tris_);
+    flatten(cell_edges, cell_edge_start_, cell_edges_);
     return;
   }
   std::vector<Tri3> tris;
   std::vector<int> hull;
   hull_closed_ = triangulate(p, tris, hull);
   for (int h : hull) hull_.push_back(uint16_t(h));
-  double extent = 1.0;
-  for (const D2& q : p) extent = std::max({extent, std::abs(q.x), std::abs(q.y)});
-  grid_half_ = float(extent * 1.001);
-  std::vector<std::vector<uint16_t>> cells(size_t(kGrid) * kGrid);
+  std::vector<std::array<double, 4>> bary;  // double barycentric matrices, for the cell centres
   for (const Tri3& t : tris) {
     const D2 a = p[t[0]], b = p[t[1]], c = p[t[2]];
     const D2 e1 = b - a, e2 = c - a;
@@ -177,20 +222,44 @@ HemisphereInterpolator::HemisphereInterpolator(const std::vector<HemiDirection>&
     tris_.push_back({uint16_t(t[0]), uint16_t(t[1]), uint16_t(t[2])});
     tri_data_.push_back(
         {Vec2(a), float(e2.y / det), float(-e2.x / det), float(-e1.y / det), float(e1.x / det)});
+    bary.push_back({e2.y / det, -e2.x / det, -e1.y / det, e1.x / det});
     const double lo_x = std::min({a.x, b.x, c.x}), hi_x = std::max({a.x, b.x, c.x});
     const double lo_y = std::min({a.y, b.y, c.y}), hi_y = std::max({a.y, b.y, c.y});
-    auto cell = [&](double v) {
-      return std::clamp(int(std::floor((v + grid_half_) / (2.0 * grid_half_) * kGrid)), 0, kGrid - 1);
-    };
-    for (int y = cell(lo_y - 1e-5); y <= cell(hi_y + 1e-5); ++y) {
-      for (int x = cell(lo_x - 1e-5); x <= cell(hi_x + 1e-5); ++x) cells[size_t(y) * kGrid + x].push_back(ti);
+    for (int y = cell(lo_y - 1e-4); y <= cell(hi_y + 1e-4); ++y)
+      for (int x = cell(lo_x - 1e-4); x <= cell(hi_x + 1e-4); ++x) cells[size_t(y) * G + x].push_back(ti);
+  }
+  // The triangle holding the cell's centre first: most lookups then test one triangle.
+  for (int y = 0; y < G; ++y)
+    for (int x = 0; x < G; ++x) {
+      const D2 c = cell_lo(x, y) + 0.5 * cell_size;
+      auto& list = cells[size_t(y) * G + x];
+      std::stable_partition(list.begin(), list.end(), [&](uint16_t t) {
+        const D2 q = c - D2(tri_data_[t].origin);
+        const double b1 = bary[t][0] * q.x + bary[t][1] * q.y, b2 = bary[t][2] * q.x + bary[t][3] * q.y;
+        return b1 >= 0 && b2 >= 0 && b1 + b2 <= 1;
+      });
     }
-  }
-  cell_start_.push_back(0);
-  for (const auto& c : cells) {
-    cell_tris_.insert(cell_tris_.end(), c.begin(), c.end());
-    cell_start_.push_back(uint32_t(cell_tris_.size()));
-  }
+  // Boundary edges in hull order, and per cell the ones that can be nearest to a point of it.
+  const int h = int(hull_.size());
+  for (int e = 0; e < (hull_closed_ ? h : h - 1); ++e) edges_.push_back({hull_[e], hull_[(e + 1) % h]});
+  for (int y = 0; y < G; ++y)
+    for (int x = 0; x < G; ++x) {
+      const D2 lo = cell_lo(x, y), hi = lo + cell_size;
+      double bound = 1e300;
+      for (const auto& e : edges_) bound = std::min(bound, max_distance(p[e[0]], p[e[1]], lo, hi));
+      for (size_t e = 0; e < edges_.size(); ++e)
+        if (min_distance(p[edges_[e][0]], p[edges_[e][1]], lo, hi) <= bound + 1e-6)
+          cell_edges[size_t(y) * G + x].push_back(uint16_t(e));
+    }
+  flatten(cells, cell_start_, cell_tris_);
+  flatten(cell_edges, cell_edge_start_, cell_edges_);
+}
+
+int HemisphereInterpolator::cell_of(Vec2 p) const {
+  const float s = float(kGrid) / (2.0f * grid_half_);
+  const float fx = std::floor((p.x + grid_half_) * s), fy = std::floor((p.y + grid_half_) * s);
+  if (!(fx >= 0 && fy >= 0 && fx < float(kGrid) && fy < float(kGrid))) return -1;
+  return int(fy) * kGrid + int(fx);
 }
 
 bool HemisphereInterpolator::in_tri(int t, Vec2 p, DirWeights& w) const {
@@ -218,20 +287,24 @@ bool HemisphereInterpolator::in_tri(int t, Vec2 p, DirWeights& w) const {
 
 DirWeights HemisphereInterpolator::hull_clamp(Vec2 p) const {
   DirWeights w;
-  const int h = int(hull_.size());
-  const int edges = hull_closed_ ? h : h - 1;
+  // The nearest boundary edge: among the cell's candidates, or all of them outside the grid.
+  // Candidates keep the boundary's order, so ties resolve as a full search would.
+  const int c = cell_of(p);
+  const uint32_t k0 = c >= 0 ? cell_edge_start_[size_t(c)] : 0;
+  const uint32_t k1 = c >= 0 ? cell_edge_start_[size_t(c) + 1] : uint32_t(edges_.size());
   float best = INFINITY, best_t = 0;
-  int best_e = 0;
-  for (int e = 0; e < edges; ++e) {
-    const Vec2 a = points_[hull_[e]], b = points_[hull_[(e + 1) % h]];
+  size_t best_e = 0;
+  for (uint32_t k = k0; k < k1; ++k) {
+    const size_t e = c >= 0 ? cell_edges_[k] : k;
+    const Vec2 a = points_[edges_[e][0]], b = points_[edges_[e][1]];
     const Vec2 ab = b - a;
     const float len2 = glm::dot(ab, ab);
     const float t = len2 > 0 ? std::clamp(glm::dot(p - a, ab) / len2, 0.0f, 1.0f) : 0.0f;
-    const Vec2 c = a + t * ab;
-    const float d2 = glm::dot(p - c, p - c);
+    const Vec2 q = a + t * ab;
+    const float d2 = glm::dot(p - q, p - q);
     if (d2 < best) best = d2, best_t = t, best_e = e;
   }
-  const uint16_t ia = hull_[best_e], ib = hull_[(best_e + 1) % h];
+  const uint16_t ia = edges_[best_e][0], ib = edges_[best_e][1];
   if (best_t < 1.0f) w.index[w.count] = ia, w.weight[w.count] = 1.0f - best_t, ++w.count;
   if (best_t > 0.0f) w.index[w.count] = ib, w.weight[w.count] = best_t, ++w.count;
   return w;
@@ -244,12 +317,11 @@ DirWeights HemisphereInterpolator::weights_at(Vec2 p) const {
     return w;
   }
   if (!tris_.empty()) {
-    auto cell = [&](float v) {
-      return std::clamp(int(std::floor((v + grid_half_) / (2.0f * grid_half_) * kGrid)), 0, kGrid - 1);
-    };
-    const size_t c = size_t(cell(p.y)) * kGrid + size_t(cell(p.x));
-    for (uint32_t i = cell_start_[c]; i < cell_start_[c + 1]; ++i) {
-      if (in_tri(cell_tris_[i], p, w)) return w;
+    const int c = cell_of(p);
+    if (c >= 0) {
+      for (uint32_t i = cell_start_[size_t(c)]; i < cell_start_[size_t(c) + 1]; ++i) {
+        if (in_tri(cell_tris_[i], p, w)) return w;
+      }
     }
     // Inside the hull but missed by rounding: the triangle nearest to holding p.
     bool inside = hull_closed_;

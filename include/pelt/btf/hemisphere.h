@@ -11,8 +11,14 @@
 // sample), continuous, non-negative and sum to 1 — the interpolated value always lies within the
 // range of the samples. A query outside the hull of the samples (the band between the highest
 // sampled elevation and the horizon) is clamped to the nearest point of the hull boundary and gets
-// that edge's two weights, which is still continuous. A small grid over the disc, built once, lists
-// the triangles overlapping each cell, so a lookup tests only a few triangles.
+// that edge's two weights, which is still continuous.
+//
+// Lookups are the BTF pass's hot path (two per shaded pixel block), so a 64 x 64 grid over the
+// disc, built once, lists per cell the triangles overlapping it, the one holding the cell's centre
+// first (a lookup usually tests one), and the boundary edges that can be nearest to a point of the
+// cell (those whose smallest distance to the cell is at most the smallest largest distance of any
+// edge), so the clamp tests one or two edges instead of the whole boundary. The GL backend uploads
+// the same structure (gl/tables.h).
 //
 // Degenerate sets work too: one direction gives weight 1 on it everywhere; directions on one line
 // of the disc interpolate along that line.
@@ -68,25 +74,37 @@ class HemisphereInterpolator {
   const std::vector<std::array<uint16_t, 3>>& triangles() const { return tris_; }
   const std::vector<Vec2>& points() const { return points_; }
 
- private:
+  // The lookup structure (see above), for the GL backend's tables. Barycentric coordinates of
+  // triangle t: (b1, b2) = m * (p - origin), b0 = 1 - b1 - b2.
   struct Tri {
-    // Barycentric coordinates: (b1, b2) = m * (p - origin), b0 = 1 - b1 - b2.
     Vec2 origin;
     float m00, m01, m10, m11;
   };
+  static constexpr int kGrid = 64;
+  float grid_half() const { return grid_half_; }  // the grid covers [-grid_half, grid_half]^2
+  const std::vector<Tri>& triangle_records() const { return tri_data_; }
+  // The boundary: consecutive hull vertices (or the sorted polyline of collinear samples).
+  const std::vector<std::array<uint16_t, 2>>& boundary_edges() const { return edges_; }
+  // Per cell (row-major, G * G + 1 starts), the triangle and boundary-edge lists.
+  const std::vector<uint32_t>& cell_triangle_starts() const { return cell_start_; }
+  const std::vector<uint16_t>& cell_triangles() const { return cell_tris_; }
+  const std::vector<uint32_t>& cell_edge_starts() const { return cell_edge_start_; }
+  const std::vector<uint16_t>& cell_edges() const { return cell_edges_; }
+
+ private:
   DirWeights hull_clamp(Vec2 p) const;
   bool in_tri(int t, Vec2 p, DirWeights& w) const;
+  int cell_of(Vec2 p) const;  // -1 outside the grid
 
   std::vector<Vec2> points_;
   std::vector<std::array<uint16_t, 3>> tris_;
   std::vector<Tri> tri_data_;
   std::vector<uint16_t> hull_;  // hull vertices, counter-clockwise (or the sorted line, degenerate)
   bool hull_closed_ = false;    // false when the samples are collinear (a polyline, not a polygon)
-  // Lookup grid over [-g, g]^2: cell c lists triangles cell_tris_[cell_start_[c] .. cell_start_[c+1]).
-  static constexpr int kGrid = 24;
+  std::vector<std::array<uint16_t, 2>> edges_;
   float grid_half_ = 1.0f;
-  std::vector<uint32_t> cell_start_;
-  std::vector<uint16_t> cell_tris_;
+  std::vector<uint32_t> cell_start_, cell_edge_start_;
+  std::vector<uint16_t> cell_tris_, cell_edges_;
 };
 
 }  // namespace pelt

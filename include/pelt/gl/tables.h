@@ -10,18 +10,14 @@
 namespace pelt::gl {
 
 // A HemisphereInterpolator as the uint array shading.glsl's hemi_weights_at() walks (floats
-// stored by their bits). Layout, all offsets relative to the table's start:
+// stored by their bits): the interpolator's own triangles, grid and boundary (btf/hemisphere.h),
+// so the same barycentric test and the same nearest-edge clamp give the CPU's weights. Layout, all
+// offsets relative to the table's start:
 //   [0] points  [1] triangles  [2] boundary edges  [3] grid cells per side G  [4] grid half-width
 //   [5] triangle records  [6] cell starts (G*G + 1)  [7] cell triangle lists  [8] edges  [9] points
 //   [10] cell edge starts (G*G + 1)  [11] cell edge lists
-// A triangle record is 9 words: origin (x, y), the barycentric matrix m00 m01 m10 m11 (as
-// HemisphereInterpolator keeps it: (b1, b2) = m (p - origin)), then the three sample indices.
-// Each cell lists the triangles overlapping it, the one holding its centre first (so a lookup
-// usually tests one), and the boundary edges that can be nearest to a point in it (those whose
-// smallest distance to the cell is at most the smallest largest distance of any edge). The
-// boundary edges are the triangulation's edges used by one triangle only (its hull), or the
-// sorted polyline when the samples are collinear. The same triangles (the interpolator's own),
-// the same barycentric test and the same nearest-edge clamp give the CPU's weights.
+// A triangle record is 9 words: origin (x, y), the barycentric matrix m00 m01 m10 m11 ((b1, b2) =
+// m (p - origin)), then the three sample indices.
 std::vector<uint32_t> hemisphere_table(const HemisphereInterpolator& h);
 
 // A BTF's view and light tables in one array (the storage buffer), with where each starts and
