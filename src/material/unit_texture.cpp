@@ -79,6 +79,13 @@ UnitTexture::UnitTexture(const std::vector<const Image*>& images, bool preserve_
   // Per level, the largest alpha among the (clamped) 2 x 2 texels a bilinear lookup with corner
   // texel (i, j) reads, i, j from -1: (w + 1) x (h + 1) entries.
   for (Level& L : levels_) {
+    L.pad_offset = padded_.size();
+    for (int j = -1; j <= L.height; ++j)
+      for (int i = -1; i <= L.width; ++i) {
+        const size_t t = L.offset + 2 * (size_t(std::clamp(j, 0, L.height - 1)) * L.width +
+                                         size_t(std::clamp(i, 0, L.width - 1)));
+        padded_.push_back(texels_[t]), padded_.push_back(texels_[t + 1]);
+      }
     L.amax_offset = amax_.size();
     const float* t = texels_.data() + L.offset;
     auto alpha = [&](int i, int j) {

@@ -31,11 +31,15 @@ void depth_pass(const Camera& cam, const SurfaceGeometry& g, MeshRasterScratch& 
   prepare_mesh_raster(cam, g.positions, g.triangles, false, tile_size, scratch);
   depth.reshape(cam.width, cam.height, 1);
   for_each_mesh_tile(cam, scratch, [&](const PixelRect& r, auto&& fragments) {
-    for (int y = r.y0; y < r.y1; ++y) std::fill(depth.pixel(r.x0, y), depth.pixel(r.x1, y), kInf);
+    // The tile's depths in a small buffer (stays in cache), written out once.
+    const int tw = r.x1 - r.x0;
+    thread_local std::vector<float> d;
+    d.assign(size_t(tw) * size_t(r.y1 - r.y0), kInf);
     fragments([&](uint32_t, int x, int y, float z, float, float) {
-      float& d = depth.at(x, y, 0);
-      if (z < d) d = z;
+      float& o = d[size_t(y - r.y0) * tw + size_t(x - r.x0)];
+      if (z < o) o = z;
     });
+    for (int y = r.y0; y < r.y1; ++y) std::copy_n(d.data() + size_t(y - r.y0) * tw, tw, depth.pixel(r.x0, y));
   });
 }
 
@@ -46,26 +50,40 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
   out.color.reshape(cam.width, cam.height, 4);
   out.depth.reshape(cam.width, cam.height, 1);
   struct Hit {
-    uint32_t face;
-    float b1, b2;
+    uint32_t face;  // ~0u: nothing drawn; during rasterization, the screen triangle's index
+    float b1, b2;   // during rasterization, its screen-space weights
   };
   for_each_mesh_tile(cam, scratch, [&](const PixelRect& r, auto&& fragments) {
     const int tw = r.x1 - r.x0;
-    for (int y = r.y0; y < r.y1; ++y) {
-      std::fill(out.color.pixel(r.x0, y), out.color.pixel(r.x1, y), 0.0f);
-      std::fill(out.depth.pixel(r.x0, y), out.depth.pixel(r.x1, y), kInf);
-    }
+    // A visibility buffer for the tile: the nearest fragment's depth, triangle and screen weights
+    // per pixel, in small buffers that stay in cache; barycentrics only for the fragments kept.
+    thread_local std::vector<float> depth;
     thread_local std::vector<Hit> hits;
-    hits.assign(size_t(tw) * size_t(r.y1 - r.y0), Hit{~0u, 0, 0});
-    // Nearest fragment per pixel; ties go to the lower face index, so the result is order-free.
-    fragments([&](uint32_t f, int x, int y, float z, float b1, float b2) {
-      float& d = out.depth.at(x, y, 0);
-      Hit& h = hits[size_t(y - r.y0) * tw + (x - r.x0)];
-      if (z < d || (z == d && f < h.face)) {
+    const size_t n = size_t(tw) * size_t(r.y1 - r.y0);
+    depth.assign(n, kInf);
+    hits.resize(n);
+    // Nearest fragment per pixel; ties go to the lower triangle (face order), so the result is
+    // order-free.
+    fragments([&](uint32_t ti, int x, int y, float z, float l1, float l2) {
+      const size_t i = size_t(y - r.y0) * tw + size_t(x - r.x0);
+      float& d = depth[i];
+      if (z < d || (z == d && ti < hits[i].face)) {
         d = z;
-        h = Hit{f, b1, b2};
+        hits[i] = Hit{ti, l1, l2};
       }
     });
+    for (size_t i = 0; i < n; ++i) {
+      Hit& h = hits[i];
+      if (depth[i] == kInf) {
+        h.face = ~0u;
+        continue;
+      }
+      float b1, b2;
+      perspective_barycentrics(scratch.tris[h.face], h.b1, h.b2, b1, b2);
+      h = Hit{scratch.face[h.face], b1, b2};
+    }
+    for (int y = r.y0; y < r.y1; ++y)
+      std::copy_n(depth.data() + size_t(y - r.y0) * tw, tw, out.depth.pixel(r.x0, y));
     // The shading inputs at a hit, the normal turned toward the eye (a back face seen through a
     // hole is shaded as seen).
     auto point_at = [&](uint32_t face, float b1, float b2, Vec3& v) {
@@ -134,7 +152,12 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
         for (int yy = y; yy < std::min(y + step, r.y1); ++yy)
           for (int xx = x; xx < std::min(x + step, r.x1); ++xx) {
             const Hit& h = hit(xx, yy);
-            if (h.face != ~0u) put(xx, yy, shade_at(h.face, h.b1, h.b2));
+            if (h.face != ~0u) {
+              put(xx, yy, shade_at(h.face, h.b1, h.b2));
+            } else {
+              float* o = out.color.pixel(xx, yy);
+              o[0] = o[1] = o[2] = o[3] = 0.0f;
+            }
           }
       }
     }

@@ -43,8 +43,10 @@ TEST(UnitTexture, LevelSizesHalveDownToOne) {
   EXPECT_EQ(t.level(0, 1).height, 1);
   EXPECT_EQ(t.level(0, 2).width, 1);
   EXPECT_EQ(t.level(0, 2).height, 1);
-  // Gray and alpha per texel, and one alpha bound per (w + 1) x (h + 1) bilinear lookup corner.
-  EXPECT_EQ(t.memory_bytes(), ((15 + 2 + 1) * 2 + (6 * 4 + 3 * 2 + 2 * 2)) * sizeof(float));
+  // Gray and alpha per texel, again with a one-texel border, and one alpha bound per
+  // (w + 1) x (h + 1) bilinear lookup corner.
+  EXPECT_EQ(t.memory_bytes(),
+            ((15 + 2 + 1) * 2 + (7 * 5 + 4 * 3 + 3 * 3) * 2 + (6 * 4 + 3 * 2 + 2 * 2)) * sizeof(float));
 }
 
 TEST(UnitTexture, MipsKeepTheAlphaWeightedMean) {

@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace pelt {
@@ -41,9 +42,11 @@ class UnitTexture {
     int x0, y0;
     float fx, fy;
   };
-  // One level as the fetch reads it: its texels, its alpha bounds and its size, in one place.
+  // One level as the fetch reads it: its texels, its alpha bounds and its size, in one place. The
+  // texels here are a copy with a one-texel border repeating the edge texels ((w + 2) x (h + 2)),
+  // so a bilinear lookup reads two pairs of adjacent texels with no address clamping.
   struct LevelView {
-    const float* texels = nullptr;  // 2 floats per texel, rows bottom-up
+    const float* texels = nullptr;  // padded, 2 floats per texel, rows bottom-up
     const float* amax = nullptr;    // (w + 1) x (h + 1)
     int w = 1, h = 1;
     float fw = 1, fh = 1;
@@ -55,18 +58,15 @@ class UnitTexture {
     }
     PELT_INLINE float bound(const Tap& t) const { return amax[(t.y0 + 1) * (w + 1) + (t.x0 + 1)]; }
     PELT_INLINE void bilinear(const Tap& tp, float& g, float& a) const {
-      const float fx = tp.fx, fy = tp.fy;
-      int x0 = tp.x0, y0 = tp.y0, x1 = x0 + 1, y1 = y0 + 1;
-      x0 = x0 < 0 ? 0 : x0, y0 = y0 < 0 ? 0 : y0;
-      x1 = x1 >= w ? w - 1 : x1, y1 = y1 >= h ? h - 1 : y1;
-      const float* p00 = texels + 2 * (y0 * w + x0);
-      const float* p10 = texels + 2 * (y0 * w + x1);
-      const float* p01 = texels + 2 * (y1 * w + x0);
-      const float* p11 = texels + 2 * (y1 * w + x1);
-      const float g0 = p00[0] + fx * (p10[0] - p00[0]), g1 = p01[0] + fx * (p11[0] - p01[0]);
-      const float a0 = p00[1] + fx * (p10[1] - p00[1]), a1 = p01[1] + fx * (p11[1] - p01[1]);
-      g = g0 + fy * (g1 - g0);
-      a = a0 + fy * (a1 - a0);
+      // Rows y0 and y0 + 1, texels x0 and x0 + 1 (padded indices + 1): (g, a, g, a) each.
+      typedef float V4 __attribute__((vector_size(16)));
+      const float* p0 = texels + 2 * ((tp.y0 + 1) * (w + 2) + (tp.x0 + 1));
+      V4 r0, r1;
+      std::memcpy(&r0, p0, sizeof r0);
+      std::memcpy(&r1, p0 + 2 * (w + 2), sizeof r1);
+      const V4 t = r0 + tp.fy * (r1 - r0);
+      g = t[0] + tp.fx * (t[2] - t[0]);
+      a = t[1] + tp.fx * (t[3] - t[1]);
     }
   };
 
@@ -74,6 +74,7 @@ class UnitTexture {
     int width = 0, height = 0;
     size_t offset = 0;       // index of the level's first float in texels()
     size_t amax_offset = 0;  // index of the level's first entry in the alpha bounds
+    size_t pad_offset = 0;   // index of the level's first float in the padded copy
   };
 
   UnitTexture() = default;
@@ -89,7 +90,7 @@ class UnitTexture {
   int level_count(int view) const { return count_[size_t(view)]; }
   const Level& level(int view, int k) const { return levels_[size_t(first_level_[size_t(view)] + k)]; }
   const std::vector<float>& texels() const { return texels_; }
-  size_t memory_bytes() const { return (texels_.size() + amax_.size()) * sizeof(float); }
+  size_t memory_bytes() const { return (texels_.size() + padded_.size() + amax_.size()) * sizeof(float); }
 
   // Trilinear sample of `view` at (u, v) and level of detail `lod` (0 = full resolution; clamped
   // to the pyramid). Outside [0,1] x [0,1] (or for NaN coordinates) returns {0, 0}: nothing of
@@ -201,7 +202,7 @@ class UnitTexture {
 
  private:
   LevelView level_view(const Level& L) const {
-    return {texels_.data() + L.offset,
+    return {padded_.data() + L.pad_offset,
             amax_.data() + L.amax_offset,
             L.width,
             L.height,
@@ -214,7 +215,8 @@ class UnitTexture {
   }
 
   std::vector<float> texels_;
-  std::vector<float> amax_;  // per level, the alpha bounds of its bilinear lookups (see the constructor)
+  std::vector<float> padded_;  // per level, the texels with a border (see LevelView)
+  std::vector<float> amax_;    // per level, the alpha bounds of its bilinear lookups (see the constructor)
   std::vector<Level> levels_;
   std::vector<int> first_level_;  // per view: index of its level 0 in levels_
   std::vector<int> count_;        // per view: number of levels

@@ -73,9 +73,27 @@ inline int64_t snap(float v) {
 // True when all three clip-space points are inside the near/far planes and the guard band.
 bool inside_guard_band(const Vec4& c0, const Vec4& c1, const Vec4& c2);
 
-// Calls frag(x, y, z, b1, b2) for every covered pixel of `t` inside `rect`, in scanline order.
+// The perspective-correct barycentrics (with respect to the original triangle's vertices 1 and
+// 2) of the point with screen-space weights (l1, l2) of `t`'s vertices 1 and 2.
+inline void perspective_barycentrics(const ScreenTriangle& t, float l1, float l2, float& b1, float& b2) {
+  const float l0 = 1.0f - l1 - l2;
+  const float p0 = l0 * t.inv_w[0], p1 = l1 * t.inv_w[1], p2 = l2 * t.inv_w[2];
+  const float s = 1.0f / (p0 + p1 + p2);
+  b1 = p1 * s, b2 = p2 * s;
+  if (t.swapped) std::swap(b1, b2);
+  if (t.clipped) {
+    const float b0 = 1.0f - b1 - b2;
+    const Vec2 o = b0 * t.orig_b[0] + b1 * t.orig_b[1] + b2 * t.orig_b[2];
+    b1 = o.x, b2 = o.y;
+  }
+}
+
+// Calls frag(x, y, z, l1, l2) for every covered pixel of `t` inside `rect`, in scanline order, with
+// the screen-space weights of vertices 1 and 2 (perspective_barycentrics() turns them into the
+// original triangle's barycentrics): for passes that keep only the nearest fragment and need the
+// barycentrics of that one alone (a visibility buffer).
 template <class Frag>
-inline void rasterize(const ScreenTriangle& t, const PixelRect& rect, Frag&& frag) {
+inline void rasterize_screen(const ScreenTriangle& t, const PixelRect& rect, Frag&& frag) {
   const int xa = std::max(t.bounds.x0, rect.x0), xb = std::min(t.bounds.x1, rect.x1);
   const int ya = std::max(t.bounds.y0, rect.y0), yb = std::min(t.bounds.y1, rect.y1);
   if (xa >= xb || ya >= yb) return;
@@ -103,22 +121,22 @@ inline void rasterize(const ScreenTriangle& t, const PixelRect& rect, Frag&& fra
       if ((e0 | e1 | e2) >= 0) {
         // Undo the fill-rule bias for the weights: it is at most 1 in 2^16 of a pixel's area.
         const float l1 = float(e1) * inv_area, l2 = float(e2) * inv_area, l0 = 1.0f - l1 - l2;
-        const float z = l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2];
-        const float p0 = l0 * t.inv_w[0], p1 = l1 * t.inv_w[1], p2 = l2 * t.inv_w[2];
-        const float s = 1.0f / (p0 + p1 + p2);
-        float b1 = p1 * s, b2 = p2 * s;
-        if (t.swapped) std::swap(b1, b2);
-        if (t.clipped) {
-          const float b0 = 1.0f - b1 - b2;
-          const Vec2 o = b0 * t.orig_b[0] + b1 * t.orig_b[1] + b2 * t.orig_b[2];
-          b1 = o.x, b2 = o.y;
-        }
-        frag(x, y, z, b1, b2);
+        frag(x, y, l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2], l1, l2);
       }
       e0 += stepx[0], e1 += stepx[1], e2 += stepx[2];
     }
     row[0] += stepy[0], row[1] += stepy[1], row[2] += stepy[2];
   }
+}
+
+// Calls frag(x, y, z, b1, b2) for every covered pixel of `t` inside `rect`, in scanline order.
+template <class Frag>
+inline void rasterize(const ScreenTriangle& t, const PixelRect& rect, Frag&& frag) {
+  rasterize_screen(t, rect, [&](int x, int y, float z, float l1, float l2) {
+    float b1, b2;
+    perspective_barycentrics(t, l1, l2, b1, b2);
+    frag(x, y, z, b1, b2);
+  });
 }
 
 // Integer division rounding toward minus infinity (d > 0).

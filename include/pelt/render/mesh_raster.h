@@ -24,7 +24,9 @@ void prepare_mesh_raster(const Camera& cam, const std::vector<Vec3>& positions,
                          const std::vector<glm::uvec3>& tris, bool cull, int tile_size, MeshRasterScratch& s);
 
 // Calls tile_fn(rect, for_each_fragment) per tile in parallel, where for_each_fragment(frag) calls
-// frag(face, x, y, z, b1, b2) for every fragment of the tile's triangles.
+// frag(tri, x, y, z, l1, l2) for every fragment of the tile's triangles: `tri` indexes s.tris
+// (s.face[tri] is its mesh face) and (l1, l2) are screen-space weights, turned into the face's
+// barycentrics by perspective_barycentrics(s.tris[tri], l1, l2, ...) for the fragments kept.
 template <class TileFn>
 void for_each_mesh_tile(const Camera& cam, const MeshRasterScratch& s, TileFn&& tile_fn) {
   (void)cam;
@@ -33,9 +35,9 @@ void for_each_mesh_tile(const Camera& cam, const MeshRasterScratch& s, TileFn&& 
       const PixelRect r = s.grid.tile_rect(int(tile));
       auto fragments = [&](auto&& frag) {
         for (const uint32_t* it = s.grid.begin(int(tile)); it != s.grid.end(int(tile)); ++it) {
-          const ScreenTriangle& t = s.tris[*it];
-          const uint32_t f = s.face[*it];
-          rasterize(t, r, [&](int x, int y, float z, float b1, float b2) { frag(f, x, y, z, b1, b2); });
+          const uint32_t ti = *it;
+          rasterize_screen(s.tris[ti], r,
+                           [&](int x, int y, float z, float l1, float l2) { frag(ti, x, y, z, l1, l2); });
         }
       };
       tile_fn(r, fragments);
