@@ -163,10 +163,35 @@ Vec3 HemiDirection::vector() const {
   return direction_from_angles(theta_deg, phi_deg);
 }
 
+namespace {
+
+// atan2(y, x) for y >= 0 (an angle in [0, π]): an odd polynomial for atan on [0, 1] (least squares
+// on Chebyshev nodes, largest error 2.7e-7 rad, below float's resolution of the angles it
+// returns) after reducing the argument by symmetry. Two of these per shaded pixel block made
+// libm's atan2f a visible part of the BTF pass.
+float atan2_upper(float y, float x) {
+  const float ax = std::abs(x);
+  const float lo = std::min(ax, y), hi = std::max(ax, y);
+  const float t = hi > 0 ? lo / hi : 0.0f, t2 = t * t;
+  float r = 0.00684246651f;
+  r = r * t2 - 0.0337254232f;
+  r = r * t2 + 0.0798105618f;
+  r = r * t2 - 0.132474843f;
+  r = r * t2 + 0.198132024f;
+  r = r * t2 - 0.333183015f;
+  r = r * t2 + 0.999996634f;
+  r *= t;
+  if (y > ax) r = 0.5f * kPi - r;
+  if (x < 0) r = kPi - r;
+  return r;
+}
+
+}  // namespace
+
 Vec2 disc_point(const Vec3& d) {
   const float rho = std::sqrt(d.x * d.x + d.y * d.y);
   if (!(rho > 1e-12f)) return d.z >= 0 ? Vec2(0, 0) : Vec2(2, 0);  // straight down: any point at θ = 180°
-  const float theta = std::atan2(rho, d.z);
+  const float theta = atan2_upper(rho, d.z);
   const float s = theta / (rho * (0.5f * kPi));
   return Vec2(d.x * s, d.y * s);
 }

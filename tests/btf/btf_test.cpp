@@ -458,3 +458,26 @@ TEST(Table, OneCellPerPairWithRingSeparators) {
 
 }  // namespace
 }  // namespace pelt
+
+namespace pelt {
+
+TEST(Hemisphere, DiscPointFollowsTheEqualAngleMap) {
+  // disc_point uses its own atan2: the radius must be θ / 90° to float precision everywhere,
+  // including below the horizon (radius > 1) and at the poles.
+  Rng r(21);
+  for (int i = 0; i < 100000; ++i) {
+    const float theta = 180.0f * r.uniform(), phi = 360.0f * r.uniform();
+    const Vec3 d = direction_from_angles(theta, phi) * (0.1f + 3.0f * r.uniform());
+    const Vec2 p = disc_point(d);
+    const double want =
+        std::atan2(std::hypot(double(d.x), double(d.y)), double(d.z)) / (std::numbers::pi / 2);
+    ASSERT_NEAR(glm::length(p), want, 1e-6) << theta << " " << phi;
+    if (glm::length(p) > 1e-3f) {
+      ASSERT_NEAR(std::atan2(p.y, p.x), std::atan2(d.y, d.x), 1e-4) << theta << " " << phi;
+    }
+  }
+  EXPECT_EQ(disc_point(Vec3(0, 0, 1)), Vec2(0, 0));
+  EXPECT_NEAR(glm::length(disc_point(Vec3(1, 0, 0))), 1.0f, 1e-6f);
+}
+
+}  // namespace pelt
