@@ -146,6 +146,33 @@ TEST(UnitTexture, FetcherIsSampleWithTheLevelChosenOnce) {
   }
 }
 
+TEST(UnitTexture, SupportHoldsEveryLookupThatCanPassTheCutoff) {
+  // A strand-like image: opaque only in a band. Outside the support box of a level, every lookup
+  // at that level must be below the cutoff (the pattern pass crops micropolygons to the box).
+  Image img(40, 64, 2, 0.0f);
+  for (int y = 10; y < 50; ++y)
+    for (int x = 14; x < 22; ++x) img.at(x, y, 0) = 0.5f, img.at(x, y, 1) = 0.9f;
+  const UnitTexture t({&img});
+  Rng rng(17);
+  for (const float cutoff : {0.2f, 0.4f, 0.6f}) {
+    for (int k = 0; k < t.level_count(0); ++k) {
+      const UnitTexture::UvBox b = t.support(0, k, cutoff);
+      if (k == 0) {
+        EXPECT_LT(b.u1 - b.u0, 0.5f) << "the box is tight around the band";
+        EXPECT_LT(b.v1 - b.v0, 0.8f);
+      }
+      for (int i = 0; i < 4000; ++i) {
+        const float u = rng.uniform(), v = rng.uniform();
+        if (u >= b.u0 && u <= b.u1 && v >= b.v0 && v <= b.v1) continue;
+        ASSERT_LT(t.sample_level(0, k, u, v).alpha, cutoff) << "level " << k << " at " << u << ", " << v;
+      }
+    }
+  }
+  const UnitTexture::UvBox all = t.support(0, 0, 0.0f);
+  EXPECT_EQ(all.u0, 0.0f);
+  EXPECT_EQ(all.u1, 1.0f);
+}
+
 TEST(UnitTexture, LodFromFootprint) {
   const Image img(64, 32, 2, 1.0f);
   const UnitTexture t({&img});

@@ -6,8 +6,8 @@
 #include <pelt/core/math.h>
 
 #include <cstdint>
-#include <limits>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,20 +28,20 @@ struct SamplingDesc {
 enum class TiltMode { Normal, Direction, Toward, Away, Vertex };
 struct TiltDesc {
   TiltMode mode = TiltMode::Normal;
-  Vec3 direction{0, 0, -1};      // mode direction: a world vector
-  std::optional<Vec3> point;     // mode toward/away: a world point (default: the mesh's bounds centre)
-  float elevation_deg = 30.0f;   // angle above the tangent plane; 90 = along the normal (§5: 30°)
-  float jitter_deg = 0.0f;       // random deviation of the tilt, degrees (see sampling/tilt.h)
+  Vec3 direction{0, 0, -1};     // mode direction: a world vector
+  std::optional<Vec3> point;    // mode toward/away: a world point (default: the mesh's bounds centre)
+  float elevation_deg = 30.0f;  // angle above the tangent plane; 90 = along the normal (§5: 30°)
+  float jitter_deg = 0.0f;      // random deviation of the tilt, degrees (see sampling/tilt.h)
   uint64_t seed = 2;
 };
 
 enum class Anchor { Center, Base };
 struct MicropolygonDesc {
-  float size = 0.04f;         // apparent height L as a fraction of the model's length (§5: 0.04)
-  float aspect = 0.0f;        // width / height; 0 = the material unit's own aspect
+  float size = 0.04f;   // apparent height L as a fraction of the model's length (§5: 0.04)
+  float aspect = 0.0f;  // width / height; 0 = the material unit's own aspect
   Anchor anchor = Anchor::Center;
-  float switch_deg = 20.0f;   // second creation rule when the tilt is within this angle of the view
-  float blend_deg = 5.0f;     // the two rules are blended over this band above switch_deg
+  float switch_deg = 20.0f;  // second creation rule when the tilt is within this angle of the view
+  float blend_deg = 5.0f;    // the two rules are blended over this band above switch_deg
   bool cull_backfacing = true;
   bool depth_prepass = true;  // draw the mesh into the depth buffer first
   // The prepass draws the mesh pushed inward by this fraction of L, so a quad centred on its
@@ -67,7 +67,7 @@ struct BtfDesc {
   std::filesystem::path path;  // a .pbtf file; empty = no BTF pass (white shading)
   float offset = 0.0f;         // offset surface distance, fraction of the model's length
   float uv_scale = 1.0f;       // texture repeats per unit of mesh uv
-  int shading_rate = 2;        // 1: shade every pixel; 2: once per 2x2 block on one triangle
+  int shading_rate = 2;        // 1: shade every pixel; 2: once per 2x2 block on one smooth piece of surface
 };
 
 enum class LightType { Directional, Point };
@@ -84,11 +84,11 @@ struct CameraDesc {
   std::optional<Vec3> eye;     // default: from azimuth/elevation/distance around the target
   std::optional<Vec3> target;  // default: the mesh's bounds centre
   Vec3 up{0, 1, 0};
-  float fov_deg = 30.0f;       // vertical field of view (perspective)
-  float ortho_height = 0.0f;   // visible height (orthographic); 0 = fit the mesh
-  float azimuth_deg = 0.0f;    // eye direction around `up`, from +z towards +x
-  float elevation_deg = 10.0f; // eye elevation above the horizontal plane
-  float distance = 0.0f;       // eye distance from target; 0 = fit the mesh
+  float fov_deg = 30.0f;        // vertical field of view (perspective)
+  float ortho_height = 0.0f;    // visible height (orthographic); 0 = fit the mesh
+  float azimuth_deg = 0.0f;     // eye direction around `up`, from +z towards +x
+  float elevation_deg = 10.0f;  // eye elevation above the horizontal plane
+  float distance = 0.0f;        // eye distance from target; 0 = fit the mesh
 };
 
 enum class CompositeMode { PerPixel, PerImage };
@@ -118,7 +118,8 @@ struct SceneDesc {
 // folder). Throws InputError naming the file and key path, or UsageError for a malformed --set.
 SceneDesc parse_scene(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
 // The same from JSON text, with `file` used for messages and `base_dir` for relative paths.
-SceneDesc parse_scene_text(const std::string& text, const std::string& file, const std::filesystem::path& base_dir,
+SceneDesc parse_scene_text(const std::string& text, const std::string& file,
+                           const std::filesystem::path& base_dir,
                            const std::vector<std::string>& overrides = {});
 
 // The bundled default scene (examples/bunny_fur.json), found beside the executable's install
