@@ -343,10 +343,11 @@ DirWeights HemisphereInterpolator::weights_at(Vec2 p) const {
   }
   if (!tris_.empty()) {
     const int c = cell_of(p);
-    if (c >= 0) {
-      for (uint32_t i = cell_start_[size_t(c)]; i < cell_start_[size_t(c) + 1]; ++i) {
-        if (in_tri(cell_tris_[i], p, w)) return w;
-      }
+    // Outside the grid, or in a cell no triangle overlaps: outside the hull (the grid covers it,
+    // and every point of the hull lies in a triangle overlapping its cell).
+    if (c < 0 || cell_start_[size_t(c)] == cell_start_[size_t(c) + 1]) return hull_clamp(p);
+    for (uint32_t i = cell_start_[size_t(c)]; i < cell_start_[size_t(c) + 1]; ++i) {
+      if (in_tri(cell_tris_[i], p, w)) return w;
     }
     // Inside the hull but missed by rounding: the triangle nearest to holding p.
     bool inside = hull_closed_;

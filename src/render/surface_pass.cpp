@@ -72,18 +72,24 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
         hits[i] = Hit{ti, l1, l2};
       }
     });
+    size_t covered = 0;
     for (size_t i = 0; i < n; ++i) {
       Hit& h = hits[i];
       if (depth[i] == kInf) {
         h.face = ~0u;
         continue;
       }
+      ++covered;
       float b1, b2;
       perspective_barycentrics(scratch.tris[h.face], h.b1, h.b2, b1, b2);
       h = Hit{scratch.face[h.face], b1, b2};
     }
     for (int y = r.y0; y < r.y1; ++y)
       std::copy_n(depth.data() + size_t(y - r.y0) * tw, tw, out.depth.pixel(r.x0, y));
+    if (covered == 0) {  // background only
+      for (int y = r.y0; y < r.y1; ++y) std::fill(out.color.pixel(r.x0, y), out.color.pixel(r.x1, y), 0.0f);
+      return;
+    }
     // The shading inputs at a hit, the normal turned toward the eye (a back face seen through a
     // hole is shaded as seen).
     auto point_at = [&](uint32_t face, float b1, float b2, Vec3& v) {
@@ -107,7 +113,8 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
     // agree: it is then shaded once at the mean of the four (with ~6-pixel triangles, as on the
     // bunny at 1024 x 1024, most blocks straddle a triangle edge). Silhouettes, creases, depth
     // steps and uv seams fail the test and are shaded per pixel.
-    constexpr float kMinNormalDot = 0.98f;  // about 11 degrees
+    constexpr float kMinNormalDot = 0.98f;             // about 11 degrees
+    const float pixel_size = cam.pixel_size_at(1.0f);  // per unit of depth (perspective), or constant
     constexpr float kMaxUvSpread = 1.0f / 64.0f;
     auto shade_block = [&](const Hit* const h[4], Vec3& col) {
       ShadePoint sp[4];
@@ -117,7 +124,8 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
       m.p = 0.25f * (sp[0].p + sp[1].p + sp[2].p + sp[3].p);
       m.n = normalize_or(sp[0].n + sp[1].n + sp[2].n + sp[3].n, sp[0].n);
       m.uv = 0.25f * (sp[0].uv + sp[1].uv + sp[2].uv + sp[3].uv);
-      const float reach = 2.0f * cam.pixel_size_at(glm::dot(m.p - cam.eye, cam.forward));
+      const float reach =
+          2.0f * (cam.orthographic() ? pixel_size : pixel_size * glm::dot(m.p - cam.eye, cam.forward));
       for (int i = 0; i < 4; ++i) {
         const Vec2 du = glm::abs(sp[i].uv - m.uv);
         if (glm::dot(sp[i].n, m.n) < kMinNormalDot || glm::length(sp[i].p - m.p) > reach ||
@@ -136,6 +144,11 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
       for (int x = r.x0; x < r.x1; x += step) {
         if (step == 2 && x + 1 < r.x1 && y + 1 < r.y1) {
           const Hit &a = hit(x, y), &b = hit(x + 1, y), &c = hit(x, y + 1), &d = hit(x + 1, y + 1);
+          if ((a.face & b.face & c.face & d.face) == ~0u) {  // background
+            std::fill_n(out.color.pixel(x, y), 8, 0.0f);
+            std::fill_n(out.color.pixel(x, y + 1), 8, 0.0f);
+            continue;
+          }
           if (a.face != ~0u && a.face == b.face && a.face == c.face && a.face == d.face) {
             const Vec3 col =
                 shade_at(a.face, 0.25f * (a.b1 + b.b1 + c.b1 + d.b1), 0.25f * (a.b2 + b.b2 + c.b2 + d.b2));
