@@ -35,10 +35,16 @@ void depth_pass(const Camera& cam, const SurfaceGeometry& g, MeshRasterScratch& 
     const int tw = r.x1 - r.x0;
     thread_local std::vector<float> d;
     d.assign(size_t(tw) * size_t(r.y1 - r.y0), kInf);
-    fragments([&](uint32_t, int x, int y, float z, float, float) {
-      float& o = d[size_t(y - r.y0) * tw + size_t(x - r.x0)];
-      if (z < o) o = z;
-    });
+    float far = -1.0f;  // the tile's farthest depth once the front faces are in
+    fragments(
+        [&](uint32_t, int x, int y, float z, float, float) {
+          float& o = d[size_t(y - r.y0) * tw + size_t(x - r.x0)];
+          if (z < o) o = z;
+        },
+        [&](const ScreenTriangle& t) {
+          if (far < 0) far = tile_far_depth(d.data(), d.size());
+          return nearest_depth(t) > far;
+        });
     for (int y = r.y0; y < r.y1; ++y) std::copy_n(d.data() + size_t(y - r.y0) * tw, tw, depth.pixel(r.x0, y));
   });
 }
@@ -64,14 +70,20 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
     hits.resize(n);
     // Nearest fragment per pixel; ties go to the lower triangle (face order), so the result is
     // order-free.
-    fragments([&](uint32_t ti, int x, int y, float z, float l1, float l2) {
-      const size_t i = size_t(y - r.y0) * tw + size_t(x - r.x0);
-      float& d = depth[i];
-      if (z < d || (z == d && ti < hits[i].face)) {
-        d = z;
-        hits[i] = Hit{ti, l1, l2};
-      }
-    });
+    float far = -1.0f;  // the tile's farthest depth once the front faces are in
+    fragments(
+        [&](uint32_t ti, int x, int y, float z, float l1, float l2) {
+          const size_t i = size_t(y - r.y0) * tw + size_t(x - r.x0);
+          float& d = depth[i];
+          if (z < d || (z == d && ti < hits[i].face)) {
+            d = z;
+            hits[i] = Hit{ti, l1, l2};
+          }
+        },
+        [&](const ScreenTriangle& t) {
+          if (far < 0) far = tile_far_depth(depth.data(), n);
+          return nearest_depth(t) > far;
+        });
     size_t covered = 0;
     for (size_t i = 0; i < n; ++i) {
       Hit& h = hits[i];

@@ -23,26 +23,46 @@ struct MeshRasterScratch {
 void prepare_mesh_raster(const Camera& cam, const std::vector<Vec3>& positions,
                          const std::vector<glm::uvec3>& tris, bool cull, int tile_size, MeshRasterScratch& s);
 
-// Calls tile_fn(rect, for_each_fragment) per tile in parallel, where for_each_fragment(frag) calls
-// frag(tri, x, y, z, l1, l2) for every fragment of the tile's triangles: `tri` indexes s.tris
-// (s.face[tri] is its mesh face) and (l1, l2) are screen-space weights, turned into the face's
-// barycentrics by perspective_barycentrics(s.tris[tri], l1, l2, ...) for the fragments kept.
+// Calls tile_fn(rect, for_each_fragment) per tile in parallel, where
+// for_each_fragment(frag, skip_back) calls frag(tri, x, y, z, l1, l2) for every fragment of the
+// tile's triangles: `tri` indexes s.tris (s.face[tri] is its mesh face) and (l1, l2) are
+// screen-space weights, turned into the face's barycentrics by
+// perspective_barycentrics(s.tris[tri], l1, l2, ...) for the fragments kept. Front-facing
+// triangles come first; then each back-facing one is drawn unless skip_back(triangle) says every
+// fragment of it would be rejected (a pass that keeps the nearest fragment: when the triangle's
+// nearest depth lies behind the farthest depth the front faces left in the tile — on a closed
+// part of a mesh every back face is).
 template <class TileFn>
 void for_each_mesh_tile(const Camera& cam, const MeshRasterScratch& s, TileFn&& tile_fn) {
   (void)cam;
   parallel_for(size_t(s.grid.tile_count()), 1, [&](size_t b, size_t e) {
     for (size_t tile = b; tile < e; ++tile) {
       const PixelRect r = s.grid.tile_rect(int(tile));
-      auto fragments = [&](auto&& frag) {
-        for (const uint32_t* it = s.grid.begin(int(tile)); it != s.grid.end(int(tile)); ++it) {
-          const uint32_t ti = *it;
-          rasterize_screen(s.tris[ti], r,
-                           [&](int x, int y, float z, float l1, float l2) { frag(ti, x, y, z, l1, l2); });
+      auto fragments = [&](auto&& frag, auto&& skip_back) {
+        for (int pass = 0; pass < 2; ++pass) {
+          for (const uint32_t* it = s.grid.begin(int(tile)); it != s.grid.end(int(tile)); ++it) {
+            const uint32_t ti = *it;
+            const ScreenTriangle& t = s.tris[ti];
+            if (t.front_facing != (pass == 0) || (pass == 1 && skip_back(t))) continue;
+            rasterize_screen(t, r,
+                             [&](int x, int y, float z, float l1, float l2) { frag(ti, x, y, z, l1, l2); });
+          }
         }
       };
       tile_fn(r, fragments);
     }
   });
+}
+
+// The tile's farthest depth in `depth` (tw x th, row-major), +inf when a pixel is still empty:
+// a triangle whose nearest depth is beyond it cannot be the nearest fragment anywhere in the tile.
+inline float tile_far_depth(const float* depth, size_t n) {
+  float m = 0.0f;
+  for (size_t i = 0; i < n; ++i) m = std::max(m, depth[i]);
+  return m;
+}
+inline float nearest_depth(const ScreenTriangle& t) {
+  return std::min(std::min(t.z[0], t.z[1]), t.z[2]);
 }
 
 }  // namespace pelt
