@@ -58,6 +58,10 @@ void composite_per_pixel(const Image& surface, const Image& pattern, const Vec4&
       float* o = out.pixel(0, y);
       for (int x = 0; x < out.width(); ++x, p += pc, c += 4, o += 4) {
         const float cov = p[pc - 1];
+        if (opaque && cov <= 0) {  // no pattern: the background (most of a frame's pixels)
+          o[0] = bg.x, o[1] = bg.y, o[2] = bg.z, o[3] = 1;
+          continue;
+        }
         Vec3 s(c[0], c[1], c[2]);
         if (fill_radius > 0 && c[3] <= 0 && cov > 0) fill_colour(surface, x, y, fill_radius, s);
         const Vec3 col = s * (pc >= 3 ? Vec3(p[0], p[1], p[2]) : Vec3(p[0]));
