@@ -73,6 +73,11 @@ inline int64_t snap(float v) {
 // True when all three clip-space points are inside the near/far planes and the guard band.
 bool inside_guard_band(const Vec4& c0, const Vec4& c1, const Vec4& c2);
 
+// Integer division rounding toward minus infinity (d > 0).
+inline int64_t floor_div(int64_t n, int64_t d) {
+  return n >= 0 ? n / d : -((-n + d - 1) / d);
+}
+
 // The perspective-correct barycentrics (with respect to the original triangle's vertices 1 and
 // 2) of the point with screen-space weights (l1, l2) of `t`'s vertices 1 and 2.
 inline void perspective_barycentrics(const ScreenTriangle& t, float l1, float l2, float& b1, float& b2) {
@@ -88,7 +93,8 @@ inline void perspective_barycentrics(const ScreenTriangle& t, float l1, float l2
   }
 }
 
-// Calls frag(x, y, z, l1, l2) for every covered pixel of `t` inside `rect`, in scanline order, with
+// Calls frag(x, y, z, l1, l2) for every covered pixel of `t` inside `rect`, in scanline order (each
+// row's pixels found as one span from the edge functions, not tested one by one), with
 // the screen-space weights of vertices 1 and 2 (perspective_barycentrics() turns them into the
 // original triangle's barycentrics): for passes that keep only the nearest fragment and need the
 // barycentrics of that one alone (a visibility buffer).
@@ -116,14 +122,25 @@ inline void rasterize_screen(const ScreenTriangle& t, const PixelRect& rect, Fra
   const int64_t stepx[3] = {A[0] * kSubpixel, A[1] * kSubpixel, A[2] * kSubpixel};
   const int64_t stepy[3] = {B[0] * kSubpixel, B[1] * kSubpixel, B[2] * kSubpixel};
   for (int y = ya; y < yb; ++y) {
-    int64_t e0 = row[0], e1 = row[1], e2 = row[2];
-    for (int x = xa; x < xb; ++x) {
-      if ((e0 | e1 | e2) >= 0) {
-        // Undo the fill-rule bias for the weights: it is at most 1 in 2^16 of a pixel's area.
-        const float l1 = float(e1) * inv_area, l2 = float(e2) * inv_area, l0 = 1.0f - l1 - l2;
-        frag(x, y, l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2], l1, l2);
+    // The row's covered pixels as one span (see QuadRaster::spans): E_i at pixel xa + k is
+    // row[i] + stepx[i] k, kept where >= 0 for all three edges.
+    int lo = xa, hi = xb;
+    for (int i = 0; i < 3 && lo < hi; ++i) {
+      const int64_t e = row[i], S = stepx[i];
+      if (S > 0) {
+        if (e < 0) lo = int(std::clamp<int64_t>(int64_t(xa) - floor_div(e, S), lo, xb));
+      } else if (S < 0) {
+        hi = int(std::clamp<int64_t>(int64_t(xa) + floor_div(e, -S) + 1, xa, hi));
+      } else if (e < 0) {
+        hi = lo;
       }
-      e0 += stepx[0], e1 += stepx[1], e2 += stepx[2];
+    }
+    int64_t e1 = row[1] + stepx[1] * (lo - xa), e2 = row[2] + stepx[2] * (lo - xa);
+    for (int x = lo; x < hi; ++x) {
+      // Undo the fill-rule bias for the weights: it is at most 1 in 2^16 of a pixel's area.
+      const float l1 = float(e1) * inv_area, l2 = float(e2) * inv_area, l0 = 1.0f - l1 - l2;
+      frag(x, y, l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2], l1, l2);
+      e1 += stepx[1], e2 += stepx[2];
     }
     row[0] += stepy[0], row[1] += stepy[1], row[2] += stepy[2];
   }
@@ -137,11 +154,6 @@ inline void rasterize(const ScreenTriangle& t, const PixelRect& rect, Frag&& fra
     perspective_barycentrics(t, l1, l2, b1, b2);
     frag(x, y, z, b1, b2);
   });
-}
-
-// Integer division rounding toward minus infinity (d > 0).
-inline int64_t floor_div(int64_t n, int64_t d) {
-  return n >= 0 ? n / d : -((-n + d - 1) / d);
 }
 
 // A planar quad whose corners (fixed point, kSubpixelBits) project to a convex polygon, with
