@@ -12,8 +12,10 @@ void prepare_mesh_raster(const Camera& cam, const std::vector<Vec3>& positions,
   // Set up per chunk, then concatenate in chunk order (deterministic).
   constexpr size_t kChunk = 4096;
   const size_t chunks = (tris.size() + kChunk - 1) / kChunk;
-  std::vector<std::vector<ScreenTriangle>> part_tris(chunks);
-  std::vector<std::vector<uint32_t>> part_face(chunks);
+  auto& part_tris = s.part_tris;
+  auto& part_face = s.part_face;
+  part_tris.resize(chunks), part_face.resize(chunks);
+  for (size_t c = 0; c < chunks; ++c) part_tris[c].clear(), part_face[c].clear();
   parallel_for(chunks, 1, [&](size_t cb, size_t ce) {
     for (size_t c = cb; c < ce; ++c) {
       for (size_t f = c * kChunk; f < std::min(tris.size(), (c + 1) * kChunk); ++f) {

@@ -17,6 +17,9 @@ struct MeshRasterScratch {
   std::vector<ScreenTriangle> tris;
   std::vector<uint32_t> face;
   TileGrid grid;
+  // Per chunk of faces, set up in parallel (kept from frame to frame, like the rest).
+  std::vector<std::vector<ScreenTriangle>> part_tris;
+  std::vector<std::vector<uint32_t>> part_face;
 };
 
 // Sets up and bins the mesh for `cam`. `cull` drops back faces (counter-clockwise = front).

@@ -53,6 +53,7 @@ struct PatternScratch {
   std::vector<ScreenTriangle> clipped;  // near-plane-clipped halves
   std::vector<uint32_t> clipped_mp;
   std::vector<uint8_t> clipped_half;
+  std::vector<uint8_t> needs_clip;  // per micropolygon: crosses the near plane or the guard band
   TileGrid grid, clipped_grid;
 };
 

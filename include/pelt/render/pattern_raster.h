@@ -241,7 +241,8 @@ PatternStats pattern_pass(const Camera& cam, const std::vector<Micropolygon>& mp
   // 1. Corners to screen space; near-plane crossings go to the clipped list.
   auto& quads = scratch.quads;
   quads.resize(mps.size());
-  std::vector<uint8_t> needs_clip(mps.size(), 0);
+  std::vector<uint8_t>& needs_clip = scratch.needs_clip;
+  needs_clip.assign(mps.size(), 0);
   parallel_for(mps.size(), 2048, [&](size_t b, size_t e) {
     for (size_t i = b; i < e; ++i) {
       const Micropolygon& m = mps[i];
