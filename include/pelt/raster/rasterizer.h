@@ -78,6 +78,19 @@ inline int64_t floor_div(int64_t n, int64_t d) {
   return n >= 0 ? n / d : -((-n + d - 1) / d);
 }
 
+// Narrows the span [lo, hi) of pixels xa + i (lo >= xa, hi <= xb) to those where the edge
+// function e + S i is >= 0 (e: its value at pixel xa, S: its step per pixel), exactly, by integer
+// division: how rasterize_screen and QuadRaster walk a row without testing each pixel.
+inline void clip_span(int64_t e, int64_t S, int xa, int xb, int& lo, int& hi) {
+  if (S > 0) {
+    if (e < 0) lo = int(std::clamp<int64_t>(int64_t(xa) - floor_div(e, S), lo, xb));
+  } else if (S < 0) {
+    hi = int(std::clamp<int64_t>(int64_t(xa) + floor_div(e, -S) + 1, xa, hi));
+  } else if (e < 0) {
+    hi = lo;
+  }
+}
+
 // The perspective-correct barycentrics (with respect to the original triangle's vertices 1 and
 // 2) of the point with screen-space weights (l1, l2) of `t`'s vertices 1 and 2.
 inline void perspective_barycentrics(const ScreenTriangle& t, float l1, float l2, float& b1, float& b2) {
@@ -125,16 +138,7 @@ inline void rasterize_screen(const ScreenTriangle& t, const PixelRect& rect, Fra
     // The row's covered pixels as one span (see QuadRaster::spans): E_i at pixel xa + k is
     // row[i] + stepx[i] k, kept where >= 0 for all three edges.
     int lo = xa, hi = xb;
-    for (int i = 0; i < 3 && lo < hi; ++i) {
-      const int64_t e = row[i], S = stepx[i];
-      if (S > 0) {
-        if (e < 0) lo = int(std::clamp<int64_t>(int64_t(xa) - floor_div(e, S), lo, xb));
-      } else if (S < 0) {
-        hi = int(std::clamp<int64_t>(int64_t(xa) + floor_div(e, -S) + 1, xa, hi));
-      } else if (e < 0) {
-        hi = lo;
-      }
-    }
+    for (int i = 0; i < 3 && lo < hi; ++i) clip_span(row[i], stepx[i], xa, xb, lo, hi);
     int64_t e1 = row[1] + stepx[1] * (lo - xa), e2 = row[2] + stepx[2] * (lo - xa);
     for (int x = lo; x < hi; ++x) {
       // Undo the fill-rule bias for the weights: it is at most 1 in 2^16 of a pixel's area.
@@ -243,17 +247,8 @@ struct QuadRaster {
     for (int py = ya; py < yb; ++py) {
       const int64_t Y = int64_t(py) * kSubpixel + kSubpixel / 2;
       int lo = xa, hi = xb;
-      for (int k = 0; k < 4 && lo < hi; ++k) {
-        // E at pixel xa + i is e + S i; the edge keeps the pixels where that is >= 0.
-        const int64_t e = A[k] * px0 + B[k] * Y + C[k], S = A[k] * kSubpixel;
-        if (S > 0) {
-          if (e < 0) lo = int(std::clamp<int64_t>(int64_t(xa) - floor_div(e, S), lo, xb));
-        } else if (S < 0) {
-          hi = int(std::clamp<int64_t>(int64_t(xa) + floor_div(e, -S) + 1, xa, hi));
-        } else if (e < 0) {
-          hi = lo;
-        }
-      }
+      for (int k = 0; k < 4 && lo < hi; ++k)
+        clip_span(A[k] * px0 + B[k] * Y + C[k], A[k] * kSubpixel, xa, xb, lo, hi);
       if (lo < hi) span(py, lo, hi);
     }
   }
