@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cstdio>
+#include <exception>
 #include <mutex>
 
 namespace pelt {
@@ -22,10 +23,11 @@ bool progress_quiet() {
 Progress::Progress(std::string label, size_t total)
     : label_(std::move(label)), total_(total ? total : 1), tty_(isatty(STDERR_FILENO) != 0) {
   start_ = last_draw_ = std::chrono::steady_clock::now();
+  exceptions_at_start_ = std::uncaught_exceptions();
 }
 
 Progress::~Progress() {
-  finish();
+  end(std::uncaught_exceptions() > exceptions_at_start_);
 }
 
 void Progress::advance(size_t n) {
@@ -35,13 +37,17 @@ void Progress::advance(size_t n) {
 }
 
 void Progress::finish() {
+  end(false);
+}
+
+void Progress::end(bool failed) {
   std::lock_guard lock(g_mutex);
   if (finished_) return;
   finished_ = true;
   if (g_quiet) return;
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   if (tty_) std::fprintf(stderr, "\r\033[K");
-  std::fprintf(stderr, "%s: done in %.1f s\n", label_.c_str(), secs);
+  std::fprintf(stderr, "%s: %s %.1f s\n", label_.c_str(), failed ? "stopped after" : "done in", secs);
 }
 
 void Progress::draw(size_t done) {

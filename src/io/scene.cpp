@@ -15,7 +15,6 @@ namespace pelt {
 namespace {
 
 constexpr int64_t kMaxI = std::numeric_limits<int64_t>::max();
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Largest micropolygon count accepted by the parser; the memory ceiling refuses what won't fit.
 constexpr int64_t kMaxCount = int64_t(1) << 40;

@@ -2,11 +2,14 @@
 #include <pelt/core/math.h>
 #include <pelt/core/memory.h>
 #include <pelt/core/parallel.h>
+#include <pelt/core/progress.h>
 #include <pelt/core/rng.h>
 
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace pelt {
@@ -94,6 +97,31 @@ TEST(Math, OrthonormalBasisAndAngles) {
   }
   EXPECT_NEAR(angle_between(Vec3(1, 0, 0), Vec3(-1, 0, 0)), kPi, 1e-6);
   EXPECT_NEAR(angle_between(Vec3(1, 0, 0), Vec3(0, 1, 0)), kPi / 2, 1e-6);
+}
+
+}  // namespace pelt
+
+namespace pelt {
+
+TEST(Progress, SaysStoppedWhenTheWorkFails) {
+  const bool was_quiet = progress_quiet();
+  set_progress_quiet(false);
+  testing::internal::CaptureStderr();
+  {
+    Progress ok("good work", 2);
+    ok.advance(2);
+  }
+  try {
+    Progress p("bad work", 4);
+    p.advance();
+    throw std::runtime_error("failed");
+  } catch (const std::runtime_error&) {
+  }
+  const std::string err = testing::internal::GetCapturedStderr();
+  set_progress_quiet(was_quiet);
+  EXPECT_NE(err.find("good work: done in"), std::string::npos) << err;
+  EXPECT_NE(err.find("bad work: stopped after"), std::string::npos) << err;
+  EXPECT_EQ(err.find("bad work: done"), std::string::npos) << err;
 }
 
 }  // namespace pelt

@@ -14,6 +14,8 @@ bool progress_quiet();
 class Progress {
  public:
   Progress(std::string label, size_t total);
+  // Ends the line: "done in ..." after finish() or a normal end of scope, "stopped after ..." when
+  // the scope is left by an exception (the work failed).
   ~Progress();
   // Marks `n` more steps done; thread-safe.
   void advance(size_t n = 1);
@@ -21,12 +23,14 @@ class Progress {
 
  private:
   void draw(size_t done);
+  void end(bool failed);
   std::string label_;
   size_t total_;
   size_t done_ = 0;
   int last_tenth_ = -1;
   bool tty_;
   bool finished_ = false;
+  int exceptions_at_start_ = 0;  // std::uncaught_exceptions() when constructed
   std::chrono::steady_clock::time_point start_, last_draw_;
 };
 
