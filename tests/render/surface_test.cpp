@@ -83,3 +83,40 @@ TEST(Composite, FillsTheSilhouetteBeyondTheSurface) {
 }
 
 }  // namespace pelt
+
+namespace pelt {
+
+TEST(SurfacePass, BackFacesInFrontOfFrontFacesStillWin) {
+  // The mesh passes draw front faces first and skip back faces behind the tile's farthest depth.
+  // A back face nearer than a front face (an open, curled mesh) must still be the one seen, and
+  // one behind must not be: the same depths as drawing every triangle.
+  const Camera cam = ortho(32);
+  SurfaceGeometry g;
+  // Far square facing the eye (z = -0.5, counter-clockwise from +z) and a near one facing away
+  // (z = 0.5, clockwise), half as wide, then a back-facing one behind everything (z = -0.9).
+  g.positions = {Vec3(-0.5f, -0.5f, -0.5f), Vec3(0.5f, -0.5f, -0.5f),   Vec3(0.5f, 0.5f, -0.5f),
+                 Vec3(-0.5f, 0.5f, -0.5f),  Vec3(-0.25f, -0.25f, 0.5f), Vec3(-0.25f, 0.25f, 0.5f),
+                 Vec3(0.25f, 0.25f, 0.5f),  Vec3(0.25f, -0.25f, 0.5f),  Vec3(-0.9f, -0.9f, -0.9f),
+                 Vec3(-0.9f, 0.9f, -0.9f),  Vec3(0.9f, 0.9f, -0.9f),    Vec3(0.9f, -0.9f, -0.9f)};
+  g.normals.assign(12, Vec3(0, 0, 1));
+  g.x_axes.assign(12, Vec3(1, 0, 0));
+  g.triangles = {glm::uvec3(0, 1, 2), glm::uvec3(0, 2, 3),  glm::uvec3(4, 5, 6),
+                 glm::uvec3(4, 6, 7), glm::uvec3(8, 9, 10), glm::uvec3(8, 10, 11)};
+  WhiteShader shader;
+  MeshRasterScratch scratch;
+  SurfaceLayer layer;
+  surface_pass(cam, g, shader, scratch, layer);
+  DepthImage depth;
+  depth_pass(cam, g, scratch, depth);
+  const float z_near = cam.clip_to_screen(cam.to_clip(Vec3(0, 0, 0.5f))).z;
+  const float z_far = cam.clip_to_screen(cam.to_clip(Vec3(0, 0, -0.5f))).z;
+  const float z_back = cam.clip_to_screen(cam.to_clip(Vec3(0, 0, -0.9f))).z;
+  EXPECT_NEAR(layer.depth.at(16, 16, 0), z_near, 1e-5f);  // the near back face
+  EXPECT_NEAR(depth.at(16, 16, 0), z_near, 1e-5f);
+  EXPECT_NEAR(layer.depth.at(9, 9, 0), z_far, 1e-5f);  // only the far front face (and the back one behind)
+  EXPECT_NEAR(depth.at(9, 9, 0), z_far, 1e-5f);
+  EXPECT_NEAR(layer.depth.at(2, 2, 0), z_back, 1e-5f);  // only the back face behind
+  EXPECT_EQ(layer.color.at(16, 16, 3), 1.0f);
+}
+
+}  // namespace pelt
