@@ -58,7 +58,12 @@ double mask_agreement(const Frame& a, const Frame& b) {
 }
 
 Parity compare(const SceneDesc& desc, const char* label, int size = 256) {
-  Renderer cpu(desc);
+  // The GPU shades every surface pixel; the CPU's 2x2 shading shortcut is an approximation of
+  // its own (tested against per-pixel shading in pipeline_test.cpp), so the port is compared
+  // with the CPU shading per pixel too.
+  SceneDesc per_pixel = desc;
+  per_pixel.btf.shading_rate = 1;
+  Renderer cpu(per_pixel);
   const Camera cam = cpu.camera(size, size);
   const Frame fc = cpu.render(cam);
   GlRenderer gl(gl_scene(cpu));
