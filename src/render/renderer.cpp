@@ -46,10 +46,10 @@ struct UnitSampler {
       b.v0 = std::min(b.v0, o.v0), b.v1 = std::max(b.v1, o.v1);
     };
     for (int i = 0; i < std::clamp<int>(m.images.count, 1, 3); ++i) {
-      const UnitTexture::Fetcher f = tex->fetcher(m.images.image[i], m.lod);
+      const UnitTexture::LevelChoice c = tex->levels_for(m.images.image[i], m.lod);
       const auto& levels = (*supports)[m.images.image[i]];
-      add(levels[size_t(f.level())]);
-      if (f.blends_two_levels()) add(levels[size_t(f.level()) + 1]);
+      add(levels[size_t(c.k)]);
+      if (c.two) add(levels[size_t(c.k) + 1]);
     }
     return b;
   }
@@ -62,7 +62,7 @@ struct UnitSampler {
       ga = a = 0.0f;
       float bound = 0.0f;  // the blend's alpha is at most its views' largest
       for (int i = 0; i < count; ++i) bound = std::max(bound, view[i].alpha_bound(u, v));
-      if (bound + 1e-6f < cutoff) return;
+      if (bound + UnitTexture::kBoundMargin < cutoff) return;
       for (int i = 0; i < count; ++i) {
         float g1, a1;
         view[i](u, v, g1, a1);

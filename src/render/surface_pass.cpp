@@ -122,7 +122,7 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
     auto hit = [&](int x, int y) -> const Hit& { return hits[size_t(y - r.y0) * tw + (x - r.x0)]; };
     // A block seeing several triangles is still one smooth piece of surface when its four points
     // lie within a few pixels' footprint of each other and their normals and texture coordinates
-    // agree: it is then shaded once at the mean of the four (with ~6-pixel triangles, as on the
+    // agree: it is then shaded once at the mean of the four (with ~60-pixel triangles, as on the
     // bunny at 1024 x 1024, most blocks straddle a triangle edge). Silhouettes, creases, depth
     // steps and uv seams fail the test and are shaded per pixel.
     constexpr float kMinNormalDot = 0.98f;             // about 11 degrees

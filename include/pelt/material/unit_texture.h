@@ -98,19 +98,15 @@ class UnitTexture {
   // Allocation-free and thread-safe.
   GrayAlpha sample(int view, float u, float v, float lod) const {
     if (!(u >= 0.0f && u <= 1.0f && v >= 0.0f && v <= 1.0f)) return {};
-    const int n = count_[size_t(view)];
     const Level* lv = levels_.data() + first_level_[size_t(view)];
-    float l = lod > 0.0f ? lod : 0.0f;  // also maps NaN to 0
-    if (l > float(n - 1)) l = float(n - 1);
-    const int k = int(l);
-    const float f = l - float(k);
+    const LevelChoice c = levels_for(view, lod);
     float g, a;
-    bilinear(lv[k], u, v, g, a);
-    if (f > 0.0f && k + 1 < n) {
+    bilinear(lv[c.k], u, v, g, a);
+    if (c.two) {
       float g1, a1;
-      bilinear(lv[k + 1], u, v, g1, a1);
-      g += f * (g1 - g);
-      a += f * (a1 - a);
+      bilinear(lv[c.k + 1], u, v, g1, a1);
+      g += c.frac * (g1 - g);
+      a += c.frac * (a1 - a);
     }
     return {a > 1e-6f ? g / a : 0.0f, a};
   }
@@ -153,29 +149,38 @@ class UnitTexture {
       const float b0 = l0_.bound(l0_.tap(u, v));
       return two_ ? std::max(b0, l1_.bound(l1_.tap(u, v))) : b0;
     }
-    // The levels this fetcher reads (k, and k + 1 when it blends two).
-    int level() const { return k_; }
-    bool blends_two_levels() const { return two_; }
 
    private:
     friend class UnitTexture;
     LevelView l0_, l1_;
     float f_ = 0.0f;
     bool two_ = false;
-    int k_ = 0;
   };
-  Fetcher fetcher(int view, float lod) const {
+  // The levels a lookup at `lod` reads: k, and k + 1 blended by `frac` when `two` (lod clamped
+  // to the pyramid, NaN read as 0). sample() and fetcher() choose them this way.
+  struct LevelChoice {
+    int k = 0;
+    float frac = 0.0f;
+    bool two = false;
+  };
+  LevelChoice levels_for(int view, float lod) const {
     const int n = count_[size_t(view)];
-    const Level* lv = levels_.data() + first_level_[size_t(view)];
     float l = lod > 0.0f ? lod : 0.0f;  // also maps NaN to 0
     if (l > float(n - 1)) l = float(n - 1);
-    const int k = int(l);
+    LevelChoice c;
+    c.k = int(l);
+    c.frac = l - float(c.k);
+    c.two = c.frac > 0.0f && c.k + 1 < n;
+    return c;
+  }
+  Fetcher fetcher(int view, float lod) const {
+    const Level* lv = levels_.data() + first_level_[size_t(view)];
+    const LevelChoice c = levels_for(view, lod);
     Fetcher f;
-    f.k_ = k;
-    f.l0_ = level_view(lv[k]);
-    f.f_ = l - float(k);
-    f.two_ = f.f_ > 0.0f && k + 1 < n;
-    if (f.two_) f.l1_ = level_view(lv[k + 1]);
+    f.f_ = c.frac;
+    f.two_ = c.two;
+    f.l0_ = level_view(lv[c.k]);
+    if (c.two) f.l1_ = level_view(lv[c.k + 1]);
     return f;
   }
 
