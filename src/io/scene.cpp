@@ -27,8 +27,9 @@ void read_mesh(JsonReader r, MeshDesc& d) {
 
 void read_sampling(JsonReader r, SamplingDesc& d) {
   d.count = r.integer("count", d.count, 1, kMaxCount);
-  d.method = r.choice("method", "blue_noise", {"random", "blue_noise"}) == "random" ? SamplingMethod::Random
-                                                                                   : SamplingMethod::BlueNoise;
+  d.method = r.choice("method", "blue_noise", {"random", "blue_noise"}) == "random"
+                 ? SamplingMethod::Random
+                 : SamplingMethod::BlueNoise;
   d.seed = uint64_t(r.integer("seed", int64_t(d.seed), 0, kMaxI));
   r.finish();
 }
@@ -62,7 +63,8 @@ void read_micropolygons(JsonReader r, MicropolygonDesc& d) {
 
 void read_unit(JsonReader r, UnitDesc& d) {
   d.path = r.file_path("path");
-  d.select = r.choice("select", "nearest", {"nearest", "blend"}) == "nearest" ? UnitSelect::Nearest : UnitSelect::Blend;
+  d.select = r.choice("select", "nearest", {"nearest", "blend"}) == "nearest" ? UnitSelect::Nearest
+                                                                              : UnitSelect::Blend;
   r.finish();
 }
 
@@ -80,16 +82,19 @@ void read_btf(JsonReader r, BtfDesc& d) {
   d.path = r.file_path("path");
   d.offset = float(r.number("offset", d.offset, 0.0, 1.0));
   d.uv_scale = float(r.number("uv_scale", d.uv_scale, 1e-6, 1e6));
-  d.shading_rate = int(r.integer("shading_rate", d.shading_rate, 1, 2));
+  d.shading_rate = int(r.integer("shading_rate", d.shading_rate, 1, 4));
+  if (d.shading_rate == 3) r.fail("shading_rate", "1, 2 or 4");
   r.finish();
 }
 
 LightDesc read_light(JsonReader r) {
   LightDesc d;
   d.type = r.choice("type", "directional", {"directional", "point"}) == "point" ? LightType::Point
-                                                                             : LightType::Directional;
-  if (auto v = r.direction("direction")) d.direction = *v;
-  else d.direction = glm::normalize(d.direction);
+                                                                                : LightType::Directional;
+  if (auto v = r.direction("direction"))
+    d.direction = *v;
+  else
+    d.direction = glm::normalize(d.direction);
   if (auto p = r.vec3("position")) d.position = *p;
   if (auto c = r.vec3("color")) {
     if (c->x < 0 || c->y < 0 || c->z < 0) r.fail("color", "non-negative RGB");
@@ -111,7 +116,8 @@ void read_camera(JsonReader r, CameraDesc& d) {
   d.azimuth_deg = float(r.number("azimuth_deg", d.azimuth_deg, -3600.0, 3600.0));
   d.elevation_deg = float(r.number("elevation_deg", d.elevation_deg, -89.0, 89.0));
   d.distance = float(r.number("distance", d.distance, 0.0, 1e9));
-  if (d.eye && d.target && glm::length(*d.eye - *d.target) < 1e-9f) r.fail("eye", "an eye position away from the target");
+  if (d.eye && d.target && glm::length(*d.eye - *d.target) < 1e-9f)
+    r.fail("eye", "an eye position away from the target");
   r.finish();
 }
 
@@ -119,7 +125,8 @@ void read_image(JsonReader r, ImageDesc& d) {
   d.width = int(r.integer("width", d.width, 1, 16384));
   d.height = int(r.integer("height", d.height, 1, 16384));
   if (r.is_string("background")) {
-    if (r.string("background", "") != "transparent") r.fail("background", "\"transparent\" or an RGB or RGBA array");
+    if (r.string("background", "") != "transparent")
+      r.fail("background", "\"transparent\" or an RGB or RGBA array");
     d.background = Vec4(0);
   } else if (r.has("background")) {
     // An RGB or RGBA array, linear.
@@ -154,8 +161,9 @@ SceneDesc build(const Json& doc, const std::string& file, const fs::path& base_d
   }
   read_camera(r.object("camera"), s.camera);
   read_image(r.object("image"), s.image);
-  s.composite = r.choice("composite", "per_pixel", {"per_pixel", "per_image"}) == "per_pixel" ? CompositeMode::PerPixel
-                                                                                            : CompositeMode::PerImage;
+  s.composite = r.choice("composite", "per_pixel", {"per_pixel", "per_image"}) == "per_pixel"
+                    ? CompositeMode::PerPixel
+                    : CompositeMode::PerImage;
   s.exposure = float(r.number("exposure", s.exposure, 0.0, 1e6));
   r.string("description", "");  // free text for people, ignored
   r.finish();
@@ -167,7 +175,8 @@ SceneDesc build(const Json& doc, const std::string& file, const fs::path& base_d
 SceneDesc parse_scene_text(const std::string& text, const std::string& file, const fs::path& base_dir,
                            const std::vector<std::string>& overrides) {
   Json doc = parse_json(text, file);
-  if (!doc.is_object()) throw InputError(file, "expected a JSON object at the top level, got " + describe_json(doc));
+  if (!doc.is_object())
+    throw InputError(file, "expected a JSON object at the top level, got " + describe_json(doc));
   auto overridden = std::make_shared<std::set<std::string>>();
   for (const std::string& o : overrides) {
     apply_override(doc, o);

@@ -1,10 +1,12 @@
 #include <pelt/render/mesh_raster.h>
 
+#include <algorithm>
+
 namespace pelt {
 
 void prepare_mesh_raster(const Camera& cam, const std::vector<Vec3>& positions,
-                         const std::vector<glm::uvec3>& tris, bool cull, int tile_size,
-                         MeshRasterScratch& s) {
+                         const std::vector<glm::uvec3>& tris, bool cull, int tile_size, MeshRasterScratch& s,
+                         int apron) {
   s.clip.resize(positions.size());
   parallel_for(positions.size(), 4096, [&](size_t b, size_t e) {
     for (size_t i = b; i < e; ++i) s.clip[i] = cam.to_clip(positions[i]);
@@ -38,7 +40,14 @@ void prepare_mesh_raster(const Camera& cam, const std::vector<Vec3>& positions,
     s.face.insert(s.face.end(), part_face[c].begin(), part_face[c].end());
   }
   s.grid.reset(cam.width, cam.height, tile_size);
-  s.grid.bin(s.tris.size(), [&](size_t i) { return s.tris[i].bounds; });
+  // A triangle reaching `apron` pixels into a tile's right or bottom neighbour is binned to the
+  // tile too: its bounds grown by the apron toward the top left.
+  s.apron = apron;
+  s.grid.bin(s.tris.size(), [&](size_t i) {
+    PixelRect b = s.tris[i].bounds;
+    b.x0 = std::max(0, b.x0 - apron), b.y0 = std::max(0, b.y0 - apron);
+    return b;
+  });
 }
 
 }  // namespace pelt

@@ -30,7 +30,7 @@ void depth_pass(const Camera& cam, const SurfaceGeometry& g, MeshRasterScratch& 
                 int tile_size) {
   prepare_mesh_raster(cam, g.positions, g.triangles, false, tile_size, scratch);
   depth.reshape(cam.width, cam.height, 1);
-  for_each_mesh_tile(cam, scratch, [&](const PixelRect& r, auto&& fragments) {
+  for_each_mesh_tile(cam, scratch, [&](const PixelRect& r, const PixelRect&, auto&& fragments) {
     // The tile's depths in a small buffer (stays in cache), written out once.
     const int tw = r.x1 - r.x0;
     thread_local std::vector<float> d;
@@ -51,29 +51,34 @@ void depth_pass(const Camera& cam, const SurfaceGeometry& g, MeshRasterScratch& 
 
 void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShader& shader,
                   MeshRasterScratch& scratch, SurfaceLayer& out, int tile_size, int shading_rate) {
-  if (tile_size % 2) ++tile_size;  // keep 2x2 blocks aligned to even pixels
-  prepare_mesh_raster(cam, g.positions, g.triangles, false, tile_size, scratch);
+  // Blocks (rate 2) and lattice cells (rate 4) are aligned to multiples of their size in the image,
+  // so the image does not depend on the tile size; a cell's far corners lie one pixel into the
+  // next tiles, which each tile therefore also draws (an apron of 1).
+  const int step = shading_rate >= 4 ? 4 : shading_rate >= 2 ? 2 : 1;
+  tile_size = (tile_size + step - 1) / step * step;
+  prepare_mesh_raster(cam, g.positions, g.triangles, false, tile_size, scratch, step == 4 ? 1 : 0);
   out.color.reshape(cam.width, cam.height, 4);
   out.depth.reshape(cam.width, cam.height, 1);
   struct Hit {
     uint32_t face;  // ~0u: nothing drawn; during rasterization, the screen triangle's index
     float b1, b2;   // during rasterization, its screen-space weights
   };
-  for_each_mesh_tile(cam, scratch, [&](const PixelRect& r, auto&& fragments) {
-    const int tw = r.x1 - r.x0;
-    // A visibility buffer for the tile: the nearest fragment's depth, triangle and screen weights
-    // per pixel, in small buffers that stay in cache; barycentrics only for the fragments kept.
+  for_each_mesh_tile(cam, scratch, [&](const PixelRect& r, const PixelRect& dr, auto&& fragments) {
+    const int dw = dr.x1 - dr.x0;
+    // A visibility buffer for the drawn rectangle: the nearest fragment's depth, triangle and
+    // screen weights per pixel, in small buffers that stay in cache; barycentrics only for the
+    // fragments kept.
     thread_local std::vector<float> depth;
     thread_local std::vector<Hit> hits;
-    const size_t n = size_t(tw) * size_t(r.y1 - r.y0);
+    const size_t n = size_t(dw) * size_t(dr.y1 - dr.y0);
     depth.assign(n, kInf);
     hits.resize(n);
     // Nearest fragment per pixel; ties go to the lower triangle (face order), so the result is
-    // order-free.
-    float far = -1.0f;  // the tile's farthest depth once the front faces are in
+    // order-free (and a pixel of the apron is what its own tile finds).
+    float far = -1.0f;  // the farthest depth once the front faces are in
     fragments(
         [&](uint32_t ti, int x, int y, float z, float l1, float l2) {
-          const size_t i = size_t(y - r.y0) * tw + size_t(x - r.x0);
+          const size_t i = size_t(y - dr.y0) * dw + size_t(x - dr.x0);
           float& d = depth[i];
           if (z < d || (z == d && ti < hits[i].face)) {
             d = z;
@@ -96,8 +101,9 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
       perspective_barycentrics(scratch.tris[h.face], h.b1, h.b2, b1, b2);
       h = Hit{scratch.face[h.face], b1, b2};
     }
+    const int tw = r.x1 - r.x0;
     for (int y = r.y0; y < r.y1; ++y)
-      std::copy_n(depth.data() + size_t(y - r.y0) * tw, tw, out.depth.pixel(r.x0, y));
+      std::copy_n(depth.data() + size_t(y - dr.y0) * dw, tw, out.depth.pixel(r.x0, y));
     if (covered == 0) {  // background only
       for (int y = r.y0; y < r.y1; ++y) std::fill(out.color.pixel(r.x0, y), out.color.pixel(r.x1, y), 0.0f);
       return;
@@ -119,31 +125,45 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
       float* o = out.color.pixel(x, y);
       o[0] = c.x, o[1] = c.y, o[2] = c.z, o[3] = 1.0f;
     };
-    auto hit = [&](int x, int y) -> const Hit& { return hits[size_t(y - r.y0) * tw + (x - r.x0)]; };
-    // A block seeing several triangles is still one smooth piece of surface when its four points
-    // lie within a few pixels' footprint of each other and their normals and texture coordinates
-    // agree: it is then shaded once at the mean of the four (with ~60-pixel triangles, as on the
-    // bunny at 1024 x 1024, most blocks straddle a triangle edge). Silhouettes, creases, depth
-    // steps and uv seams fail the test and are shaded per pixel.
+    auto hit = [&](int x, int y) -> const Hit& { return hits[size_t(y - dr.y0) * dw + (x - dr.x0)]; };
+    // A block of pixels seeing several triangles is still one smooth piece of surface when its
+    // corner points lie within a few pixels' footprint of each other and their normals and
+    // texture coordinates agree: it is then shaded from its corners (with ~60-pixel triangles, as
+    // on the bunny at 1024 x 1024, most blocks straddle a triangle edge). Silhouettes, creases,
+    // depth steps, uv seams and grazing views fail the test and are shaded finer.
     constexpr float kMinNormalDot = 0.98f;             // about 11 degrees
     const float pixel_size = cam.pixel_size_at(1.0f);  // per unit of depth (perspective), or constant
+    auto footprint = [&](const Vec3& p) {
+      return cam.orthographic() ? pixel_size : pixel_size * glm::dot(p - cam.eye, cam.forward);
+    };
     constexpr float kMaxUvSpread = 1.0f / 64.0f;
+    // Near silhouettes the BTF changes fastest, with the view's elevation, which the normal test
+    // alone lets vary from ~80 to 90 degrees: the cosine of the view to the normal must also agree.
+    constexpr float kMaxViewCosSpread = 0.05f;
+    // The four points are one smooth piece of surface `size` pixels across; m gets their mean.
+    auto smooth = [&](const ShadePoint sp[4], int size, ShadePoint& m) {
+      m.p = 0.25f * (sp[0].p + sp[1].p + sp[2].p + sp[3].p);
+      m.n = normalize_or(sp[0].n + sp[1].n + sp[2].n + sp[3].n, sp[0].n);
+      m.uv = 0.25f * (sp[0].uv + sp[1].uv + sp[2].uv + sp[3].uv);
+      const float reach = 2.0f * float(size) * footprint(m.p);
+      const float cos_view = glm::dot(m.n, cam.view_vector(m.p));
+      for (int i = 0; i < 4; ++i) {
+        const Vec2 du = glm::abs(sp[i].uv - m.uv);
+        if (glm::dot(sp[i].n, m.n) < kMinNormalDot || glm::length(sp[i].p - m.p) > reach ||
+            std::max(du.x, du.y) > kMaxUvSpread ||
+            std::abs(glm::dot(sp[i].n, cam.view_vector(sp[i].p)) - cos_view) > kMaxViewCosSpread)
+          return false;
+      }
+      return true;
+    };
+    // Rate 2: a 2x2 block seeing one triangle is shaded once at its mean barycentrics; one seeing
+    // several, once at the mean of its four points when they pass the test above; else per pixel.
     auto shade_block = [&](const Hit* const h[4], Vec3& col) {
       ShadePoint sp[4];
       Vec3 v[4];
       for (int i = 0; i < 4; ++i) sp[i] = point_at(h[i]->face, h[i]->b1, h[i]->b2, v[i]);
       ShadePoint m;
-      m.p = 0.25f * (sp[0].p + sp[1].p + sp[2].p + sp[3].p);
-      m.n = normalize_or(sp[0].n + sp[1].n + sp[2].n + sp[3].n, sp[0].n);
-      m.uv = 0.25f * (sp[0].uv + sp[1].uv + sp[2].uv + sp[3].uv);
-      const float reach =
-          2.0f * (cam.orthographic() ? pixel_size : pixel_size * glm::dot(m.p - cam.eye, cam.forward));
-      for (int i = 0; i < 4; ++i) {
-        const Vec2 du = glm::abs(sp[i].uv - m.uv);
-        if (glm::dot(sp[i].n, m.n) < kMinNormalDot || glm::length(sp[i].p - m.p) > reach ||
-            std::max(du.x, du.y) > kMaxUvSpread)
-          return false;
-      }
+      if (!smooth(sp, 2, m)) return false;
       Vec3 x = sp[0].x_axis + sp[1].x_axis + sp[2].x_axis + sp[3].x_axis;
       x -= glm::dot(x, m.n) * m.n;
       if (glm::dot(x, x) < 1e-12f) return false;
@@ -151,41 +171,123 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
       col = shader.shade(m, cam.view_vector(m.p));
       return true;
     };
-    const int step = shading_rate >= 2 ? 2 : 1;
-    for (int y = r.y0; y < r.y1; y += step) {
-      for (int x = r.x0; x < r.x1; x += step) {
-        if (step == 2 && x + 1 < r.x1 && y + 1 < r.y1) {
-          const Hit &a = hit(x, y), &b = hit(x + 1, y), &c = hit(x, y + 1), &d = hit(x + 1, y + 1);
-          if ((a.face & b.face & c.face & d.face) == ~0u) {  // background
-            std::fill_n(out.color.pixel(x, y), 8, 0.0f);
-            std::fill_n(out.color.pixel(x, y + 1), 8, 0.0f);
-            continue;
-          }
-          if (a.face != ~0u && a.face == b.face && a.face == c.face && a.face == d.face) {
-            const Vec3 col =
-                shade_at(a.face, 0.25f * (a.b1 + b.b1 + c.b1 + d.b1), 0.25f * (a.b2 + b.b2 + c.b2 + d.b2));
-            put(x, y, col), put(x + 1, y, col), put(x, y + 1, col), put(x + 1, y + 1, col);
-            continue;
-          }
-          const Hit* const four[4] = {&a, &b, &c, &d};
-          Vec3 col;
-          if (a.face != ~0u && b.face != ~0u && c.face != ~0u && d.face != ~0u && shade_block(four, col)) {
-            put(x, y, col), put(x + 1, y, col), put(x, y + 1, col), put(x + 1, y + 1, col);
-            continue;
+    auto per_pixel = [&](int x0, int y0, int x1, int y1) {
+      for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x) {
+          const Hit& h = hit(x, y);
+          if (h.face != ~0u) {
+            put(x, y, shade_at(h.face, h.b1, h.b2));
+          } else {
+            float* o = out.color.pixel(x, y);
+            o[0] = o[1] = o[2] = o[3] = 0.0f;
           }
         }
-        for (int yy = y; yy < std::min(y + step, r.y1); ++yy)
-          for (int xx = x; xx < std::min(x + step, r.x1); ++xx) {
-            const Hit& h = hit(xx, yy);
-            if (h.face != ~0u) {
-              put(xx, yy, shade_at(h.face, h.b1, h.b2));
-            } else {
-              float* o = out.color.pixel(xx, yy);
-              o[0] = o[1] = o[2] = o[3] = 0.0f;
-            }
-          }
+    };
+    auto block2 = [&](int x, int y) {
+      if (x + 1 < r.x1 && y + 1 < r.y1) {
+        const Hit &a = hit(x, y), &b = hit(x + 1, y), &c = hit(x, y + 1), &d = hit(x + 1, y + 1);
+        if ((a.face & b.face & c.face & d.face) == ~0u) {  // background
+          std::fill_n(out.color.pixel(x, y), 8, 0.0f);
+          std::fill_n(out.color.pixel(x, y + 1), 8, 0.0f);
+          return;
+        }
+        if (a.face != ~0u && a.face == b.face && a.face == c.face && a.face == d.face) {
+          const Vec3 col =
+              shade_at(a.face, 0.25f * (a.b1 + b.b1 + c.b1 + d.b1), 0.25f * (a.b2 + b.b2 + c.b2 + d.b2));
+          put(x, y, col), put(x + 1, y, col), put(x, y + 1, col), put(x + 1, y + 1, col);
+          return;
+        }
+        const Hit* const four[4] = {&a, &b, &c, &d};
+        Vec3 col;
+        if (a.face != ~0u && b.face != ~0u && c.face != ~0u && d.face != ~0u && shade_block(four, col)) {
+          put(x, y, col), put(x + 1, y, col), put(x, y + 1, col), put(x + 1, y + 1, col);
+          return;
+        }
       }
+      per_pixel(x, y, std::min(x + 2, r.x1), std::min(y + 2, r.y1));
+    };
+    if (step == 1) {
+      per_pixel(r.x0, r.y0, r.x1, r.y1);
+      return;
     }
+    if (step == 2) {
+      for (int y = r.y0; y < r.y1; y += 2)
+        for (int x = r.x0; x < r.x1; x += 2) block2(x, y);
+      return;
+    }
+    // Rate 4: the BTF evaluated exactly at the pixels of a 4-pixel lattice and interpolated
+    // bilinearly over each 4x4 cell whose corners are one smooth piece of surface (the test
+    // above) and whose sixteen pixels all see it: each on a corner's triangle, or within a
+    // pixel's footprint of the point the corners interpolate to (no occluder, hole or step
+    // inside). Other cells fall back to rate 2. The lattice points a tile's cells share are
+    // shaded once, on demand.
+    struct Corner {
+      int8_t state = 0;  // 0: not yet looked at; 1: shaded; -1: background
+      uint32_t face = ~0u;
+      ShadePoint sp;
+      Vec3 col;
+    };
+    const int lw = (dr.x1 - r.x0 + 3) / 4;  // lattice points per row (those inside the drawn rectangle)
+    const int lh = (dr.y1 - r.y0 + 3) / 4;
+    thread_local std::vector<Corner> lattice;
+    lattice.assign(size_t(lw) * size_t(lh), Corner{});
+    auto corner = [&](int i, int j) -> const Corner& {
+      Corner& c = lattice[size_t(j) * lw + i];
+      if (c.state == 0) {
+        const Hit& h = hit(r.x0 + 4 * i, r.y0 + 4 * j);
+        if (h.face == ~0u) {
+          c.state = -1;
+        } else {
+          Vec3 v;
+          c.sp = point_at(h.face, h.b1, h.b2, v);
+          c.col = shader.shade(c.sp, v);
+          c.face = h.face;
+          c.state = 1;
+        }
+      }
+      return c;
+    };
+    auto cell4 = [&](int x, int y) {
+      // The cell's far corners must exist: inside the drawn rectangle (not past the image).
+      if (x + 4 >= dr.x1 || y + 4 >= dr.y1 || x + 4 > r.x1 || y + 4 > r.y1) return false;
+      const int i = (x - r.x0) / 4, j = (y - r.y0) / 4;
+      const Corner* c[4] = {&corner(i, j), &corner(i + 1, j), &corner(i, j + 1), &corner(i + 1, j + 1)};
+      ShadePoint sp[4];
+      for (int k = 0; k < 4; ++k) {
+        if (c[k]->state != 1) return false;
+        sp[k] = c[k]->sp;
+      }
+      ShadePoint m;
+      if (!smooth(sp, 4, m)) return false;
+      const float tolerance = footprint(m.p);
+      for (int yy = 0; yy < 4; ++yy)
+        for (int xx = 0; xx < 4; ++xx) {
+          const Hit& h = hit(x + xx, y + yy);
+          if (h.face == ~0u) return false;
+          if (h.face == c[0]->face || h.face == c[1]->face || h.face == c[2]->face || h.face == c[3]->face)
+            continue;  // on a corner's (flat) triangle
+          const glm::uvec3 t = g.triangles[h.face];
+          const Vec3 p =
+              (1.0f - h.b1 - h.b2) * g.positions[t.x] + h.b1 * g.positions[t.y] + h.b2 * g.positions[t.z];
+          const float fx = 0.25f * float(xx), fy = 0.25f * float(yy);
+          const Vec3 q =
+              (1 - fy) * ((1 - fx) * sp[0].p + fx * sp[1].p) + fy * ((1 - fx) * sp[2].p + fx * sp[3].p);
+          if (glm::length(p - q) > tolerance) return false;
+        }
+      for (int yy = 0; yy < 4; ++yy) {
+        const float fy = 0.25f * float(yy);
+        const Vec3 left = (1 - fy) * c[0]->col + fy * c[2]->col,
+                   right = (1 - fy) * c[1]->col + fy * c[3]->col;
+        for (int xx = 0; xx < 4; ++xx) put(x + xx, y + yy, left + (0.25f * float(xx)) * (right - left));
+      }
+      return true;
+    };
+    for (int y = r.y0; y < r.y1; y += 4)
+      for (int x = r.x0; x < r.x1; x += 4) {
+        if (cell4(x, y)) continue;
+        for (int yy = y; yy < std::min(y + 4, r.y1); yy += 2)
+          for (int xx = x; xx < std::min(x + 4, r.x1); xx += 2) block2(xx, yy);
+      }
   });
 }
 

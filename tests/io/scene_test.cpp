@@ -58,9 +58,11 @@ TEST(Scene, ErrorsNameFileAndKeyPath) {
             "scene.json: sampling.count: expected a positive integer, got -3");
   EXPECT_EQ(error_of(R"({"mesh": "m.obj", "sampling": {"count": 2.5}})"),
             "scene.json: sampling.count: expected a positive integer, got 2.5");
-  EXPECT_EQ(error_of(R"({"mesh": "m.obj", "sampling": {"cuont": 3}})"), "scene.json: sampling.cuont: unknown key");
-  EXPECT_EQ(error_of(R"({"mesh": "m.obj", "tilt": {"mode": "sideways"}})"),
-            "scene.json: tilt.mode: expected one of normal, direction, toward, away, vertex, got \"sideways\"");
+  EXPECT_EQ(error_of(R"({"mesh": "m.obj", "sampling": {"cuont": 3}})"),
+            "scene.json: sampling.cuont: unknown key");
+  EXPECT_EQ(
+      error_of(R"({"mesh": "m.obj", "tilt": {"mode": "sideways"}})"),
+      "scene.json: tilt.mode: expected one of normal, direction, toward, away, vertex, got \"sideways\"");
   EXPECT_EQ(error_of(R"({"mesh": "m.obj", "tilt": {"elevation_deg": 120}})"),
             "scene.json: tilt.elevation_deg: expected a number in [0, 90], got 120");
   EXPECT_EQ(error_of(R"({"mesh": "m.obj", "camera": {"eye": [1, 2]}})"),
@@ -71,7 +73,8 @@ TEST(Scene, ErrorsNameFileAndKeyPath) {
             "scene.json: lights.0.type: expected one of directional, point, got \"area\"");
   EXPECT_EQ(error_of(R"({"mesh": "m.obj", "pattern": {"thresholds": []}})"),
             "scene.json: pattern.thresholds: expected an array of at least 1 number in [0.001, 1], got []");
-  EXPECT_EQ(error_of(R"({"sampling": {}})"), "scene.json: mesh: expected a mesh (\"mesh\": {\"path\": ...}), got nothing");
+  EXPECT_EQ(error_of(R"({"sampling": {}})"),
+            "scene.json: mesh: expected a mesh (\"mesh\": {\"path\": ...}), got nothing");
   EXPECT_EQ(error_of("[1, 2]"), "scene.json: expected a JSON object at the top level, got [1,2]");
   EXPECT_NE(error_of("{\"mesh\": \n\"m.obj\",}").find("scene.json: invalid JSON: parse error at line 2"),
             std::string::npos)
@@ -81,6 +84,8 @@ TEST(Scene, ErrorsNameFileAndKeyPath) {
             "scene.json: image.width: expected an integer in [1, 16384], got 0");
   EXPECT_EQ(error_of(R"({"mesh": "m.obj", "tilt": {"direction": [0, 0, 0]}})"),
             "scene.json: tilt.direction: expected a non-zero direction, got [0,0,0]");
+  EXPECT_EQ(error_of(R"({"mesh": "m.obj", "btf": {"shading_rate": 3}})"),
+            "scene.json: btf.shading_rate: expected 1, 2 or 4, got 3");
 }
 
 TEST(Scene, SetOverridesAnyKey) {

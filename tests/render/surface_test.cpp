@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 namespace pelt {
 namespace {
 
@@ -26,6 +28,17 @@ Camera ortho(int n) {
   b.extend(Vec3(-1)), b.extend(Vec3(1));
   return make_camera(d, b, n, n);
 }
+
+// A shader affine in the position, which bilinear interpolation on a plane reproduces, counting
+// its calls.
+class AffineShader final : public SurfaceShader {
+ public:
+  Vec3 shade(const ShadePoint& sp, const Vec3&) const override {
+    ++calls;
+    return Vec3(0.5f + 0.4f * sp.p.x, 0.5f + 0.3f * sp.p.y, 0.5f + 0.5f * sp.p.z);
+  }
+  mutable std::atomic<int> calls{0};
+};
 
 }  // namespace
 
@@ -117,6 +130,80 @@ TEST(SurfacePass, BackFacesInFrontOfFrontFacesStillWin) {
   EXPECT_NEAR(depth.at(9, 9, 0), z_far, 1e-5f);
   EXPECT_NEAR(layer.depth.at(2, 2, 0), z_back, 1e-5f);  // only the back face behind
   EXPECT_EQ(layer.color.at(16, 16, 3), 1.0f);
+}
+
+}  // namespace pelt
+
+namespace pelt {
+
+TEST(SurfacePass, LatticeShadingInterpolatesAPlaneExactly) {
+  // A plane filling most of a 70 x 70 view (not a multiple of the 4-pixel lattice, several tiles):
+  // rate 4 shades about one pixel in 16 inside and, for a shading affine in the position, matches per-pixel
+  // shading; the image does not depend on the tile size (cells and corners shared across tiles).
+  const Camera cam = ortho(70);
+  SurfaceGeometry g = square();
+  for (Vec3& p : g.positions) p *= 1.8f;
+  MeshRasterScratch scratch;
+  AffineShader per_pixel_shader, lattice_shader, small_tiles_shader;
+  SurfaceLayer full, lattice, small_tiles;
+  surface_pass(cam, g, per_pixel_shader, scratch, full, 64, 1);
+  surface_pass(cam, g, lattice_shader, scratch, lattice, 64, 4);
+  surface_pass(cam, g, small_tiles_shader, scratch, small_tiles, 16, 4);
+  // Pixels of cells whose corners all see the plane are interpolated, exactly for this shading;
+  // the others (at the plane's edges) are shaded per 2x2 block, within a pixel's change.
+  auto seen = [&](int x, int y) { return x < 70 && y < 70 && full.color.at(x, y, 3) > 0; };
+  int covered = 0, interpolated = 0;
+  for (int y = 0; y < 70; ++y)
+    for (int x = 0; x < 70; ++x) {
+      covered += seen(x, y);
+      const int cx = x / 4 * 4, cy = y / 4 * 4;
+      const bool cell = seen(cx, cy) && seen(cx + 4, cy) && seen(cx, cy + 4) && seen(cx + 4, cy + 4);
+      interpolated += cell;
+      for (int c = 0; c < 4; ++c)
+        ASSERT_NEAR(lattice.color.at(x, y, c), full.color.at(x, y, c), cell ? 1e-5f : 0.02f) << x << "," << y;
+    }
+  EXPECT_GT(interpolated, covered / 2);
+  EXPECT_EQ(per_pixel_shader.calls, covered);
+  EXPECT_LT(lattice_shader.calls, covered / 6);  // 2x2 blocks alone would take a quarter
+  EXPECT_EQ(lattice.color.data(), small_tiles.color.data());
+  EXPECT_EQ(lattice.depth.data(), small_tiles.depth.data());
+}
+
+TEST(SurfacePass, LatticeCellsWithSomethingElseInsideAreShadedFiner) {
+  // A small square in front of the plane covers pixels 5 and 6 of a row and a column, inside the
+  // cell [4, 8) x [4, 8) but none of its corners: those pixels must show the near square's own
+  // shading, not the plane's interpolated from the corners.
+  const Camera cam = ortho(32);
+  SurfaceGeometry g = square();
+  const float lo = -1.0f + 5.2f / 16.0f, hi = -1.0f + 6.8f / 16.0f;  // pixel centres 5.5 and 6.5 of 32
+  const uint32_t b = uint32_t(g.positions.size());
+  for (const Vec3& p : {Vec3(lo, lo, 0.5f), Vec3(hi, lo, 0.5f), Vec3(hi, hi, 0.5f), Vec3(lo, hi, 0.5f)}) {
+    g.positions.push_back(p);
+    g.normals.push_back(Vec3(0, 0, 1));
+    g.x_axes.push_back(Vec3(1, 0, 0));
+  }
+  for (Vec3& p : g.positions)
+    if (p.z == 0) p *= 1.8f;
+  g.triangles.push_back(glm::uvec3(b, b + 1, b + 2));
+  g.triangles.push_back(glm::uvec3(b, b + 2, b + 3));
+  MeshRasterScratch scratch;
+  AffineShader per_pixel_shader, lattice_shader;
+  SurfaceLayer full, lattice;
+  surface_pass(cam, g, per_pixel_shader, scratch, full, 64, 1);
+  surface_pass(cam, g, lattice_shader, scratch, lattice, 64, 4);
+  const float z_near = cam.clip_to_screen(cam.to_clip(Vec3(0, 0, 0.5f))).z;
+  int near = 0;
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 32; ++x) {
+      if (std::abs(full.depth.at(x, y, 0) - z_near) > 1e-5f) continue;
+      ++near;
+      // Inside the cell, and shaded as the near square (its own z), not as the plane.
+      EXPECT_TRUE(x >= 5 && x <= 6) << x;
+      EXPECT_NEAR(full.color.at(x, y, 2), 0.75f, 1e-5f);
+      for (int c = 0; c < 4; ++c)
+        EXPECT_NEAR(lattice.color.at(x, y, c), full.color.at(x, y, c), 1e-5f) << x << "," << y;
+    }
+  EXPECT_EQ(near, 4);
 }
 
 }  // namespace pelt

@@ -17,42 +17,47 @@ struct MeshRasterScratch {
   std::vector<ScreenTriangle> tris;
   std::vector<uint32_t> face;
   TileGrid grid;
+  int apron = 0;  // pixels each tile also draws beyond its right and bottom edges
   // Per chunk of faces, set up in parallel (kept from frame to frame, like the rest).
   std::vector<std::vector<ScreenTriangle>> part_tris;
   std::vector<std::vector<uint32_t>> part_face;
 };
 
-// Sets up and bins the mesh for `cam`. `cull` drops back faces (counter-clockwise = front).
+// Sets up and bins the mesh for `cam`. `cull` drops back faces (counter-clockwise = front). With an
+// `apron` of n pixels, every tile also draws the n columns and rows past its right and bottom
+// edges (its neighbours' first pixels), for passes that read a little beyond the tile.
 void prepare_mesh_raster(const Camera& cam, const std::vector<Vec3>& positions,
-                         const std::vector<glm::uvec3>& tris, bool cull, int tile_size, MeshRasterScratch& s);
+                         const std::vector<glm::uvec3>& tris, bool cull, int tile_size, MeshRasterScratch& s,
+                         int apron = 0);
 
-// Calls tile_fn(rect, for_each_fragment) per tile in parallel, where
-// for_each_fragment(frag, skip_back) calls frag(tri, x, y, z, l1, l2) for every fragment of the
-// tile's triangles: `tri` indexes s.tris (s.face[tri] is its mesh face) and (l1, l2) are
-// screen-space weights, turned into the face's barycentrics by
-// perspective_barycentrics(s.tris[tri], l1, l2, ...) for the fragments kept. Front-facing
-// triangles come first; then each back-facing one is drawn unless skip_back(triangle) says every
-// fragment of it would be rejected (a pass that keeps the nearest fragment: when the triangle's
-// nearest depth lies behind the farthest depth the front faces left in the tile — on a closed
-// part of a mesh every back face is).
+// Calls tile_fn(tile, drawn, for_each_fragment) per tile in parallel: `tile` is the tile's pixel
+// rectangle, `drawn` the same grown by the apron at its right and bottom (within the image), where
+// the fragments are. for_each_fragment(frag, skip_back) calls frag(tri, x, y, z, l1, l2) for every fragment
+// of the tile's triangles: `tri` indexes s.tris (s.face[tri] is its mesh face) and (l1, l2) are screen-space
+// weights, turned into the face's barycentrics by perspective_barycentrics(s.tris[tri], l1, l2, ...) for the
+// fragments kept. Front-facing triangles come first; then each back-facing one is drawn unless
+// skip_back(triangle) says every fragment of it would be rejected (a pass that keeps the nearest fragment:
+// when the triangle's nearest depth lies behind the farthest depth the front faces left in `drawn` — on a
+// closed part of a mesh every back face is).
 template <class TileFn>
 void for_each_mesh_tile(const Camera& cam, const MeshRasterScratch& s, TileFn&& tile_fn) {
-  (void)cam;
   parallel_for(size_t(s.grid.tile_count()), 1, [&](size_t b, size_t e) {
     for (size_t tile = b; tile < e; ++tile) {
       const PixelRect r = s.grid.tile_rect(int(tile));
+      const PixelRect d{r.x0, r.y0, std::min(cam.width, r.x1 + s.apron),
+                        std::min(cam.height, r.y1 + s.apron)};
       auto fragments = [&](auto&& frag, auto&& skip_back) {
         for (int pass = 0; pass < 2; ++pass) {
           for (const uint32_t* it = s.grid.begin(int(tile)); it != s.grid.end(int(tile)); ++it) {
             const uint32_t ti = *it;
             const ScreenTriangle& t = s.tris[ti];
             if (t.front_facing != (pass == 0) || (pass == 1 && skip_back(t))) continue;
-            rasterize_screen(t, r,
+            rasterize_screen(t, d,
                              [&](int x, int y, float z, float l1, float l2) { frag(ti, x, y, z, l1, l2); });
           }
         }
       };
-      tile_fn(r, fragments);
+      tile_fn(r, d, fragments);
     }
   });
 }

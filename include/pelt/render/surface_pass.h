@@ -44,11 +44,14 @@ struct SurfaceLayer {
 void depth_pass(const Camera& cam, const SurfaceGeometry& g, MeshRasterScratch& scratch, DepthImage& depth,
                 int tile_size = 64);
 
-// The shaded surface. Two-sided (back faces shaded with the flipped normal). With
-// `shading_rate` 2, a 2x2 block of pixels that all see the same triangle is shaded once, at the
-// block's mean barycentrics (the BTF is low-pass filtered, so its shading varies slowly); blocks
-// that straddle triangle edges or silhouettes are shaded per pixel. Blocks are aligned to even
-// pixel coordinates, so the image does not depend on the tile size.
+// The shaded surface. Two-sided (back faces shaded with the flipped normal). `shading_rate` 1
+// shades every pixel. With 2, a 2x2 block of pixels that all see the same triangle is shaded
+// once, at the block's mean barycentrics, and one whose four points lie on one smooth piece of
+// surface (see surface_pass.cpp) once at their mean (the BTF is low-pass filtered, so its shading
+// varies slowly); other blocks per pixel. With 4, the pixels at multiples of 4 in x and y are
+// shaded exactly and each 4x4 cell between them whose corners and pixels lie on one smooth piece
+// of surface is interpolated bilinearly from its corners; other cells as with 2. Blocks and
+// cells are aligned in the image, so the image does not depend on the tile size.
 void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShader& shader,
                   MeshRasterScratch& scratch, SurfaceLayer& out, int tile_size = 64, int shading_rate = 1);
 
