@@ -107,6 +107,8 @@ void run(const BenchOptions& o) {
   std::printf("  %-22s %10.2f\n", "pattern pass", median(pattern));
   std::printf("  %-22s %10.2f\n", "composite", median(composite));
   std::printf("  %-22s %10.2f   (%.1f fps)\n", "total", ms, fps);
+  if (o.backend == "cpu")
+    std::printf("  (the build runs alongside the surface pass and depth prepass, so the stages add up to more)\n");
 }
 
 void register_bench(CLI::App& app) {

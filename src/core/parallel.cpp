@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <memory>
@@ -62,6 +63,25 @@ void parallel_for(size_t n, size_t grain, const std::function<void(size_t, size_
           for (size_t c = r.begin(); c != r.end(); ++c) fn(c * grain, std::min(n, (c + 1) * grain));
         },
         tbb::simple_partitioner());
+  });
+}
+
+void parallel_invoke(const std::vector<std::function<void()>>& jobs) {
+  if (jobs.size() <= 1 || thread_count() == 1) {
+    for (const auto& job : jobs) job();
+    return;
+  }
+  arena().execute([&] {
+    tbb::task_group group;
+    for (size_t i = 1; i < jobs.size(); ++i) group.run([&jobs, i] { jobs[i](); });
+    // The first job on this thread; wait() rethrows a job's exception after all have stopped.
+    try {
+      jobs[0]();
+    } catch (...) {
+      group.wait();
+      throw;
+    }
+    group.wait();
   });
 }
 

@@ -252,25 +252,38 @@ void Renderer::render(const Camera& cam, Frame& f) {
   SurfaceLayer layer;
   layer.color = std::move(f.surface);
   layer.depth = std::move(surface_depth_);
-  surface_pass(cam, surface_geom_, *shader_, mesh_scratch_, layer, 64, desc_.btf.shading_rate);
+  // The surface pass, the depth prepass and the micropolygon build need nothing of each other:
+  // they run concurrently, so each one's serial parts (set-up, binning) and last tiles overlap
+  // the others' work. The surface stage lasts until both mesh passes are done; the build's time
+  // is its own span within it.
   const DepthImage* prepass = nullptr;
-  if (unit_ && desc_.micropolygons.depth_prepass) {
-    if (separate_prepass_) {
-      depth_pass(cam, body_geom_, mesh_scratch_, prepass_);
-      prepass = &prepass_;
-    } else {
-      prepass = &layer.depth;
-    }
+  if (unit_ && desc_.micropolygons.depth_prepass) prepass = separate_prepass_ ? &prepass_ : &layer.depth;
+  double surface_done_ms = 0, prepass_done_ms = 0;
+  std::vector<std::function<void()>> jobs;
+  jobs.push_back([&] {
+    surface_pass(cam, surface_geom_, *shader_, mesh_scratch_, layer, 64, desc_.btf.shading_rate);
+    surface_done_ms = ms_since(t_start);
+  });
+  if (prepass == &prepass_) {
+    jobs.push_back([&] {
+      depth_pass(cam, body_geom_, prepass_scratch_, prepass_);
+      prepass_done_ms = ms_since(t_start);
+    });
   }
-  f.timings.surface_ms = ms_since(t_start);
   if (unit_) {
-    auto t0 = Clock::now();
-    build_micropolygons(points_.position.data(), points_.normal.data(), points_.tilt.data(), points_.size(),
-                        cam, params_, *selector_, mps_);
+    jobs.push_back([&] {
+      const auto t0 = Clock::now();
+      build_micropolygons(points_.position.data(), points_.normal.data(), points_.tilt.data(), points_.size(),
+                          cam, params_, *selector_, mps_);
+      f.timings.build_ms = ms_since(t0);
+    });
+  }
+  parallel_invoke(jobs);
+  f.timings.surface_ms = std::max(surface_done_ms, prepass_done_ms);
+  if (unit_) {
     f.micropolygons = mps_.size();
-    f.timings.build_ms = ms_since(t0);
     std::vector<Vec3> tints;
-    t0 = Clock::now();
+    auto t0 = Clock::now();
     const bool per_image = desc_.composite == CompositeMode::PerImage;
     if (per_image) {
       tints = per_image_tints(cam, mps_, layer, *shader_, point_shade_, tint_depth_tolerance(),

@@ -86,6 +86,31 @@ TEST(Parallel, CoversRangeOnceOnAnyThreadCount) {
   set_thread_count(0);
 }
 
+TEST(Parallel, InvokeRunsEveryJobWithNestedLoopsAndRethrows) {
+  for (int threads : {1, 2, 4}) {
+    set_thread_count(threads);
+    // Jobs that each run a parallel loop of their own: every index of every job exactly once.
+    std::vector<std::vector<std::atomic<int>>> hits(3);
+    for (auto& h : hits) h = std::vector<std::atomic<int>>(5003);
+    std::vector<std::function<void()>> jobs;
+    for (size_t j = 0; j < hits.size(); ++j)
+      jobs.push_back([&, j] {
+        parallel_for(hits[j].size(), 64, [&](size_t b, size_t e) {
+          for (size_t i = b; i < e; ++i) hits[j][i]++;
+        });
+      });
+    parallel_invoke(jobs);
+    for (auto& h : hits)
+      for (auto& c : h) ASSERT_EQ(c.load(), 1) << threads << " threads";
+    // A failing job's exception reaches the caller once the running jobs have returned.
+    std::atomic<int> finished{0};
+    jobs = {[&] { ++finished; }, [] { throw std::runtime_error("job failed"); }, [&] { ++finished; }};
+    EXPECT_THROW(parallel_invoke(jobs), std::runtime_error);
+    EXPECT_GE(finished.load(), 1);  // the first job, at least (with one thread: in order, up to the failure)
+  }
+  set_thread_count(0);
+}
+
 TEST(Math, OrthonormalBasisAndAngles) {
   for (Vec3 n : {Vec3(0, 0, 1), Vec3(0, 0, -1), glm::normalize(Vec3(1, 2, 3)), Vec3(1, 0, 0)}) {
     Vec3 t, b;

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <vector>
 
 namespace pelt {
 
@@ -15,5 +16,11 @@ void set_thread_count(int n);
 
 // Calls fn(begin, end) over [0, n) in chunks of at most `grain` indices, in parallel.
 void parallel_for(size_t n, size_t grain, const std::function<void(size_t, size_t)>& fn);
+
+// Runs independent jobs concurrently (in order, one after the other, with one thread) and
+// returns when all are done; each may use parallel_for, whose chunks then share the workers, so
+// one job's serial parts and tail overlap another's work. A job's exception is rethrown
+// once the jobs already running have returned (those not yet started may be skipped).
+void parallel_invoke(const std::vector<std::function<void()>>& jobs);
 
 }  // namespace pelt

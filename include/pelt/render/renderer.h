@@ -29,7 +29,7 @@ namespace pelt {
 
 struct FrameTimings {
   double build_ms = 0;      // micropolygon creation
-  double surface_ms = 0;    // BTF (surface) pass and depth prepass
+  double surface_ms = 0;    // BTF (surface) pass and depth prepass (alongside the build)
   double pattern_ms = 0;    // pattern pass
   double composite_ms = 0;  // per-image tints and compositing
   double total_ms = 0;
@@ -111,6 +111,7 @@ class Renderer {
   std::vector<Micropolygon> mps_;
   PatternScratch pattern_scratch_;
   MeshRasterScratch mesh_scratch_;
+  MeshRasterScratch prepass_scratch_;  // its own: the prepass runs alongside the surface pass
   DepthImage prepass_;
   DepthImage surface_depth_;
   // The unit's alpha supports per view and level for the smallest threshold (pattern pass crop).
