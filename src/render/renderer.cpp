@@ -13,6 +13,7 @@
 #include <pelt/render/unit_selector.h>
 #include <pelt/sampling/tilt.h>
 
+#include <bit>
 #include <chrono>
 
 namespace pelt {
@@ -67,6 +68,17 @@ struct UnitSampler {
         float g1, a1;
         view[i](u, v, g1, a1);
         ga += weight[i] * g1, a += weight[i] * a1;
+      }
+    }
+    // Four fetches: batched for one view (the common case), lane by lane for a blend.
+    PELT_INLINE void fetch4(F4 u, F4 v, float cutoff, int lanes, F4& ga, F4& a) const {
+      if (count == 1) return view[0].fetch4(u, v, cutoff, lanes, ga, a);
+      ga = a = F4{};
+      for (unsigned todo = unsigned(lanes); todo != 0; todo &= todo - 1) {
+        const int i = std::countr_zero(todo);
+        float g1, a1;
+        (*this)(u[i], v[i], cutoff, g1, a1);
+        ga[i] = g1, a[i] = a1;
       }
     }
   };

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
+
 namespace pelt {
 
 namespace {
@@ -141,6 +143,40 @@ TEST(UnitTexture, FetcherIsSampleWithTheLevelChosenOnce) {
           ASSERT_EQ(al, s.alpha);
         }
         ASSERT_GE(f.alpha_bound(u, v) + 1e-6f, s.alpha);
+      }
+    }
+  }
+}
+
+TEST(UnitTexture, Fetch4IsTheFetchLaneByLane) {
+  // The pattern pass fetches four pixels at a time: each lane must be the scalar fetch's value bit
+  // for bit (coordinates inside and outside the image, NaN, exact edges), lanes not asked for 0.
+  const Image a = random_gray_alpha(29, 64, 3), b = random_gray_alpha(1, 1, 4);
+  const UnitTexture t({&a, &b});
+  Rng rng(23);
+  const float special[] = {0.0f, 1.0f, -0.0f, std::nanf(""), -1e-7f, 1.0000001f, 0.5f};
+  for (int view = 0; view < 2; ++view) {
+    for (float lod : {0.0f, 0.3f, 1.0f, 2.6f, 30.0f}) {
+      const UnitTexture::Fetcher f = t.fetcher(view, lod);
+      for (int i = 0; i < 400; ++i) {
+        F4 u, v;
+        for (int l = 0; l < 4; ++l) {
+          u[l] = rng.uniform() * 1.2f - 0.1f, v[l] = rng.uniform() * 1.2f - 0.1f;
+          if (rng.uniform() < 0.1f) u[l] = special[rng.next_u32() % 7];
+          if (rng.uniform() < 0.1f) v[l] = special[rng.next_u32() % 7];
+        }
+        const float cutoff = i % 4 == 0 ? 0.0f : rng.uniform();
+        const int lanes = int(rng.next_u32() % 16);
+        F4 ga, al;
+        f.fetch4(u, v, cutoff, lanes, ga, al);
+        for (int l = 0; l < 4; ++l) {
+          float g1 = 0.0f, a1 = 0.0f;
+          if (lanes >> l & 1) f(u[l], v[l], cutoff, g1, a1);
+          ASSERT_EQ(std::bit_cast<uint32_t>(ga[l]), std::bit_cast<uint32_t>(g1))
+              << view << " " << lod << " " << l;
+          ASSERT_EQ(std::bit_cast<uint32_t>(al[l]), std::bit_cast<uint32_t>(a1))
+              << view << " " << lod << " " << l;
+        }
       }
     }
   }

@@ -128,6 +128,13 @@ TEST(Pattern, SingleTraversalEqualsKSeparatePasses) {
   many.single_traversal = false;
   const Image a = render(cam, mps, one), b = render(cam, mps, many);
   EXPECT_EQ(a.data(), b.data());
+  // Thresholds in any order, repeated: the single traversal's early depth test compares with the
+  // layer of the largest threshold only, wherever it is.
+  for (const std::vector<float>& thr : {std::vector<float>{0.6f, 0.2f, 0.45f, 0.2f}, {0.3f, 0.7f, 0.5f}}) {
+    one.thresholds = many.thresholds = thr;
+    EXPECT_EQ(render(cam, mps, one).data(), render(cam, mps, many).data());
+  }
+  one.thresholds = many.thresholds = PatternSettings{}.thresholds;
   // And the K-pass result equals the average of K single-threshold renders.
   Image avg(128, 96, 2);
   for (float thr : one.thresholds) {

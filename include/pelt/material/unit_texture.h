@@ -16,8 +16,10 @@
 
 #include <pelt/core/image.h>
 #include <pelt/core/math.h>
+#include <pelt/core/simd.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -42,6 +44,12 @@ class UnitTexture {
     int x0, y0;
     float fx, fy;
   };
+  // Four of them, one per vector lane.
+  struct Tap4 {
+    I4 x0, y0;
+    F4 fx, fy;
+    Tap lane(int i) const { return {x0[i], y0[i], fx[i], fy[i]}; }
+  };
   // One level as the fetch reads it: its texels, its alpha bounds and its size, in one place. The
   // texels here are a copy with a one-texel border repeating the edge texels ((w + 2) x (h + 2)),
   // so a bilinear lookup reads two pairs of adjacent texels with no address clamping.
@@ -57,6 +65,18 @@ class UnitTexture {
       return {x0, y0, x - float(x0), y - float(y0)};
     }
     PELT_INLINE float bound(const Tap& t) const { return amax[(t.y0 + 1) * (w + 1) + (t.x0 + 1)]; }
+    // Four lookups' taps and bounds: tap() and bound() lane by lane, bit for bit.
+    PELT_INLINE Tap4 tap4(F4 u, F4 v) const {
+      const F4 x = u * fw - 0.5f, y = v * fh - 0.5f;
+      // Truncation, plus the comparison mask (-1 where x < 0): floor for x >= -1.
+      const I4 x0 = __builtin_convertvector(x, I4) + (x < 0.0f),
+               y0 = __builtin_convertvector(y, I4) + (y < 0.0f);
+      return {x0, y0, x - __builtin_convertvector(x0, F4), y - __builtin_convertvector(y0, F4)};
+    }
+    PELT_INLINE F4 bound4(const Tap4& t) const {
+      const I4 i = (t.y0 + 1) * (w + 1) + (t.x0 + 1);
+      return F4{amax[i[0]], amax[i[1]], amax[i[2]], amax[i[3]]};
+    }
     PELT_INLINE void bilinear(const Tap& tp, float& g, float& a) const {
       // Rows y0 and y0 + 1, texels x0 and x0 + 1 (padded indices + 1): (g, a, g, a) each.
       typedef float V4 __attribute__((vector_size(16)));
@@ -141,6 +161,36 @@ class UnitTexture {
       } else {
         if (l0_.bound(t0) + kBoundMargin < cutoff) return;
         l0_.bilinear(t0, ga, a);
+      }
+    }
+    // Four lookups with a cutoff at once, for the lanes whose bit is set in `lanes` (the others
+    // return 0): the operator() above lane by lane, bit for bit. Coordinates, taps and alpha
+    // bounds are computed for the four lanes together; the texel reads (a different address
+    // per lane) one lane at a time, only for the lanes whose bound passes.
+    PELT_INLINE void fetch4(F4 u, F4 v, float cutoff, int lanes, F4& ga, F4& a) const {
+      ga = a = F4{};
+      const I4 in = (u >= 0.0f) & (u <= 1.0f) & (v >= 0.0f) & (v <= 1.0f);
+      // Lanes outside the image (or NaN) look at (0, 0) instead, an address in range; their
+      // result is discarded.
+      u = in ? u : 0.0f, v = in ? v : 0.0f;
+      const Tap4 t0 = l0_.tap4(u, v);
+      Tap4 t1{};
+      I4 pass = ~(l0_.bound4(t0) + kBoundMargin < cutoff);
+      if (two_) {
+        t1 = l1_.tap4(u, v);
+        pass |= ~(l1_.bound4(t1) + kBoundMargin < cutoff);
+      }
+      for (unsigned todo = unsigned(lane_bits(in & pass) & lanes); todo != 0; todo &= todo - 1) {
+        const int i = std::countr_zero(todo);
+        float g0, a0;
+        l0_.bilinear(t0.lane(i), g0, a0);
+        if (two_) {
+          float g1, a1;
+          l1_.bilinear(t1.lane(i), g1, a1);
+          g0 += f_ * (g1 - g0);
+          a0 += f_ * (a1 - a0);
+        }
+        ga[i] = g0, a[i] = a0;
       }
     }
     // An upper bound of the alpha at (u, v) (0 outside the image).

@@ -16,6 +16,7 @@
 
 #include <pelt/core/image.h>
 #include <pelt/core/math.h>
+#include <pelt/core/simd.h>
 #include <pelt/raster/camera.h>
 
 #include <algorithm>
@@ -188,6 +189,11 @@ struct QuadRaster {
     return {float(double(z0) + zy * cy), float(double(q0) + qy * cy), float(uy * cy), float(vy * cy)};
   }
   float cx(int px) const { return float(px + 0.5 - x0); }
+  // cx() of pixels px .. px + 3, bit for bit.
+  F4 cx4(int px) const {
+    const D4 p = {double(px), double(px) + 1, double(px) + 2, double(px) + 3};
+    return __builtin_convertvector(p + 0.5 - x0, F4);
+  }
 
   // Sets up the quad; false when the corners are not a proper convex quad (the caller then
   // draws two triangles).

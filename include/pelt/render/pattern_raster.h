@@ -6,7 +6,10 @@
 //   void operator()(float u, float v, float cutoff, float& gray_times_alpha, float& alpha) const;
 // (u, v in [0, 1], v = 0 at the root end; gray premultiplied by alpha, so the many fetches the
 // alpha test rejects never divide). Where the alpha is certainly below `cutoff` (the smallest
-// threshold) it may return alpha 0 without looking the texels up. A Sampler may also provide
+// threshold) it may return alpha 0 without looking the texels up. A Fetcher may also provide
+//   void fetch4(F4 u, F4 v, float cutoff, int lanes, F4& gray_times_alpha, F4& alpha) const;
+// four of those fetches at once, for the lanes whose bit is set in `lanes` (0 in the others),
+// giving operator()'s values lane by lane. A Sampler may also provide
 //   UvBox support(const Micropolygon& m, float cutoff) const;
 // the (u, v) rectangle outside which m's alpha is below cutoff: m is then drawn cropped to it
 // (micropolygons are parallelograms, so the crop is exact), which skips the fragments that would
@@ -15,6 +18,7 @@
 
 #include <pelt/core/error.h>
 #include <pelt/core/parallel.h>
+#include <pelt/core/simd.h>
 #include <pelt/material/unit_texture.h>
 #include <pelt/render/pattern_pass.h>
 
@@ -50,6 +54,22 @@ inline void cropped_corners(const Micropolygon& m, const UnitTexture::UvBox& b, 
   out[1] = o + b.u1 * eu + b.v0 * ev;
   out[2] = o + b.u1 * eu + b.v1 * ev;
   out[3] = o + b.u0 * eu + b.v1 * ev;
+}
+
+// Four fetches (the lanes set in `lanes`; 0 in the others), batched where the Fetcher can.
+template <class Fetcher>
+PELT_INLINE void fetch4(const Fetcher& f, F4 u, F4 v, float cutoff, int lanes, F4& ga, F4& a) {
+  if constexpr (requires { f.fetch4(u, v, cutoff, lanes, ga, a); }) {
+    f.fetch4(u, v, cutoff, lanes, ga, a);
+  } else {
+    ga = a = F4{};
+    for (unsigned todo = unsigned(lanes); todo != 0; todo &= todo - 1) {
+      const int i = std::countr_zero(todo);
+      float g1, a1;
+      f(u[i], v[i], cutoff, g1, a1);
+      ga[i] = g1, a[i] = a1;
+    }
+  }
 }
 
 // What every tile reads.
@@ -112,14 +132,17 @@ void pattern_tile(const PatternTileContext& c, const Sampler& sampler, int tile,
 
   // Layers [k0, k1): all of them in one traversal, or one per traversal for the reference.
   auto traverse = [&](int k0, int k1) {
-    // A fragment of micropolygon `id` at pixel p with depth key `key`, whose texture sample is
-    // fetched only when the key is nearer than some layer's (early depth rejection).
-    auto fragment = [&](uint64_t* kp, float* cp, uint64_t key, const Vec3& tint, auto&& sample) {
-      bool any = false;
-      for (int k = k0; k < k1; ++k) any |= key < kp[k];
-      if (!any) return;
-      float ga, a;
-      sample(ga, a);
+    // The early depth test needs "nearer than some layer", and one comparison gives it: at every
+    // pixel the layers' keys grow with their thresholds. They all start from the prepass key, and
+    // a fragment written to a layer passes the alpha test of every lower threshold too, so a
+    // lower threshold's layer holds the minimum over a superset of keys. The layer of the
+    // largest threshold holds the farthest key.
+    int far = k0;
+    for (int k = k0 + 1; k < k1; ++k)
+      if (thr[k] > thr[far]) far = k;
+    // The writes of a fragment with depth key `key` that passed the depth test, given its sample
+    // (gray premultiplied by alpha, alpha).
+    auto write = [&](uint64_t* kp, float* cp, uint64_t key, const Vec3& tint, float ga, float a) {
       if (!(a >= thr_min)) return;
       const float g = a > 1e-6f ? ga / a : 0.0f;
       for (int k = k0; k < k1; ++k) {
@@ -132,6 +155,14 @@ void pattern_tile(const PatternTileContext& c, const Sampler& sampler, int tile,
           }
         }
       }
+    };
+    // A fragment whose texture sample is fetched only when it passes the depth test (early
+    // depth rejection).
+    auto fragment = [&](uint64_t* kp, float* cp, uint64_t key, const Vec3& tint, auto&& sample) {
+      if (!(key < kp[far])) return;
+      float ga, a;
+      sample(ga, a);
+      write(kp, cp, key, tint, ga, a);
     };
     auto at = [&](int x, int y) { return size_t(y - r.y0) * tw + size_t(x - r.x0); };
     auto shade_triangle = [&](uint32_t mi, const ScreenTriangle& t, int half) {
@@ -166,13 +197,28 @@ void pattern_tile(const PatternTileContext& c, const Sampler& sampler, int tile,
           const size_t p0 = at(xa, py);
           uint64_t* kp = keys + p0 * K;
           float* cp = col + p0 * K * C;
-          for (int px = xa; px < xb; ++px, kp += K, cp += K * C) {
-            const float cx = qr.cx(px);
-            fragment(kp, cp, depth_key(row.z0 + qr.zx * cx, id), tint, [&](float& ga, float& a) {
-              const float iq = 1.0f / (row.q0 + qr.qx * cx);
-              fetch(q.u0 + q.du * ((row.u0 + qr.ux * cx) * iq), q.v0 + q.dv * ((row.v0 + qr.vx * cx) * iq),
-                    thr_min, ga, a);
-            });
+          // Four pixels at a time: positions, depths and texture coordinates in vector lanes (the
+          // scalar arithmetic lane by lane), the depth test per pixel, the fetch for the pixels
+          // that pass it, the writes per pixel.
+          for (int px = xa; px < xb; px += 4, kp += 4 * K, cp += 4 * K * C) {
+            const int n = std::min(4, xb - px);
+            const F4 cx = qr.cx4(px);
+            const F4 z = row.z0 + qr.zx * cx;
+            uint64_t key[4];
+            int live = 0;
+            for (int i = 0; i < n; ++i) {
+              key[i] = depth_key(z[i], id);
+              live |= int(key[i] < kp[i * K + far]) << i;
+            }
+            if (live == 0) continue;
+            const F4 iq = 1.0f / (row.q0 + qr.qx * cx);
+            F4 ga, a;
+            fetch4(fetch, q.u0 + q.du * ((row.u0 + qr.ux * cx) * iq),
+                   q.v0 + q.dv * ((row.v0 + qr.vx * cx) * iq), thr_min, live, ga, a);
+            for (unsigned todo = unsigned(live); todo != 0; todo &= todo - 1) {
+              const int i = std::countr_zero(todo);
+              write(kp + i * K, cp + i * K * C, key[i], tint, ga[i], a[i]);
+            }
           }
         });
         continue;

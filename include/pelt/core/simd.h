@@ -1,0 +1,20 @@
+#pragma once
+// Four-lane vectors through the GCC/Clang vector extensions: portable (SSE on x86-64, NEON on
+// ARM, plain loops elsewhere), no intrinsics, and the same IEEE arithmetic lane by lane as the
+// scalar code, so a vectorised loop can give its scalar version's results bit for bit.
+// Comparisons give -1 (all bits set) in true lanes, 0 in false ones.
+
+#include <cstdint>
+
+namespace pelt {
+
+typedef float F4 __attribute__((vector_size(16)));
+typedef int32_t I4 __attribute__((vector_size(16)));
+typedef double D4 __attribute__((vector_size(32)));  // two SSE registers without AVX
+
+// Bit i set where lane i of the comparison mask `m` is true.
+inline int lane_bits(I4 m) {
+  return (m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8);
+}
+
+}  // namespace pelt
