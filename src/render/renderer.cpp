@@ -71,14 +71,12 @@ struct UnitSampler {
       }
     }
     // Four fetches: batched for one view (the common case), lane by lane for a blend.
-    PELT_INLINE void fetch4(F4 u, F4 v, float cutoff, int lanes, F4& ga, F4& a) const {
+    PELT_INLINE void fetch4(F4 u, F4 v, float cutoff, int lanes, float ga[4], float a[4]) const {
       if (count == 1) return view[0].fetch4(u, v, cutoff, lanes, ga, a);
-      ga = a = F4{};
+      for (int i = 0; i < 4; ++i) ga[i] = a[i] = 0.0f;
       for (unsigned todo = unsigned(lanes); todo != 0; todo &= todo - 1) {
         const int i = std::countr_zero(todo);
-        float g1, a1;
-        (*this)(u[i], v[i], cutoff, g1, a1);
-        ga[i] = g1, a[i] = a1;
+        (*this)(u[i], v[i], cutoff, ga[i], a[i]);
       }
     }
   };

@@ -167,7 +167,7 @@ TEST(UnitTexture, Fetch4IsTheFetchLaneByLane) {
         }
         const float cutoff = i % 4 == 0 ? 0.0f : rng.uniform();
         const int lanes = int(rng.next_u32() % 16);
-        F4 ga, al;
+        float ga[4], al[4];
         f.fetch4(u, v, cutoff, lanes, ga, al);
         for (int l = 0; l < 4; ++l) {
           float g1 = 0.0f, a1 = 0.0f;

@@ -44,11 +44,11 @@ class UnitTexture {
     int x0, y0;
     float fx, fy;
   };
-  // Four of them, one per vector lane.
+  // Four of them, one per vector lane, with the indices of their alpha bounds and of their
+  // first texels' floats (LevelView::bound() and bilinear()'s addresses).
   struct Tap4 {
-    I4 x0, y0;
+    I4 bound, texel;
     F4 fx, fy;
-    Tap lane(int i) const { return {x0[i], y0[i], fx[i], fy[i]}; }
   };
   // One level as the fetch reads it: its texels, its alpha bounds and its size, in one place. The
   // texels here are a copy with a one-texel border repeating the edge texels ((w + 2) x (h + 2)),
@@ -71,11 +71,21 @@ class UnitTexture {
       // Truncation, plus the comparison mask (-1 where x < 0): floor for x >= -1.
       const I4 x0 = __builtin_convertvector(x, I4) + (x < 0.0f),
                y0 = __builtin_convertvector(y, I4) + (y < 0.0f);
-      return {x0, y0, x - __builtin_convertvector(x0, F4), y - __builtin_convertvector(y0, F4)};
+      const I4 x1 = x0 + 1, y1 = y0 + 1;  // padded indices
+      return {y1 * (w + 1) + x1, 2 * (y1 * (w + 2) + x1), x - __builtin_convertvector(x0, F4),
+              y - __builtin_convertvector(y0, F4)};
     }
     PELT_INLINE F4 bound4(const Tap4& t) const {
-      const I4 i = (t.y0 + 1) * (w + 1) + (t.x0 + 1);
-      return F4{amax[i[0]], amax[i[1]], amax[i[2]], amax[i[3]]};
+      return F4{amax[t.bound[0]], amax[t.bound[1]], amax[t.bound[2]], amax[t.bound[3]]};
+    }
+    // bilinear() of lane i: gray in lane 0 of the result, alpha in lane 1, the same arithmetic.
+    PELT_INLINE F4 bilinear4(const Tap4& tp, int i) const {
+      const float* p0 = texels + tp.texel[i];
+      F4 r0, r1;
+      std::memcpy(&r0, p0, sizeof r0);
+      std::memcpy(&r1, p0 + 2 * (w + 2), sizeof r1);
+      const F4 t = r0 + tp.fy[i] * (r1 - r0);
+      return t + tp.fx[i] * (__builtin_shufflevector(t, t, 2, 3, 2, 3) - t);
     }
     PELT_INLINE void bilinear(const Tap& tp, float& g, float& a) const {
       // Rows y0 and y0 + 1, texels x0 and x0 + 1 (padded indices + 1): (g, a, g, a) each.
@@ -167,31 +177,8 @@ class UnitTexture {
     // return 0): the operator() above lane by lane, bit for bit. Coordinates, taps and alpha
     // bounds are computed for the four lanes together; the texel reads (a different address
     // per lane) one lane at a time, only for the lanes whose bound passes.
-    PELT_INLINE void fetch4(F4 u, F4 v, float cutoff, int lanes, F4& ga, F4& a) const {
-      ga = a = F4{};
-      const I4 in = (u >= 0.0f) & (u <= 1.0f) & (v >= 0.0f) & (v <= 1.0f);
-      // Lanes outside the image (or NaN) look at (0, 0) instead, an address in range; their
-      // result is discarded.
-      u = in ? u : 0.0f, v = in ? v : 0.0f;
-      const Tap4 t0 = l0_.tap4(u, v);
-      Tap4 t1{};
-      I4 pass = ~(l0_.bound4(t0) + kBoundMargin < cutoff);
-      if (two_) {
-        t1 = l1_.tap4(u, v);
-        pass |= ~(l1_.bound4(t1) + kBoundMargin < cutoff);
-      }
-      for (unsigned todo = unsigned(lane_bits(in & pass) & lanes); todo != 0; todo &= todo - 1) {
-        const int i = std::countr_zero(todo);
-        float g0, a0;
-        l0_.bilinear(t0.lane(i), g0, a0);
-        if (two_) {
-          float g1, a1;
-          l1_.bilinear(t1.lane(i), g1, a1);
-          g0 += f_ * (g1 - g0);
-          a0 += f_ * (a1 - a0);
-        }
-        ga[i] = g0, a[i] = a0;
-      }
+    PELT_INLINE void fetch4(F4 u, F4 v, float cutoff, int lanes, float ga[4], float a[4]) const {
+      two_ ? fetch4<true>(u, v, cutoff, lanes, ga, a) : fetch4<false>(u, v, cutoff, lanes, ga, a);
     }
     // An upper bound of the alpha at (u, v) (0 outside the image).
     float alpha_bound(float u, float v) const {
@@ -202,6 +189,28 @@ class UnitTexture {
 
    private:
     friend class UnitTexture;
+    // fetch4() with the number of levels known at compile time (no per-lane branch on it).
+    template <bool kTwo>
+    PELT_INLINE void fetch4(F4 u, F4 v, float cutoff, int lanes, float ga[4], float a[4]) const {
+      for (int i = 0; i < 4; ++i) ga[i] = a[i] = 0.0f;
+      const I4 in = (u >= 0.0f) & (u <= 1.0f) & (v >= 0.0f) & (v <= 1.0f);
+      // Lanes outside the image (or NaN) look at (0, 0) instead, an address in range; their
+      // result is discarded.
+      u = in ? u : 0.0f, v = in ? v : 0.0f;
+      const Tap4 t0 = l0_.tap4(u, v);
+      I4 pass = ~(l0_.bound4(t0) + kBoundMargin < cutoff);
+      Tap4 t1;
+      if constexpr (kTwo) {
+        t1 = l1_.tap4(u, v);
+        pass |= ~(l1_.bound4(t1) + kBoundMargin < cutoff);
+      }
+      for (unsigned todo = unsigned(lane_bits(in & pass) & lanes); todo != 0; todo &= todo - 1) {
+        const int i = std::countr_zero(todo);
+        F4 s = l0_.bilinear4(t0, i);
+        if constexpr (kTwo) s += f_ * (l1_.bilinear4(t1, i) - s);
+        ga[i] = s[0], a[i] = s[1];
+      }
+    }
     LevelView l0_, l1_;
     float f_ = 0.0f;
     bool two_ = false;

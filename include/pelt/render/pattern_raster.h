@@ -7,7 +7,7 @@
 // (u, v in [0, 1], v = 0 at the root end; gray premultiplied by alpha, so the many fetches the
 // alpha test rejects never divide). Where the alpha is certainly below `cutoff` (the smallest
 // threshold) it may return alpha 0 without looking the texels up. A Fetcher may also provide
-//   void fetch4(F4 u, F4 v, float cutoff, int lanes, F4& gray_times_alpha, F4& alpha) const;
+//   void fetch4(F4 u, F4 v, float cutoff, int lanes, float gray_times_alpha[4], float alpha[4]) const;
 // four of those fetches at once, for the lanes whose bit is set in `lanes` (0 in the others),
 // giving operator()'s values lane by lane. A Sampler may also provide
 //   UvBox support(const Micropolygon& m, float cutoff) const;
@@ -58,16 +58,14 @@ inline void cropped_corners(const Micropolygon& m, const UnitTexture::UvBox& b, 
 
 // Four fetches (the lanes set in `lanes`; 0 in the others), batched where the Fetcher can.
 template <class Fetcher>
-PELT_INLINE void fetch4(const Fetcher& f, F4 u, F4 v, float cutoff, int lanes, F4& ga, F4& a) {
+PELT_INLINE void fetch4(const Fetcher& f, F4 u, F4 v, float cutoff, int lanes, float ga[4], float a[4]) {
   if constexpr (requires { f.fetch4(u, v, cutoff, lanes, ga, a); }) {
     f.fetch4(u, v, cutoff, lanes, ga, a);
   } else {
-    ga = a = F4{};
+    for (int i = 0; i < 4; ++i) ga[i] = a[i] = 0.0f;
     for (unsigned todo = unsigned(lanes); todo != 0; todo &= todo - 1) {
       const int i = std::countr_zero(todo);
-      float g1, a1;
-      f(u[i], v[i], cutoff, g1, a1);
-      ga[i] = g1, a[i] = a1;
+      f(u[i], v[i], cutoff, ga[i], a[i]);
     }
   }
 }
@@ -212,7 +210,7 @@ void pattern_tile(const PatternTileContext& c, const Sampler& sampler, int tile,
             }
             if (live == 0) continue;
             const F4 iq = 1.0f / (row.q0 + qr.qx * cx);
-            F4 ga, a;
+            float ga[4], a[4];
             fetch4(fetch, q.u0 + q.du * ((row.u0 + qr.ux * cx) * iq),
                    q.v0 + q.dv * ((row.v0 + qr.vx * cx) * iq), thr_min, live, ga, a);
             for (unsigned todo = unsigned(live); todo != 0; todo &= todo - 1) {
