@@ -16,8 +16,10 @@
 
 #include <pelt/core/image.h>
 #include <pelt/core/math.h>
+#include <pelt/core/simd.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -42,6 +44,12 @@ class UnitTexture {
     int x0, y0;
     float fx, fy;
   };
+  // Four of them, one per vector lane, with the indices of their alpha bounds and of their
+  // first texels' floats (LevelView::bound() and bilinear()'s addresses).
+  struct Tap4 {
+    I4 bound, texel;
+    F4 fx, fy;
+  };
   // One level as the fetch reads it: its texels, its alpha bounds and its size, in one place. The
   // texels here are a copy with a one-texel border repeating the edge texels ((w + 2) x (h + 2)),
   // so a bilinear lookup reads two pairs of adjacent texels with no address clamping.
@@ -57,6 +65,28 @@ class UnitTexture {
       return {x0, y0, x - float(x0), y - float(y0)};
     }
     PELT_INLINE float bound(const Tap& t) const { return amax[(t.y0 + 1) * (w + 1) + (t.x0 + 1)]; }
+    // Four lookups' taps and bounds: tap() and bound() lane by lane, bit for bit.
+    PELT_INLINE Tap4 tap4(F4 u, F4 v) const {
+      const F4 x = u * fw - 0.5f, y = v * fh - 0.5f;
+      // Truncation, plus the comparison mask (-1 where x < 0): floor for x >= -1.
+      const I4 x0 = __builtin_convertvector(x, I4) + (x < 0.0f),
+               y0 = __builtin_convertvector(y, I4) + (y < 0.0f);
+      const I4 x1 = x0 + 1, y1 = y0 + 1;  // padded indices
+      return {y1 * (w + 1) + x1, 2 * (y1 * (w + 2) + x1), x - __builtin_convertvector(x0, F4),
+              y - __builtin_convertvector(y0, F4)};
+    }
+    PELT_INLINE F4 bound4(const Tap4& t) const {
+      return F4{amax[t.bound[0]], amax[t.bound[1]], amax[t.bound[2]], amax[t.bound[3]]};
+    }
+    // bilinear() of lane i: gray in lane 0 of the result, alpha in lane 1, the same arithmetic.
+    PELT_INLINE F4 bilinear4(const Tap4& tp, int i) const {
+      const float* p0 = texels + tp.texel[i];
+      F4 r0, r1;
+      std::memcpy(&r0, p0, sizeof r0);
+      std::memcpy(&r1, p0 + 2 * (w + 2), sizeof r1);
+      const F4 t = r0 + tp.fy[i] * (r1 - r0);
+      return t + tp.fx[i] * (__builtin_shufflevector(t, t, 2, 3, 2, 3) - t);
+    }
     PELT_INLINE void bilinear(const Tap& tp, float& g, float& a) const {
       // Rows y0 and y0 + 1, texels x0 and x0 + 1 (padded indices + 1): (g, a, g, a) each.
       typedef float V4 __attribute__((vector_size(16)));
@@ -143,6 +173,13 @@ class UnitTexture {
         l0_.bilinear(t0, ga, a);
       }
     }
+    // Four lookups with a cutoff at once, for the lanes whose bit is set in `lanes` (the others
+    // return 0): the operator() above lane by lane, bit for bit. Coordinates, taps and alpha
+    // bounds are computed for the four lanes together; the texel reads (a different address
+    // per lane) one lane at a time, only for the lanes whose bound passes.
+    PELT_INLINE void fetch4(F4 u, F4 v, float cutoff, int lanes, float ga[4], float a[4]) const {
+      two_ ? fetch4<true>(u, v, cutoff, lanes, ga, a) : fetch4<false>(u, v, cutoff, lanes, ga, a);
+    }
     // An upper bound of the alpha at (u, v) (0 outside the image).
     float alpha_bound(float u, float v) const {
       if (!(u >= 0.0f && u <= 1.0f && v >= 0.0f && v <= 1.0f)) return 0.0f;
@@ -152,6 +189,28 @@ class UnitTexture {
 
    private:
     friend class UnitTexture;
+    // fetch4() with the number of levels known at compile time (no per-lane branch on it).
+    template <bool kTwo>
+    PELT_INLINE void fetch4(F4 u, F4 v, float cutoff, int lanes, float ga[4], float a[4]) const {
+      for (int i = 0; i < 4; ++i) ga[i] = a[i] = 0.0f;
+      const I4 in = (u >= 0.0f) & (u <= 1.0f) & (v >= 0.0f) & (v <= 1.0f);
+      // Lanes outside the image (or NaN) look at (0, 0) instead, an address in range; their
+      // result is discarded.
+      u = in ? u : 0.0f, v = in ? v : 0.0f;
+      const Tap4 t0 = l0_.tap4(u, v);
+      I4 pass = ~(l0_.bound4(t0) + kBoundMargin < cutoff);
+      Tap4 t1;
+      if constexpr (kTwo) {
+        t1 = l1_.tap4(u, v);
+        pass |= ~(l1_.bound4(t1) + kBoundMargin < cutoff);
+      }
+      for (unsigned todo = unsigned(lane_bits(in & pass) & lanes); todo != 0; todo &= todo - 1) {
+        const int i = std::countr_zero(todo);
+        F4 s = l0_.bilinear4(t0, i);
+        if constexpr (kTwo) s += f_ * (l1_.bilinear4(t1, i) - s);
+        ga[i] = s[0], a[i] = s[1];
+      }
+    }
     LevelView l0_, l1_;
     float f_ = 0.0f;
     bool two_ = false;
