@@ -108,7 +108,9 @@ void run(const BenchOptions& o) {
   std::printf("  %-22s %10.2f\n", "composite", median(composite));
   std::printf("  %-22s %10.2f   (%.1f fps)\n", "total", ms, fps);
   if (o.backend == "cpu")
-    std::printf("  (the build runs alongside the surface pass and depth prepass, so the stages add up to more)\n");
+    std::printf(
+        "  (stages overlap: the surface pass runs alongside the prepass, the build and, per pixel, the\n"
+        "   pattern pass; each stage's time is its own span, so they add up to more than the total)\n");
 }
 
 void register_bench(CLI::App& app) {

@@ -262,45 +262,36 @@ void Renderer::render(const Camera& cam, Frame& f) {
   SurfaceLayer layer;
   layer.color = std::move(f.surface);
   layer.depth = std::move(surface_depth_);
-  // The surface pass, the depth prepass and the micropolygon build need nothing of each other:
-  // they run concurrently, so each one's serial parts (set-up, binning) and last tiles overlap
-  // the others' work. The surface stage lasts until both mesh passes are done; the build's time
-  // is its own span within it.
   const DepthImage* prepass = nullptr;
   if (unit_ && desc_.micropolygons.depth_prepass) prepass = separate_prepass_ ? &prepass_ : &layer.depth;
+  const bool per_image = unit_ && desc_.composite == CompositeMode::PerImage;
+  // The stages as jobs. The surface pass, the depth prepass and the micropolygon build need
+  // nothing of each other; the pattern pass needs the build and the prepass, and the surface
+  // layer only per image (the tints) or when the prepass is the surface's own depth. Jobs that
+  // may run concurrently do (parallel_invoke), so each one's serial parts (set-up, binning) and
+  // last tiles overlap the others' work; each stage's time is its own span, so they add up to
+  // more than the frame.
   double surface_done_ms = 0, prepass_done_ms = 0;
-  std::vector<std::function<void()>> jobs;
-  jobs.push_back([&] {
+  auto run_surface = [&] {
     surface_pass(cam, surface_geom_, *shader_, mesh_scratch_, layer, 64, desc_.btf.shading_rate);
     surface_done_ms = ms_since(t_start);
-  });
-  if (prepass == &prepass_) {
-    jobs.push_back([&] {
-      depth_pass(cam, body_geom_, prepass_scratch_, prepass_);
-      prepass_done_ms = ms_since(t_start);
-    });
-  }
-  if (unit_) {
-    jobs.push_back([&] {
-      const auto t0 = Clock::now();
-      build_micropolygons(points_.position.data(), points_.normal.data(), points_.tilt.data(), points_.size(),
-                          cam, params_, *selector_, mps_);
-      f.timings.build_ms = ms_since(t0);
-    });
-  }
-  parallel_invoke(jobs);
-  f.timings.surface_ms = std::max(surface_done_ms, prepass_done_ms);
-  if (unit_) {
+  };
+  auto run_prepass = [&] {
+    if (prepass != &prepass_) return;
+    depth_pass(cam, body_geom_, prepass_scratch_, prepass_);
+    prepass_done_ms = ms_since(t_start);
+  };
+  auto run_build = [&] {
+    if (!unit_) return;
+    const auto t0 = Clock::now();
+    build_micropolygons(points_.position.data(), points_.normal.data(), points_.tilt.data(), points_.size(),
+                        cam, params_, *selector_, mps_);
     f.micropolygons = mps_.size();
-    std::vector<Vec3> tints;
-    auto t0 = Clock::now();
-    const bool per_image = desc_.composite == CompositeMode::PerImage;
-    if (per_image) {
-      tints = per_image_tints(cam, mps_, layer, *shader_, point_shade_, tint_depth_tolerance(),
-                              &f.tints_computed_at_point);
-    }
-    f.timings.composite_ms = ms_since(t0);
-    t0 = Clock::now();
+    f.timings.build_ms = ms_since(t0);
+  };
+  std::vector<Vec3> tints;
+  auto run_pattern = [&] {
+    const auto t0 = Clock::now();
     const float cutoff = *std::min_element(pattern_.thresholds.begin(), pattern_.thresholds.end());
     if (cutoff != support_cutoff_) {
       const UnitTexture& tex = unit_->texture;
@@ -314,7 +305,25 @@ void Renderer::render(const Camera& cam, Frame& f) {
                  per_image ? tints.data() : nullptr, prepass, pattern_, pattern_scratch_, f.pattern,
                  &layer.color);
     f.timings.pattern_ms = ms_since(t0);
-    t0 = Clock::now();
+  };
+  if (unit_ && !per_image && prepass != &layer.depth) {
+    parallel_invoke({run_surface, [&] {
+                       parallel_invoke({run_prepass, run_build});
+                       run_pattern();
+                     }});
+  } else {
+    parallel_invoke({run_surface, run_prepass, run_build});
+    if (per_image) {
+      const auto t0 = Clock::now();
+      tints = per_image_tints(cam, mps_, layer, *shader_, point_shade_, tint_depth_tolerance(),
+                              &f.tints_computed_at_point);
+      f.timings.composite_ms = ms_since(t0);
+    }
+    if (unit_) run_pattern();
+  }
+  f.timings.surface_ms = std::max(surface_done_ms, prepass_done_ms);
+  if (unit_) {
+    const auto t0 = Clock::now();
     if (per_image)
       composite_over(f.pattern, desc_.image.background, f.final);
     else

@@ -27,9 +27,11 @@
 
 namespace pelt {
 
+// Milliseconds per stage, each its own span: stages that run concurrently (see Renderer::render)
+// overlap, so they can add up to more than total_ms, the frame's wall time.
 struct FrameTimings {
   double build_ms = 0;      // micropolygon creation
-  double surface_ms = 0;    // BTF (surface) pass and depth prepass (alongside the build)
+  double surface_ms = 0;    // from the frame's start until the BTF (surface) pass and depth prepass are done
   double pattern_ms = 0;    // pattern pass
   double composite_ms = 0;  // per-image tints and compositing
   double total_ms = 0;
