@@ -1,5 +1,6 @@
 #include <pelt/render/composite.h>
 
+#include <pelt/core/error.h>
 #include <pelt/core/parallel.h>
 
 #include <atomic>
@@ -43,37 +44,45 @@ bool fill_colour(const Image& surface, int x, int y, int radius, Vec3& out) {
   return false;
 }
 
+// One row of composite_per_pixel, for a pattern of PC channels over an opaque background or not:
+// the common case (gray pattern, opaque background) then compiles to a tight loop with the
+// background in registers.
+template <int PC, bool kOpaque>
+void composite_row(const Image& surface, const Image& pattern, const Vec4& background, Image& out, int y,
+                   int fill_radius) {
+  const float* p = pattern.pixel(0, y);
+  const float* c = surface.pixel(0, y);
+  float* o = out.pixel(0, y);
+  const float bx = background.x, by = background.y, bz = background.z;
+  for (int x = 0, w = out.width(); x < w; ++x, p += PC, c += 4, o += 4) {
+    const float cov = p[PC - 1];
+    if (kOpaque && cov <= 0) {  // no pattern: the background (most of a frame's pixels)
+      o[0] = bx, o[1] = by, o[2] = bz, o[3] = 1;
+      continue;
+    }
+    Vec3 s(c[0], c[1], c[2]);
+    if (fill_radius > 0 && c[3] <= 0 && cov > 0) fill_colour(surface, x, y, fill_radius, s);
+    const Vec3 col = s * (PC >= 3 ? Vec3(p[0], p[1], p[2]) : Vec3(p[0]));
+    if (kOpaque) {
+      const float k = 1 - cov;
+      o[0] = cov * col.x + k * bx, o[1] = cov * col.y + k * by, o[2] = cov * col.z + k * bz, o[3] = 1;
+    } else {
+      over(o, col, cov, background);
+    }
+  }
+}
+
 }  // namespace
 
 void composite_per_pixel(const Image& surface, const Image& pattern, const Vec4& background, Image& out,
                          int fill_radius) {
   out.reshape(pattern.width(), pattern.height(), 4);
-  const int pc = pattern.channels();
+  PELT_CHECK(pattern.channels() == 2 || pattern.channels() == 4) << pattern.channels();
   const bool opaque = background.w == 1.0f;  // the common case: alpha 1, no division
-  const Vec3 bg(background);
+  auto row = pattern.channels() == 2 ? (opaque ? composite_row<2, true> : composite_row<2, false>)
+                                     : (opaque ? composite_row<4, true> : composite_row<4, false>);
   parallel_for(size_t(out.height()), 16, [&](size_t yb, size_t ye) {
-    for (int y = int(yb); y < int(ye); ++y) {
-      const float* p = pattern.pixel(0, y);
-      const float* c = surface.pixel(0, y);
-      float* o = out.pixel(0, y);
-      for (int x = 0; x < out.width(); ++x, p += pc, c += 4, o += 4) {
-        const float cov = p[pc - 1];
-        if (opaque && cov <= 0) {  // no pattern: the background (most of a frame's pixels)
-          o[0] = bg.x, o[1] = bg.y, o[2] = bg.z, o[3] = 1;
-          continue;
-        }
-        Vec3 s(c[0], c[1], c[2]);
-        if (fill_radius > 0 && c[3] <= 0 && cov > 0) fill_colour(surface, x, y, fill_radius, s);
-        const Vec3 col = s * (pc >= 3 ? Vec3(p[0], p[1], p[2]) : Vec3(p[0]));
-        if (opaque) {
-          const float k = 1 - cov;
-          o[0] = cov * col.x + k * bg.x, o[1] = cov * col.y + k * bg.y, o[2] = cov * col.z + k * bg.z,
-          o[3] = 1;
-        } else {
-          over(o, col, cov, background);
-        }
-      }
-    }
+    for (int y = int(yb); y < int(ye); ++y) row(surface, pattern, background, out, y, fill_radius);
   });
 }
 
