@@ -82,8 +82,9 @@ void read_btf(JsonReader r, BtfDesc& d) {
   d.path = r.file_path("path");
   d.offset = float(r.number("offset", d.offset, 0.0, 1.0));
   d.uv_scale = float(r.number("uv_scale", d.uv_scale, 1e-6, 1e6));
-  d.shading_rate = int(r.integer("shading_rate", d.shading_rate, 1, 4));
-  if (d.shading_rate == 3) r.fail("shading_rate", "1, 2 or 4");
+  d.shading_rate = int(r.integer("shading_rate", d.shading_rate, 1, 8));
+  if (d.shading_rate != 1 && d.shading_rate != 2 && d.shading_rate != 4 && d.shading_rate != 8)
+    r.fail("shading_rate", "1, 2, 4 or 8");
   r.finish();
 }
 

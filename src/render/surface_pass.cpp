@@ -54,9 +54,9 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
   // Blocks (rate 2) and lattice cells (rate 4) are aligned to multiples of their size in the image,
   // so the image does not depend on the tile size; a cell's far corners lie one pixel into the
   // next tiles, which each tile therefore also draws (an apron of 1).
-  const int step = shading_rate >= 4 ? 4 : shading_rate >= 2 ? 2 : 1;
+  const int step = shading_rate >= 8 ? 8 : shading_rate >= 4 ? 4 : shading_rate >= 2 ? 2 : 1;
   tile_size = (tile_size + step - 1) / step * step;
-  prepare_mesh_raster(cam, g.positions, g.triangles, false, tile_size, scratch, step == 4 ? 1 : 0);
+  prepare_mesh_raster(cam, g.positions, g.triangles, false, tile_size, scratch, step >= 4 ? 1 : 0);
   out.color.reshape(cam.width, cam.height, 4);
   out.depth.reshape(cam.width, cam.height, 1);
   struct Hit {
@@ -247,21 +247,21 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
       }
       return c;
     };
-    auto cell4 = [&](int x, int y) {
+    auto cell = [&](int x, int y, int size) {
       // The cell's far corners must exist: inside the drawn rectangle (not past the image).
-      if (x + 4 >= dr.x1 || y + 4 >= dr.y1 || x + 4 > r.x1 || y + 4 > r.y1) return false;
-      const int i = (x - r.x0) / 4, j = (y - r.y0) / 4;
-      const Corner* c[4] = {&corner(i, j), &corner(i + 1, j), &corner(i, j + 1), &corner(i + 1, j + 1)};
+      if (x + size >= dr.x1 || y + size >= dr.y1 || x + size > r.x1 || y + size > r.y1) return false;
+      const int i = (x - r.x0) / 4, j = (y - r.y0) / 4, d = size / 4;
+      const Corner* c[4] = {&corner(i, j), &corner(i + d, j), &corner(i, j + d), &corner(i + d, j + d)};
       ShadePoint sp[4];
       for (int k = 0; k < 4; ++k) {
         if (c[k]->state != 1) return false;
         sp[k] = c[k]->sp;
       }
       ShadePoint m;
-      if (!smooth(sp, 4, m)) return false;
-      const float tolerance = footprint(m.p);
-      for (int yy = 0; yy < 4; ++yy)
-        for (int xx = 0; xx < 4; ++xx) {
+      if (!smooth(sp, size, m)) return false;
+      const float tolerance = footprint(m.p), inv = 1.0f / float(size);
+      for (int yy = 0; yy < size; ++yy)
+        for (int xx = 0; xx < size; ++xx) {
           const Hit& h = hit(x + xx, y + yy);
           if (h.face == ~0u) return false;
           if (h.face == c[0]->face || h.face == c[1]->face || h.face == c[2]->face || h.face == c[3]->face)
@@ -269,24 +269,29 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
           const glm::uvec3 t = g.triangles[h.face];
           const Vec3 p =
               (1.0f - h.b1 - h.b2) * g.positions[t.x] + h.b1 * g.positions[t.y] + h.b2 * g.positions[t.z];
-          const float fx = 0.25f * float(xx), fy = 0.25f * float(yy);
+          const float fx = inv * float(xx), fy = inv * float(yy);
           const Vec3 q =
               (1 - fy) * ((1 - fx) * sp[0].p + fx * sp[1].p) + fy * ((1 - fx) * sp[2].p + fx * sp[3].p);
           if (glm::length(p - q) > tolerance) return false;
         }
-      for (int yy = 0; yy < 4; ++yy) {
-        const float fy = 0.25f * float(yy);
+      for (int yy = 0; yy < size; ++yy) {
+        const float fy = inv * float(yy);
         const Vec3 left = (1 - fy) * c[0]->col + fy * c[2]->col,
                    right = (1 - fy) * c[1]->col + fy * c[3]->col;
-        for (int xx = 0; xx < 4; ++xx) put(x + xx, y + yy, left + (0.25f * float(xx)) * (right - left));
+        for (int xx = 0; xx < size; ++xx) put(x + xx, y + yy, left + (inv * float(xx)) * (right - left));
       }
       return true;
     };
-    for (int y = r.y0; y < r.y1; y += 4)
-      for (int x = r.x0; x < r.x1; x += 4) {
-        if (cell4(x, y)) continue;
-        for (int yy = y; yy < std::min(y + 4, r.y1); yy += 2)
-          for (int xx = x; xx < std::min(x + 4, r.x1); xx += 2) block2(xx, yy);
+    auto cell4 = [&](int x, int y) {
+      if (cell(x, y, 4)) return;
+      for (int yy = y; yy < std::min(y + 4, r.y1); yy += 2)
+        for (int xx = x; xx < std::min(x + 4, r.x1); xx += 2) block2(xx, yy);
+    };
+    for (int y = r.y0; y < r.y1; y += step)
+      for (int x = r.x0; x < r.x1; x += step) {
+        if (step == 8 && cell(x, y, 8)) continue;
+        for (int yy = y; yy < std::min(y + step, r.y1); yy += 4)
+          for (int xx = x; xx < std::min(x + step, r.x1); xx += 4) cell4(xx, yy);
       }
   });
 }

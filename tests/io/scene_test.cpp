@@ -85,7 +85,7 @@ TEST(Scene, ErrorsNameFileAndKeyPath) {
   EXPECT_EQ(error_of(R"({"mesh": "m.obj", "tilt": {"direction": [0, 0, 0]}})"),
             "scene.json: tilt.direction: expected a non-zero direction, got [0,0,0]");
   EXPECT_EQ(error_of(R"({"mesh": "m.obj", "btf": {"shading_rate": 3}})"),
-            "scene.json: btf.shading_rate: expected 1, 2 or 4, got 3");
+            "scene.json: btf.shading_rate: expected 1, 2, 4 or 8, got 3");
 }
 
 TEST(Scene, SetOverridesAnyKey) {
@@ -122,8 +122,12 @@ TEST(Scene, BundledExamplesParse) {
     SCOPED_TRACE(e.path().string());
     const SceneDesc s = parse_scene(e.path());
     EXPECT_TRUE(fs::exists(s.mesh.path)) << s.mesh.path;
-    if (!s.unit.path.empty()) EXPECT_TRUE(fs::exists(s.unit.path / "unit.json")) << s.unit.path;
-    if (!s.btf.path.empty()) EXPECT_TRUE(fs::exists(s.btf.path)) << s.btf.path;
+    if (!s.unit.path.empty()) {
+      EXPECT_TRUE(fs::exists(s.unit.path / "unit.json")) << s.unit.path;
+    }
+    if (!s.btf.path.empty()) {
+      EXPECT_TRUE(fs::exists(s.btf.path)) << s.btf.path;
+    }
   }
 }
 

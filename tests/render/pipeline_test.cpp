@@ -147,10 +147,12 @@ TEST(Pipeline, HalfRateShadingMatchesPerPixel) {
 
 TEST(Pipeline, LatticeShadingMatchesPerPixel) {
   const Frame full = render_example("fig6_btf", {"btf.shading_rate=1"}, 256);
-  const Frame lattice = render_example("fig6_btf", {"btf.shading_rate=4"}, 256);
-  for (size_t i = 0; i < full.surface.pixel_count(); ++i)
-    ASSERT_EQ(full.surface.data()[i * 4 + 3], lattice.surface.data()[i * 4 + 3]);  // same coverage
-  EXPECT_GE(psnr(full.final, lattice.final), 40.0);
+  for (const char* rate : {"btf.shading_rate=4", "btf.shading_rate=8"}) {
+    const Frame lattice = render_example("fig6_btf", {rate}, 256);
+    for (size_t i = 0; i < full.surface.pixel_count(); ++i)
+      ASSERT_EQ(full.surface.data()[i * 4 + 3], lattice.surface.data()[i * 4 + 3]) << rate;  // same coverage
+    EXPECT_GE(psnr(full.final, lattice.final), 40.0) << rate;
+  }
 }
 
 }  // namespace pelt

@@ -137,36 +137,48 @@ TEST(SurfacePass, BackFacesInFrontOfFrontFacesStillWin) {
 namespace pelt {
 
 TEST(SurfacePass, LatticeShadingInterpolatesAPlaneExactly) {
-  // A plane filling most of a 70 x 70 view (not a multiple of the 4-pixel lattice, several tiles):
-  // rate 4 shades about one pixel in 16 inside and, for a shading affine in the position, matches per-pixel
-  // shading; the image does not depend on the tile size (cells and corners shared across tiles).
+  // A plane filling most of a 70 x 70 view (not a multiple of the lattices, several tiles): rates
+  // 4 and 8 shade about one pixel in 16 or 64 inside and, for a shading affine in the position,
+  // match per-pixel shading; the image does not depend on the tile size (cells and corners are
+  // shared across tiles).
   const Camera cam = ortho(70);
   SurfaceGeometry g = square();
   for (Vec3& p : g.positions) p *= 1.8f;
   MeshRasterScratch scratch;
-  AffineShader per_pixel_shader, lattice_shader, small_tiles_shader;
-  SurfaceLayer full, lattice, small_tiles;
+  AffineShader per_pixel_shader;
+  SurfaceLayer full;
   surface_pass(cam, g, per_pixel_shader, scratch, full, 64, 1);
-  surface_pass(cam, g, lattice_shader, scratch, lattice, 64, 4);
-  surface_pass(cam, g, small_tiles_shader, scratch, small_tiles, 16, 4);
-  // Pixels of cells whose corners all see the plane are interpolated, exactly for this shading;
-  // the others (at the plane's edges) are shaded per 2x2 block, within a pixel's change.
-  auto seen = [&](int x, int y) { return x < 70 && y < 70 && full.color.at(x, y, 3) > 0; };
-  int covered = 0, interpolated = 0;
-  for (int y = 0; y < 70; ++y)
-    for (int x = 0; x < 70; ++x) {
-      covered += seen(x, y);
-      const int cx = x / 4 * 4, cy = y / 4 * 4;
-      const bool cell = seen(cx, cy) && seen(cx + 4, cy) && seen(cx, cy + 4) && seen(cx + 4, cy + 4);
-      interpolated += cell;
-      for (int c = 0; c < 4; ++c)
-        ASSERT_NEAR(lattice.color.at(x, y, c), full.color.at(x, y, c), cell ? 1e-5f : 0.02f) << x << "," << y;
+  int calls_at_4 = 0;
+  for (int rate : {4, 8}) {
+    AffineShader lattice_shader, small_tiles_shader;
+    SurfaceLayer lattice, small_tiles;
+    surface_pass(cam, g, lattice_shader, scratch, lattice, 64, rate);
+    surface_pass(cam, g, small_tiles_shader, scratch, small_tiles, 16, rate);
+    // Pixels of 4x4 cells whose corners all see the plane are interpolated (from those corners or
+    // an 8x8 cell's), exactly for this shading; the others (at the plane's edges) are shaded per
+    // 2x2 block, within a pixel's change.
+    auto seen = [&](int x, int y) { return x < 70 && y < 70 && full.color.at(x, y, 3) > 0; };
+    int covered = 0, interpolated = 0;
+    for (int y = 0; y < 70; ++y)
+      for (int x = 0; x < 70; ++x) {
+        covered += seen(x, y);
+        const int cx = x / 4 * 4, cy = y / 4 * 4;
+        const bool cell = seen(cx, cy) && seen(cx + 4, cy) && seen(cx, cy + 4) && seen(cx + 4, cy + 4);
+        interpolated += cell;
+        for (int c = 0; c < 4; ++c)
+          ASSERT_NEAR(lattice.color.at(x, y, c), full.color.at(x, y, c), cell ? 1e-5f : 0.02f)
+              << "rate " << rate << " at " << x << "," << y;
+      }
+    EXPECT_GT(interpolated, covered / 2);
+    EXPECT_EQ(per_pixel_shader.calls, covered);
+    EXPECT_LT(lattice_shader.calls, covered / 6);  // 2x2 blocks alone would take a quarter
+    if (rate == 4) calls_at_4 = lattice_shader.calls;
+    if (rate == 8) {
+      EXPECT_LT(lattice_shader.calls, calls_at_4 * 3 / 4);
     }
-  EXPECT_GT(interpolated, covered / 2);
-  EXPECT_EQ(per_pixel_shader.calls, covered);
-  EXPECT_LT(lattice_shader.calls, covered / 6);  // 2x2 blocks alone would take a quarter
-  EXPECT_EQ(lattice.color.data(), small_tiles.color.data());
-  EXPECT_EQ(lattice.depth.data(), small_tiles.depth.data());
+    EXPECT_EQ(lattice.color.data(), small_tiles.color.data()) << rate;
+    EXPECT_EQ(lattice.depth.data(), small_tiles.depth.data()) << rate;
+  }
 }
 
 TEST(SurfacePass, LatticeCellsWithSomethingElseInsideAreShadedFiner) {
@@ -187,23 +199,28 @@ TEST(SurfacePass, LatticeCellsWithSomethingElseInsideAreShadedFiner) {
   g.triangles.push_back(glm::uvec3(b, b + 1, b + 2));
   g.triangles.push_back(glm::uvec3(b, b + 2, b + 3));
   MeshRasterScratch scratch;
-  AffineShader per_pixel_shader, lattice_shader;
-  SurfaceLayer full, lattice;
+  AffineShader per_pixel_shader;
+  SurfaceLayer full;
   surface_pass(cam, g, per_pixel_shader, scratch, full, 64, 1);
-  surface_pass(cam, g, lattice_shader, scratch, lattice, 64, 4);
   const float z_near = cam.clip_to_screen(cam.to_clip(Vec3(0, 0, 0.5f))).z;
-  int near = 0;
-  for (int y = 0; y < 32; ++y)
-    for (int x = 0; x < 32; ++x) {
-      if (std::abs(full.depth.at(x, y, 0) - z_near) > 1e-5f) continue;
-      ++near;
-      // Inside the cell, and shaded as the near square (its own z), not as the plane.
-      EXPECT_TRUE(x >= 5 && x <= 6) << x;
-      EXPECT_NEAR(full.color.at(x, y, 2), 0.75f, 1e-5f);
-      for (int c = 0; c < 4; ++c)
-        EXPECT_NEAR(lattice.color.at(x, y, c), full.color.at(x, y, c), 1e-5f) << x << "," << y;
-    }
-  EXPECT_EQ(near, 4);
+  for (int rate : {4, 8}) {
+    AffineShader lattice_shader;
+    SurfaceLayer lattice;
+    surface_pass(cam, g, lattice_shader, scratch, lattice, 64, rate);
+    int near = 0;
+    for (int y = 0; y < 32; ++y)
+      for (int x = 0; x < 32; ++x) {
+        if (std::abs(full.depth.at(x, y, 0) - z_near) > 1e-5f) continue;
+        ++near;
+        // Inside the cell, and shaded as the near square (its own z), not as the plane.
+        EXPECT_TRUE(x >= 5 && x <= 6) << x;
+        EXPECT_NEAR(full.color.at(x, y, 2), 0.75f, 1e-5f);
+        for (int c = 0; c < 4; ++c)
+          EXPECT_NEAR(lattice.color.at(x, y, c), full.color.at(x, y, c), 1e-5f)
+              << rate << ": " << x << "," << y;
+      }
+    EXPECT_EQ(near, 4);
+  }
 }
 
 }  // namespace pelt

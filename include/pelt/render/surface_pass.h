@@ -50,8 +50,9 @@ void depth_pass(const Camera& cam, const SurfaceGeometry& g, MeshRasterScratch& 
 // surface (see surface_pass.cpp) once at their mean (the BTF is low-pass filtered, so its shading
 // varies slowly); other blocks per pixel. With 4, the pixels at multiples of 4 in x and y are
 // shaded exactly and each 4x4 cell between them whose corners and pixels lie on one smooth piece
-// of surface is interpolated bilinearly from its corners; other cells as with 2. Blocks and
-// cells are aligned in the image, so the image does not depend on the tile size.
+// of surface is interpolated bilinearly from its corners; other cells as with 2. With 8, the
+// same on an 8-pixel lattice, cells that fail splitting into 4x4 ones. Blocks and cells are
+// aligned in the image, so the image does not depend on the tile size.
 void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShader& shader,
                   MeshRasterScratch& scratch, SurfaceLayer& out, int tile_size = 64, int shading_rate = 1);
 
