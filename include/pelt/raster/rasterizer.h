@@ -66,9 +66,10 @@ bool setup_unclipped(const Camera& cam, const Vec3 screen[3], const float inv_w[
 bool setup_fixed(int width, int height, const int64_t x[3], const int64_t y[3], const float z[3],
                  const float inv_w[3], ScreenTriangle& out);
 
-// Snaps a screen coordinate (pixels) to fixed point.
+// Snaps a screen coordinate (pixels) to fixed point, to the nearest (ties to even: nearbyint
+// compiles to one instruction, where llround was a library call per vertex).
 inline int64_t snap(float v) {
-  return int64_t(std::llround(double(v) * kSubpixel));
+  return int64_t(std::nearbyint(double(v) * kSubpixel));
 }
 
 // True when all three clip-space points are inside the near/far planes and the guard band.
