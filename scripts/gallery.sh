@@ -14,8 +14,8 @@ for scene in examples/*.json; do
   "$pelt" render "$scene" -o "$out/$name.png" -q
 done
 
-# strip NAME LABEL1 "SETS1" LABEL2 "SETS2" ...: the default scene rendered with each set of
-# overrides, side by side, labelled.
+# strip NAME LABEL1 "SETS1" LABEL2 "SETS2" ...: the default scene (or $scene) rendered with each
+# set of overrides, side by side, labelled.
 strip() {
   local name=$1; shift
   local files=()
@@ -24,7 +24,7 @@ strip() {
     local label=$1 sets=$2; shift 2
     local args=()
     for s in $sets; do args+=(--set "$s"); done
-    "$pelt" render examples/bunny_fur.json --width 384 --height 384 "${args[@]}" -o "$tmp/$name-$i.png" -q
+    "$pelt" render "${scene:-examples/bunny_fur.json}" --width 384 --height 384 "${args[@]}" -o "$tmp/$name-$i.png" -q
     convert "$tmp/$name-$i.png" -gravity south -background '#222' -fill white -pointsize 16 -splice 0x24 \
       -annotate +0+4 "$label" "$tmp/$name-$i-l.png"
     files+=("$tmp/$name-$i-l.png")
@@ -42,6 +42,8 @@ if command -v convert >/dev/null && convert -version 2>/dev/null | grep -q Image
   strip anchor "centred quads (paper)" "micropolygons.anchor=center" "root on the point" "micropolygons.anchor=base"
   strip sampling "random points" "sampling.method=random" "blue-noise points (default)" "sampling.method=blue_noise"
   strip composite "per pixel" "composite=per_pixel" "per image" "composite=per_image btf.offset=0"
+  scene=examples/fig6_btf.json strip shading "BTF per pixel" "btf.shading_rate=1" \
+    "2x2 blocks" "btf.shading_rate=2" "8-pixel lattice (default)" "btf.shading_rate=8"
   strip elevation "elevation 10°" "tilt.elevation_deg=10" "30° (paper)" "tilt.elevation_deg=30" "60°" "tilt.elevation_deg=60"
 else
   echo "gallery: ImageMagick not found; skipped the comparison strips (apt-get install imagemagick)" >&2
