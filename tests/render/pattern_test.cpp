@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 
 namespace pelt {
@@ -166,6 +167,42 @@ TEST(Pattern, IdenticalOnAnyThreadCountAndTileSize) {
   set_thread_count(0);
   EXPECT_EQ(a.data(), b.data());
   EXPECT_EQ(a.data(), c.data());
+}
+
+TEST(Pattern, BodyBetweenStrandsIsTheBaseGray) {
+  // A prepass body over the left part of the image, behind the micropolygons (depth 0.99):
+  // pixels only the body covers take the base gray, with coverage 1, whether or not a
+  // micropolygon's box covers them (their layers are then skipped), on any tile size. (With
+  // 0.5, the mean of three equal layers is the value itself, bit for bit.)
+  const Camera cam = test_camera(200, 150);
+  const auto mps = random_mps(cam, 400, 5);
+  Image prepass(200, 150, 1, std::numeric_limits<float>::infinity());
+  for (int y = 0; y < 150; ++y)
+    for (int x = 0; x < 120; ++x) prepass.at(x, y, 0) = 0.99f;
+  auto draw = [&](int tile_size, bool single) {
+    PatternSettings s;
+    s.base_gray = 0.5f;
+    s.tile_size = tile_size;
+    s.single_traversal = single;
+    PatternScratch scratch;
+    Image out;
+    pattern_pass(cam, mps, StripeSampler(), nullptr, &prepass, s, scratch, out);
+    return out;
+  };
+  const Image a = draw(64, true);
+  EXPECT_EQ(a.data(), draw(16, true).data());
+  EXPECT_EQ(a.data(), draw(64, false).data());
+  const Image none = render(cam, mps);  // no prepass: coverage 0 wherever no layer drew
+  int body_only = 0;
+  for (int y = 0; y < 150; ++y)
+    for (int x = 0; x < 200; ++x) {
+      if (none.at(x, y, 1) != 0.0f) continue;
+      const bool body = x < 120;
+      EXPECT_EQ(a.at(x, y, 0), body ? 0.5f : 0.0f) << x << "," << y;
+      EXPECT_EQ(a.at(x, y, 1), body ? 1.0f : 0.0f) << x << "," << y;
+      body_only += body;
+    }
+  EXPECT_GT(body_only, 1000);
 }
 
 TEST(Pattern, TintsGiveColouredLayer) {

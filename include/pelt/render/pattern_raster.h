@@ -113,12 +113,42 @@ void pattern_tile(const PatternTileContext& c, const Sampler& sampler, int tile,
     }
     return;
   }
+  // Only pixels a fragment can reach get layers: on the rows some micropolygon's bounding box
+  // covers, the columns [x0, x1) the boxes cover together (one interval for the tile, so the
+  // loops over it keep one length). The other pixels resolve to the prepass alone, written
+  // directly.
+  const int th = r.y1 - r.y0;
+  uint64_t rows = 0;  // bit j: row r.y0 + j is covered (tiles of at most 64 rows)
+  int x0 = r.x1, x1 = r.x0;
+  auto cover = [&](const PixelRect& b) {
+    const int ya = std::max(b.y0, r.y0) - r.y0, yb = std::min(b.y1, r.y1) - r.y0;
+    const int xa = std::max(b.x0, r.x0), xb = std::min(b.x1, r.x1);
+    if (ya >= yb || xa >= xb) return;
+    rows |= (yb - ya >= 64 ? ~uint64_t(0) : ((uint64_t(1) << (yb - ya)) - 1)) << ya;
+    x0 = std::min(x0, xa), x1 = std::max(x1, xb);
+  };
+  for (const uint32_t* it = grid.begin(tile); it != grid.end(tile); ++it) cover(c.quads[*it].bounds);
+  for (const uint32_t* it = cgrid.begin(tile); it != cgrid.end(tile); ++it)
+    cover(c.scratch.clipped[*it].bounds);
+  if (x0 >= x1) x0 = x1 = r.x0;
+  auto covered = [&](int y) { return th > 64 || ((rows >> (y - r.y0)) & 1) != 0; };
+  // Where no layer is drawn: the body (where the prepass drew it) or nothing.
+  auto prepass_only = [&](int y, int xa, int xb) {
+    for (int x = xa; x < xb; ++x) {
+      const bool body = prepass && base >= 0 && std::isfinite(prepass->at(x, y, 0));
+      float* o = c.out.pixel(x, y);
+      for (int ch = 0; ch < C; ++ch) o[ch] = body ? body_value(x, y, ch) : 0.0f;
+      o[C] = body ? 1.0f : 0.0f;
+    }
+  };
+
   // Every layer starts at the depth prepass (the body), or empty. Colours are written only with
   // a micropolygon's key: a layer still holding the body's key takes the body's colour at the
   // resolve.
   for (int y = r.y0; y < r.y1; ++y) {
-    uint64_t* kp = keys + size_t(y - r.y0) * tw * K;
-    for (int x = r.x0; x < r.x1; ++x, kp += K) {
+    if (!covered(y)) continue;
+    uint64_t* kp = keys + (size_t(y - r.y0) * tw + size_t(x0 - r.x0)) * K;
+    for (int x = x0; x < x1; ++x, kp += K) {
       const float z = prepass ? prepass->at(x, y, 0) : std::numeric_limits<float>::infinity();
       const uint64_t key = std::isfinite(z) ? depth_key(z, kBodyId) : kEmpty;
       for (int k = 0; k < K; ++k) kp[k] = key;
@@ -242,7 +272,13 @@ void pattern_tile(const PatternTileContext& c, const Sampler& sampler, int tile,
 
   // Resolve: mean of the layers that drew, coverage = fraction that drew.
   for (int y = r.y0; y < r.y1; ++y) {
-    for (int x = r.x0; x < r.x1; ++x) {
+    if (!covered(y)) {
+      prepass_only(y, r.x0, r.x1);
+      continue;
+    }
+    prepass_only(y, r.x0, x0);
+    prepass_only(y, x1, r.x1);
+    for (int x = x0; x < x1; ++x) {
       const size_t p = size_t(y - r.y0) * tw + size_t(x - r.x0);
       float sum[3] = {0, 0, 0};
       int drew = 0;
