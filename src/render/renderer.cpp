@@ -70,13 +70,30 @@ struct UnitSampler {
         ga += weight[i] * g1, a += weight[i] * a1;
       }
     }
-    // Four fetches: batched for one view (the common case), lane by lane for a blend.
+    // Four fetches, operator() lane by lane, bit for bit: batched for one view (the common
+    // case); for a blend, each view's taps and bounds computed for the four lanes at once, and
+    // the lookups blended for the lanes some view's bound passes. (The blend's alpha bound is
+    // the largest of its views': it passes where any of theirs does.)
     PELT_INLINE void fetch4(F4 u, F4 v, float cutoff, int lanes, float ga[4], float a[4]) const {
       if (count == 1) return view[0].fetch4(u, v, cutoff, lanes, ga, a);
+      blend4(u, v, cutoff, lanes, ga, a);
+    }
+    // Out of line, so that the single-view loop around fetch4 stays small.
+    [[gnu::noinline]] void blend4(F4 u, F4 v, float cutoff, int lanes, float ga[4], float a[4]) const {
       for (int i = 0; i < 4; ++i) ga[i] = a[i] = 0.0f;
-      for (unsigned todo = unsigned(lanes); todo != 0; todo &= todo - 1) {
+      const I4 in = (u >= 0.0f) & (u <= 1.0f) & (v >= 0.0f) & (v <= 1.0f);
+      u = in ? u : 0.0f, v = in ? v : 0.0f;  // an address in range; the result is discarded
+      UnitTexture::Fetcher::Taps4 t[3];
+      int pass = 0;
+      for (int j = 0; j < count; ++j) pass |= view[j].taps4(u, v, cutoff, t[j]);
+      for (unsigned todo = unsigned(lane_bits(in) & pass & lanes); todo != 0; todo &= todo - 1) {
         const int i = std::countr_zero(todo);
-        (*this)(u[i], v[i], cutoff, ga[i], a[i]);
+        float g = 0.0f, al = 0.0f;
+        for (int j = 0; j < count; ++j) {
+          const F4 s = view[j].sample4(t[j], i);
+          g += weight[j] * s[0], al += weight[j] * s[1];
+        }
+        ga[i] = g, a[i] = al;
       }
     }
   };

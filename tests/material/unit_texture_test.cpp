@@ -182,6 +182,37 @@ TEST(UnitTexture, Fetch4IsTheFetchLaneByLane) {
   }
 }
 
+TEST(UnitTexture, Taps4AndSample4AreTheFetchHalves) {
+  // For coordinates inside the image: sample4 of lane l is the exact fetch bit for bit, and where
+  // taps4 leaves lane l's bit clear the fetch with that cutoff returns 0 (its bound rejects it).
+  const Image a = random_gray_alpha(29, 64, 3);
+  const UnitTexture t({&a});
+  Rng rng(31);
+  for (float lod : {0.0f, 0.3f, 1.0f, 2.6f, 30.0f}) {
+    const UnitTexture::Fetcher f = t.fetcher(0, lod);
+    for (int i = 0; i < 400; ++i) {
+      F4 u, v;
+      for (int l = 0; l < 4; ++l) u[l] = i % 8 == 0 ? float(l & 1) : rng.uniform(), v[l] = rng.uniform();
+      const float cutoff = rng.uniform();
+      UnitTexture::Fetcher::Taps4 taps;
+      const int pass = f.taps4(u, v, cutoff, taps);
+      for (int l = 0; l < 4; ++l) {
+        float g0, a0, g1, a1;
+        f(u[l], v[l], g0, a0);
+        f(u[l], v[l], cutoff, g1, a1);
+        const F4 s = f.sample4(taps, l);
+        ASSERT_EQ(std::bit_cast<uint32_t>(s[0]), std::bit_cast<uint32_t>(g0)) << lod << " " << l;
+        ASSERT_EQ(std::bit_cast<uint32_t>(s[1]), std::bit_cast<uint32_t>(a0)) << lod << " " << l;
+        if (!(pass >> l & 1)) {
+          ASSERT_EQ(a1, 0.0f) << lod << " " << l;
+        } else {
+          ASSERT_EQ(a1, a0) << lod << " " << l;
+        }
+      }
+    }
+  }
+}
+
 TEST(UnitTexture, SupportHoldsEveryLookupThatCanPassTheCutoff) {
   // A strand-like image: opaque only in a band. Outside the support box of a level, every lookup
   // at that level must be below the cutoff (the pattern pass crops micropolygons to the box).

@@ -180,6 +180,28 @@ class UnitTexture {
     PELT_INLINE void fetch4(F4 u, F4 v, float cutoff, int lanes, float ga[4], float a[4]) const {
       two_ ? fetch4<true>(u, v, cutoff, lanes, ga, a) : fetch4<false>(u, v, cutoff, lanes, ga, a);
     }
+    // fetch4() in two halves, for a caller that blends several fetchers' lookups at the same
+    // coordinates (the taps then computed once per fetcher, not again for the bound). taps4: the
+    // taps of four lookups inside the image (u, v in [0, 1]; the caller checks), and bit i set
+    // where lane i's alpha may reach `cutoff`. sample4: lane i's lookup, gray premultiplied by
+    // alpha in lane 0 of the result and alpha in lane 1, operator()'s values bit for bit.
+    struct Taps4 {
+      Tap4 t0, t1;
+    };
+    PELT_INLINE int taps4(F4 u, F4 v, float cutoff, Taps4& t) const {
+      t.t0 = l0_.tap4(u, v);
+      I4 pass = ~(l0_.bound4(t.t0) + kBoundMargin < cutoff);
+      if (two_) {
+        t.t1 = l1_.tap4(u, v);
+        pass |= ~(l1_.bound4(t.t1) + kBoundMargin < cutoff);
+      }
+      return lane_bits(pass);
+    }
+    PELT_INLINE F4 sample4(const Taps4& t, int i) const {
+      F4 s = l0_.bilinear4(t.t0, i);
+      if (two_) s += f_ * (l1_.bilinear4(t.t1, i) - s);
+      return s;
+    }
     // An upper bound of the alpha at (u, v) (0 outside the image).
     float alpha_bound(float u, float v) const {
       if (!(u >= 0.0f && u <= 1.0f && v >= 0.0f && v <= 1.0f)) return 0.0f;
