@@ -140,21 +140,26 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
     // Near silhouettes the BTF changes fastest, with the view's elevation, which the normal test
     // alone lets vary from ~80 to 90 degrees: the cosine of the view to the normal must also agree.
     constexpr float kMaxViewCosSpread = 0.05f;
+    constexpr float kMaxCentreError = 0.005f;  // lattice cells whose view cosines disagree, see below
     // The four points are one smooth piece of surface `size` pixels across; m gets their mean.
-    auto smooth = [&](const ShadePoint sp[4], int size, ShadePoint& m) {
+    // `view_cos_ok` (when given) is set to whether the view cosines agree too; without it their
+    // disagreement fails the test.
+    auto smooth = [&](const ShadePoint sp[4], int size, ShadePoint& m, bool* view_cos_ok = nullptr) {
       m.p = 0.25f * (sp[0].p + sp[1].p + sp[2].p + sp[3].p);
       m.n = normalize_or(sp[0].n + sp[1].n + sp[2].n + sp[3].n, sp[0].n);
       m.uv = 0.25f * (sp[0].uv + sp[1].uv + sp[2].uv + sp[3].uv);
       const float reach = 2.0f * float(size) * footprint(m.p);
       const float cos_view = glm::dot(m.n, cam.view_vector(m.p));
+      bool cos_ok = true;
       for (int i = 0; i < 4; ++i) {
         const Vec2 du = glm::abs(sp[i].uv - m.uv);
         if (glm::dot(sp[i].n, m.n) < kMinNormalDot || glm::length(sp[i].p - m.p) > reach ||
-            std::max(du.x, du.y) > kMaxUvSpread ||
-            std::abs(glm::dot(sp[i].n, cam.view_vector(sp[i].p)) - cos_view) > kMaxViewCosSpread)
+            std::max(du.x, du.y) > kMaxUvSpread)
           return false;
+        cos_ok &= std::abs(glm::dot(sp[i].n, cam.view_vector(sp[i].p)) - cos_view) <= kMaxViewCosSpread;
       }
-      return true;
+      if (view_cos_ok) *view_cos_ok = cos_ok;
+      return view_cos_ok || cos_ok;
     };
     // Rate 2: a 2x2 block seeing one triangle is shaded once at its mean barycentrics; one seeing
     // several, once at the mean of its four points when they pass the test above; else per pixel.
@@ -215,12 +220,14 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
         for (int x = r.x0; x < r.x1; x += 2) block2(x, y);
       return;
     }
-    // Rate 4: the BTF evaluated exactly at the pixels of a 4-pixel lattice and interpolated
-    // bilinearly over each 4x4 cell whose corners are one smooth piece of surface (the test
-    // above) and whose sixteen pixels all see it: each on a corner's triangle, or within a
-    // pixel's footprint of the point the corners interpolate to (no occluder, hole or step
-    // inside). Other cells fall back to rate 2. The lattice points a tile's cells share are
-    // shaded once, on demand.
+    // Rates 4 and 8: the BTF evaluated exactly at the pixels of a 4- (8-) pixel lattice and
+    // interpolated bilinearly over each cell whose corners are one smooth piece of surface (the
+    // test above) and whose pixels all see it: each on a corner's triangle, or within a pixel's
+    // footprint of the point the corners interpolate to (no occluder, hole or step inside). Where
+    // only the view cosines disagree (the view's elevation changing across the cell, near
+    // silhouettes), the cell is kept when its interpolation predicts the exact shading at its
+    // centre. Other cells split (8 into 4, 4 into 2x2 blocks). The lattice points a tile's cells
+    // share are shaded once, on demand.
     struct Corner {
       int8_t state = 0;  // 0: not yet looked at; 1: shaded; -1: background
       uint32_t face = ~0u;
@@ -258,7 +265,8 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
         sp[k] = c[k]->sp;
       }
       ShadePoint m;
-      if (!smooth(sp, size, m)) return false;
+      bool view_cos_ok = true;
+      if (!smooth(sp, size, m, &view_cos_ok)) return false;
       const float tolerance = footprint(m.p), inv = 1.0f / float(size);
       for (int yy = 0; yy < size; ++yy)
         for (int xx = 0; xx < size; ++xx) {
@@ -274,6 +282,16 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
               (1 - fy) * ((1 - fx) * sp[0].p + fx * sp[1].p) + fy * ((1 - fx) * sp[2].p + fx * sp[3].p);
           if (glm::length(p - q) > tolerance) return false;
         }
+      if (!view_cos_ok) {
+        // The view's elevation varies across the cell: keep the interpolation only where it
+        // predicts the exact shading at the cell's centre, where its error is largest.
+        // The tolerance: 0.005 of the radiance (of 1 below 1, the usual range), about an 8-bit step.
+        const Hit& h = hit(x + size / 2, y + size / 2);
+        const Vec3 exact = shade_at(h.face, h.b1, h.b2);
+        const Vec3 e = glm::abs(exact - 0.25f * (c[0]->col + c[1]->col + c[2]->col + c[3]->col));
+        if (std::max({e.x, e.y, e.z}) > kMaxCentreError * std::max({1.0f, exact.x, exact.y, exact.z}))
+          return false;
+      }
       for (int yy = 0; yy < size; ++yy) {
         const float fy = inv * float(yy);
         const Vec3 left = (1 - fy) * c[0]->col + fy * c[2]->col,

@@ -40,6 +40,16 @@ class AffineShader final : public SurfaceShader {
   mutable std::atomic<int> calls{0};
 };
 
+// A constant shading, counting its calls.
+class ConstantShader final : public SurfaceShader {
+ public:
+  Vec3 shade(const ShadePoint&, const Vec3&) const override {
+    ++calls;
+    return Vec3(0.25f, 0.5f, 0.75f);
+  }
+  mutable std::atomic<int> calls{0};
+};
+
 }  // namespace
 
 TEST(SurfacePass, CoversTheSquareAndShadesLambert) {
@@ -221,6 +231,50 @@ TEST(SurfacePass, LatticeCellsWithSomethingElseInsideAreShadedFiner) {
       }
     EXPECT_EQ(near, 4);
   }
+}
+
+}  // namespace pelt
+
+namespace pelt {
+
+TEST(SurfacePass, LatticeCellsAtGrazingViewsKeptWhereTheCentreAgrees) {
+  // A large plane seen in perspective from close by and low: the view's elevation changes by
+  // many degrees per cell, so the view-cosine test fails almost everywhere. Cells are then kept
+  // where their interpolation predicts the exact shading at their centre: for a shading that
+  // does not vary, nearly everywhere (far fewer calls than 2x2 blocks, the same image); for the
+  // affine one, where the perspective leaves it nearly linear, with no larger error than the
+  // 2x2 blocks'.
+  CameraDesc d;
+  d.eye = Vec3(0, -0.8f, 0.35f), d.target = Vec3(0, 0.6f, 0);
+  d.fov_deg = 110;
+  Bounds b;
+  b.extend(Vec3(-1)), b.extend(Vec3(1));
+  const Camera cam = make_camera(d, b, 64, 64);
+  SurfaceGeometry g = square();
+  for (Vec3& p : g.positions) p *= 8.0f;
+  MeshRasterScratch scratch;
+  ConstantShader constant_blocks, constant_lattice;
+  SurfaceLayer blocks, lattice;
+  surface_pass(cam, g, constant_blocks, scratch, blocks, 64, 2);
+  surface_pass(cam, g, constant_lattice, scratch, lattice, 64, 8);
+  EXPECT_GT(constant_blocks.calls, 64 * 64 / 4 / 2);                 // the plane fills most of the view
+  EXPECT_LT(constant_lattice.calls * 3, constant_blocks.calls * 2);  // without the centre check: more
+  EXPECT_EQ(lattice.color.data(), blocks.color.data());
+
+  AffineShader per_pixel_shader, block_shader, lattice_shader;
+  SurfaceLayer full;
+  surface_pass(cam, g, per_pixel_shader, scratch, full, 64, 1);
+  surface_pass(cam, g, block_shader, scratch, blocks, 64, 2);
+  surface_pass(cam, g, lattice_shader, scratch, lattice, 64, 8);
+  auto worst = [&](const SurfaceLayer& l) {
+    float w = 0;
+    for (size_t i = 0; i < full.color.pixel_count(); ++i)
+      for (int c = 0; c < 4; ++c)
+        w = std::max(w, std::abs(l.color.data()[i * 4 + c] - full.color.data()[i * 4 + c]));
+    return w;
+  };
+  EXPECT_LT(lattice_shader.calls, block_shader.calls);
+  EXPECT_LE(worst(lattice), worst(blocks) + 0.005f);
 }
 
 }  // namespace pelt
