@@ -1,4 +1,6 @@
 // End-to-end tests of the pelt binary: exit codes, messages, outputs.
+#include <pelt/io/json_reader.h>
+
 #include <gtest/gtest.h>
 
 #include "testing.h"
@@ -48,6 +50,38 @@ TEST(Cli, BadMeshIsExitTwoNamingTheFile) {
   EXPECT_EQ(r.status, 2);
   EXPECT_EQ(r.err, "pelt: error: " + (tmp / "bad.obj").string() +
                        ": line 2: vertex index 2 is out of range (1 defined so far)\n");
+}
+
+}  // namespace pelt
+
+namespace pelt {
+
+TEST(Cli, BenchReportsStagesAsTextAndJson) {
+  // Small frames of the default scene's orbit: the JSON has the fields issue 8 names, with the
+  // run's settings, and the text has every stage.
+  auto r = run_pelt("bench --frames 2 --width 96 --height 80 --threads 2 --json -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  EXPECT_EQ(j.at("width").get<int>(), 96);
+  EXPECT_EQ(j.at("height").get<int>(), 80);
+  EXPECT_EQ(j.at("threads").get<int>(), 2);
+  EXPECT_EQ(j.at("frames").get<int>(), 2);
+  EXPECT_EQ(j.at("thresholds").get<int>(), 3);
+  EXPECT_GT(j.at("micropolygons").get<int>(), 0);
+  const double ms = j.at("ms_per_frame").get<double>(), fps = j.at("fps").get<double>();
+  EXPECT_GT(ms, 0);
+  EXPECT_NEAR(fps, 1000.0 / ms, 0.01 * fps);
+  for (const char* stage : {"build", "surface", "pattern", "composite"}) {
+    EXPECT_GE(j.at("stages").at(stage).get<double>(), 0) << stage;
+  }
+  r = run_pelt("bench --frames 1 --width 64 --height 64 --threads 1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* line : {"micropolygon build", "BTF (surface) pass", "pattern pass", "composite", "fps"}) {
+    EXPECT_NE(r.out.find(line), std::string::npos) << line << " in\n" << r.out;
+  }
+  r = run_pelt("bench no_such_scene.json");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("no_such_scene.json"), std::string::npos) << r.err;
 }
 
 }  // namespace pelt
