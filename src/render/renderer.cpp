@@ -81,12 +81,11 @@ struct UnitSampler {
     // Out of line, so that the single-view loop around fetch4 stays small.
     [[gnu::noinline]] void blend4(F4 u, F4 v, float cutoff, int lanes, float ga[4], float a[4]) const {
       for (int i = 0; i < 4; ++i) ga[i] = a[i] = 0.0f;
-      const I4 in = (u >= 0.0f) & (u <= 1.0f) & (v >= 0.0f) & (v <= 1.0f);
-      u = in ? u : 0.0f, v = in ? v : 0.0f;  // an address in range; the result is discarded
+      const int in = UnitTexture::Fetcher::inside4(u, v);
       UnitTexture::Fetcher::Taps4 t[3];
       int pass = 0;
       for (int j = 0; j < count; ++j) pass |= view[j].taps4(u, v, cutoff, t[j]);
-      for (unsigned todo = unsigned(lane_bits(in) & pass & lanes); todo != 0; todo &= todo - 1) {
+      for (unsigned todo = unsigned(in & pass & lanes); todo != 0; todo &= todo - 1) {
         const int i = std::countr_zero(todo);
         float g = 0.0f, al = 0.0f;
         for (int j = 0; j < count; ++j) {

@@ -51,9 +51,9 @@ void depth_pass(const Camera& cam, const SurfaceGeometry& g, MeshRasterScratch& 
 
 void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShader& shader,
                   MeshRasterScratch& scratch, SurfaceLayer& out, int tile_size, int shading_rate) {
-  // Blocks (rate 2) and lattice cells (rate 4) are aligned to multiples of their size in the image,
-  // so the image does not depend on the tile size; a cell's far corners lie one pixel into the
-  // next tiles, which each tile therefore also draws (an apron of 1).
+  // Blocks (rate 2) and lattice cells (rates 4 and 8) are aligned to multiples of their size in
+  // the image, so the image does not depend on the tile size; a cell's far corners lie one pixel
+  // into the next tiles, which each tile therefore also draws (an apron of 1).
   const int step = shading_rate >= 8 ? 8 : shading_rate >= 4 ? 4 : shading_rate >= 2 ? 2 : 1;
   tile_size = (tile_size + step - 1) / step * step;
   prepare_mesh_raster(cam, g.positions, g.triangles, false, tile_size, scratch, step >= 4 ? 1 : 0);
@@ -141,25 +141,23 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
     // alone lets vary from ~80 to 90 degrees: the cosine of the view to the normal must also agree.
     constexpr float kMaxViewCosSpread = 0.05f;
     constexpr float kMaxCentreError = 0.005f;  // lattice cells whose view cosines disagree, see below
-    // The four points are one smooth piece of surface `size` pixels across; m gets their mean.
-    // `view_cos_ok` (when given) is set to whether the view cosines agree too; without it their
-    // disagreement fails the test.
-    auto smooth = [&](const ShadePoint sp[4], int size, ShadePoint& m, bool* view_cos_ok = nullptr) {
+    // The four points are one smooth piece of surface `size` pixels across; m gets their mean,
+    // and `view_cos_ok` whether their view cosines agree too.
+    auto smooth = [&](const ShadePoint sp[4], int size, ShadePoint& m, bool& view_cos_ok) {
       m.p = 0.25f * (sp[0].p + sp[1].p + sp[2].p + sp[3].p);
       m.n = normalize_or(sp[0].n + sp[1].n + sp[2].n + sp[3].n, sp[0].n);
       m.uv = 0.25f * (sp[0].uv + sp[1].uv + sp[2].uv + sp[3].uv);
       const float reach = 2.0f * float(size) * footprint(m.p);
       const float cos_view = glm::dot(m.n, cam.view_vector(m.p));
-      bool cos_ok = true;
+      view_cos_ok = true;
       for (int i = 0; i < 4; ++i) {
         const Vec2 du = glm::abs(sp[i].uv - m.uv);
         if (glm::dot(sp[i].n, m.n) < kMinNormalDot || glm::length(sp[i].p - m.p) > reach ||
             std::max(du.x, du.y) > kMaxUvSpread)
           return false;
-        cos_ok &= std::abs(glm::dot(sp[i].n, cam.view_vector(sp[i].p)) - cos_view) <= kMaxViewCosSpread;
+        view_cos_ok &= std::abs(glm::dot(sp[i].n, cam.view_vector(sp[i].p)) - cos_view) <= kMaxViewCosSpread;
       }
-      if (view_cos_ok) *view_cos_ok = cos_ok;
-      return view_cos_ok || cos_ok;
+      return true;
     };
     // Rate 2: a 2x2 block seeing one triangle is shaded once at its mean barycentrics; one seeing
     // several, once at the mean of its four points when they pass the test above; else per pixel.
@@ -168,7 +166,8 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
       Vec3 v[4];
       for (int i = 0; i < 4; ++i) sp[i] = point_at(h[i]->face, h[i]->b1, h[i]->b2, v[i]);
       ShadePoint m;
-      if (!smooth(sp, 2, m)) return false;
+      bool view_cos_ok;
+      if (!smooth(sp, 2, m, view_cos_ok) || !view_cos_ok) return false;
       Vec3 x = sp[0].x_axis + sp[1].x_axis + sp[2].x_axis + sp[3].x_axis;
       x -= glm::dot(x, m.n) * m.n;
       if (glm::dot(x, x) < 1e-12f) return false;
@@ -265,8 +264,8 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
         sp[k] = c[k]->sp;
       }
       ShadePoint m;
-      bool view_cos_ok = true;
-      if (!smooth(sp, size, m, &view_cos_ok)) return false;
+      bool view_cos_ok;
+      if (!smooth(sp, size, m, view_cos_ok)) return false;
       const float tolerance = footprint(m.p), inv = 1.0f / float(size);
       for (int yy = 0; yy < size; ++yy)
         for (int xx = 0; xx < size; ++xx) {
@@ -286,8 +285,14 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
         // The view's elevation varies across the cell: keep the interpolation only where it
         // predicts the exact shading at the cell's centre, where its error is largest.
         // The tolerance: 0.005 of the radiance (of 1 below 1, the usual range), about an 8-bit step.
-        const Hit& h = hit(x + size / 2, y + size / 2);
-        const Vec3 exact = shade_at(h.face, h.b1, h.b2);
+        // An 8x8 cell's centre is a lattice point (shaded once, kept for its 4x4 cells).
+        Vec3 exact;
+        if (size == 8) {
+          exact = corner(i + 1, j + 1).col;
+        } else {
+          const Hit& h = hit(x + size / 2, y + size / 2);
+          exact = shade_at(h.face, h.b1, h.b2);
+        }
         const Vec3 e = glm::abs(exact - 0.25f * (c[0]->col + c[1]->col + c[2]->col + c[3]->col));
         if (std::max({e.x, e.y, e.z}) > kMaxCentreError * std::max({1.0f, exact.x, exact.y, exact.z}))
           return false;

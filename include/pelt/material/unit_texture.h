@@ -182,25 +182,24 @@ class UnitTexture {
     }
     // fetch4() in two halves, for a caller that blends several fetchers' lookups at the same
     // coordinates (the taps then computed once per fetcher, not again for the bound). taps4: the
-    // taps of four lookups inside the image (u, v in [0, 1]; the caller checks), and bit i set
+    // taps of four lookups inside the image (u, v in [0, 1]; the caller checks, inside4()), and bit i set
     // where lane i's alpha may reach `cutoff`. sample4: lane i's lookup, gray premultiplied by
     // alpha in lane 0 of the result and alpha in lane 1, operator()'s values bit for bit.
     struct Taps4 {
       Tap4 t0, t1;
     };
     PELT_INLINE int taps4(F4 u, F4 v, float cutoff, Taps4& t) const {
-      t.t0 = l0_.tap4(u, v);
-      I4 pass = ~(l0_.bound4(t.t0) + kBoundMargin < cutoff);
-      if (two_) {
-        t.t1 = l1_.tap4(u, v);
-        pass |= ~(l1_.bound4(t.t1) + kBoundMargin < cutoff);
-      }
-      return lane_bits(pass);
+      return two_ ? taps4<true>(u, v, cutoff, t) : taps4<false>(u, v, cutoff, t);
     }
     PELT_INLINE F4 sample4(const Taps4& t, int i) const {
-      F4 s = l0_.bilinear4(t.t0, i);
-      if (two_) s += f_ * (l1_.bilinear4(t.t1, i) - s);
-      return s;
+      return two_ ? sample4<true>(t, i) : sample4<false>(t, i);
+    }
+    // Bit i set where lane i lies inside the image; lanes outside it (or NaN) are moved to (0, 0),
+    // an address in range, so that taps4() may read them (their results are to be discarded).
+    PELT_INLINE static int inside4(F4& u, F4& v) {
+      const I4 in = (u >= 0.0f) & (u <= 1.0f) & (v >= 0.0f) & (v <= 1.0f);
+      u = in ? u : 0.0f, v = in ? v : 0.0f;
+      return lane_bits(in);
     }
     // An upper bound of the alpha at (u, v) (0 outside the image).
     float alpha_bound(float u, float v) const {
@@ -211,27 +210,35 @@ class UnitTexture {
 
    private:
     friend class UnitTexture;
-    // fetch4() with the number of levels known at compile time (no per-lane branch on it).
+    // fetch4(), taps4() and sample4() with the number of levels known at compile time (no
+    // per-lane branch on it).
     template <bool kTwo>
     PELT_INLINE void fetch4(F4 u, F4 v, float cutoff, int lanes, float ga[4], float a[4]) const {
       for (int i = 0; i < 4; ++i) ga[i] = a[i] = 0.0f;
-      const I4 in = (u >= 0.0f) & (u <= 1.0f) & (v >= 0.0f) & (v <= 1.0f);
-      // Lanes outside the image (or NaN) look at (0, 0) instead, an address in range; their
-      // result is discarded.
-      u = in ? u : 0.0f, v = in ? v : 0.0f;
-      const Tap4 t0 = l0_.tap4(u, v);
-      I4 pass = ~(l0_.bound4(t0) + kBoundMargin < cutoff);
-      Tap4 t1;
-      if constexpr (kTwo) {
-        t1 = l1_.tap4(u, v);
-        pass |= ~(l1_.bound4(t1) + kBoundMargin < cutoff);
-      }
-      for (unsigned todo = unsigned(lane_bits(in & pass) & lanes); todo != 0; todo &= todo - 1) {
+      const int in = inside4(u, v);
+      Taps4 t;
+      const int pass = taps4<kTwo>(u, v, cutoff, t);
+      for (unsigned todo = unsigned(in & pass & lanes); todo != 0; todo &= todo - 1) {
         const int i = std::countr_zero(todo);
-        F4 s = l0_.bilinear4(t0, i);
-        if constexpr (kTwo) s += f_ * (l1_.bilinear4(t1, i) - s);
+        const F4 s = sample4<kTwo>(t, i);
         ga[i] = s[0], a[i] = s[1];
       }
+    }
+    template <bool kTwo>
+    PELT_INLINE int taps4(F4 u, F4 v, float cutoff, Taps4& t) const {
+      t.t0 = l0_.tap4(u, v);
+      I4 pass = ~(l0_.bound4(t.t0) + kBoundMargin < cutoff);
+      if constexpr (kTwo) {
+        t.t1 = l1_.tap4(u, v);
+        pass |= ~(l1_.bound4(t.t1) + kBoundMargin < cutoff);
+      }
+      return lane_bits(pass);
+    }
+    template <bool kTwo>
+    PELT_INLINE F4 sample4(const Taps4& t, int i) const {
+      F4 s = l0_.bilinear4(t.t0, i);
+      if constexpr (kTwo) s += f_ * (l1_.bilinear4(t.t1, i) - s);
+      return s;
     }
     LevelView l0_, l1_;
     float f_ = 0.0f;

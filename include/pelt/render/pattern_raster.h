@@ -101,16 +101,18 @@ void pattern_tile(const PatternTileContext& c, const Sampler& sampler, int tile,
   const Image* body_tint = kColor ? c.body_tint : nullptr;
   auto body_value = [&](int x, int y, int ch) { return base * (body_tint ? body_tint->at(x, y, ch) : 1.0f); };
 
-  if (grid.begin(tile) == grid.end(tile) && cgrid.begin(tile) == cgrid.end(tile)) {
-    // No micropolygon touches this tile: the body (where the prepass drew it) or nothing.
-    for (int y = r.y0; y < r.y1; ++y) {
-      for (int x = r.x0; x < r.x1; ++x) {
-        const bool body = prepass && base >= 0 && std::isfinite(prepass->at(x, y, 0));
-        float* o = c.out.pixel(x, y);
-        for (int ch = 0; ch < C; ++ch) o[ch] = body ? body_value(x, y, ch) : 0.0f;
-        o[C] = body ? 1.0f : 0.0f;
-      }
+  // Where no layer is drawn: the body (where the prepass drew it) or nothing.
+  auto prepass_only = [&](int y, int xa, int xb) {
+    for (int x = xa; x < xb; ++x) {
+      const bool body = prepass && base >= 0 && std::isfinite(prepass->at(x, y, 0));
+      float* o = c.out.pixel(x, y);
+      for (int ch = 0; ch < C; ++ch) o[ch] = body ? body_value(x, y, ch) : 0.0f;
+      o[C] = body ? 1.0f : 0.0f;
     }
+  };
+  if (grid.begin(tile) == grid.end(tile) && cgrid.begin(tile) == cgrid.end(tile)) {
+    // No micropolygon touches this tile.
+    for (int y = r.y0; y < r.y1; ++y) prepass_only(y, r.x0, r.x1);
     return;
   }
   // Only pixels a fragment can reach get layers: on the rows some micropolygon's bounding box
@@ -132,15 +134,6 @@ void pattern_tile(const PatternTileContext& c, const Sampler& sampler, int tile,
     cover(c.scratch.clipped[*it].bounds);
   if (x0 >= x1) x0 = x1 = r.x0;
   auto covered = [&](int y) { return th > 64 || ((rows >> (y - r.y0)) & 1) != 0; };
-  // Where no layer is drawn: the body (where the prepass drew it) or nothing.
-  auto prepass_only = [&](int y, int xa, int xb) {
-    for (int x = xa; x < xb; ++x) {
-      const bool body = prepass && base >= 0 && std::isfinite(prepass->at(x, y, 0));
-      float* o = c.out.pixel(x, y);
-      for (int ch = 0; ch < C; ++ch) o[ch] = body ? body_value(x, y, ch) : 0.0f;
-      o[C] = body ? 1.0f : 0.0f;
-    }
-  };
 
   // Every layer starts at the depth prepass (the body), or empty. Colours are written only with
   // a micropolygon's key: a layer still holding the body's key takes the body's colour at the
