@@ -289,7 +289,9 @@ void Renderer::render(const Camera& cam, Frame& f) {
   // more than the frame.
   double surface_done_ms = 0, prepass_done_ms = 0;
   auto run_surface = [&] {
-    surface_pass(cam, surface_geom_, *shader_, mesh_scratch_, layer, 64, desc_.btf.shading_rate);
+    // The surface's depth is read as the prepass (no separate one) and by the per-image tints.
+    const bool need_depth = prepass == &layer.depth || per_image;
+    surface_pass(cam, surface_geom_, *shader_, mesh_scratch_, layer, 64, desc_.btf.shading_rate, need_depth);
     surface_done_ms = ms_since(t_start);
   };
   auto run_prepass = [&] {

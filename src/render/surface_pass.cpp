@@ -34,15 +34,17 @@ void depth_pass(const Camera& cam, const SurfaceGeometry& g, MeshRasterScratch& 
     // The tile's depths in a small buffer (stays in cache), written out once.
     const int tw = r.x1 - r.x0;
     thread_local std::vector<float> d;
-    d.assign(size_t(tw) * size_t(r.y1 - r.y0), kInf);
-    float far = -1.0f;  // the tile's farthest depth once the front faces are in
+    const size_t n = size_t(tw) * size_t(r.y1 - r.y0);
+    d.assign(n + 3, kInf);  // 3 spare: a group's lanes past the last pixel (stored back unchanged)
+    float far = -1.0f;      // the tile's farthest depth once the front faces are in
     fragments(
-        [&](uint32_t, int x, int y, float z, float, float) {
-          float& o = d[size_t(y - r.y0) * tw + size_t(x - r.x0)];
-          if (z < o) o = z;
+        [&](uint32_t, int x, int y, int cnt, F4 z, F4, F4) {
+          float* o = d.data() + size_t(y - r.y0) * tw + size_t(x - r.x0);
+          const F4 cur = load4(o);
+          store4(o, ((z < cur) & (kLanes < cnt)) ? z : cur);
         },
         [&](const ScreenTriangle& t) {
-          if (far < 0) far = tile_far_depth(d.data(), d.size());
+          if (far < 0) far = tile_far_depth(d.data(), n);
           return nearest_depth(t) > far;
         });
     for (int y = r.y0; y < r.y1; ++y) std::copy_n(d.data() + size_t(y - r.y0) * tw, tw, depth.pixel(r.x0, y));
@@ -50,7 +52,8 @@ void depth_pass(const Camera& cam, const SurfaceGeometry& g, MeshRasterScratch& 
 }
 
 void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShader& shader,
-                  MeshRasterScratch& scratch, SurfaceLayer& out, int tile_size, int shading_rate) {
+                  MeshRasterScratch& scratch, SurfaceLayer& out, int tile_size, int shading_rate,
+                  bool write_depth) {
   // Blocks (rate 2) and lattice cells (rates 4 and 8) are aligned to multiples of their size in
   // the image, so the image does not depend on the tile size; a cell's far corners lie one pixel
   // into the next tiles, which each tile therefore also draws (an apron of 1).
@@ -58,56 +61,67 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
   tile_size = (tile_size + step - 1) / step * step;
   prepare_mesh_raster(cam, g.positions, g.triangles, false, tile_size, scratch, step >= 4 ? 1 : 0);
   out.color.reshape(cam.width, cam.height, 4);
-  out.depth.reshape(cam.width, cam.height, 1);
+  if (write_depth)
+    out.depth.reshape(cam.width, cam.height, 1);
+  else
+    out.depth = DepthImage();
+  // The visibility buffer, per pixel of a tile's drawn rectangle: the nearest fragment's depth, its
+  // screen triangle (an index into scratch.tris; ~0u where nothing was drawn) and its screen-space
+  // weights, in separate arrays (the depth test runs four pixels at a time). The mesh face and
+  // perspective-correct barycentrics are derived only where a hit is read (resolve() below):
+  // most pixels of a lattice cell are only checked for their face, never shaded.
   struct Hit {
-    uint32_t face;  // ~0u: nothing drawn; during rasterization, the screen triangle's index
-    float b1, b2;   // during rasterization, its screen-space weights
+    uint32_t tri;
+    float l1, l2;
   };
   for_each_mesh_tile(cam, scratch, [&](const PixelRect& r, const PixelRect& dr, auto&& fragments) {
     const int dw = dr.x1 - dr.x0;
-    // A visibility buffer for the drawn rectangle: the nearest fragment's depth, triangle and
-    // screen weights per pixel, in small buffers that stay in cache; barycentrics only for the
-    // fragments kept.
-    thread_local std::vector<float> depth;
-    thread_local std::vector<Hit> hits;
+    thread_local std::vector<float> hz, hl1, hl2;
+    thread_local std::vector<int32_t> htri;  // ~0u is -1: triangle indices stay below 2^31
     const size_t n = size_t(dw) * size_t(dr.y1 - dr.y0);
-    depth.assign(n, kInf);
-    hits.resize(n);
+    // Three spare entries: a group's lanes past the last pixel (loaded and stored back unchanged).
+    hz.assign(n + 3, kInf), htri.assign(n + 3, -1), hl1.resize(n + 3), hl2.resize(n + 3);
     // Nearest fragment per pixel; ties go to the lower triangle (face order), so the result is
     // order-free (and a pixel of the apron is what its own tile finds).
     float far = -1.0f;  // the farthest depth once the front faces are in
+    I4 drew = {0, 0, 0, 0};
     fragments(
-        [&](uint32_t ti, int x, int y, float z, float l1, float l2) {
+        [&](uint32_t ti, int x, int y, int cnt, F4 z, F4 l1, F4 l2) {
           const size_t i = size_t(y - dr.y0) * dw + size_t(x - dr.x0);
-          float& d = depth[i];
-          if (z < d || (z == d && ti < hits[i].face)) {
-            d = z;
-            hits[i] = Hit{ti, l1, l2};
-          }
+          const F4 cz = load4(hz.data() + i);
+          const I4 ct = load4(htri.data() + i), t4 = I4{0, 0, 0, 0} + int32_t(ti);
+          // An empty pixel's depth is +inf, so its triangle (-1) never decides.
+          const I4 m = ((z < cz) | ((z == cz) & (t4 < ct))) & (kLanes < cnt);
+          store4(hz.data() + i, m ? z : cz);
+          store4(htri.data() + i, m ? t4 : ct);
+          store4(hl1.data() + i, m ? l1 : load4(hl1.data() + i));
+          store4(hl2.data() + i, m ? l2 : load4(hl2.data() + i));
+          drew |= m;
         },
         [&](const ScreenTriangle& t) {
-          if (far < 0) far = tile_far_depth(depth.data(), n);
+          if (far < 0) far = tile_far_depth(hz.data(), n);
           return nearest_depth(t) > far;
         });
-    size_t covered = 0;
-    for (size_t i = 0; i < n; ++i) {
-      Hit& h = hits[i];
-      if (depth[i] == kInf) {
-        h.face = ~0u;
-        continue;
-      }
-      ++covered;
-      float b1, b2;
-      perspective_barycentrics(scratch.tris[h.face], h.b1, h.b2, b1, b2);
-      h = Hit{scratch.face[h.face], b1, b2};
-    }
     const int tw = r.x1 - r.x0;
-    for (int y = r.y0; y < r.y1; ++y)
-      std::copy_n(depth.data() + size_t(y - dr.y0) * dw, tw, out.depth.pixel(r.x0, y));
-    if (covered == 0) {  // background only
+    if (write_depth)
+      for (int y = r.y0; y < r.y1; ++y)
+        std::copy_n(hz.data() + size_t(y - dr.y0) * dw, tw, out.depth.pixel(r.x0, y));
+    if (lane_bits(drew) == 0) {  // background only
       for (int y = r.y0; y < r.y1; ++y) std::fill(out.color.pixel(r.x0, y), out.color.pixel(r.x1, y), 0.0f);
       return;
     }
+    // A hit's mesh face (~0u where nothing was drawn), and its face and barycentrics.
+    auto face_of = [&](const Hit& h) { return h.tri == ~0u ? ~0u : scratch.face[h.tri]; };
+    struct Resolved {
+      uint32_t face;
+      float b1, b2;
+    };
+    auto resolve = [&](const Hit& h) {
+      Resolved o;
+      o.face = scratch.face[h.tri];
+      perspective_barycentrics(scratch.tris[h.tri], h.l1, h.l2, o.b1, o.b2);
+      return o;
+    };
     // The shading inputs at a hit, the normal turned toward the eye (a back face seen through a
     // hole is shaded as seen).
     auto point_at = [&](uint32_t face, float b1, float b2, Vec3& v) {
@@ -125,7 +139,10 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
       float* o = out.color.pixel(x, y);
       o[0] = c.x, o[1] = c.y, o[2] = c.z, o[3] = 1.0f;
     };
-    auto hit = [&](int x, int y) -> const Hit& { return hits[size_t(y - dr.y0) * dw + (x - dr.x0)]; };
+    auto hit = [&](int x, int y) {
+      const size_t i = size_t(y - dr.y0) * dw + size_t(x - dr.x0);
+      return Hit{uint32_t(htri[i]), hl1[i], hl2[i]};
+    };
     // A block of pixels seeing several triangles is still one smooth piece of surface when its
     // corner points lie within a few pixels' footprint of each other and their normals and
     // texture coordinates agree: it is then shaded from its corners (with ~60-pixel triangles, as
@@ -164,7 +181,10 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
     auto shade_block = [&](const Hit* const h[4], Vec3& col) {
       ShadePoint sp[4];
       Vec3 v[4];
-      for (int i = 0; i < 4; ++i) sp[i] = point_at(h[i]->face, h[i]->b1, h[i]->b2, v[i]);
+      for (int i = 0; i < 4; ++i) {
+        const Resolved o = resolve(*h[i]);
+        sp[i] = point_at(o.face, o.b1, o.b2, v[i]);
+      }
       ShadePoint m;
       bool view_cos_ok;
       if (!smooth(sp, 2, m, view_cos_ok) || !view_cos_ok) return false;
@@ -178,9 +198,10 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
     auto per_pixel = [&](int x0, int y0, int x1, int y1) {
       for (int y = y0; y < y1; ++y)
         for (int x = x0; x < x1; ++x) {
-          const Hit& h = hit(x, y);
-          if (h.face != ~0u) {
-            put(x, y, shade_at(h.face, h.b1, h.b2));
+          const Hit h = hit(x, y);
+          if (h.tri != ~0u) {
+            const Resolved o = resolve(h);
+            put(x, y, shade_at(o.face, o.b1, o.b2));
           } else {
             float* o = out.color.pixel(x, y);
             o[0] = o[1] = o[2] = o[3] = 0.0f;
@@ -189,21 +210,23 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
     };
     auto block2 = [&](int x, int y) {
       if (x + 1 < r.x1 && y + 1 < r.y1) {
-        const Hit &a = hit(x, y), &b = hit(x + 1, y), &c = hit(x, y + 1), &d = hit(x + 1, y + 1);
-        if ((a.face & b.face & c.face & d.face) == ~0u) {  // background
+        const Hit a = hit(x, y), b = hit(x + 1, y), c = hit(x, y + 1), d = hit(x + 1, y + 1);
+        if ((a.tri & b.tri & c.tri & d.tri) == ~0u) {  // background
           std::fill_n(out.color.pixel(x, y), 8, 0.0f);
           std::fill_n(out.color.pixel(x, y + 1), 8, 0.0f);
           return;
         }
-        if (a.face != ~0u && a.face == b.face && a.face == c.face && a.face == d.face) {
+        const uint32_t fa = face_of(a);
+        if (fa != ~0u && fa == face_of(b) && fa == face_of(c) && fa == face_of(d)) {
+          const Resolved ra = resolve(a), rb = resolve(b), rc = resolve(c), rd = resolve(d);
           const Vec3 col =
-              shade_at(a.face, 0.25f * (a.b1 + b.b1 + c.b1 + d.b1), 0.25f * (a.b2 + b.b2 + c.b2 + d.b2));
+              shade_at(fa, 0.25f * (ra.b1 + rb.b1 + rc.b1 + rd.b1), 0.25f * (ra.b2 + rb.b2 + rc.b2 + rd.b2));
           put(x, y, col), put(x + 1, y, col), put(x, y + 1, col), put(x + 1, y + 1, col);
           return;
         }
         const Hit* const four[4] = {&a, &b, &c, &d};
         Vec3 col;
-        if (a.face != ~0u && b.face != ~0u && c.face != ~0u && d.face != ~0u && shade_block(four, col)) {
+        if (a.tri != ~0u && b.tri != ~0u && c.tri != ~0u && d.tri != ~0u && shade_block(four, col)) {
           put(x, y, col), put(x + 1, y, col), put(x, y + 1, col), put(x + 1, y + 1, col);
           return;
         }
@@ -240,14 +263,15 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
     auto corner = [&](int i, int j) -> const Corner& {
       Corner& c = lattice[size_t(j) * lw + i];
       if (c.state == 0) {
-        const Hit& h = hit(r.x0 + 4 * i, r.y0 + 4 * j);
-        if (h.face == ~0u) {
+        const Hit h = hit(r.x0 + 4 * i, r.y0 + 4 * j);
+        if (h.tri == ~0u) {
           c.state = -1;
         } else {
+          const Resolved o = resolve(h);
           Vec3 v;
-          c.sp = point_at(h.face, h.b1, h.b2, v);
+          c.sp = point_at(o.face, o.b1, o.b2, v);
           c.col = shader.shade(c.sp, v);
-          c.face = h.face;
+          c.face = o.face;
           c.state = 1;
         }
       }
@@ -269,13 +293,15 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
       const float tolerance = footprint(m.p), inv = 1.0f / float(size);
       for (int yy = 0; yy < size; ++yy)
         for (int xx = 0; xx < size; ++xx) {
-          const Hit& h = hit(x + xx, y + yy);
-          if (h.face == ~0u) return false;
-          if (h.face == c[0]->face || h.face == c[1]->face || h.face == c[2]->face || h.face == c[3]->face)
+          const Hit h = hit(x + xx, y + yy);
+          if (h.tri == ~0u) return false;
+          const uint32_t f = scratch.face[h.tri];
+          if (f == c[0]->face || f == c[1]->face || f == c[2]->face || f == c[3]->face)
             continue;  // on a corner's (flat) triangle
-          const glm::uvec3 t = g.triangles[h.face];
+          const Resolved o = resolve(h);
+          const glm::uvec3 t = g.triangles[f];
           const Vec3 p =
-              (1.0f - h.b1 - h.b2) * g.positions[t.x] + h.b1 * g.positions[t.y] + h.b2 * g.positions[t.z];
+              (1.0f - o.b1 - o.b2) * g.positions[t.x] + o.b1 * g.positions[t.y] + o.b2 * g.positions[t.z];
           const float fx = inv * float(xx), fy = inv * float(yy);
           const Vec3 q =
               (1 - fy) * ((1 - fx) * sp[0].p + fx * sp[1].p) + fy * ((1 - fx) * sp[2].p + fx * sp[3].p);
@@ -290,8 +316,9 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
         if (size == 8) {
           exact = corner(i + 1, j + 1).col;
         } else {
-          const Hit& h = hit(x + size / 2, y + size / 2);
-          exact = shade_at(h.face, h.b1, h.b2);
+          const Hit h = hit(x + size / 2, y + size / 2);
+          const Resolved o = resolve(h);
+          exact = shade_at(o.face, o.b1, o.b2);
         }
         const Vec3 e = glm::abs(exact - 0.25f * (c[0]->col + c[1]->col + c[2]->col + c[3]->col));
         if (std::max({e.x, e.y, e.z}) > kMaxCentreError * std::max({1.0f, exact.x, exact.y, exact.z}))

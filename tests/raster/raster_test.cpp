@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <bit>
 #include <map>
 #include <set>
 
@@ -209,6 +211,44 @@ TEST(Rasterizer, QuadSpansCoverExactlyItsTwoTriangles) {
     EXPECT_EQ(quad, tris) << "trial " << trial;
   }
   EXPECT_GT(tested, 300);
+}
+
+TEST(Rasterizer, FourAtATimeGivesTheScalarFragmentsBitForBit) {
+  // rasterize_screen4 must hand out exactly rasterize_screen's fragments, values bit for bit, in
+  // the same order: small and large triangles, rectangles anywhere, and triangles reaching far
+  // into the guard band, whose edge functions exceed 2^53 (the path converting lane by lane).
+  using Frag = std::array<uint32_t, 5>;
+  auto bits = [](float v) { return std::bit_cast<uint32_t>(v); };
+  Rng rng(5);
+  int far_out = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const bool huge = trial % 10 == 0;
+    const float spread = huge ? float(1 << 19) : 2 + rng.uniform() * (trial % 3 == 0 ? 60 : 12);
+    int64_t x[3], y[3];
+    float z[3], iw[3];
+    for (int k = 0; k < 3; ++k) {
+      x[k] = snap(32 + (rng.uniform() - 0.5f) * 2 * spread),
+      y[k] = snap(32 + (rng.uniform() - 0.5f) * 2 * spread);
+      z[k] = rng.uniform(), iw[k] = 0.5f + rng.uniform();
+    }
+    ScreenTriangle t;
+    if (!setup_fixed(64, 64, x, y, z, iw, t)) continue;
+    far_out += huge;
+    const PixelRect rect{int(rng.uniform() * 24), int(rng.uniform() * 24), 32 + int(rng.uniform() * 32),
+                         32 + int(rng.uniform() * 32)};
+    std::vector<Frag> scalar, four;
+    rasterize_screen(t, rect, [&](int px, int py, float fz, float l1, float l2) {
+      scalar.push_back({uint32_t(px), uint32_t(py), bits(fz), bits(l1), bits(l2)});
+    });
+    rasterize_screen4(t, rect, [&](int px, int py, int n, F4 fz, F4 l1, F4 l2) {
+      ASSERT_GE(n, 1);
+      ASSERT_LE(n, 4);
+      for (int i = 0; i < n; ++i)
+        four.push_back({uint32_t(px + i), uint32_t(py), bits(fz[i]), bits(l1[i]), bits(l2[i])});
+    });
+    EXPECT_EQ(four, scalar) << "trial " << trial;
+  }
+  EXPECT_GT(far_out, 10);
 }
 
 }  // namespace pelt

@@ -17,4 +17,28 @@ inline int lane_bits(I4 m) {
   return (m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8);
 }
 
+// Lane indices, for masking the lanes of a partial group: (kLanes < n) is true in the first n.
+inline constexpr I4 kLanes = {0, 1, 2, 3};
+
+// Unaligned loads and stores of four lanes.
+template <class V, class T>
+inline V load4_as(const T* p) {
+  static_assert(sizeof(V) == 4 * sizeof(T));
+  V v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+inline F4 load4(const float* p) {
+  return load4_as<F4>(p);
+}
+inline I4 load4(const int32_t* p) {
+  return load4_as<I4>(p);
+}
+inline void store4(float* p, F4 v) {
+  __builtin_memcpy(p, &v, sizeof v);
+}
+inline void store4(int32_t* p, I4 v) {
+  __builtin_memcpy(p, &v, sizeof v);
+}
+
 }  // namespace pelt

@@ -108,6 +108,42 @@ inline void perspective_barycentrics(const ScreenTriangle& t, float l1, float l2
   }
 }
 
+// The edge functions of a screen triangle over its pixels inside a rectangle, set up for walking
+// rows: E_i (edge i is opposite vertex i, from vertex i+1 to vertex i+2) at the centre of pixel
+// (xa, ya + k) is row[i] after k calls of next_row(), and grows by stepx[i] per pixel in x.
+// Positive inside; top-left edges keep E == 0.
+struct ScreenEdges {
+  int xa, xb, ya, yb;
+  int64_t row[3], stepx[3], stepy[3];
+  float inv_area;
+  // False when the triangle has no pixel in `rect`.
+  bool setup(const ScreenTriangle& t, const PixelRect& rect) {
+    xa = std::max(t.bounds.x0, rect.x0), xb = std::min(t.bounds.x1, rect.x1);
+    ya = std::max(t.bounds.y0, rect.y0), yb = std::min(t.bounds.y1, rect.y1);
+    if (xa >= xb || ya >= yb) return false;
+    const int64_t px0 = int64_t(xa) * kSubpixel + kSubpixel / 2,
+                  py0 = int64_t(ya) * kSubpixel + kSubpixel / 2;
+    for (int i = 0; i < 3; ++i) {
+      const int a = (i + 1) % 3, b = (i + 2) % 3;
+      const int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
+      // E(p) = dx * (py - ya) - dy * (px - xa): A = -dy, B = dx.
+      const bool top_left = dy < 0 || (dy == 0 && dx > 0);
+      const int64_t C = dy * t.x[a] - dx * t.y[a] - (top_left ? 0 : 1);
+      row[i] = -dy * px0 + dx * py0 + C;
+      stepx[i] = -dy * kSubpixel, stepy[i] = dx * kSubpixel;
+    }
+    const int64_t area = (t.x[1] - t.x[0]) * (t.y[2] - t.y[0]) - (t.y[1] - t.y[0]) * (t.x[2] - t.x[0]);
+    inv_area = 1.0f / float(area);
+    return true;
+  }
+  // The current row's covered pixels [lo, hi) as one span (see QuadRaster::spans).
+  void span(int& lo, int& hi) const {
+    lo = xa, hi = xb;
+    for (int i = 0; i < 3 && lo < hi; ++i) clip_span(row[i], stepx[i], xa, xb, lo, hi);
+  }
+  void next_row() { row[0] += stepy[0], row[1] += stepy[1], row[2] += stepy[2]; }
+};
+
 // Calls frag(x, y, z, l1, l2) for every covered pixel of `t` inside `rect`, in scanline order (each
 // row's pixels found as one span from the edge functions, not tested one by one), with
 // the screen-space weights of vertices 1 and 2 (perspective_barycentrics() turns them into the
@@ -115,40 +151,55 @@ inline void perspective_barycentrics(const ScreenTriangle& t, float l1, float l2
 // barycentrics of that one alone (a visibility buffer).
 template <class Frag>
 inline void rasterize_screen(const ScreenTriangle& t, const PixelRect& rect, Frag&& frag) {
-  const int xa = std::max(t.bounds.x0, rect.x0), xb = std::min(t.bounds.x1, rect.x1);
-  const int ya = std::max(t.bounds.y0, rect.y0), yb = std::min(t.bounds.y1, rect.y1);
-  if (xa >= xb || ya >= yb) return;
-  // Edge i is opposite vertex i: from vertex (i+1) to vertex (i+2).
-  int64_t A[3], B[3], C[3];
-  for (int i = 0; i < 3; ++i) {
-    const int a = (i + 1) % 3, b = (i + 2) % 3;
-    const int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
-    // E(p) = dx * (py - ya) - dy * (px - xa), positive inside; top-left edges keep E == 0.
-    A[i] = -dy;
-    B[i] = dx;
-    const bool top_left = dy < 0 || (dy == 0 && dx > 0);
-    C[i] = dy * t.x[a] - dx * t.y[a] - (top_left ? 0 : 1);
-  }
-  const int64_t area = (t.x[1] - t.x[0]) * (t.y[2] - t.y[0]) - (t.y[1] - t.y[0]) * (t.x[2] - t.x[0]);
-  const float inv_area = 1.0f / float(area);
-  const int64_t px0 = int64_t(xa) * kSubpixel + kSubpixel / 2, py0 = int64_t(ya) * kSubpixel + kSubpixel / 2;
-  int64_t row[3];
-  for (int i = 0; i < 3; ++i) row[i] = A[i] * px0 + B[i] * py0 + C[i];
-  const int64_t stepx[3] = {A[0] * kSubpixel, A[1] * kSubpixel, A[2] * kSubpixel};
-  const int64_t stepy[3] = {B[0] * kSubpixel, B[1] * kSubpixel, B[2] * kSubpixel};
-  for (int y = ya; y < yb; ++y) {
-    // The row's covered pixels as one span (see QuadRaster::spans): E_i at pixel xa + k is
-    // row[i] + stepx[i] k, kept where >= 0 for all three edges.
-    int lo = xa, hi = xb;
-    for (int i = 0; i < 3 && lo < hi; ++i) clip_span(row[i], stepx[i], xa, xb, lo, hi);
-    int64_t e1 = row[1] + stepx[1] * (lo - xa), e2 = row[2] + stepx[2] * (lo - xa);
+  ScreenEdges E;
+  if (!E.setup(t, rect)) return;
+  for (int y = E.ya; y < E.yb; ++y, E.next_row()) {
+    int lo, hi;
+    E.span(lo, hi);
+    int64_t e1 = E.row[1] + E.stepx[1] * (lo - E.xa), e2 = E.row[2] + E.stepx[2] * (lo - E.xa);
     for (int x = lo; x < hi; ++x) {
       // Undo the fill-rule bias for the weights: it is at most 1 in 2^16 of a pixel's area.
-      const float l1 = float(e1) * inv_area, l2 = float(e2) * inv_area, l0 = 1.0f - l1 - l2;
+      const float l1 = float(e1) * E.inv_area, l2 = float(e2) * E.inv_area, l0 = 1.0f - l1 - l2;
       frag(x, y, l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2], l1, l2);
-      e1 += stepx[1], e2 += stepx[2];
+      e1 += E.stepx[1], e2 += E.stepx[2];
     }
-    row[0] += stepy[0], row[1] += stepy[1], row[2] += stepy[2];
+  }
+}
+
+// rasterize_screen() four pixels at a time: frag4(x, y, n, z, l1, l2) for the pixels x .. x + n - 1
+// (1 <= n <= 4) of each row's span, lane i holding pixel x + i (lanes from n on are to be
+// ignored), with rasterize_screen()'s values bit for bit. The edge functions are stepped in double
+// lanes, exact while they stay below 2^53 in magnitude over the triangle's rectangle (checked once
+// at its corners, since they are affine), which any triangle near the viewport does; a larger one
+// is converted lane by lane from the exact integers.
+template <class Frag4>
+inline void rasterize_screen4(const ScreenTriangle& t, const PixelRect& rect, Frag4&& frag4) {
+  ScreenEdges E;
+  if (!E.setup(t, rect)) return;
+  bool exact = true;  // over the rectangle, and the last group's spare lanes
+  const int64_t w = E.xb + 3 - E.xa, h = E.yb - 1 - E.ya;
+  for (int i = 1; i < 3; ++i)
+    for (const int64_t X : {int64_t(0), w})
+      for (const int64_t Y : {int64_t(0), h}) {
+        const int64_t e = E.row[i] + E.stepx[i] * X + E.stepy[i] * Y;
+        exact &= (e < 0 ? -e : e) < (int64_t(1) << 53);
+      }
+  const D4 lane = {0, 1, 2, 3};
+  const D4 s1 = lane * double(E.stepx[1]), s2 = lane * double(E.stepx[2]);
+  for (int y = E.ya; y < E.yb; ++y, E.next_row()) {
+    int lo, hi;
+    E.span(lo, hi);
+    for (int x = lo; x < hi; x += 4) {
+      const int64_t e1 = E.row[1] + E.stepx[1] * (x - E.xa), e2 = E.row[2] + E.stepx[2] * (x - E.xa);
+      F4 f1, f2;
+      if (exact) {
+        f1 = __builtin_convertvector(double(e1) + s1, F4), f2 = __builtin_convertvector(double(e2) + s2, F4);
+      } else {
+        for (int k = 0; k < 4; ++k) f1[k] = float(e1 + E.stepx[1] * k), f2[k] = float(e2 + E.stepx[2] * k);
+      }
+      const F4 l1 = f1 * E.inv_area, l2 = f2 * E.inv_area, l0 = 1.0f - l1 - l2;
+      frag4(x, y, std::min(4, hi - x), l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2], l1, l2);
+    }
   }
 }
 

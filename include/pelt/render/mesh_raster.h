@@ -32,8 +32,9 @@ void prepare_mesh_raster(const Camera& cam, const std::vector<Vec3>& positions,
 
 // Calls tile_fn(tile, drawn, for_each_fragment) per tile in parallel: `tile` is the tile's pixel
 // rectangle, `drawn` the same grown by the apron at its right and bottom (within the image), where
-// the fragments are. for_each_fragment(frag, skip_back) calls frag(tri, x, y, z, l1, l2) for every fragment
-// of the tile's triangles: `tri` indexes s.tris (s.face[tri] is its mesh face) and (l1, l2) are screen-space
+// the fragments are. for_each_fragment(frag4, skip_back) calls frag4(tri, x, y, n, z, l1, l2) for the
+// fragments of the tile's triangles, up to four at a time (pixels x .. x + n - 1 of row y in vector lanes,
+// see rasterize_screen4): `tri` indexes s.tris (s.face[tri] is its mesh face) and (l1, l2) are screen-space
 // weights, turned into the face's barycentrics by perspective_barycentrics(s.tris[tri], l1, l2, ...) for the
 // fragments kept. Front-facing triangles come first; then each back-facing one is drawn unless
 // skip_back(triangle) says every fragment of it would be rejected (a pass that keeps the nearest fragment:
@@ -46,14 +47,14 @@ void for_each_mesh_tile(const Camera& cam, const MeshRasterScratch& s, TileFn&& 
       const PixelRect r = s.grid.tile_rect(int(tile));
       const PixelRect d{r.x0, r.y0, std::min(cam.width, r.x1 + s.apron),
                         std::min(cam.height, r.y1 + s.apron)};
-      auto fragments = [&](auto&& frag, auto&& skip_back) {
+      auto fragments = [&](auto&& frag4, auto&& skip_back) {
         for (int pass = 0; pass < 2; ++pass) {
           for (const uint32_t* it = s.grid.begin(int(tile)); it != s.grid.end(int(tile)); ++it) {
             const uint32_t ti = *it;
             const ScreenTriangle& t = s.tris[ti];
             if (t.front_facing != (pass == 0) || (pass == 1 && skip_back(t))) continue;
-            rasterize_screen(t, d,
-                             [&](int x, int y, float z, float l1, float l2) { frag(ti, x, y, z, l1, l2); });
+            rasterize_screen4(
+                t, d, [&](int x, int y, int n, F4 z, F4 l1, F4 l2) { frag4(ti, x, y, n, z, l1, l2); });
           }
         }
       };

@@ -52,9 +52,11 @@ void depth_pass(const Camera& cam, const SurfaceGeometry& g, MeshRasterScratch& 
 // shaded exactly and each 4x4 cell between them whose corners and pixels lie on one smooth piece
 // of surface is interpolated bilinearly from its corners; other cells as with 2. With 8, the
 // same on an 8-pixel lattice, cells that fail splitting into 4x4 ones. Blocks and cells are
-// aligned in the image, so the image does not depend on the tile size.
+// aligned in the image, so the image does not depend on the tile size. Without `write_depth`,
+// out.depth is left empty (for callers with a depth prepass of their own).
 void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShader& shader,
-                  MeshRasterScratch& scratch, SurfaceLayer& out, int tile_size = 64, int shading_rate = 1);
+                  MeshRasterScratch& scratch, SurfaceLayer& out, int tile_size = 64, int shading_rate = 1,
+                  bool write_depth = true);
 
 // The shading inputs at barycentric (b1, b2) of triangle `face`.
 ShadePoint interpolate(const SurfaceGeometry& g, uint32_t face, float b1, float b2);
