@@ -2,6 +2,7 @@
 
 #include <pelt/core/error.h>
 #include <pelt/core/parallel.h>
+#include <pelt/core/simd.h>
 
 #include <atomic>
 #include <limits>
@@ -53,21 +54,35 @@ void composite_row(const Image& surface, const Image& pattern, const Vec4& backg
   const float* p = pattern.pixel(0, y);
   const float* c = surface.pixel(0, y);
   float* o = out.pixel(0, y);
-  const float bx = background.x, by = background.y, bz = background.z;
+  // Over an opaque background, each pixel is one vector operation on its RGBA lanes (lane 3, the
+  // alpha, set to 1 afterwards): cov * (surface * gray) + (1 - cov) * background, lane by lane
+  // the scalar arithmetic.
+  const F4 bg = {background.x, background.y, background.z, 1.0f};
+  const I4 alpha_lane = kLanes == 3;
   for (int x = 0, w = out.width(); x < w; ++x, p += PC, c += 4, o += 4) {
     const float cov = p[PC - 1];
     if (kOpaque && cov <= 0) {  // no pattern: the background (most of a frame's pixels)
-      o[0] = bx, o[1] = by, o[2] = bz, o[3] = 1;
+      store4(o, bg);
       continue;
     }
-    Vec3 s(c[0], c[1], c[2]);
-    if (fill_radius > 0 && c[3] <= 0 && cov > 0) fill_colour(surface, x, y, fill_radius, s);
-    const Vec3 col = s * (PC >= 3 ? Vec3(p[0], p[1], p[2]) : Vec3(p[0]));
+    if (fill_radius > 0 && c[3] <= 0 && cov > 0) {
+      Vec3 s(c[0], c[1], c[2]);
+      fill_colour(surface, x, y, fill_radius, s);
+      const Vec3 col = s * (PC >= 3 ? Vec3(p[0], p[1], p[2]) : Vec3(p[0]));
+      if (kOpaque) {
+        const float k = 1 - cov;
+        o[0] = cov * col.x + k * bg[0], o[1] = cov * col.y + k * bg[1], o[2] = cov * col.z + k * bg[2],
+        o[3] = 1;
+      } else {
+        over(o, col, cov, background);
+      }
+      continue;
+    }
     if (kOpaque) {
-      const float k = 1 - cov;
-      o[0] = cov * col.x + k * bx, o[1] = cov * col.y + k * by, o[2] = cov * col.z + k * bz, o[3] = 1;
+      const F4 col = load4(c) * (PC >= 3 ? load4(p) : F4{} + p[0]);
+      store4(o, alpha_lane ? 1.0f : cov * col + (1 - cov) * bg);
     } else {
-      over(o, col, cov, background);
+      over(o, Vec3(c[0], c[1], c[2]) * (PC >= 3 ? Vec3(p[0], p[1], p[2]) : Vec3(p[0])), cov, background);
     }
   }
 }
