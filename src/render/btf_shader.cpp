@@ -4,9 +4,11 @@ namespace pelt {
 
 Vec3 BtfShader::shade(const ShadePoint& sp, const Vec3& v) const {
   const Vec3 z = sp.n, x = sp.x_axis, y = glm::cross(z, x);
-  const Vec3 vl(glm::dot(v, x), glm::dot(v, y), glm::dot(v, z));
-  const DirWeights vw = btf_.view_weights(vl);
-  const TexelWeights tw = btf_.texel_weights(sp.uv * uv_scale_);
+  // The view and texel weights only once a light reaches the point: about a third of the points
+  // face away from every light, and the view lookup costs as much as a light's.
+  DirWeights vw;
+  TexelWeights tw;
+  bool looked_up = false;
   Vec3 sum(0);
   for (const Light& light : lights_) {
     Vec3 l, radiance;
@@ -14,6 +16,12 @@ Vec3 BtfShader::shade(const ShadePoint& sp, const Vec3& v) const {
     const Vec3 ll(glm::dot(l, x), glm::dot(l, y), glm::dot(l, z));
     const DirWeights lw = btf_.light_weights(ll);
     if (lw.count == 0) continue;
+    if (!looked_up) {
+      const Vec3 vl(glm::dot(v, x), glm::dot(v, y), glm::dot(v, z));
+      vw = btf_.view_weights(vl);
+      tw = btf_.texel_weights(sp.uv * uv_scale_);
+      looked_up = true;
+    }
     sum += radiance * btf_.eval(tw, vw, lw);
   }
   return sum * exposure_;
