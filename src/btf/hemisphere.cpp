@@ -181,9 +181,11 @@ float atan2_upper(float y, float x) {
   r = r * t2 - 0.333183015f;
   r = r * t2 + 0.999996634f;
   r *= t;
-  if (y > ax) r = 0.5f * kPi - r;
-  if (x < 0) r = kPi - r;
-  return r;
+  // Selects rather than branches: which octant a lookup falls in is close to random.
+  const float r1 = 0.5f * kPi - r;
+  r = y > ax ? r1 : r;
+  const float r2 = kPi - r;
+  return x < 0 ? r2 : r;
 }
 
 }  // namespace
@@ -214,6 +216,7 @@ HemisphereInterpolator::HemisphereInterpolator(const std::vector<HemiDirection>&
   double extent = 1.0;
   for (const D2& q : p) extent = std::max({extent, std::abs(q.x), std::abs(q.y)});
   grid_half_ = float(extent * 1.001);
+  cell_scale_ = float(kGrid) / (2.0f * grid_half_);
   const int G = kGrid;
   const double half = grid_half_, cell_size = 2.0 * half / G;
   auto cell_lo = [&](int x, int y) { return D2(-half + x * cell_size, -half + y * cell_size); };
@@ -267,6 +270,10 @@ HemisphereInterpolator::HemisphereInterpolator(const std::vector<HemiDirection>&
   // Boundary edges in hull order, and per cell the ones that can be nearest to a point of it.
   const int h = int(hull_.size());
   for (int e = 0; e < (hull_closed_ ? h : h - 1); ++e) edges_.push_back({hull_[e], hull_[(e + 1) % h]});
+  for (const auto& e : edges_) {
+    const Vec2 a = points_[e[0]], ab = points_[e[1]] - a;
+    edge_data_.push_back({a, ab, glm::dot(ab, ab)});
+  }
   for (int y = 0; y < G; ++y)
     for (int x = 0; x < G; ++x) {
       const D2 lo = cell_lo(x, y), hi = lo + cell_size;
@@ -281,7 +288,7 @@ HemisphereInterpolator::HemisphereInterpolator(const std::vector<HemiDirection>&
 }
 
 int HemisphereInterpolator::cell_of(Vec2 p) const {
-  const float s = float(kGrid) / (2.0f * grid_half_);
+  const float s = cell_scale_;
   const float fx = std::floor((p.x + grid_half_) * s), fy = std::floor((p.y + grid_half_) * s);
   if (!(fx >= 0 && fy >= 0 && fx < float(kGrid) && fy < float(kGrid))) return -1;
   return int(fy) * kGrid + int(fx);
@@ -310,20 +317,19 @@ bool HemisphereInterpolator::in_tri(int t, Vec2 p, DirWeights& w) const {
   return true;
 }
 
-DirWeights HemisphereInterpolator::hull_clamp(Vec2 p) const {
+DirWeights HemisphereInterpolator::hull_clamp(Vec2 p, int c) const {
   DirWeights w;
   // The nearest boundary edge: among the cell's candidates, or all of them outside the grid.
   // Candidates keep the boundary's order, so ties resolve as a full search would.
-  const int c = cell_of(p);
   const uint32_t k0 = c >= 0 ? cell_edge_start_[size_t(c)] : 0;
   const uint32_t k1 = c >= 0 ? cell_edge_start_[size_t(c) + 1] : uint32_t(edges_.size());
   float best = INFINITY, best_t = 0;
   size_t best_e = 0;
   for (uint32_t k = k0; k < k1; ++k) {
     const size_t e = c >= 0 ? cell_edges_[k] : k;
-    const Vec2 a = points_[edges_[e][0]], b = points_[edges_[e][1]];
-    const Vec2 ab = b - a;
-    const float len2 = glm::dot(ab, ab);
+    const EdgeData& d = edge_data_[e];
+    const Vec2 a = d.a, ab = d.ab;
+    const float len2 = d.len2;
     const float t = len2 > 0 ? std::clamp(glm::dot(p - a, ab) / len2, 0.0f, 1.0f) : 0.0f;
     const Vec2 q = a + t * ab;
     const float d2 = glm::dot(p - q, p - q);
@@ -335,28 +341,42 @@ DirWeights HemisphereInterpolator::hull_clamp(Vec2 p) const {
   return w;
 }
 
+// Whether p lies on the inner side of every boundary edge (false for an open polyline). The
+// cell's candidate edges first: a point outside the hull is outside its nearest edge, one of
+// them, so the test usually ends there; the answer does not depend on the order.
+bool HemisphereInterpolator::inside_hull(Vec2 p, int c) const {
+  if (!hull_closed_) return false;
+  auto inner = [&](size_t e) {
+    const EdgeData& d = edge_data_[e];
+    return d.ab.x * (p.y - d.a.y) - d.ab.y * (p.x - d.a.x) >= 0;
+  };
+  for (uint32_t k = cell_edge_start_[size_t(c)]; k < cell_edge_start_[size_t(c) + 1]; ++k)
+    if (!inner(cell_edges_[k])) return false;
+  for (size_t e = 0; e < edge_data_.size(); ++e)
+    if (!inner(e)) return false;
+  return true;
+}
+
 DirWeights HemisphereInterpolator::weights_at(Vec2 p) const {
-  DirWeights w;
+  DirWeights w;  // every path returns w, so it is built in the caller's result
   if (points_.size() == 1) {
     w.count = 1, w.index[0] = 0, w.weight[0] = 1.0f;
     return w;
   }
+  const int c = cell_of(p);
   if (!tris_.empty()) {
-    const int c = cell_of(p);
     // Outside the grid, or in a cell no triangle overlaps: outside the hull (the grid covers it,
     // and every point of the hull lies in a triangle overlapping its cell).
-    if (c < 0 || cell_start_[size_t(c)] == cell_start_[size_t(c) + 1]) return hull_clamp(p);
-    for (uint32_t i = cell_start_[size_t(c)]; i < cell_start_[size_t(c) + 1]; ++i) {
+    const uint32_t i0 = c < 0 ? 0 : cell_start_[size_t(c)], i1 = c < 0 ? 0 : cell_start_[size_t(c) + 1];
+    if (i0 == i1) {
+      w = hull_clamp(p, c);
+      return w;
+    }
+    for (uint32_t i = i0; i < i1; ++i) {
       if (in_tri(cell_tris_[i], p, w)) return w;
     }
     // Inside the hull but missed by rounding: the triangle nearest to holding p.
-    bool inside = hull_closed_;
-    const int h = int(hull_.size());
-    for (int e = 0; e < h && inside; ++e) {
-      const Vec2 a = points_[hull_[e]], b = points_[hull_[(e + 1) % h]];
-      inside = (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x) >= 0;
-    }
-    if (inside) {
+    if (inside_hull(p, c)) {
       float best = -INFINITY;
       int best_t = -1;
       for (int t = 0; t < int(tris_.size()); ++t) {
@@ -382,7 +402,8 @@ DirWeights HemisphereInterpolator::weights_at(Vec2 p) const {
       }
     }
   }
-  return hull_clamp(p);
+  w = hull_clamp(p, c);
+  return w;
 }
 
 DirWeights HemisphereInterpolator::weights(const Vec3& dir) const {

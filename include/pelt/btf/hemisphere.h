@@ -92,9 +92,10 @@ class HemisphereInterpolator {
   const std::vector<uint16_t>& cell_edges() const { return cell_edges_; }
 
  private:
-  DirWeights hull_clamp(Vec2 p) const;
+  DirWeights hull_clamp(Vec2 p, int c) const;  // c: cell_of(p)
   bool in_tri(int t, Vec2 p, DirWeights& w) const;
-  int cell_of(Vec2 p) const;  // -1 outside the grid
+  bool inside_hull(Vec2 p, int c) const;  // c: cell_of(p), >= 0
+  int cell_of(Vec2 p) const;              // -1 outside the grid
 
   std::vector<Vec2> points_;
   std::vector<std::array<uint16_t, 3>> tris_;
@@ -102,7 +103,14 @@ class HemisphereInterpolator {
   std::vector<uint16_t> hull_;  // hull vertices, counter-clockwise (or the sorted line, degenerate)
   bool hull_closed_ = false;    // false when the samples are collinear (a polyline, not a polygon)
   std::vector<std::array<uint16_t, 2>> edges_;
+  // Per boundary edge its start a, b - a and |b - a|², as the lookups compute them.
+  struct EdgeData {
+    Vec2 a, ab;
+    float len2;
+  };
+  std::vector<EdgeData> edge_data_;
   float grid_half_ = 1.0f;
+  float cell_scale_ = float(kGrid) / 2.0f;  // kGrid / (2 grid_half_)
   std::vector<uint32_t> cell_start_, cell_edge_start_;
   std::vector<uint16_t> cell_tris_, cell_edges_;
 };
