@@ -13,7 +13,9 @@ TEST(GlPrograms, AllCompileAndLink) {
     ASSERT_NO_THROW(p = compile_programs(s, has_vertex_layer()));
     EXPECT_TRUE(p.surface && p.build && p.pattern && p.body && p.resolve && p.fill && p.composite &&
                 p.display);
-    if (has_vertex_layer()) EXPECT_TRUE(p.pattern_layered && p.body_layered);
+    if (has_vertex_layer()) {
+      EXPECT_TRUE(p.pattern_layered && p.body_layered);
+    }
   }
 }
 
