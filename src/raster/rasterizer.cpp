@@ -39,7 +39,34 @@ float guard_y(const Camera& cam) {
   return kGuard / std::max(1.0f, float(cam.height));
 }
 
+// Inside all six planes (the unclipped path of setup_triangle, with w > 0).
+bool inside_planes(const Vec4& c, float gx, float gy) {
+  for (int p = 0; p < 6; ++p)
+    if (plane_distance(c, p, gx, gy) < 0) return false;
+  return c.w > 0;
+}
+
 }  // namespace
+
+ScreenVertex project_vertex(const Camera& cam, const Vec4& c) {
+  ScreenVertex v;
+  v.inside = inside_planes(c, guard_x(cam), guard_y(cam));
+  if (!v.inside) return v;
+  const Vec3 s = cam.clip_to_screen(c);
+  v.x = snap(s.x), v.y = snap(s.y), v.z = s.z, v.inv_w = 1.0f / c.w;
+  return v;
+}
+
+int setup_triangle(const Camera& cam, const Vec4 c[3], const ScreenVertex v[3],
+                   std::vector<ScreenTriangle>& out) {
+  if (!(v[0].inside && v[1].inside && v[2].inside)) return setup_triangle(cam, c[0], c[1], c[2], out);
+  const int64_t x[3] = {v[0].x, v[1].x, v[2].x}, y[3] = {v[0].y, v[1].y, v[2].y};
+  const float z[3] = {v[0].z, v[1].z, v[2].z}, iw[3] = {v[0].inv_w, v[1].inv_w, v[2].inv_w};
+  ScreenTriangle t;
+  if (!setup_fixed(cam.width, cam.height, x, y, z, iw, t)) return 0;
+  out.push_back(t);
+  return 1;
+}
 
 bool inside_guard_band(const Vec4& c0, const Vec4& c1, const Vec4& c2) {
   // A conservative fixed guard band of 64 viewports in NDC, independent of resolution.
@@ -89,12 +116,7 @@ bool setup_fixed(int width, int height, const int64_t x[3], const int64_t y[3], 
 int setup_triangle(const Camera& cam, const Vec4& c0, const Vec4& c1, const Vec4& c2,
                    std::vector<ScreenTriangle>& out) {
   const float gx = guard_x(cam), gy = guard_y(cam);
-  auto all_inside = [&](const Vec4& c) {
-    for (int p = 0; p < 6; ++p)
-      if (plane_distance(c, p, gx, gy) < 0) return false;
-    return true;
-  };
-  if (all_inside(c0) && all_inside(c1) && all_inside(c2) && c0.w > 0 && c1.w > 0 && c2.w > 0) {
+  if (inside_planes(c0, gx, gy) && inside_planes(c1, gx, gy) && inside_planes(c2, gx, gy)) {
     const Vec4* c[3] = {&c0, &c1, &c2};
     Vec3 s[3];
     float iw[3];

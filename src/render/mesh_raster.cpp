@@ -8,8 +8,10 @@ void prepare_mesh_raster(const Camera& cam, const std::vector<Vec3>& positions,
                          const std::vector<glm::uvec3>& tris, bool cull, int tile_size, MeshRasterScratch& s,
                          int apron) {
   s.clip.resize(positions.size());
+  s.screen.resize(positions.size());
   parallel_for(positions.size(), 4096, [&](size_t b, size_t e) {
-    for (size_t i = b; i < e; ++i) s.clip[i] = cam.to_clip(positions[i]);
+    for (size_t i = b; i < e; ++i)
+      s.clip[i] = cam.to_clip(positions[i]), s.screen[i] = project_vertex(cam, s.clip[i]);
   });
   // Set up per chunk, then concatenate in chunk order (deterministic).
   constexpr size_t kChunk = 4096;
@@ -23,7 +25,9 @@ void prepare_mesh_raster(const Camera& cam, const std::vector<Vec3>& positions,
       for (size_t f = c * kChunk; f < std::min(tris.size(), (c + 1) * kChunk); ++f) {
         const glm::uvec3& t = tris[f];
         const size_t before = part_tris[c].size();
-        setup_triangle(cam, s.clip[t.x], s.clip[t.y], s.clip[t.z], part_tris[c]);
+        const Vec4 clip[3] = {s.clip[t.x], s.clip[t.y], s.clip[t.z]};
+        const ScreenVertex screen[3] = {s.screen[t.x], s.screen[t.y], s.screen[t.z]};
+        setup_triangle(cam, clip, screen, part_tris[c]);
         for (size_t k = before; k < part_tris[c].size(); ++k) {
           if (cull && !part_tris[c][k].front_facing) {
             part_tris[c].resize(before);

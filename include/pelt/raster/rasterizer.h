@@ -58,6 +58,20 @@ struct ScreenTriangle {
 int setup_triangle(const Camera& cam, const Vec4& c0, const Vec4& c1, const Vec4& c2,
                    std::vector<ScreenTriangle>& out);
 
+// A vertex projected once for all the triangles that share it: `inside` when its clip-space position
+// is inside the near/far planes and the guard band (with w > 0), and then its snapped screen position,
+// depth and 1 / w, as setup_triangle computes them.
+struct ScreenVertex {
+  int64_t x = 0, y = 0;
+  float z = 0, inv_w = 0;
+  bool inside = false;
+};
+ScreenVertex project_vertex(const Camera& cam, const Vec4& clip);
+// setup_triangle() for a triangle whose vertices were projected (c: their clip-space positions, for
+// the clipping path), with the same result.
+int setup_triangle(const Camera& cam, const Vec4 c[3], const ScreenVertex v[3],
+                   std::vector<ScreenTriangle>& out);
+
 // Sets up a triangle known to be inside the near/far planes and the guard band (no clipping):
 // the fast path. Returns false when degenerate or outside the viewport.
 bool setup_unclipped(const Camera& cam, const Vec3 screen[3], const float inv_w[3], ScreenTriangle& out);

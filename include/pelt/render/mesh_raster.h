@@ -13,7 +13,8 @@
 namespace pelt {
 
 struct MeshRasterScratch {
-  std::vector<Vec4> clip;
+  std::vector<Vec4> clip;            // per vertex
+  std::vector<ScreenVertex> screen;  // per vertex, projected once
   std::vector<ScreenTriangle> tris;
   std::vector<uint32_t> face;
   TileGrid grid;
