@@ -38,10 +38,10 @@ void depth_pass(const Camera& cam, const SurfaceGeometry& g, MeshRasterScratch& 
     d.assign(n + 3, kInf);  // 3 spare: a group's lanes past the last pixel (stored back unchanged)
     float far = -1.0f;      // the tile's farthest depth once the front faces are in
     fragments(
-        [&](uint32_t, int x, int y, int cnt, F4 z, F4, F4) {
+        [&](uint32_t, int x, int y, I4 mask, F4 z, F4, F4) {
           float* o = d.data() + size_t(y - r.y0) * tw + size_t(x - r.x0);
           const F4 cur = load4(o);
-          store4(o, ((z < cur) & (kLanes < cnt)) ? z : cur);
+          store4(o, ((z < cur) & mask) ? z : cur);
         },
         [&](const ScreenTriangle& t) {
           if (far < 0) far = tile_far_depth(d.data(), n);
@@ -86,12 +86,12 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
     float far = -1.0f;  // the farthest depth once the front faces are in
     I4 drew = {0, 0, 0, 0};
     fragments(
-        [&](uint32_t ti, int x, int y, int cnt, F4 z, F4 l1, F4 l2) {
+        [&](uint32_t ti, int x, int y, I4 mask, F4 z, F4 l1, F4 l2) {
           const size_t i = size_t(y - dr.y0) * dw + size_t(x - dr.x0);
           const F4 cz = load4(hz.data() + i);
           const I4 ct = load4(htri.data() + i), t4 = I4{0, 0, 0, 0} + int32_t(ti);
           // An empty pixel's depth is +inf, so its triangle (-1) never decides.
-          const I4 m = ((z < cz) | ((z == cz) & (t4 < ct))) & (kLanes < cnt);
+          const I4 m = ((z < cz) | ((z == cz) & (t4 < ct))) & mask;
           store4(hz.data() + i, m ? z : cz);
           store4(htri.data() + i, m ? t4 : ct);
           store4(hl1.data() + i, m ? l1 : load4(hl1.data() + i));

@@ -215,7 +215,7 @@ TEST(Rasterizer, QuadSpansCoverExactlyItsTwoTriangles) {
 
 TEST(Rasterizer, FourAtATimeGivesTheScalarFragmentsBitForBit) {
   // rasterize_screen4 must hand out exactly rasterize_screen's fragments, values bit for bit, in
-  // the same order: small and large triangles, rectangles anywhere, and triangles reaching far
+  // the same order: narrow and wide triangles, rectangles anywhere, and triangles reaching far
   // into the guard band, whose edge functions exceed 2^53 (the path converting lane by lane).
   using Frag = std::array<uint32_t, 5>;
   auto bits = [](float v) { return std::bit_cast<uint32_t>(v); };
@@ -223,12 +223,17 @@ TEST(Rasterizer, FourAtATimeGivesTheScalarFragmentsBitForBit) {
   int far_out = 0;
   for (int trial = 0; trial < 300; ++trial) {
     const bool huge = trial % 10 == 0;
-    const float spread = huge ? float(1 << 19) : 2 + rng.uniform() * (trial % 3 == 0 ? 60 : 12);
+    // Narrow triangles (at most 8 pixels wide: tested per pixel in lanes) and wider ones (spans).
+    const float spread = huge             ? float(1 << 19)
+                         : trial % 3 == 0 ? 2 + rng.uniform() * 60
+                         : trial % 3 == 1 ? 1 + rng.uniform() * 3
+                                          : 2 + rng.uniform() * 12;
     int64_t x[3], y[3];
     float z[3], iw[3];
     for (int k = 0; k < 3; ++k) {
-      x[k] = snap(32 + (rng.uniform() - 0.5f) * 2 * spread),
-      y[k] = snap(32 + (rng.uniform() - 0.5f) * 2 * spread);
+      float px = 32 + (rng.uniform() - 0.5f) * 2 * spread, py = 32 + (rng.uniform() - 0.5f) * 2 * spread;
+      if (trial % 4 == 1) px = std::round(2 * px) / 2, py = std::round(2 * py) / 2;  // edges through centres
+      x[k] = snap(px), y[k] = snap(py);
       z[k] = rng.uniform(), iw[k] = 0.5f + rng.uniform();
     }
     ScreenTriangle t;
@@ -240,11 +245,9 @@ TEST(Rasterizer, FourAtATimeGivesTheScalarFragmentsBitForBit) {
     rasterize_screen(t, rect, [&](int px, int py, float fz, float l1, float l2) {
       scalar.push_back({uint32_t(px), uint32_t(py), bits(fz), bits(l1), bits(l2)});
     });
-    rasterize_screen4(t, rect, [&](int px, int py, int n, F4 fz, F4 l1, F4 l2) {
-      ASSERT_GE(n, 1);
-      ASSERT_LE(n, 4);
-      for (int i = 0; i < n; ++i)
-        four.push_back({uint32_t(px + i), uint32_t(py), bits(fz[i]), bits(l1[i]), bits(l2[i])});
+    rasterize_screen4(t, rect, [&](int px, int py, I4 mask, F4 fz, F4 l1, F4 l2) {
+      for (int i = 0; i < 4; ++i)
+        if (mask[i]) four.push_back({uint32_t(px + i), uint32_t(py), bits(fz[i]), bits(l1[i]), bits(l2[i])});
     });
     EXPECT_EQ(four, scalar) << "trial " << trial;
   }

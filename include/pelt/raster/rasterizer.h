@@ -180,24 +180,49 @@ inline void rasterize_screen(const ScreenTriangle& t, const PixelRect& rect, Fra
   }
 }
 
-// rasterize_screen() four pixels at a time: frag4(x, y, n, z, l1, l2) for the pixels x .. x + n - 1
-// (1 <= n <= 4) of each row's span, lane i holding pixel x + i (lanes from n on are to be
-// ignored), with rasterize_screen()'s values bit for bit. The edge functions are stepped in double
-// lanes, exact while they stay below 2^53 in magnitude over the triangle's rectangle (checked once
-// at its corners, since they are affine), which any triangle near the viewport does; a larger one
-// is converted lane by lane from the exact integers.
+// rasterize_screen() four pixels at a time: frag4(x, y, mask, z, l1, l2) for pixels x .. x + 3 of
+// row y in vector lanes, those whose lane is set in `mask` (-1) being covered (the other lanes are
+// to be ignored), with rasterize_screen()'s values bit for bit, rows in order and each row's
+// pixels left to right. A narrow triangle (the common one on a finely tessellated mesh: a few
+// pixels per row) is tested per pixel in the lanes of its rectangle's groups, with 32-bit edge
+// functions (exact when they stay below 2^31 in magnitude over the rectangle, checked once at its
+// corners since they are affine), which is cheaper than finding each row's span by division. A
+// wider one walks the spans, its edge functions stepped in double lanes (exact below 2^53, which
+// any triangle near the viewport is), or converted lane by lane from the exact integers.
 template <class Frag4>
 inline void rasterize_screen4(const ScreenTriangle& t, const PixelRect& rect, Frag4&& frag4) {
   ScreenEdges E;
   if (!E.setup(t, rect)) return;
-  bool exact = true;  // over the rectangle, and the last group's spare lanes
-  const int64_t w = E.xb + 3 - E.xa, h = E.yb - 1 - E.ya;
-  for (int i = 1; i < 3; ++i)
+  // The largest |E| over the rectangle and beyond it, to the last group's spare lanes and the step past it.
+  int64_t emax = 0;
+  const int64_t w = E.xb + 7 - E.xa, h = E.yb - 1 - E.ya;
+  for (int i = 0; i < 3; ++i)
     for (const int64_t X : {int64_t(0), w})
       for (const int64_t Y : {int64_t(0), h}) {
         const int64_t e = E.row[i] + E.stepx[i] * X + E.stepy[i] * Y;
-        exact &= (e < 0 ? -e : e) < (int64_t(1) << 53);
+        emax = std::max(emax, e < 0 ? -e : e);
       }
+  // The fragments of the group at x, given its edge values of vertices 1 and 2 as floats.
+  auto group = [&](int x, int y, I4 mask, F4 f1, F4 f2) {
+    const F4 l1 = f1 * E.inv_area, l2 = f2 * E.inv_area, l0 = 1.0f - l1 - l2;
+    frag4(x, y, mask, l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2], l1, l2);
+  };
+  if (E.xb - E.xa <= 12 && emax < (int64_t(1) << 31)) {
+    I4 step[3];
+    for (int i = 0; i < 3; ++i) step[i] = I4{} + int32_t(E.stepx[i]);
+    for (int y = E.ya; y < E.yb; ++y, E.next_row()) {
+      I4 e[3];
+      for (int i = 0; i < 3; ++i) e[i] = int32_t(E.row[i]) + kLanes * step[i];
+      for (int x = E.xa; x < E.xb; x += 4) {
+        const I4 in = ((e[0] | e[1] | e[2]) >= 0) & (kLanes < E.xb - x);
+        if (lane_bits(in) != 0)
+          group(x, y, in, __builtin_convertvector(e[1], F4), __builtin_convertvector(e[2], F4));
+        for (int i = 0; i < 3; ++i) e[i] += 4 * step[i];
+      }
+    }
+    return;
+  }
+  const bool exact = emax < (int64_t(1) << 53);
   const D4 lane = {0, 1, 2, 3};
   const D4 s1 = lane * double(E.stepx[1]), s2 = lane * double(E.stepx[2]);
   for (int y = E.ya; y < E.yb; ++y, E.next_row()) {
@@ -211,8 +236,7 @@ inline void rasterize_screen4(const ScreenTriangle& t, const PixelRect& rect, Fr
       } else {
         for (int k = 0; k < 4; ++k) f1[k] = float(e1 + E.stepx[1] * k), f2[k] = float(e2 + E.stepx[2] * k);
       }
-      const F4 l1 = f1 * E.inv_area, l2 = f2 * E.inv_area, l0 = 1.0f - l1 - l2;
-      frag4(x, y, std::min(4, hi - x), l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2], l1, l2);
+      group(x, y, kLanes < hi - x, f1, f2);
     }
   }
 }

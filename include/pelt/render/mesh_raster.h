@@ -33,14 +33,14 @@ void prepare_mesh_raster(const Camera& cam, const std::vector<Vec3>& positions,
 
 // Calls tile_fn(tile, drawn, for_each_fragment) per tile in parallel: `tile` is the tile's pixel
 // rectangle, `drawn` the same grown by the apron at its right and bottom (within the image), where
-// the fragments are. for_each_fragment(frag4, skip_back) calls frag4(tri, x, y, n, z, l1, l2) for the
-// fragments of the tile's triangles, up to four at a time (pixels x .. x + n - 1 of row y in vector lanes,
-// see rasterize_screen4): `tri` indexes s.tris (s.face[tri] is its mesh face) and (l1, l2) are screen-space
-// weights, turned into the face's barycentrics by perspective_barycentrics(s.tris[tri], l1, l2, ...) for the
-// fragments kept. Front-facing triangles come first; then each back-facing one is drawn unless
-// skip_back(triangle) says every fragment of it would be rejected (a pass that keeps the nearest fragment:
-// when the triangle's nearest depth lies behind the farthest depth the front faces left in `drawn` — on a
-// closed part of a mesh every back face is).
+// the fragments are. for_each_fragment(frag4, skip_back) calls frag4(tri, x, y, mask, z, l1, l2) for the
+// fragments of the tile's triangles, four pixels at a time (x .. x + 3 of row y in vector lanes, those set
+// in `mask` covered, see rasterize_screen4): `tri` indexes s.tris (s.face[tri] is its mesh face) and (l1, l2)
+// are screen-space weights, turned into the face's barycentrics by perspective_barycentrics(s.tris[tri], l1,
+// l2, ...) for the fragments kept. Front-facing triangles come first; then each back-facing one is drawn
+// unless skip_back(triangle) says every fragment of it would be rejected (a pass that keeps the nearest
+// fragment: when the triangle's nearest depth lies behind the farthest depth the front faces left in `drawn`
+// — on a closed part of a mesh every back face is).
 template <class TileFn>
 void for_each_mesh_tile(const Camera& cam, const MeshRasterScratch& s, TileFn&& tile_fn) {
   parallel_for(size_t(s.grid.tile_count()), 1, [&](size_t b, size_t e) {
@@ -55,7 +55,7 @@ void for_each_mesh_tile(const Camera& cam, const MeshRasterScratch& s, TileFn&& 
             const ScreenTriangle& t = s.tris[ti];
             if (t.front_facing != (pass == 0) || (pass == 1 && skip_back(t))) continue;
             rasterize_screen4(
-                t, d, [&](int x, int y, int n, F4 z, F4 l1, F4 l2) { frag4(ti, x, y, n, z, l1, l2); });
+                t, d, [&](int x, int y, I4 mask, F4 z, F4 l1, F4 l2) { frag4(ti, x, y, mask, z, l1, l2); });
           }
         }
       };
