@@ -78,6 +78,18 @@ struct UnitSampler {
       if (count == 1) return view[0].fetch4(u, v, cutoff, lanes, ga, a);
       blend4(u, v, cutoff, lanes, ga, a);
     }
+    // fetch4() lane by lane (see UnitTexture::Fetcher::fetch4_each): a blend reports every lane
+    // asked for.
+    template <class Each>
+    PELT_INLINE void fetch4_each(F4 u, F4 v, float cutoff, int lanes, Each&& each) const {
+      if (count == 1) return view[0].fetch4_each(u, v, cutoff, lanes, each);
+      float ga[4], a[4];
+      blend4(u, v, cutoff, lanes, ga, a);
+      for (unsigned todo = unsigned(lanes); todo != 0; todo &= todo - 1) {
+        const int i = std::countr_zero(todo);
+        each(i, ga[i], a[i]);
+      }
+    }
     // Out of line, so that the single-view loop around fetch4 stays small.
     [[gnu::noinline]] void blend4(F4 u, F4 v, float cutoff, int lanes, float ga[4], float a[4]) const {
       for (int i = 0; i < 4; ++i) ga[i] = a[i] = 0.0f;

@@ -1,6 +1,7 @@
 #pragma once
 // Four-lane vectors through the GCC/Clang vector extensions: portable (SSE on x86-64, NEON on
-// ARM, plain loops elsewhere), no intrinsics, and the same IEEE arithmetic lane by lane as the
+// ARM, plain loops elsewhere), no intrinsics (one builtin where the extensions have no word for
+// an instruction, with a portable fallback), and the same IEEE arithmetic lane by lane as the
 // scalar code, so a vectorised loop can give its scalar version's results bit for bit.
 // Comparisons give -1 (all bits set) in true lanes, 0 in false ones.
 
@@ -10,11 +11,31 @@ namespace pelt {
 
 typedef float F4 __attribute__((vector_size(16)));
 typedef int32_t I4 __attribute__((vector_size(16)));
-typedef double D4 __attribute__((vector_size(32)));  // two SSE registers without AVX
+typedef double D4 __attribute__((vector_size(32)));    // two SSE registers without AVX
+typedef uint64_t U2 __attribute__((vector_size(16)));  // two 64-bit lanes
+typedef int64_t I2 __attribute__((vector_size(16)));
 
 // Bit i set where lane i of the comparison mask `m` is true.
 inline int lane_bits(I4 m) {
+#if defined(__SSE__)
+  return __builtin_ia32_movmskps(F4(m));  // the sign bits: one instruction
+#else
   return (m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8);
+#endif
+}
+// The same for two 64-bit lanes.
+inline int lane_bits(I2 m) {
+#if defined(__SSE2__)
+  typedef double V2 __attribute__((vector_size(16)));
+  return __builtin_ia32_movmskpd(V2(m));
+#else
+  return int(m[0] & 1) | int(m[1] & 2);
+#endif
+}
+
+// isfinite() lane by lane (neither infinite nor NaN: the exponent bits are not all set).
+inline I4 finite4(F4 x) {
+  return (I4(x) & 0x7fffffff) < 0x7f800000;
 }
 
 }  // namespace pelt

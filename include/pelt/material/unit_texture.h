@@ -72,11 +72,13 @@ class UnitTexture {
       const I4 x0 = __builtin_convertvector(x, I4) + (x < 0.0f),
                y0 = __builtin_convertvector(y, I4) + (y < 0.0f);
       const I4 x1 = x0 + 1, y1 = y0 + 1;  // padded indices
-      return {y1 * (w + 1) + x1, 2 * (y1 * (w + 2) + x1), x - __builtin_convertvector(x0, F4),
-              y - __builtin_convertvector(y0, F4)};
+      const I4 b = y1 * (w + 1) + x1;     // and y1 * (w + 2) + x1 = b + y1
+      return {b, 2 * (b + y1), x - __builtin_convertvector(x0, F4), y - __builtin_convertvector(y0, F4)};
     }
     PELT_INLINE F4 bound4(const Tap4& t) const {
-      return F4{amax[t.bound[0]], amax[t.bound[1]], amax[t.bound[2]], amax[t.bound[3]]};
+      // The indices are >= 0: read as unsigned they need no sign extension.
+      return F4{amax[uint32_t(t.bound[0])], amax[uint32_t(t.bound[1])], amax[uint32_t(t.bound[2])],
+                amax[uint32_t(t.bound[3])]};
     }
     // bilinear() of lane i: gray in lane 0 of the result, alpha in lane 1, the same arithmetic.
     PELT_INLINE F4 bilinear4(const Tap4& tp, int i) const {
@@ -178,7 +180,16 @@ class UnitTexture {
     // bounds are computed for the four lanes together; the texel reads (a different address
     // per lane) one lane at a time, only for the lanes whose bound passes.
     PELT_INLINE void fetch4(F4 u, F4 v, float cutoff, int lanes, float ga[4], float a[4]) const {
-      two_ ? fetch4<true>(u, v, cutoff, lanes, ga, a) : fetch4<false>(u, v, cutoff, lanes, ga, a);
+      for (int i = 0; i < 4; ++i) ga[i] = a[i] = 0.0f;
+      fetch4_each(u, v, cutoff, lanes, [&](int i, float g, float al) { ga[i] = g, a[i] = al; });
+    }
+    // fetch4() for a caller that takes the lanes one at a time: each(i, gray_times_alpha, alpha)
+    // for the lanes set in `lanes` whose alpha may reach `cutoff` (all of them when cutoff <= 0),
+    // with fetch4()'s values; the lanes it leaves out have alpha 0 < cutoff. No arrays: the lanes
+    // the alpha bound rejects (most) cost nothing after the bound test.
+    template <class Each>
+    PELT_INLINE void fetch4_each(F4 u, F4 v, float cutoff, int lanes, Each&& each) const {
+      two_ ? fetch4_each<true>(u, v, cutoff, lanes, each) : fetch4_each<false>(u, v, cutoff, lanes, each);
     }
     // fetch4() in two halves, for a caller that blends several fetchers' lookups at the same
     // coordinates (the taps then computed once per fetcher, not again for the bound). taps4: the
@@ -210,18 +221,21 @@ class UnitTexture {
 
    private:
     friend class UnitTexture;
-    // fetch4(), taps4() and sample4() with the number of levels known at compile time (no
+    // fetch4_each(), taps4() and sample4() with the number of levels known at compile time (no
     // per-lane branch on it).
-    template <bool kTwo>
-    PELT_INLINE void fetch4(F4 u, F4 v, float cutoff, int lanes, float ga[4], float a[4]) const {
-      for (int i = 0; i < 4; ++i) ga[i] = a[i] = 0.0f;
+    template <bool kTwo, class Each>
+    PELT_INLINE void fetch4_each(F4 u, F4 v, float cutoff, int lanes, Each& each) const {
       const int in = inside4(u, v);
       Taps4 t;
-      const int pass = taps4<kTwo>(u, v, cutoff, t);
-      for (unsigned todo = unsigned(in & pass & lanes); todo != 0; todo &= todo - 1) {
+      const int sampled = in & taps4<kTwo>(u, v, cutoff, t) & lanes;
+      for (unsigned todo = unsigned(sampled); todo != 0; todo &= todo - 1) {
         const int i = std::countr_zero(todo);
         const F4 s = sample4<kTwo>(t, i);
-        ga[i] = s[0], a[i] = s[1];
+        each(i, s[0], s[1]);
+      }
+      if (!(cutoff > 0.0f)) {  // alpha 0 passes too: the lanes outside the image
+        for (unsigned todo = unsigned(lanes & ~sampled); todo != 0; todo &= todo - 1)
+          each(std::countr_zero(todo), 0.0f, 0.0f);
       }
     }
     template <bool kTwo>

@@ -195,6 +195,20 @@ struct QuadRaster {
     const D4 p = {double(px), double(px) + 1, double(px) + 2, double(px) + 3};
     return __builtin_convertvector(p + 0.5 - x0, F4);
   }
+  // cx4() of the groups of pixels px, px + 4, px + 8, ... in turn, bit for bit: the pixel
+  // centres (exact in double) advance by one addition a group.
+  struct Cx4Run {
+    D4 centre;  // px + 0.5 .. px + 3.5
+    double x0;
+    F4 next() {
+      const F4 c = __builtin_convertvector(centre - x0, F4);
+      centre += 4.0;
+      return c;
+    }
+  };
+  Cx4Run cx4_run(int px) const {
+    return {D4{double(px), double(px) + 1, double(px) + 2, double(px) + 3} + 0.5, x0};
+  }
 
   // Sets up the quad; false when the corners are not a proper convex quad (the caller then
   // draws two triangles).
@@ -246,7 +260,7 @@ struct QuadRaster {
   // Calls span(py, xa, xb) for every row of `rect` the quad covers, with [xa, xb) its covered
   // pixels, top to bottom.
   template <class Span>
-  void spans(const PixelRect& rect, Span&& span) const {
+  PELT_INLINE void spans(const PixelRect& rect, Span&& span) const {
     const int xa = std::max(bounds.x0, rect.x0), xb = std::min(bounds.x1, rect.x1);
     const int ya = std::max(bounds.y0, rect.y0), yb = std::min(bounds.y1, rect.y1);
     if (xa >= xb || ya >= yb) return;

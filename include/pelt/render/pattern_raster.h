@@ -24,6 +24,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstring>
 #include <limits>
 
 namespace pelt {
@@ -70,6 +71,22 @@ PELT_INLINE void fetch4(const Fetcher& f, F4 u, F4 v, float cutoff, int lanes, f
   }
 }
 
+// fetch4() for the lanes in `lanes`, handed to each(i, gray_times_alpha, alpha) one at a time;
+// lanes whose alpha is certainly below `cutoff` may be left out (where the Fetcher can say so).
+template <class Fetcher, class Each>
+PELT_INLINE void fetch4_each(const Fetcher& f, F4 u, F4 v, float cutoff, int lanes, Each&& each) {
+  if constexpr (requires { f.fetch4_each(u, v, cutoff, lanes, each); }) {
+    f.fetch4_each(u, v, cutoff, lanes, each);
+  } else {
+    float ga[4], a[4];
+    fetch4(f, u, v, cutoff, lanes, ga, a);
+    for (unsigned todo = unsigned(lanes); todo != 0; todo &= todo - 1) {
+      const int i = std::countr_zero(todo);
+      each(i, ga[i], a[i]);
+    }
+  }
+}
+
 // What every tile reads.
 struct PatternTileContext {
   const Camera& cam;
@@ -83,6 +100,22 @@ struct PatternTileContext {
   Image& out;
 };
 
+// The tile buffers' layout: the tile's pixel p (row by row, the tile's width a row) has its key
+// in layer k at keys[k * L + p] and its colour at col[(k * L + p) * C + ch], L = layer_size():
+// every layer is contiguous, so four pixels' keys in one layer are one load (or two).
+inline size_t layer_size(const PatternSettings& s) {
+  return size_t(s.tile_size) * size_t(s.tile_size);
+}
+// Keys after the buffer for the loads of four pixels that reach up to three past a span's end.
+inline constexpr size_t kKeySlack = 4;
+
+// depth_key() of four fragments with the ids in `id`: lanes 0, 1 in k01, lanes 2, 3 in k23.
+PELT_INLINE void depth_keys4(F4 z, I4 id, U2& k01, U2& k23) {
+  const I4 zb = I4(z < 0.0f ? F4{} : z);  // std::max(z, 0.0f): NaN and -0 kept as they are
+  k01 = U2(__builtin_shufflevector(id, zb, 0, 4, 1, 5));
+  k23 = U2(__builtin_shufflevector(id, zb, 2, 6, 3, 7));
+}
+
 // One tile: K layers initialised from the depth prepass, every micropolygon binned to the tile
 // drawn into them (nearest first, which lets the early depth test skip more fetches; the
 // result does not depend on the order), then resolved into `out`. KT is K when known at compile
@@ -92,20 +125,44 @@ void pattern_tile(const PatternTileContext& c, const Sampler& sampler, int tile,
                   float* col, std::vector<uint32_t>& order) {
   const int K = KT > 0 ? KT : K_dyn;
   constexpr int C = kColor ? 3 : 1;
+  const size_t L = layer_size(c.settings);
   const TileGrid& grid = c.scratch.grid;
   const TileGrid& cgrid = c.scratch.clipped_grid;
   const PixelRect r = grid.tile_rect(tile);
   const int tw = r.x1 - r.x0;
   const float base = c.settings.base_gray;
   const DepthImage* prepass = c.prepass;
+  const int zs = prepass ? prepass->channels() : 1;  // the depth images' pixels are one float apart (zs == 1)
   const Image* body_tint = kColor ? c.body_tint : nullptr;
   auto body_value = [&](int x, int y, int ch) { return base * (body_tint ? body_tint->at(x, y, ch) : 1.0f); };
 
   // Where no layer is drawn: the body (where the prepass drew it) or nothing.
   auto prepass_only = [&](int y, int xa, int xb) {
-    for (int x = xa; x < xb; ++x) {
-      const bool body = prepass && base >= 0 && std::isfinite(prepass->at(x, y, 0));
-      float* o = c.out.pixel(x, y);
+    if (xa >= xb) return;
+    float* o = c.out.pixel(xa, y);
+    if (!prepass || !(base >= 0)) {
+      std::fill(o, o + size_t(xb - xa) * (C + 1), 0.0f);
+      return;
+    }
+    const float* zp = prepass->pixel(xa, y);
+    int x = xa;
+    if constexpr (!kColor) {
+      if (zs == 1) {  // four pixels at a time: (base, 1) on the body, (0, 0) elsewhere
+        const F4 g4 = F4{} + body_value(xa, y, 0), one = F4{} + 1.0f;
+        for (; x + 4 <= xb; x += 4, zp += 4, o += 8) {
+          F4 z;
+          std::memcpy(&z, zp, sizeof z);
+          const I4 body = finite4(z);
+          const F4 g = body ? g4 : F4{}, a = body ? one : F4{};
+          const F4 lo = __builtin_shufflevector(g, a, 0, 4, 1, 5),
+                   hi = __builtin_shufflevector(g, a, 2, 6, 3, 7);
+          std::memcpy(o, &lo, sizeof lo);
+          std::memcpy(o + 4, &hi, sizeof hi);
+        }
+      }
+    }
+    for (; x < xb; ++x, zp += zs, o += C + 1) {
+      const bool body = std::isfinite(*zp);
       for (int ch = 0; ch < C; ++ch) o[ch] = body ? body_value(x, y, ch) : 0.0f;
       o[C] = body ? 1.0f : 0.0f;
     }
@@ -140,11 +197,29 @@ void pattern_tile(const PatternTileContext& c, const Sampler& sampler, int tile,
   // resolve.
   for (int y = r.y0; y < r.y1; ++y) {
     if (!covered(y)) continue;
-    uint64_t* kp = keys + (size_t(y - r.y0) * tw + size_t(x0 - r.x0)) * K;
-    for (int x = x0; x < x1; ++x, kp += K) {
-      const float z = prepass ? prepass->at(x, y, 0) : std::numeric_limits<float>::infinity();
+    uint64_t* kp = keys + size_t(y - r.y0) * tw + size_t(x0 - r.x0);
+    const int n = x1 - x0;
+    int i = 0;
+    if (prepass && zs == 1) {  // four pixels at a time
+      const float* zp = prepass->pixel(x0, y);
+      for (; i + 4 <= n; i += 4) {
+        F4 z;
+        std::memcpy(&z, zp + i, sizeof z);
+        const I4 fin = finite4(z);
+        U2 k01, k23;
+        depth_keys4(z, I4{} + int32_t(kBodyId), k01, k23);
+        k01 |= ~U2(__builtin_shufflevector(fin, fin, 0, 0, 1, 1));  // kEmpty: all bits set
+        k23 |= ~U2(__builtin_shufflevector(fin, fin, 2, 2, 3, 3));
+        for (int k = 0; k < K; ++k) {
+          std::memcpy(kp + k * L + i, &k01, sizeof k01);
+          std::memcpy(kp + k * L + i + 2, &k23, sizeof k23);
+        }
+      }
+    }
+    for (; i < n; ++i) {
+      const float z = prepass ? prepass->at(x0 + i, y, 0) : std::numeric_limits<float>::infinity();
       const uint64_t key = std::isfinite(z) ? depth_key(z, kBodyId) : kEmpty;
-      for (int k = 0; k < K; ++k) kp[k] = key;
+      for (int k = 0; k < K; ++k) kp[k * L + i] = key;
     }
   }
   float thr[8];
@@ -152,38 +227,55 @@ void pattern_tile(const PatternTileContext& c, const Sampler& sampler, int tile,
   for (int k = 0; k < K; ++k) thr[k] = c.settings.thresholds[size_t(k)], thr_min = std::min(thr_min, thr[k]);
 
   // Layers [k0, k1): all of them in one traversal, or one per traversal for the reference.
-  auto traverse = [&](int k0, int k1) {
+  // (kAll: all of them, K known here.)
+  auto traverse = [&]<bool kAll>(int k0, int k1) {
+    // The layer range, a constant where the layer loops can unroll.
+    const int kb = kAll ? 0 : k0, ke = kAll ? (KT > 0 ? KT : K) : k1;
     // The early depth test needs "nearer than some layer", and one comparison gives it: at every
     // pixel the layers' keys grow with their thresholds. They all start from the prepass key, and
     // a fragment written to a layer passes the alpha test of every lower threshold too, so a
     // lower threshold's layer holds the minimum over a superset of keys. The layer of the
     // largest threshold holds the farthest key.
-    int far = k0;
-    for (int k = k0 + 1; k < k1; ++k)
+    int far = kb;
+    for (int k = kb + 1; k < ke; ++k)
       if (thr[k] > thr[far]) far = k;
-    // The writes of a fragment with depth key `key` that passed the depth test, given its sample
-    // (gray premultiplied by alpha, alpha).
-    auto write = [&](uint64_t* kp, float* cp, uint64_t key, const Vec3& tint, float ga, float a) {
-      if (!(a >= thr_min)) return;
+    // What the writes read, as this traversal's own copies: the writes' stores (64-bit keys,
+    // floats) could alias the tile's variables of those types, which would then be read again
+    // after every store.
+    uint64_t* const wkeys = keys;
+    float* const wcol = col;
+    const size_t wL = L;
+    const float wmin = thr_min;
+    float wthr[8];
+    for (int k = 0; k < 8; ++k) wthr[k] = k < K ? thr[k] : 0.0f;
+    const uint64_t* far_keys = wkeys + size_t(far) * wL;
+    // The writes at pixel p of a fragment with depth key `key` that passed the depth test, given
+    // its sample (gray premultiplied by alpha, alpha).
+    auto write = [&](size_t p, uint64_t key, const Vec3& tint, float ga, float a)
+        __attribute__((always_inline)) {
+      if (!(a >= wmin)) return;
       const float g = a > 1e-6f ? ga / a : 0.0f;
-      for (int k = k0; k < k1; ++k) {
-        if (a >= thr[k] && key < kp[k]) {
-          kp[k] = key;
+      uint64_t* kp = wkeys + p;
+      float* cp = wcol + p * C;
+      for (int k = kb; k < ke; ++k) {
+        if (a >= wthr[k] && key < kp[k * wL]) {
+          kp[k * wL] = key;
           if constexpr (kColor) {
-            cp[k * 3 + 0] = g * tint.x, cp[k * 3 + 1] = g * tint.y, cp[k * 3 + 2] = g * tint.z;
+            float* q = cp + k * wL * 3;
+            q[0] = g * tint.x, q[1] = g * tint.y, q[2] = g * tint.z;
           } else {
-            cp[k] = g;
+            cp[k * wL] = g;
           }
         }
       }
     };
     // A fragment whose texture sample is fetched only when it passes the depth test (early
     // depth rejection).
-    auto fragment = [&](uint64_t* kp, float* cp, uint64_t key, const Vec3& tint, auto&& sample) {
-      if (!(key < kp[far])) return;
+    auto fragment = [&](size_t p, uint64_t key, const Vec3& tint, auto&& sample) {
+      if (!(key < far_keys[p])) return;
       float ga, a;
       sample(ga, a);
-      write(kp, cp, key, tint, ga, a);
+      write(p, key, tint, ga, a);
     };
     auto at = [&](int x, int y) { return size_t(y - r.y0) * tw + size_t(x - r.x0); };
     auto shade_triangle = [&](uint32_t mi, const ScreenTriangle& t, int half) {
@@ -194,8 +286,7 @@ void pattern_tile(const PatternTileContext& c, const Sampler& sampler, int tile,
       rasterize(t, r, [&](int x, int y, float z, float b1, float b2) {
         const float u = q.u0 + q.du * (half == 0 ? b1 + b2 : b1),
                     v = q.v0 + q.dv * (half == 0 ? b2 : b1 + b2);
-        const size_t p = at(x, y);
-        fragment(keys + p * K, col + p * K * C, depth_key(z, m.id), tint,
+        fragment(at(x, y), depth_key(z, m.id), tint,
                  [&](float& ga, float& a) { fetch(u, v, thr_min, ga, a); });
       });
     };
@@ -212,36 +303,43 @@ void pattern_tile(const PatternTileContext& c, const Sampler& sampler, int tile,
       QuadRaster qr;
       if (qr.setup(q.x, q.y, q.z, q.inv_w, q.bounds)) {
         const auto fetch = sampler.prepare(m);
-        const uint32_t id = m.id;
-        qr.spans(r, [&](int py, int xa, int xb) {
-          const QuadRaster::Row row = qr.row(py);
-          const size_t p0 = at(xa, py);
-          uint64_t* kp = keys + p0 * K;
-          float* cp = col + p0 * K * C;
-          // Four pixels at a time: positions, depths and texture coordinates in vector lanes (the
-          // scalar arithmetic lane by lane), the depth test per pixel, the fetch for the pixels
-          // that pass it, the writes per pixel.
-          for (int px = xa; px < xb; px += 4, kp += 4 * K, cp += 4 * K * C) {
-            const int n = std::min(4, xb - px);
-            const F4 cx = qr.cx4(px);
-            const F4 z = row.z0 + qr.zx * cx;
-            uint64_t key[4];
-            int live = 0;
-            for (int i = 0; i < n; ++i) {
-              key[i] = depth_key(z[i], id);
-              live |= int(key[i] < kp[i * K + far]) << i;
-            }
-            if (live == 0) continue;
-            const F4 iq = 1.0f / (row.q0 + qr.qx * cx);
-            float ga[4], a[4];
-            fetch4(fetch, q.u0 + q.du * ((row.u0 + qr.ux * cx) * iq),
-                   q.v0 + q.dv * ((row.v0 + qr.vx * cx) * iq), thr_min, live, ga, a);
-            for (unsigned todo = unsigned(live); todo != 0; todo &= todo - 1) {
-              const int i = std::countr_zero(todo);
-              write(kp + i * K, cp + i * K * C, key[i], tint, ga[i], a[i]);
-            }
-          }
-        });
+        const I4 id = I4{} + int32_t(m.id);
+        // The plane equations' steps and the crop, in all four lanes once (the same arithmetic).
+        const F4 zx = F4{} + qr.zx, qx = F4{} + qr.qx, ux = F4{} + qr.ux, vx = F4{} + qr.vx;
+        const F4 cu0 = F4{} + q.u0, cdu = F4{} + q.du, cv0 = F4{} + q.v0, cdv = F4{} + q.dv;
+        qr.spans(
+            r, [&](int py, int xa, int xb) __attribute__((always_inline)) {
+              const QuadRaster::Row row1 = qr.row(py);
+              const struct {
+                F4 z0, q0, u0, v0;
+              } row = {F4{} + row1.z0, F4{} + row1.q0, F4{} + row1.u0, F4{} + row1.v0};
+              const size_t p0 = at(xa, py);
+              const uint64_t* kf = far_keys + p0;
+              QuadRaster::Cx4Run cxs = qr.cx4_run(xa);
+              // Four pixels at a time: positions, depths, depth keys, the depth test and texture
+              // coordinates in vector lanes, the fetch for the pixels that pass the test, the writes
+              // per pixel. Lanes past the span's end are computed and dropped (the keys read there lie
+              // in the buffer: the next pixels, or kKeySlack).
+              for (int px = xa; px < xb; px += 4, kf += 4) {
+                const F4 cx = cxs.next();
+                const F4 z = row.z0 + zx * cx;
+                U2 k01, k23, f01, f23;
+                depth_keys4(z, id, k01, k23);
+                std::memcpy(&f01, kf, sizeof f01);
+                std::memcpy(&f23, kf + 2, sizeof f23);
+                int live = lane_bits(I2(k01 < f01)) | (lane_bits(I2(k23 < f23)) << 2);
+                if (xb - px < 4) live &= (1 << (xb - px)) - 1;
+                if (live == 0) continue;
+                uint64_t key[4];
+                std::memcpy(key, &k01, sizeof k01);
+                std::memcpy(key + 2, &k23, sizeof k23);
+                const F4 iq = 1.0f / (row.q0 + qx * cx);
+                const size_t p = p0 + size_t(px - xa);
+                fetch4_each(fetch, cu0 + cdu * ((row.u0 + ux * cx) * iq),
+                            cv0 + cdv * ((row.v0 + vx * cx) * iq), wmin, live,
+                            [&](int i, float ga, float a) { write(p + i, key[i], tint, ga, a); });
+              }
+            });
         continue;
       }
       for (int half = 0; half < 2; ++half) {  // not a proper convex quad on screen: two triangles
@@ -258,9 +356,9 @@ void pattern_tile(const PatternTileContext& c, const Sampler& sampler, int tile,
       shade_triangle(c.scratch.clipped_mp[*it], c.scratch.clipped[*it], c.scratch.clipped_half[*it]);
   };
   if (c.settings.single_traversal) {
-    traverse(0, K);
+    traverse.template operator()<true>(0, K);
   } else {
-    for (int k = 0; k < K; ++k) traverse(k, k + 1);
+    for (int k = 0; k < K; ++k) traverse.template operator()<false>(k, k + 1);
   }
 
   // Resolve: mean of the layers that drew, coverage = fraction that drew.
@@ -271,18 +369,52 @@ void pattern_tile(const PatternTileContext& c, const Sampler& sampler, int tile,
     }
     prepass_only(y, r.x0, x0);
     prepass_only(y, x1, r.x1);
-    for (int x = x0; x < x1; ++x) {
-      const size_t p = size_t(y - r.y0) * tw + size_t(x - r.x0);
+    const size_t prow = size_t(y - r.y0) * tw;
+    int x = x0;
+    if constexpr (KT > 0 && !kColor) {
+      // Four pixels at a time, the same sums in the same order (a layer that did not draw adds
+      // 0, which changes no sum: one that starts at +0 is never -0).
+      const F4 body4 = F4{} + body_value(x0, y, 0);
+      const bool body_draws = !(base < 0);
+      float* o = c.out.pixel(x0, y);
+      for (; x + 4 <= x1; x += 4, o += 8) {
+        const size_t p = prow + size_t(x - r.x0);
+        F4 sum = {0, 0, 0, 0};
+        I4 drew = {0, 0, 0, 0};
+        for (int k = 0; k < KT; ++k) {
+          I4 q01, q23;
+          std::memcpy(&q01, keys + k * L + p, sizeof q01);
+          std::memcpy(&q23, keys + k * L + p + 2, sizeof q23);
+          const I4 lo = __builtin_shufflevector(q01, q23, 0, 2, 4, 6),
+                   hi = __builtin_shufflevector(q01, q23, 1, 3, 5, 7);
+          const I4 body = lo == int32_t(kBodyId);  // the body's key, or kEmpty
+          const I4 drawn = body_draws ? ~(body & (hi == -1)) : ~body;
+          F4 cv;
+          std::memcpy(&cv, col + k * L + p, sizeof cv);
+          sum += drawn ? (body ? body4 : cv) : F4{};
+          drew -= drawn;
+        }
+        const F4 fd = __builtin_convertvector(drew, F4);
+        const F4 inv = drew != 0 ? 1.0f / fd : F4{};
+        const F4 g = sum * inv, a = fd / float(KT);
+        const F4 lo = __builtin_shufflevector(g, a, 0, 4, 1, 5),
+                 hi = __builtin_shufflevector(g, a, 2, 6, 3, 7);
+        std::memcpy(o, &lo, sizeof lo);
+        std::memcpy(o + 4, &hi, sizeof hi);
+      }
+    }
+    for (; x < x1; ++x) {
+      const size_t p = prow + size_t(x - r.x0);
       float sum[3] = {0, 0, 0};
       int drew = 0;
       for (int k = 0; k < K; ++k) {
-        const uint64_t key = keys[p * K + k];
+        const uint64_t key = keys[k * L + p];
         if (key == kEmpty) continue;
         if (uint32_t(key) == kBodyId) {
           if (base < 0) continue;
           for (int ch = 0; ch < C; ++ch) sum[ch] += body_value(x, y, ch);
         } else {
-          for (int ch = 0; ch < C; ++ch) sum[ch] += col[(p * K + k) * C + ch];
+          for (int ch = 0; ch < C; ++ch) sum[ch] += col[(k * L + p) * C + ch];
         }
         ++drew;
       }
@@ -387,7 +519,7 @@ PatternStats pattern_pass(const Camera& cam, const std::vector<Micropolygon>& mp
       thread_local std::vector<uint64_t> keys;
       thread_local std::vector<float> col;
       thread_local std::vector<uint32_t> order;
-      keys.resize(size_t(T) * T * K);
+      keys.resize(size_t(T) * T * K + kKeySlack);
       col.resize(size_t(T) * T * K * (kColor ? 3 : 1));
       for (size_t tile = tb; tile < te; ++tile)
         pattern_tile<KT, kColor>(ctx, sampler, int(tile), K, keys.data(), col.data(), order);
