@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <cmath>
 
 namespace pelt {
 
@@ -143,6 +144,46 @@ TEST(UnitTexture, FetcherIsSampleWithTheLevelChosenOnce) {
           ASSERT_EQ(al, s.alpha);
         }
         ASSERT_GE(f.alpha_bound(u, v) + 1e-6f, s.alpha);
+      }
+    }
+  }
+}
+
+TEST(UnitTexture, ACutoffAtTheAlphaItselfNeverSkipsTheLookup) {
+  // The alpha bounds (one level's, and the blend of two levels' bounds between levels) must
+  // hold with the rounding of the lookup itself: a cutoff equal to the lookup's alpha, the
+  // sharpest case, must still fetch it, scalar and four at a time. Alphas a few ulps apart (where
+  // the bounds are nearly reached and only rounding separates them), next to 0, 1 and others;
+  // fractional levels of detail; coordinates on and near texel centres.
+  Image a(23, 40, 2);
+  Rng rng(41);
+  for (size_t i = 0; i < a.data().size(); i += 2) {
+    const float r = rng.uniform();
+    float al = r < 0.1f ? 0.0f : r < 0.2f ? 1.0f : r < 0.3f ? rng.uniform() : 0.6f;
+    for (int k = int(rng.next_u32() % 7); k > 0 && al > 0.0f && al < 1.0f; --k)
+      al = std::nextafter(al, rng.uniform() < 0.5f ? 0.0f : 1.0f);
+    a.data()[i] = rng.uniform();
+    a.data()[i + 1] = al;
+  }
+  const UnitTexture t({&a}, false);
+  for (float lod : {0.0f, 0.1f, 0.5f, 0.999f, 1.37f, 2.5f, 3.9f}) {
+    const UnitTexture::Fetcher f = t.fetcher(0, lod);
+    for (int i = 0; i < 4000; ++i) {
+      F4 u, v;
+      for (int l = 0; l < 4; ++l) {
+        u[l] = rng.uniform(), v[l] = rng.uniform();
+        if (i % 3 == 0) u[l] = (std::floor(u[l] * 23.0f) + 0.5f) / 23.0f;  // a texel centre
+        if (i % 5 == 0) v[l] = std::nextafter((std::floor(v[l] * 40.0f) + 0.5f) / 40.0f, 2.0f);
+      }
+      for (int l = 0; l < 4; ++l) {
+        float ga, al, g1, a1;
+        f(u[l], v[l], ga, al);
+        if (!(al > 0.0f)) continue;
+        f(u[l], v[l], al, g1, a1);
+        ASSERT_EQ(a1, al) << lod << " " << u[l] << " " << v[l];
+        float ga4[4], a4[4];
+        f.fetch4(u, v, al, 1 << l, ga4, a4);
+        ASSERT_EQ(a4[l], al) << lod << " " << u[l] << " " << v[l];
       }
     }
   }

@@ -156,15 +156,16 @@ class UnitTexture {
    public:
     PELT_INLINE void operator()(float u, float v, float& ga, float& a) const { (*this)(u, v, 0.0f, ga, a); }
     // The same, except that where the alpha is certainly below `cutoff` (the largest alpha of the
-    // texels the lookup would read is, with a margin for rounding), it returns ga = a = 0 without
-    // reading them: the pattern pass's alpha test rejects most fetches this way. Exact otherwise.
+    // texels the lookup would read is, with a margin for rounding; between two levels, the blend
+    // of the two levels' largest), it returns ga = a = 0 without reading them: the pattern
+    // pass's alpha test rejects most fetches this way. Exact otherwise.
     PELT_INLINE void operator()(float u, float v, float cutoff, float& ga, float& a) const {
       ga = a = 0.0f;
       if (!(u >= 0.0f && u <= 1.0f && v >= 0.0f && v <= 1.0f)) return;
       const Tap t0 = l0_.tap(u, v);
       if (two_) {
         const Tap t1 = l1_.tap(u, v);
-        if (l0_.bound(t0) + kBoundMargin < cutoff && l1_.bound(t1) + kBoundMargin < cutoff) return;
+        if (blend_bound(l0_.bound(t0), l1_.bound(t1)) < cutoff) return;
         l0_.bilinear(t0, ga, a);
         float g1, a1;
         l1_.bilinear(t1, g1, a1);
@@ -241,18 +242,25 @@ class UnitTexture {
     template <bool kTwo>
     PELT_INLINE int taps4(F4 u, F4 v, float cutoff, Taps4& t) const {
       t.t0 = l0_.tap4(u, v);
-      I4 pass = ~(l0_.bound4(t.t0) + kBoundMargin < cutoff);
       if constexpr (kTwo) {
         t.t1 = l1_.tap4(u, v);
-        pass |= ~(l1_.bound4(t.t1) + kBoundMargin < cutoff);
+        return lane_bits(~(blend_bound(l0_.bound4(t.t0), l1_.bound4(t.t1)) < cutoff));
       }
-      return lane_bits(pass);
+      return lane_bits(~(l0_.bound4(t.t0) + kBoundMargin < cutoff));
     }
     template <bool kTwo>
     PELT_INLINE F4 sample4(const Taps4& t, int i) const {
       F4 s = l0_.bilinear4(t.t0, i);
       if constexpr (kTwo) s += f_ * (l1_.bilinear4(t.t1, i) - s);
       return s;
+    }
+    // An upper bound of the blend a0 + f_ (a1 - a0) of two levels' lookups whose alphas are at
+    // most b0 and b1 (scalar or four lanes): the same blend of the bounds, plus a margin for the
+    // rounding of the two blends (a few ulps). Tighter than the larger bound: between levels it
+    // rejects the lookups only one level's texels would let through.
+    template <class T>
+    PELT_INLINE T blend_bound(T b0, T b1) const {
+      return b0 + f_ * (b1 - b0) + 2 * kBoundMargin;
     }
     LevelView l0_, l1_;
     float f_ = 0.0f;
