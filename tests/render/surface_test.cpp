@@ -191,6 +191,23 @@ TEST(SurfacePass, LatticeShadingInterpolatesAPlaneExactly) {
   }
 }
 
+TEST(SurfacePass, DepthIsWrittenOnlyWhenAsked) {
+  // Without write_depth the colour is the same and the depth image is left empty (the renderer
+  // skips it when a separate prepass gives the pattern pass its depth).
+  const Camera cam = ortho(40);
+  const SurfaceGeometry g = square();
+  MeshRasterScratch scratch;
+  AffineShader shader;
+  SurfaceLayer with, without;
+  without.depth.reshape(8, 8, 1);  // a stale image from an earlier frame
+  surface_pass(cam, g, shader, scratch, with, 64, 8, true);
+  surface_pass(cam, g, shader, scratch, without, 64, 8, false);
+  EXPECT_EQ(with.color.data(), without.color.data());
+  EXPECT_EQ(with.depth.width(), 40);
+  EXPECT_TRUE(std::isfinite(with.depth.at(20, 20, 0)));
+  EXPECT_TRUE(without.depth.data().empty());
+}
+
 TEST(SurfacePass, LatticeCellsWithSomethingElseInsideAreShadedFiner) {
   // A small square in front of the plane covers pixels 5 and 6 of a row and a column, inside the
   // cell [4, 8) x [4, 8) but none of its corners: those pixels must show the near square's own
