@@ -269,6 +269,33 @@ void pattern_tile(const PatternTileContext& c, const Sampler& sampler, int tile,
         }
       }
     };
+    // write() of four fragments at once, at the pixels p .. p + 3 with the keys in k01, k23
+    // (lanes 0, 1 and 2, 3), for the lanes set in `lanes` (gray layers only). Branch free:
+    // whether a layer takes a fragment depends on its alpha and depth, hard to predict, so every
+    // layer's four keys and colours are stored, the old ones in the lanes that do not take one.
+    // The lanes outside `lanes` are stored unchanged (the buffers have room for them).
+    auto write4 = [&](size_t p, U2 k01, U2 k23, int lanes, F4 ga, F4 a) __attribute__((always_inline)) {
+      const I4 in = (I4{1, 2, 4, 8} & lanes) != 0;
+      const F4 g = a > 1e-6f ? ga / a : F4{};  // the lanes of alpha 0 (or NaN) take no layer
+      uint64_t* kp = wkeys + p;
+      float* cp = wcol + p;
+      for (int k = kb; k < ke; ++k) {
+        const I4 pass = in & (a >= wthr[k]);
+        U2 o01, o23;
+        std::memcpy(&o01, kp + k * wL, sizeof o01);
+        std::memcpy(&o23, kp + k * wL + 2, sizeof o23);
+        const I2 t01 = I2(k01 < o01) & I2(__builtin_shufflevector(pass, pass, 0, 0, 1, 1)),
+                 t23 = I2(k23 < o23) & I2(__builtin_shufflevector(pass, pass, 2, 2, 3, 3));
+        const U2 n01 = t01 ? k01 : o01, n23 = t23 ? k23 : o23;
+        std::memcpy(kp + k * wL, &n01, sizeof n01);
+        std::memcpy(kp + k * wL + 2, &n23, sizeof n23);
+        const I4 t = __builtin_shufflevector(I4(t01), I4(t23), 0, 2, 4, 6);
+        F4 oc;
+        std::memcpy(&oc, cp + k * wL, sizeof oc);
+        const F4 nc = t ? g : oc;
+        std::memcpy(cp + k * wL, &nc, sizeof nc);
+      }
+    };
     // A fragment whose texture sample is fetched only when it passes the depth test (early
     // depth rejection).
     auto fragment = [&](size_t p, uint64_t key, const Vec3& tint, auto&& sample) {
@@ -330,14 +357,29 @@ void pattern_tile(const PatternTileContext& c, const Sampler& sampler, int tile,
                 int live = lane_bits(I2(k01 < f01)) | (lane_bits(I2(k23 < f23)) << 2);
                 if (xb - px < 4) live &= (1 << (xb - px)) - 1;
                 if (live == 0) continue;
-                uint64_t key[4];
-                std::memcpy(key, &k01, sizeof k01);
-                std::memcpy(key + 2, &k23, sizeof k23);
                 const F4 iq = 1.0f / (row.q0 + qx * cx);
                 const size_t p = p0 + size_t(px - xa);
-                fetch4_each(fetch, cu0 + cdu * ((row.u0 + ux * cx) * iq),
-                            cv0 + cdv * ((row.v0 + vx * cx) * iq), wmin, live,
-                            [&](int i, float ga, float a) { write(p + i, key[i], tint, ga, a); });
+                const F4 u = cu0 + cdu * ((row.u0 + ux * cx) * iq), v = cv0 + cdv * ((row.v0 + vx * cx) * iq);
+                if constexpr (kColor) {
+                  uint64_t key[4];
+                  std::memcpy(key, &k01, sizeof k01);
+                  std::memcpy(key + 2, &k23, sizeof k23);
+                  fetch4_each(fetch, u, v, wmin, live,
+                              [&](int i, float ga, float a) { write(p + i, key[i], tint, ga, a); });
+                } else {
+                  // The samples gathered in lanes, then written four at a time.
+                  float ga4[4] = {0, 0, 0, 0}, a4[4] = {0, 0, 0, 0};
+                  int got = 0;
+                  fetch4_each(fetch, u, v, wmin, live, [&](int i, float ga, float a) {
+                    ga4[i] = ga, a4[i] = a;
+                    got |= 1 << i;
+                  });
+                  if (got == 0) continue;
+                  F4 ga, a;
+                  std::memcpy(&ga, ga4, sizeof ga);
+                  std::memcpy(&a, a4, sizeof a);
+                  write4(p, k01, k23, got, ga, a);
+                }
               }
             });
         continue;
@@ -520,7 +562,7 @@ PatternStats pattern_pass(const Camera& cam, const std::vector<Micropolygon>& mp
       thread_local std::vector<float> col;
       thread_local std::vector<uint32_t> order;
       keys.resize(size_t(T) * T * K + kKeySlack);
-      col.resize(size_t(T) * T * K * (kColor ? 3 : 1));
+      col.resize(size_t(T) * T * K * (kColor ? 3 : 1) + kKeySlack);  // write4's lanes past the end
       for (size_t tile = tb; tile < te; ++tile)
         pattern_tile<KT, kColor>(ctx, sampler, int(tile), K, keys.data(), col.data(), order);
     });
