@@ -63,19 +63,45 @@ MicropolygonFrame micropolygon_frame(const Vec3& n, const Vec3& t, const Vec3& v
 void build_micropolygons(const Vec3* positions, const Vec3* normals, const Vec3* tilts, size_t count,
                          const Camera& cam, const MicropolygonParams& prm, const ViewSelector& selector,
                          std::vector<Micropolygon>& out) {
-  out.resize(count);
-  std::vector<uint8_t> keep(count, 0);
-  const float img_h = float(std::max(1, prm.image_height)), img_w = float(std::max(1, prm.image_width));
-  parallel_for(count, 4096, [&](size_t b, size_t e) {
+  // Two parallel passes over the same fixed chunks: the first marks the kept (front-facing)
+  // points and counts them per chunk, the second builds each chunk's micropolygons straight into
+  // their final slots (chunk offset = the kept counts of the chunks before it), so the output order
+  // is the point order with no serial compaction. The second pass reads the marks rather than
+  // repeating the test, so both passes agree whatever the compiler does with the arithmetic.
+  constexpr size_t kGrain = 4096;
+  const size_t chunks = (count + kGrain - 1) / kGrain;
+  // Reused between calls (every entry below `count` is written before it is read). Thread-local
+  // for concurrent callers; the lambdas below use the pointer, not the name, which on a worker
+  // thread would be that thread's own buffer.
+  thread_local std::vector<uint8_t> keep_buffer;
+  if (keep_buffer.size() < count) keep_buffer.resize(count);
+  uint8_t* const keep = keep_buffer.data();
+  std::vector<size_t> offset(chunks + 1, 0);
+  parallel_for(count, kGrain, [&](size_t b, size_t e) {
+    size_t kept = 0;
     for (size_t i = b; i < e; ++i) {
+      const bool k = !(prm.cull_backfacing && glm::dot(normals[i], cam.view_vector(positions[i])) < 0);
+      keep[i] = k;
+      kept += k;
+    }
+    offset[b / kGrain + 1] = kept;
+  });
+  for (size_t c = 0; c < chunks; ++c) offset[c + 1] += offset[c];
+  out.resize(offset[chunks]);
+  const float img_h = float(std::max(1, prm.image_height)), img_w = float(std::max(1, prm.image_width));
+  // Camera::pixel_size_at's expression with its tan hoisted out of the loop (same value).
+  const float tan_half = std::tan(0.5f * cam.fov_y), ortho_px = cam.ortho_height / float(cam.height);
+  const float v0 = prm.anchor == Anchor::Center ? -0.5f : -prm.root_v;
+  parallel_for(count, kGrain, [&](size_t b, size_t e) {
+    size_t w = offset[b / kGrain];
+    for (size_t i = b; i < e; ++i) {
+      if (!keep[i]) continue;
       const Vec3 p = positions[i], n = normals[i], t = tilts[i];
       const Vec3 v = cam.view_vector(p);
-      if (prm.cull_backfacing && glm::dot(n, v) < 0) continue;
       const MicropolygonFrame f =
           micropolygon_frame(n, t, v, prm.height, prm.width, prm.switch_rad, prm.blend_rad, cam.right);
-      Micropolygon& m = out[i];
+      Micropolygon& m = out[w++];
       // Centre anchor: the quad's centre on the point (the paper); base: the root on the point.
-      const float v0 = prm.anchor == Anchor::Center ? -0.5f : -prm.root_v;
       const Vec3 base = p + v0 * f.pv - 0.5f * f.ph;
       m.corner[0] = base;
       m.corner[1] = base + f.ph;
@@ -85,19 +111,18 @@ void build_micropolygons(const Vec3* positions, const Vec3* normals, const Vec3*
       m.id = uint32_t(i);
       m.second_rule = f.rule1_weight < 1;
       m.images = selector.select(n, t, v);
-      const float depth = cam.orthographic() ? 1.0f : std::max(1e-6f, glm::dot(p - cam.eye, cam.forward));
-      const float px = cam.pixel_size_at(depth);
+      float px;
+      if (cam.orthographic()) {
+        px = ortho_px;
+      } else {
+        const float depth = std::max(1e-6f, glm::dot(p - cam.eye, cam.forward));
+        px = 2.0f * depth * tan_half / float(cam.height);
+      }
       const float h_px = prm.height / px, w_px = glm::length(f.ph) / px;
       m.lod = std::max(
           0.0f, std::max(std::log2(img_h / std::max(h_px, 1e-3f)), std::log2(img_w / std::max(w_px, 1e-3f))));
-      keep[i] = 1;
     }
   });
-  size_t w = 0;
-  for (size_t i = 0; i < count; ++i) {
-    if (keep[i]) out[w++] = out[i];
-  }
-  out.resize(w);
 }
 
 }  // namespace pelt
