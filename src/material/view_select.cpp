@@ -123,6 +123,11 @@ TiltFrame make_tilt_frame(const Vec3& t, const Vec3& n, const Vec3& fallback) {
   return f;
 }
 
+float view_theta(const TiltFrame& f, const Vec3& v) {
+  const float x = glm::dot(v, f.r), y = glm::dot(v, f.s), z = glm::dot(v, f.t);
+  return std::atan2(std::sqrt(x * x + y * y), z);  // as in view_angles
+}
+
 ViewAngles view_angles(const TiltFrame& f, const Vec3& v) {
   const float x = glm::dot(v, f.r), y = glm::dot(v, f.s), z = glm::dot(v, f.t);
   ViewAngles a;

@@ -59,5 +59,7 @@ struct ViewAngles {
 };
 // (θ, φ) of the unit view vector v (surface point to eye) in `frame`.
 ViewAngles view_angles(const TiltFrame& frame, const Vec3& v);
+// view_angles(frame, v).theta alone (the same value), for callers that do not need phi.
+float view_theta(const TiltFrame& frame, const Vec3& v);
 
 }  // namespace pelt
