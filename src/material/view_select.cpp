@@ -123,15 +123,25 @@ TiltFrame make_tilt_frame(const Vec3& t, const Vec3& n, const Vec3& fallback) {
   return f;
 }
 
+namespace {
+// v in the frame's axes, and its angle from the frame's t axis (accurate at the poles).
+Vec3 in_frame(const TiltFrame& f, const Vec3& v) {
+  return {glm::dot(v, f.r), glm::dot(v, f.s), glm::dot(v, f.t)};
+}
+float theta_of(const Vec3& l) {
+  return std::atan2(std::sqrt(l.x * l.x + l.y * l.y), l.z);
+}
+}  // namespace
+
 float view_theta(const TiltFrame& f, const Vec3& v) {
-  const float x = glm::dot(v, f.r), y = glm::dot(v, f.s), z = glm::dot(v, f.t);
-  return std::atan2(std::sqrt(x * x + y * y), z);  // as in view_angles
+  return theta_of(in_frame(f, v));
 }
 
 ViewAngles view_angles(const TiltFrame& f, const Vec3& v) {
-  const float x = glm::dot(v, f.r), y = glm::dot(v, f.s), z = glm::dot(v, f.t);
+  const Vec3 l = in_frame(f, v);
+  const float x = l.x, y = l.y;
   ViewAngles a;
-  a.theta = std::atan2(std::sqrt(x * x + y * y), z);  // accurate at the poles
+  a.theta = theta_of(l);
   if (x * x + y * y > 1e-14f) {
     a.phi = std::atan2(y, x);
     if (a.phi < 0.0f) a.phi += 2.0f * kPi;

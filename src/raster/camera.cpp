@@ -6,9 +6,12 @@
 
 namespace pelt {
 
+Camera::PixelSize Camera::pixel_size() const {
+  return {orthographic(), ortho_height / float(height), std::tan(0.5f * fov_y), height};
+}
+
 float Camera::pixel_size_at(float d) const {
-  if (orthographic()) return ortho_height / float(height);
-  return 2.0f * d * std::tan(0.5f * fov_y) / float(height);
+  return pixel_size().at(d);
 }
 
 Camera make_camera(const CameraDesc& desc, const Bounds& bounds, int width, int height, float margin) {

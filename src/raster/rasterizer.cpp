@@ -57,15 +57,71 @@ ScreenVertex project_vertex(const Camera& cam, const Vec4& c) {
   return v;
 }
 
+namespace {
+// Sutherland-Hodgman against the six planes, carrying the original barycentrics: for a triangle
+// with a vertex outside them.
+int setup_clipped(const Camera& cam, const Vec4& c0, const Vec4& c1, const Vec4& c2,
+                  std::vector<ScreenTriangle>& out) {
+  const float gx = guard_x(cam), gy = guard_y(cam);
+  ClipVert buf_a[12], buf_b[12];
+  int n = 3;
+  buf_a[0] = {c0, Vec2(0, 0)}, buf_a[1] = {c1, Vec2(1, 0)}, buf_a[2] = {c2, Vec2(0, 1)};
+  ClipVert* in = buf_a;
+  ClipVert* outv = buf_b;
+  for (int p = 0; p < 6 && n > 0; ++p) {
+    int m = 0;
+    for (int i = 0; i < n; ++i) {
+      const ClipVert& a = in[i];
+      const ClipVert& b = in[(i + 1) % n];
+      const float da = plane_distance(a.c, p, gx, gy), db = plane_distance(b.c, p, gx, gy);
+      if (da >= 0) outv[m++] = a;
+      if ((da >= 0) != (db >= 0)) {
+        const float s = da / (da - db);
+        outv[m++] = {a.c + s * (b.c - a.c), a.b + s * (b.b - a.b)};
+      }
+    }
+    n = m;
+    std::swap(in, outv);
+  }
+  if (n < 3) return 0;
+  int added = 0;
+  for (int k = 1; k + 1 < n; ++k) {
+    const ClipVert* v[3] = {&in[0], &in[k], &in[k + 1]};
+    Vec3 s[3];
+    float iw[3];
+    bool ok = true;
+    for (int i = 0; i < 3; ++i) {
+      ok &= v[i]->c.w > 0;
+      s[i] = cam.clip_to_screen(v[i]->c), iw[i] = 1.0f / v[i]->c.w;
+    }
+    if (!ok) continue;
+    ScreenTriangle t;
+    t.clipped = true;
+    for (int i = 0; i < 3; ++i) t.orig_b[i] = v[i]->b;
+    if (!setup_unclipped(cam, s, iw, t)) continue;
+    out.push_back(t);
+    ++added;
+  }
+  return added;
+}
+}  // namespace
+
 int setup_triangle(const Camera& cam, const Vec4 c[3], const ScreenVertex v[3],
                    std::vector<ScreenTriangle>& out) {
-  if (!(v[0].inside && v[1].inside && v[2].inside)) return setup_triangle(cam, c[0], c[1], c[2], out);
+  if (!(v[0].inside && v[1].inside && v[2].inside)) return setup_clipped(cam, c[0], c[1], c[2], out);
   const int64_t x[3] = {v[0].x, v[1].x, v[2].x}, y[3] = {v[0].y, v[1].y, v[2].y};
   const float z[3] = {v[0].z, v[1].z, v[2].z}, iw[3] = {v[0].inv_w, v[1].inv_w, v[2].inv_w};
   ScreenTriangle t;
   if (!setup_fixed(cam.width, cam.height, x, y, z, iw, t)) return 0;
   out.push_back(t);
   return 1;
+}
+
+int setup_triangle(const Camera& cam, const Vec4& c0, const Vec4& c1, const Vec4& c2,
+                   std::vector<ScreenTriangle>& out) {
+  const Vec4 c[3] = {c0, c1, c2};
+  const ScreenVertex v[3] = {project_vertex(cam, c0), project_vertex(cam, c1), project_vertex(cam, c2)};
+  return setup_triangle(cam, c, v, out);
 }
 
 bool inside_guard_band(const Vec4& c0, const Vec4& c1, const Vec4& c2) {
@@ -111,62 +167,6 @@ bool setup_fixed(int width, int height, const int64_t x[3], const int64_t y[3], 
   t.bounds = {std::max(0, lo(minx)), std::max(0, lo(miny)), std::min(width, hi(maxx)),
               std::min(height, hi(maxy))};
   return !t.bounds.empty();
-}
-
-int setup_triangle(const Camera& cam, const Vec4& c0, const Vec4& c1, const Vec4& c2,
-                   std::vector<ScreenTriangle>& out) {
-  const float gx = guard_x(cam), gy = guard_y(cam);
-  if (inside_planes(c0, gx, gy) && inside_planes(c1, gx, gy) && inside_planes(c2, gx, gy)) {
-    const Vec4* c[3] = {&c0, &c1, &c2};
-    Vec3 s[3];
-    float iw[3];
-    for (int i = 0; i < 3; ++i) s[i] = cam.clip_to_screen(*c[i]), iw[i] = 1.0f / c[i]->w;
-    ScreenTriangle t;
-    if (!setup_unclipped(cam, s, iw, t)) return 0;
-    out.push_back(t);
-    return 1;
-  }
-  // Sutherland-Hodgman against the six planes, carrying the original barycentrics.
-  ClipVert buf_a[12], buf_b[12];
-  int n = 3;
-  buf_a[0] = {c0, Vec2(0, 0)}, buf_a[1] = {c1, Vec2(1, 0)}, buf_a[2] = {c2, Vec2(0, 1)};
-  ClipVert* in = buf_a;
-  ClipVert* outv = buf_b;
-  for (int p = 0; p < 6 && n > 0; ++p) {
-    int m = 0;
-    for (int i = 0; i < n; ++i) {
-      const ClipVert& a = in[i];
-      const ClipVert& b = in[(i + 1) % n];
-      const float da = plane_distance(a.c, p, gx, gy), db = plane_distance(b.c, p, gx, gy);
-      if (da >= 0) outv[m++] = a;
-      if ((da >= 0) != (db >= 0)) {
-        const float s = da / (da - db);
-        outv[m++] = {a.c + s * (b.c - a.c), a.b + s * (b.b - a.b)};
-      }
-    }
-    n = m;
-    std::swap(in, outv);
-  }
-  if (n < 3) return 0;
-  int added = 0;
-  for (int k = 1; k + 1 < n; ++k) {
-    const ClipVert* v[3] = {&in[0], &in[k], &in[k + 1]};
-    Vec3 s[3];
-    float iw[3];
-    bool ok = true;
-    for (int i = 0; i < 3; ++i) {
-      ok &= v[i]->c.w > 0;
-      s[i] = cam.clip_to_screen(v[i]->c), iw[i] = 1.0f / v[i]->c.w;
-    }
-    if (!ok) continue;
-    ScreenTriangle t;
-    t.clipped = true;
-    for (int i = 0; i < 3; ++i) t.orig_b[i] = v[i]->b;
-    if (!setup_unclipped(cam, s, iw, t)) continue;
-    out.push_back(t);
-    ++added;
-  }
-  return added;
 }
 
 }  // namespace pelt

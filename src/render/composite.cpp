@@ -65,25 +65,17 @@ void composite_row(const Image& surface, const Image& pattern, const Vec4& backg
       store4(o, bg);
       continue;
     }
+    F4 s = load4(c);  // the surface colour (its alpha lane is not used)
     if (fill_radius > 0 && c[3] <= 0 && cov > 0) {
-      Vec3 s(c[0], c[1], c[2]);
-      fill_colour(surface, x, y, fill_radius, s);
-      const Vec3 col = s * (PC >= 3 ? Vec3(p[0], p[1], p[2]) : Vec3(p[0]));
-      if (kOpaque) {
-        const float k = 1 - cov;
-        o[0] = cov * col.x + k * bg[0], o[1] = cov * col.y + k * bg[1], o[2] = cov * col.z + k * bg[2],
-        o[3] = 1;
-      } else {
-        over(o, col, cov, background);
-      }
-      continue;
+      Vec3 f(s[0], s[1], s[2]);
+      fill_colour(surface, x, y, fill_radius, f);
+      s = F4{f.x, f.y, f.z, 0.0f};
     }
-    if (kOpaque) {
-      const F4 col = load4(c) * (PC >= 3 ? load4(p) : F4{} + p[0]);
+    const F4 col = s * (PC >= 3 ? load4(p) : F4{} + p[0]);
+    if (kOpaque)
       store4(o, alpha_lane ? 1.0f : cov * col + (1 - cov) * bg);
-    } else {
-      over(o, Vec3(c[0], c[1], c[2]) * (PC >= 3 ? Vec3(p[0], p[1], p[2]) : Vec3(p[0])), cov, background);
-    }
+    else
+      over(o, Vec3(col[0], col[1], col[2]), cov, background);
   }
 }
 

@@ -89,8 +89,7 @@ void build_micropolygons(const Vec3* positions, const Vec3* normals, const Vec3*
   for (size_t c = 0; c < chunks; ++c) offset[c + 1] += offset[c];
   out.resize(offset[chunks]);
   const float img_h = float(std::max(1, prm.image_height)), img_w = float(std::max(1, prm.image_width));
-  // Camera::pixel_size_at's expression with its tan hoisted out of the loop (same value).
-  const float tan_half = std::tan(0.5f * cam.fov_y), ortho_px = cam.ortho_height / float(cam.height);
+  const Camera::PixelSize pixel_size = cam.pixel_size();
   const float v0 = prm.anchor == Anchor::Center ? -0.5f : -prm.root_v;
   parallel_for(count, kGrain, [&](size_t b, size_t e) {
     size_t w = offset[b / kGrain];
@@ -111,13 +110,8 @@ void build_micropolygons(const Vec3* positions, const Vec3* normals, const Vec3*
       m.id = uint32_t(i);
       m.second_rule = f.rule1_weight < 1;
       m.images = selector.select(n, t, v);
-      float px;
-      if (cam.orthographic()) {
-        px = ortho_px;
-      } else {
-        const float depth = std::max(1e-6f, glm::dot(p - cam.eye, cam.forward));
-        px = 2.0f * depth * tan_half / float(cam.height);
-      }
+      const float depth = cam.orthographic() ? 1.0f : std::max(1e-6f, glm::dot(p - cam.eye, cam.forward));
+      const float px = pixel_size.at(depth);
       const float h_px = prm.height / px, w_px = glm::length(f.ph) / px;
       m.lod = std::max(
           0.0f, std::max(std::log2(img_h / std::max(h_px, 1e-3f)), std::log2(img_w / std::max(w_px, 1e-3f))));

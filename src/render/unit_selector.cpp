@@ -9,11 +9,12 @@ namespace pelt {
 ImageChoice UnitSelector::select(const Vec3& n, const Vec3& t, const Vec3& v) const {
   // An isotropic unit's selection reads theta only (nearest and blended): skip phi's atan2.
   const TiltFrame frame = make_tilt_frame(t, n);
-  const ViewChoice c =
-      unit_.kind == UnitKind::Isotropic ? choose_views(unit_, mode_, view_theta(frame, v), 0.0f) : [&] {
-        const ViewAngles a = view_angles(frame, v);
-        return choose_views(unit_, mode_, a.theta, a.phi);
-      }();
+  ViewAngles a;
+  if (unit_.kind == UnitKind::Isotropic)
+    a.theta = view_theta(frame, v), a.phi = 0.0f;
+  else
+    a = view_angles(frame, v);
+  const ViewChoice c = choose_views(unit_, mode_, a.theta, a.phi);
   ImageChoice out;
   out.count = uint8_t(std::max(1, c.count));
   for (int i = 0; i < c.count; ++i) {

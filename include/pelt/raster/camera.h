@@ -33,6 +33,16 @@ struct Camera {
   }
   // World-space size of one pixel at distance `depth_along_forward` from the eye.
   float pixel_size_at(float depth_along_forward) const;
+  // pixel_size_at() for many depths, the camera's factor (a tan) computed once: the same values.
+  struct PixelSize {
+    bool orthographic;
+    float ortho_size, tan_half;
+    int height;
+    float at(float depth_along_forward) const {
+      return orthographic ? ortho_size : 2.0f * depth_along_forward * tan_half / float(height);
+    }
+  };
+  PixelSize pixel_size() const;
 };
 
 // Builds a camera from its description. Unset eye/target/distance/ortho_height are fitted to
