@@ -70,16 +70,11 @@ struct UnitSampler {
         ga += weight[i] * g1, a += weight[i] * a1;
       }
     }
-    // Four fetches, operator() lane by lane, bit for bit: batched for one view (the common
-    // case); for a blend, each view's taps and bounds computed for the four lanes at once, and
-    // the lookups blended for the lanes some view's bound passes. (The blend's alpha bound is
-    // the largest of its views': it passes where any of theirs does.)
-    PELT_INLINE void fetch4(F4 u, F4 v, float cutoff, int lanes, float ga[4], float a[4]) const {
-      if (count == 1) return view[0].fetch4(u, v, cutoff, lanes, ga, a);
-      blend4(u, v, cutoff, lanes, ga, a);
-    }
-    // fetch4() lane by lane (see UnitTexture::Fetcher::fetch4_each): a blend reports every lane
-    // asked for.
+    // Four fetches, operator() lane by lane, bit for bit, each lane handed to each(i, ga, a) (see
+    // UnitTexture::Fetcher::fetch4_each): batched for one view (the common case); for a blend,
+    // each view's taps and bounds computed for the four lanes at once, and the lookups blended
+    // for the lanes some view's bound passes (the blend's alpha bound is the largest of its
+    // views': it passes where any of theirs does). A blend reports every lane asked for.
     template <class Each>
     PELT_INLINE void fetch4_each(F4 u, F4 v, float cutoff, int lanes, Each&& each) const {
       if (count == 1) return view[0].fetch4_each(u, v, cutoff, lanes, each);
@@ -90,7 +85,7 @@ struct UnitSampler {
         each(i, ga[i], a[i]);
       }
     }
-    // Out of line, so that the single-view loop around fetch4 stays small.
+    // Out of line, so that the single-view loop around fetch4_each stays small.
     [[gnu::noinline]] void blend4(F4 u, F4 v, float cutoff, int lanes, float ga[4], float a[4]) const {
       for (int i = 0; i < 4; ++i) ga[i] = a[i] = 0.0f;
       const int in = UnitTexture::Fetcher::inside4(u, v);
