@@ -40,8 +40,7 @@ add_library(pelt_warnings INTERFACE)
 target_compile_options(pelt_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-missing-field-initializers)
 
 add_library(pelt_options INTERFACE)
-target_compile_definitions(pelt_options INTERFACE GLM_FORCE_XYZW_ONLY PELT_VERSION="${PROJECT_VERSION}"
-                                                  PELT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(pelt_options INTERFACE GLM_FORCE_XYZW_ONLY PELT_VERSION="${PROJECT_VERSION}")
 if(PELT_NATIVE)
   target_compile_options(pelt_options INTERFACE -march=native)
 else()
@@ -69,6 +68,11 @@ endfunction()
 pelt_module(core glm::glm TBB::tbb Threads::Threads)
 pelt_module(io pelt_core nlohmann_json::nlohmann_json)
 target_link_libraries(pelt_io PRIVATE PkgConfig::STB OpenEXR::OpenEXR)
+# The checkout's path is compiled into the one file that looks for the default scene (and into the
+# tests), not into every object: the other objects stay identical between clones, so ccache (with
+# CCACHE_BASEDIR) shares them across worktrees and fresh clones.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/io/scene.cpp PROPERTIES COMPILE_DEFINITIONS
+                            PELT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 pelt_module(geometry pelt_io)
 foreach(m sampling material btf raster render gl)
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${m}/CMakeLists.txt)

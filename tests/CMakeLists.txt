@@ -5,7 +5,8 @@ include(GoogleTest)
 add_library(pelt_testing STATIC ${PROJECT_SOURCE_DIR}/tests/testing.cpp)
 target_include_directories(pelt_testing PUBLIC ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(pelt_testing PUBLIC pelt::pelt GTest::gtest)
-target_compile_definitions(pelt_testing PUBLIC PELT_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
+target_compile_definitions(pelt_testing PUBLIC PELT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               PELT_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
                                                PELT_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
                                                PELT_BINARY="$<TARGET_FILE:pelt>")
 
