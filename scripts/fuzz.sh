@@ -23,7 +23,8 @@ if [ "${#names[@]}" -eq 0 ]; then
 fi
 
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-  -DPELT_FUZZ=ON -DPELT_SANITIZE=ON -DPELT_BUILD_TESTS=OFF -DPELT_BUILD_BENCH=OFF -DPELT_BUILD_GL=OFF >/dev/null
+  -DPELT_FUZZ=ON -DPELT_SANITIZE=ON -DPELT_BUILD_TESTS=OFF -DPELT_BUILD_BENCH=OFF -DPELT_BUILD_GL=OFF \
+  -DPELT_WERROR=OFF >/dev/null
 cmake --build "$build" -j"$(nproc)" --target "${names[@]/#/pelt_fuzz_}"
 
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:allocator_may_return_null=1}"
@@ -43,11 +44,19 @@ run_one() {
     grep -E "ERROR|runtime error|SUMMARY|uncaught|terminate|Test unit written" "$log" | head -20 || true
     return 1
   fi
-  echo "fuzz: $name ok: ${execs:-?} inputs in ${seconds} s, corpus $(ls "$work" | wc -l) + $(ls "fuzz/corpus/$name" | wc -l) seeds"
+  # A target that exits 0 without running anything (a broken build, an empty corpus, a wrong flag)
+  # must not count as a pass.
+  if ! [ "${execs:-0}" -gt 0 ] 2>/dev/null; then
+    echo "fuzz: $name FAILED: it ran no inputs (log $log)"
+    return 1
+  fi
+  echo "fuzz: $name ok: ${execs} inputs in ${seconds} s, corpus $(ls "$work" | wc -l) + $(ls "fuzz/corpus/$name" | wc -l) seeds"
+  touch "$build/logs/$name.ok"
 }
 
 failed=0
 running=0
+rm -f "$build"/logs/*.ok
 for name in "${names[@]}"; do
   [ -d "fuzz/corpus/$name" ] || { echo "fuzz: no seed corpus fuzz/corpus/$name" >&2; exit 1; }
   run_one "$name" &
@@ -61,6 +70,11 @@ while [ "$running" -gt 0 ]; do
   wait -n || failed=1
   running=$((running - 1))
 done
+passed="$(find "$build/logs" -name '*.ok' 2>/dev/null | wc -l)"
+if [ "$failed" -eq 0 ] && [ "$passed" -ne "${#names[@]}" ]; then
+  echo "fuzz: only $passed of ${#names[@]} targets reported a run" >&2
+  failed=1
+fi
 if [ "$failed" -ne 0 ]; then
   echo "fuzz: FAILED" >&2
   exit 1
