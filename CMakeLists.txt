@@ -20,6 +20,11 @@ option(PELT_BUILD_GL "Build the OpenGL backend and viewer" ON)
 option(PELT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PELT_NATIVE "Optimise for the build machine's CPU (-march=native)" OFF)
 option(PELT_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+# On by default: pelt builds warning-free with Debian 12's GCC, and a warning is a bug to fix. Both
+# README commands then build with the same flags, so neither rebuilds what the other built. Turn it
+# off for another compiler whose new warnings should not stop the build.
+option(PELT_WERROR "Treat compiler warnings in pelt's own code as errors" ON)
+option(PELT_REQUIRE_GL "Fail the configure step when the OpenGL backend cannot be built" OFF)
 
 find_program(PELT_CCACHE ccache)
 if(PELT_CCACHE)
@@ -38,6 +43,9 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 add_library(pelt_warnings INTERFACE)
 target_compile_options(pelt_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-missing-field-initializers)
+if(PELT_WERROR)
+  target_compile_options(pelt_warnings INTERFACE -Werror)
+endif()
 
 add_library(pelt_options INTERFACE)
 target_compile_definitions(pelt_options INTERFACE GLM_FORCE_XYZW_ONLY PELT_VERSION="${PROJECT_VERSION}")

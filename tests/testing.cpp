@@ -39,6 +39,20 @@ std::string read_text(const fs::path& path) {
   return ss.str();
 }
 
+std::string shell_quote(const std::string& text) {
+  // Built by appending: GCC 12 reports a false -Wrestrict on `"'" + std::string&&`.
+  std::string q = "'";
+  for (char c : text) {
+    if (c == '\'') {
+      q += "'\\''";
+    } else {
+      q += c;
+    }
+  }
+  q += '\'';
+  return q;
+}
+
 RunResult run_pelt(const std::string& args) {
   return run_pelt_in({}, args);
 }

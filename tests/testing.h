@@ -18,6 +18,9 @@ class TempDir {
   std::filesystem::path path_;
 };
 
+// `text` in single quotes for a POSIX shell (a quote inside is closed, escaped and reopened).
+std::string shell_quote(const std::string& text);
+
 void write_text(const std::filesystem::path& path, const std::string& text);
 std::string read_text(const std::filesystem::path& path);
 

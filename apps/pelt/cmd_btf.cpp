@@ -50,9 +50,15 @@ PbtfPrecision parse_precision(const std::string& p) {
   return p == "float" ? PbtfPrecision::Float : PbtfPrecision::Half;
 }
 
+// 1234567 -> "1,234,567". Built front to back by appending (inserting into the string made GCC 12
+// report a -Wrestrict false positive).
 std::string with_commas(uint64_t v) {
-  std::string s = std::to_string(v);
-  for (int i = int(s.size()) - 3; i > 0; i -= 3) s.insert(size_t(i), ",");
+  const std::string digits = std::to_string(v);
+  std::string s;
+  for (size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) s += ',';
+    s += digits[i];
+  }
   return s;
 }
 

@@ -52,8 +52,14 @@ AtomicOutput::AtomicOutput(fs::path final_path) : final_(std::move(final_path)) 
   const fs::path dir = final_.has_parent_path() ? final_.parent_path() : fs::path(".");
   if (!fs::is_directory(dir, ec)) throw InputError(final_.string(), "its folder does not exist");
   static std::atomic<unsigned> counter{0};
-  temp_ = dir / ("." + final_.filename().string() + ".tmp-" + std::to_string(getpid()) + "-" +
-                 std::to_string(counter++));
+  // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on `"." + std::string&&`.
+  std::string name = ".";
+  name += final_.filename().string();
+  name += ".tmp-";
+  name += std::to_string(getpid());
+  name += '-';
+  name += std::to_string(counter++);
+  temp_ = dir / name;
 }
 
 AtomicOutput::~AtomicOutput() {

@@ -344,7 +344,7 @@ TEST(Import, ZipReaderSurvivesEveryByteFlip) {
   for (size_t i = 0; i < zip.size(); ++i) {
     std::string bad = zip;
     bad[i] = char(uint8_t(bad[i]) ^ 0x5a);
-    const fs::path p = tmp / ("z" + std::to_string(i) + ".zip");
+    const fs::path p = tmp / "z" += std::to_string(i) + ".zip";
     testing::write_text(p, bad);
     try {
       ZipReader z(p);

@@ -14,7 +14,7 @@ namespace {
 using testing::run_pelt;
 
 std::string quoted(const std::filesystem::path& p) {
-  return "'" + p.string() + "'";
+  return pelt::testing::shell_quote(p.string());
 }
 
 // A scene on the small bunny; `extra` adds keys inside the top-level object.

@@ -68,14 +68,21 @@ std::string ascii_ply() {
     char buf[256];
     std::snprintf(buf, sizeof buf, "%g %g %g %zu", v.x, v.y, v.z, v.weights.size());
     s += buf;
-    for (int32_t w : v.weights) s += " " + std::to_string(w);
+    for (int32_t w : v.weights) {
+      s += ' ';
+      s += std::to_string(w);
+    }
     std::snprintf(buf, sizeof buf, " %g %g %g %g %g %u %g %g %g\r\n", v.n[0], v.n[1], v.n[2], v.st[0],
                   v.st[1], unsigned(v.red), v.t[0], v.t[1], v.t[2]);
     s += buf;
   }
   for (const auto& f : kFaces) {
-    s += "1 " + std::to_string(f.size());
-    for (uint32_t i : f) s += " " + std::to_string(i);
+    s += "1 ";
+    s += std::to_string(f.size());
+    for (uint32_t i : f) {
+      s += ' ';
+      s += std::to_string(i);
+    }
     s += "\n";
   }
   s += "2 -1 4 17\n0 9\n";

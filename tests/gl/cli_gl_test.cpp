@@ -13,8 +13,8 @@ namespace fs = std::filesystem;
 namespace pelt {
 namespace {
 std::string small_scene() {
-  return "'" + (fs::path(PELT_SOURCE_DIR) / "examples/bunny_fur.json").string() +
-         "' --width 96 --height 80 --set sampling.count=2000";
+  return testing::shell_quote((fs::path(PELT_SOURCE_DIR) / "examples/bunny_fur.json").string()) +
+         " --width 96 --height 80 --set sampling.count=2000";
 }
 }  // namespace
 

@@ -51,7 +51,8 @@ TEST(GlViewer, ScreenshotUnderXvfbShowsTheScene) {
     GTEST_SKIP() << "xvfb-run / Xvfb not installed (scripts/setup.sh installs xvfb and xauth)";
   pelt::testing::TempDir tmp;
   const std::string scene = (fs::path(PELT_SOURCE_DIR) / "examples/bunny_fur.json").string();
-  const std::string common = "'" + scene + "' --width 400 --height 300 --set sampling.count=4000";
+  const std::string common =
+      testing::shell_quote(scene) + " --width 400 --height 300 --set sampling.count=4000";
   std::string err;
   ASSERT_EQ(run_view(common + " --frames 3 --no-panel --screenshot '" + (tmp / "scene.png").string() + "'",
                      tmp / "log1", &err),
@@ -92,7 +93,8 @@ TEST(GlViewer, OrbitStepTurnsTheCamera) {
     GTEST_SKIP() << "xvfb-run / Xvfb not installed (scripts/setup.sh installs xvfb and xauth)";
   pelt::testing::TempDir tmp;
   const std::string scene = (fs::path(PELT_SOURCE_DIR) / "examples/bunny_fur.json").string();
-  const std::string common = "'" + scene + "' --width 200 --height 160 --set sampling.count=3000";
+  const std::string common =
+      testing::shell_quote(scene) + " --width 200 --height 160 --set sampling.count=3000";
   std::string err;
   ASSERT_EQ(run_view(common + " --frames 3 --orbit-step 30 --no-panel --screenshot '" +
                          (tmp / "turned.png").string() + "'",

@@ -85,7 +85,7 @@ TEST_P(BadInput, RefusedWithItsMessage) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, BadInput, ::testing::ValuesIn(load_cases()),
-                         [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
+                         [](const ::testing::TestParamInfo<Case>& p) { return p.param.name; });
 
 // No file in the corpus without a case that reads it (or its folder).
 TEST(BadInputs, EveryFileHasACase) {

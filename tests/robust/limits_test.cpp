@@ -22,7 +22,7 @@ namespace pt = pelt::testing;
 
 namespace {
 std::string bunny() {
-  return "'" + (pt::data_dir() / "meshes/bunny.obj").string() + "'";
+  return pt::shell_quote((pt::data_dir() / "meshes/bunny.obj").string());
 }
 }  // namespace
 

@@ -17,7 +17,7 @@ namespace pt = pelt::testing;
 namespace {
 
 std::string q(const fs::path& p) {
-  return "'" + p.string() + "'";
+  return pelt::testing::shell_quote(p.string());
 }
 
 // Everything in `dir`, names only (hidden temporaries included).
