@@ -6,7 +6,7 @@ set -euo pipefail
 pelt=${PELT:-build/pelt}
 mkdir -p data/btf docs/images
 for preset in fur carpet towel; do
-  "$pelt" btf synth --preset "$preset" --lowpass 1 --size 64 --seed 1 -o "data/btf/$preset.pbtf"
+  "$pelt" btf synth --preset "$preset" --lowpass 1 --size 64 --seed 1 --force -o "data/btf/$preset.pbtf"
 done
 "$pelt" btf table data/btf/fur.pbtf --cell 6 -o docs/images/btf_fur_table.png
 tmp=$(mktemp -d)

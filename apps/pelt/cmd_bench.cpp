@@ -41,7 +41,6 @@ double median(std::vector<double> v) {
 }
 
 void run(const BenchOptions& o) {
-  apply_common_options();
   const fs::path scene_path = o.scene.empty() ? default_scene_path() : fs::path(o.scene);
   const SceneDesc desc = parse_scene(scene_path, o.sets);
   Renderer renderer(desc);
@@ -117,12 +116,12 @@ void register_bench(CLI::App& app) {
   static BenchOptions o;
   auto* sub = app.add_subcommand("bench", "Time frames of a camera orbit per stage (loading excluded)");
   sub->add_option("SCENE", o.scene, "Scene file (JSON); default: examples/bunny_fur.json");
-  sub->add_option("--frames", o.frames, "Frames to time (default 30)")->check(CLI::Range(1, 100000));
-  sub->add_option("--width", o.width, "Image width (default 1024)")->check(CLI::Range(1, 16384));
-  sub->add_option("--height", o.height, "Image height (default 1024)")->check(CLI::Range(1, 16384));
+  sub->add_option("--frames", o.frames, "Frames to time")->check(CLI::Range(1, 100000));
+  sub->add_option("--width", o.width, "Image width")->check(CLI::Range(1, 16384));
+  sub->add_option("--height", o.height, "Image height")->check(CLI::Range(1, 16384));
   sub->add_option("--set", o.sets, "Override a scene key: key.path=value (repeatable)");
   sub->add_flag("--json", o.json, "Print one JSON object");
-  sub->add_option("--backend", o.backend, "cpu (default) or gl: OpenGL 4.3+, headless through EGL")
+  sub->add_option("--backend", o.backend, "cpu or gl: OpenGL 4.3+, headless through EGL")
       ->check(CLI::IsMember({"cpu", "gl"}));
   add_common_options(*sub);
   sub->callback([] { run(o); });

@@ -6,6 +6,7 @@
 #include <pelt/btf/table.h>
 #include <pelt/core/error.h>
 #include <pelt/core/memory.h>
+#include <pelt/core/text.h>
 #include <pelt/io/image_io.h>
 
 #include "commands.h"
@@ -36,12 +37,11 @@ Vec2 parse_pair(const std::string& text, const char* option, float lo0, float hi
   } catch (const std::exception&) {
     ok = false;
   }
-  if (!ok) throw UsageError(std::string(option) + ": expected two numbers 'A,B', got '" + text + "'");
+  if (!ok) throw UsageError(std::string(option) + ": expected two numbers 'A,B', got " + quote_bytes(text));
   if (a < lo0 || a > hi0 || b < lo1 || b > hi1) {
-    char buf[256];
-    std::snprintf(buf, sizeof buf, "%s: %g,%g is out of range (%g..%g, %g..%g)", option, double(a), double(b),
-                  double(lo0), double(hi0), double(lo1), double(hi1));
-    throw UsageError(buf);
+    throw UsageError(std::string(option) + ": " + compact_number(a) + "," + compact_number(b) +
+                     " is out of range (" + compact_number(lo0) + ".." + compact_number(hi0) + ", " +
+                     compact_number(lo1) + ".." + compact_number(hi1) + ")");
   }
   return Vec2(a, b);
 }
@@ -95,15 +95,18 @@ void register_btf(CLI::App& app) {
     sub->add_option("SOURCE", source,
                     "Folder or .zip of images named 'tl015 pl000 tv030 pv060.jpg' (or UTIA per-view folders)")
         ->required();
-    sub->add_option("-o,--output", out, "Output .pbtf file")->required();
+    sub->add_option("-o,--output", out, "Output .pbtf file (an existing one is replaced only with --force)")
+        ->required();
     sub->add_option("--lowpass", k,
                     "Texels a side after the low-pass filter (K; 1 = one colour per direction pair)")
         ->check(CLI::Range(1, 4096));
     sub->add_option("--precision", precision, "Stored values: half (float16) or float (float32)")
         ->check(CLI::IsMember({"half", "float"}));
     add_common_options(*sub);
+    add_force_option(*sub);
     sub->callback([] {
-      apply_common_options();
+      note_inputs({source});
+      check_output_file(out, {".pbtf"}, Replace::WithForce);
       BtfImportReport r;
       const LowPassBtf b = import_btf(source, BtfImportOptions{k}, &r);
       write_pbtf(out, b, parse_precision(precision));
@@ -121,13 +124,12 @@ void register_btf(CLI::App& app) {
   {
     auto* sub = btf->add_subcommand(
         "synth", "Synthesise a BTF by rendering a procedural strand patch under the UBO2003 sampling");
-    static std::string preset, out, precision = "half";
+    static std::string preset = "fur", out, precision = "half";
     static int k = 1, size = 64;
     static uint64_t seed = 1;
-    sub->add_option("--preset", preset, "Material: fur, carpet or towel")
-        ->required()
-        ->check(CLI::IsMember({"fur", "carpet", "towel"}));
-    sub->add_option("-o,--output", out, "Output .pbtf file")->required();
+    add_preset_option(*sub, preset);
+    sub->add_option("-o,--output", out, "Output .pbtf file (an existing one is replaced only with --force)")
+        ->required();
     sub->add_option("--lowpass", k, "Texels a side after the low-pass filter (K)")->check(CLI::Range(1, 256));
     sub->add_option("--size", size, "Pixels a side of each rendered (view, light) image before filtering")
         ->check(CLI::Range(8, 1024));
@@ -135,10 +137,11 @@ void register_btf(CLI::App& app) {
     sub->add_option("--precision", precision, "Stored values: half (float16) or float (float32)")
         ->check(CLI::IsMember({"half", "float"}));
     add_common_options(*sub);
+    add_force_option(*sub);
     sub->callback([] {
-      apply_common_options();
       if (k > size)
-        throw UsageError("--lowpass " + std::to_string(k) + " exceeds --size " + std::to_string(size));
+        throw UsageError("--lowpass: " + std::to_string(k) + " exceeds --size " + std::to_string(size));
+      check_output_file(out, {".pbtf"}, Replace::WithForce);
       BtfSynthOptions o;
       o.preset = preset;
       o.k = k;
@@ -183,7 +186,7 @@ void register_btf(CLI::App& app) {
           format_bytes(b.data().size() * 4).c_str());
       std::printf("values:      min %.6g, mean %.6g, max %.6g (linear RGB)\n", double(lo),
                   sum / double(b.data().size()), double(hi));
-      std::printf("description: %s\n", b.description.empty() ? "(none)" : b.description.c_str());
+      std::printf("description: %s\n", b.description.empty() ? "(none)" : printable(b.description).c_str());
       if (list) {
         for (int pass = 0; pass < 2; ++pass) {
           const auto& d = pass == 0 ? b.views() : b.lights();
@@ -207,7 +210,7 @@ void register_btf(CLI::App& app) {
         ->required();
     sub->add_option("--light", light, "Light direction THETA,PHI in degrees (theta >= 90: no light)")
         ->required();
-    sub->add_option("--uv", uv, "Texture coordinates U,V (wrap; default 0.5,0.5)");
+    sub->add_option("--uv", uv, "Texture coordinates U,V (wrap)");
     sub->callback([] {
       const Vec2 v = parse_pair(view, "--view", 0, 180, -360, 360);
       const Vec2 l = parse_pair(light, "--light", 0, 180, -360, 360);
@@ -230,6 +233,8 @@ void register_btf(CLI::App& app) {
     sub->add_option("--exposure", exposure, "Scale applied before writing (0 = map the 99th percentile to 1)")
         ->check(CLI::NonNegativeNumber);
     sub->callback([] {
+      note_inputs({file});
+      check_output_file(out, {".png", ".exr"}, Replace::Yes);
       const LowPassBtf b = read_pbtf(file);
       const Image img = btf_table_image(b, cell, exposure);
       write_image(out, img);
@@ -248,8 +253,8 @@ void register_btf(CLI::App& app) {
     static bool marks = false;
     sub->add_option("FILE", file, ".pbtf file")->required();
     sub->add_option("-o,--output", out, "Output PNG or EXR")->required();
-    sub->add_option("--view", view, "View direction THETA,PHI in degrees (default 45,0)");
-    sub->add_option("--uv", uv, "Texture coordinates U,V (default 0.5,0.5)");
+    sub->add_option("--view", view, "View direction THETA,PHI in degrees");
+    sub->add_option("--uv", uv, "Texture coordinates U,V");
     sub->add_option("--size", size, "Pixels a side")->check(CLI::Range(8, 4096));
     sub->add_option("--exposure", exposure,
                     "Scale applied before writing (0 = the brightest value maps to 1)")
@@ -258,6 +263,8 @@ void register_btf(CLI::App& app) {
     sub->callback([] {
       const Vec2 v = parse_pair(view, "--view", 0, 180, -360, 360);
       const Vec2 t = parse_pair(uv, "--uv", -1e6f, 1e6f, -1e6f, 1e6f);
+      note_inputs({file});
+      check_output_file(out, {".png", ".exr"}, Replace::Yes);
       const LowPassBtf b = read_pbtf(file);
       write_image(out, btf_light_disc_image(b, direction_from_angles(v.x, v.y), t, size, exposure, marks));
       std::printf("wrote: %s (%d x %d pixels: light hemisphere, centre = normal, rim = horizon, +x = tilt)\n",

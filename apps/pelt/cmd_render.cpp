@@ -1,5 +1,6 @@
 // pelt render [SCENE] [-o OUT] [--layers DIR] [--set key=value]... [--backend cpu|gl]
 #include <pelt/core/error.h>
+#include <pelt/core/progress.h>
 #include <pelt/io/atomic_file.h>
 #include <pelt/io/image_io.h>
 #include <pelt/io/scene.h>
@@ -12,9 +13,9 @@
 
 #include "commands.h"
 
-#include <cctype>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -33,29 +34,24 @@ struct RenderOptions {
 };
 
 void run(const RenderOptions& o) {
-  apply_common_options();
   const fs::path scene_path = o.scene.empty() ? default_scene_path() : fs::path(o.scene);
   std::vector<std::string> sets = o.sets;
   if (o.width > 0) sets.push_back("image.width=" + std::to_string(o.width));
   if (o.height > 0) sets.push_back("image.height=" + std::to_string(o.height));
   const SceneDesc desc = parse_scene(scene_path, sets);
-  // Every output is checked before the (possibly long) render: a known format, an existing
-  // folder, not a folder itself, and not one of the inputs (checked again once the renderer has
-  // read the mesh, unit and BTF).
+  // Every output is checked before the (possibly long) loading and render: a known format, an
+  // existing folder, not a folder itself, and not one of the inputs (the mesh and BTF files are
+  // known now; checked again once the renderer has read the unit's images).
   const fs::path layers = o.layers;
   std::vector<fs::path> outputs{o.output};
   auto check_outputs = [&] {
     for (const fs::path& p : outputs) {
-      std::string e = p.extension().string();
-      for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
-      if (e != ".png" && e != ".exr")
-        throw InputError(p.string(), "unknown output format '" + e + "' (use .png or .exr)");
       std::error_code ec;
       if (p.parent_path() == layers && !fs::exists(layers, ec)) {
         refuse_if_input(p);
         continue;  // the layers folder is made after the render
       }
-      AtomicOutput probe(p);  // refuses inputs, folders and missing folders; creates nothing
+      check_output_file(p, {".png", ".exr"}, Replace::Yes);
     }
   };
   if (!layers.empty()) {
@@ -64,11 +60,19 @@ void run(const RenderOptions& o) {
       throw InputError(layers.string(), "exists and is not a folder (--layers names a folder)");
     for (const char* name : {"pattern.png", "btf.png", "final.png"}) outputs.push_back(layers / name);
   }
+  std::vector<fs::path> inputs{desc.mesh.path};
+  if (!desc.btf.path.empty()) inputs.push_back(desc.btf.path);
+  note_inputs(inputs);
   check_outputs();
-  Renderer renderer(desc);
+  Renderer renderer(desc, !common().quiet);
   check_outputs();
   Frame f;
   std::string device;
+  std::optional<Progress> frame_stage;
+  if (!common().quiet)
+    frame_stage.emplace("rendering the frame (" + std::to_string(desc.image.width) + "x" +
+                            std::to_string(desc.image.height) + ", " + o.backend + ")",
+                        0, Progress::Lines::End);
   if (o.backend == "gl") {
 #ifdef PELT_HAVE_GL
     gl::GlContext context;  // throws "no OpenGL 4.x driver found: ..." where there is none
@@ -82,6 +86,7 @@ void run(const RenderOptions& o) {
   } else {
     f = renderer.render(renderer.camera());
   }
+  frame_stage.reset();
   // All or nothing: when a later write fails, the files written before it (and a layers folder
   // this run made) are removed again.
   std::vector<fs::path> written;
@@ -105,7 +110,6 @@ void run(const RenderOptions& o) {
     if (made_layers) fs::remove(layers, ec);
     throw;
   }
-  if (common().quiet) return;
   const FrameTimings& t = f.timings;
   std::printf(
       "pelt: wrote %s (%dx%d, %zu points, %zu micropolygons, %zu thresholds, %s; surface %.1f ms, "
@@ -119,12 +123,14 @@ void register_render(CLI::App& app) {
   static RenderOptions o;
   auto* sub = app.add_subcommand("render", "Render a scene (default: the bundled furry bunny) to PNG or EXR");
   sub->add_option("SCENE", o.scene, "Scene file (JSON); default: examples/bunny_fur.json");
-  sub->add_option("-o,--output", o.output, "Output image, .png or .exr (default: pelt.png)");
+  sub->add_option("-o,--output", o.output, "Output image, .png or .exr (replaced if it exists)");
   sub->add_option("--layers", o.layers, "Also write pattern.png, btf.png and final.png into this folder");
   sub->add_option("--set", o.sets, "Override a scene key: key.path=value (repeatable)");
-  sub->add_option("--width", o.width, "Image width (overrides image.width)")->check(CLI::Range(1, 16384));
-  sub->add_option("--height", o.height, "Image height (overrides image.height)")->check(CLI::Range(1, 16384));
-  sub->add_option("--backend", o.backend, "cpu (default) or gl: OpenGL 4.3+, headless through EGL")
+  sub->add_option("--width", o.width, "Image width (overrides image.width; 0 = the scene's)")
+      ->check(CLI::Range(0, 16384));
+  sub->add_option("--height", o.height, "Image height (overrides image.height; 0 = the scene's)")
+      ->check(CLI::Range(0, 16384));
+  sub->add_option("--backend", o.backend, "cpu or gl: OpenGL 4.3+, headless through EGL")
       ->check(CLI::IsMember({"cpu", "gl"}));
   add_common_options(*sub);
   sub->callback([] { run(o); });

@@ -1,6 +1,7 @@
 // pelt sample [SCENE] -o points.ply: the scene's sampling points and tilts as a PLY point cloud.
 #include <pelt/core/error.h>
 #include <pelt/core/memory.h>
+#include <pelt/core/progress.h>
 #include <pelt/geometry/mesh.h>
 #include <pelt/io/atomic_file.h>
 #include <pelt/io/image_io.h>
@@ -56,33 +57,42 @@ void print_stats(const char* label, const SurfacePoints& pts, double area) {
 }
 
 void run_sample(const SampleOptions& o) {
-  apply_common_options();
   const std::filesystem::path scene_path =
       o.scene.empty() ? default_scene_path() : std::filesystem::path(o.scene);
   const SceneDesc scene = parse_scene(scene_path, o.sets);
-  const Mesh mesh = load_mesh(scene.mesh.path);
-  check_tilt_desc(mesh, scene.tilt, scene.mesh.path.string());
-  // Both outputs are checked before sampling (inputs, folders, missing folders; nothing is made).
-  { AtomicOutput probe(o.output); }
-  if (!o.preview.empty()) AtomicOutput probe(o.preview);
+  const std::string file = scene_path.string();
+  // Both outputs are checked before the mesh is read and again after (when it is known as an
+  // input): extension, inputs, folders, missing folders; nothing is made.
+  auto check_outputs = [&] {
+    check_output_file(o.output, {".ply"}, Replace::Yes);
+    if (!o.preview.empty()) check_output_file(o.preview, {".png"}, Replace::Yes);
+  };
+  note_inputs({scene.mesh.path});
+  check_outputs();
   if (!o.preview.empty() &&
       std::filesystem::weakly_canonical(o.preview) == std::filesystem::weakly_canonical(o.output))
-    throw UsageError("--preview and --output name the same file");
+    throw UsageError("--preview: names the same file as --output");
+  const Mesh mesh = load_mesh(scene.mesh.path);
+  check_tilt_desc(mesh, scene.tilt, scene.mesh.path.string());
 
+  // One bar for the whole run: sampling, tilts, the file (and the comparison and preview).
+  const bool extra = o.compare || !o.preview.empty();
+  Progress progress("sampling " + std::to_string(scene.sampling.count) + " points (" +
+                        method_name(scene.sampling.method) + ")",
+                    1000);
+  const ProgressRange whole{&progress};
+  const ProgressRange run = extra ? whole.part(0, 0.6) : whole;
   const auto t1 = std::chrono::steady_clock::now();
-  SurfacePoints pts;
-  try {
-    pts = sample_surface(mesh, scene.sampling);
-  } catch (const MemoryLimitError& e) {
-    throw InputError(scene_path.string(), std::string("sampling.count: ") + e.what());
-  }
+  SurfacePoints pts = sample_surface(mesh, scene.sampling, file, run.part(0, 0.85));
   compute_tilts(mesh, scene.tilt, pts);
+  run.at(0.9);
   const auto t2 = std::chrono::steady_clock::now();
 
   write_points_ply(o.output, pts, o.ascii ? PlyEncoding::Ascii : PlyEncoding::BinaryLittleEndian,
                    "pelt sample " + scene_path.filename().string() + ": " +
                        method_name(scene.sampling.method) + " seed " + std::to_string(scene.sampling.seed) +
                        ", tilt " + mode_name(scene.tilt.mode));
+  run.at(1.0);
   const double ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
   std::printf(
       "sampled %zu points (%s, seed %llu) on %s (%zu triangles) in %.1f ms; tilt %s, elevation %g deg, "
@@ -95,9 +105,10 @@ void run_sample(const SampleOptions& o) {
   if (o.compare) {
     SamplingDesc d = scene.sampling;
     d.method = d.method == SamplingMethod::Random ? SamplingMethod::BlueNoise : SamplingMethod::Random;
-    other = sample_surface(mesh, d);
+    other = sample_surface(mesh, d, file, whole.part(0.6, o.preview.empty() ? 1.0 : 0.85));
     compute_tilts(mesh, scene.tilt, other);
   }
+  whole.at(0.85);
   if (o.stats) {
     const double area = mesh.surface_area();
     print_stats(method_name(scene.sampling.method), pts, area);
@@ -125,6 +136,8 @@ void run_sample(const SampleOptions& o) {
       throw;
     }
   }
+  whole.at(1.0);
+  progress.finish();
 }
 
 void register_sample(CLI::App& app) {
@@ -132,12 +145,12 @@ void register_sample(CLI::App& app) {
       app.add_subcommand("sample", "Sample the scene's surface points and tilts and write them as PLY");
   static SampleOptions o;
   sub->add_option("SCENE", o.scene, "Scene file (default: the bundled bunny scene)");
-  sub->add_option("-o,--output", o.output, "Output PLY point cloud (x y z nx ny nz tx ty tz)")->required();
+  sub->add_option("-o,--output", o.output, "Output .ply point cloud (x y z nx ny nz tx ty tz)")->required();
   sub->add_option("--set", o.sets, "Override a scene key: key.path=value (repeatable)");
   sub->add_flag("--ascii", o.ascii, "Write ASCII PLY instead of binary little-endian");
   sub->add_flag("--stats", o.stats, "Print nearest-neighbour spacing statistics");
   sub->add_option("--preview", o.preview,
-                  "Also write a PNG of the points on the mesh (orthographic, the scene "
+                  "Also write a .png of the points on the mesh (orthographic, the scene "
                   "camera's azimuth and elevation)");
   sub->add_flag(
       "--compare", o.compare,

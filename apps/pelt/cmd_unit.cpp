@@ -2,6 +2,7 @@
 // contact sheets.
 #include <pelt/core/error.h>
 #include <pelt/core/math.h>
+#include <pelt/core/text.h>
 #include <pelt/io/image_io.h>
 #include <pelt/material/contact_sheet.h>
 #include <pelt/material/unit_photos.h>
@@ -57,21 +58,21 @@ void register_unit(CLI::App& app) {
     static std::string preset = "fur", out;
     static UnitSynthOptions opt;
     static std::vector<float> angles{160, 130, 90, 40, 10}, phis;
-    sub->add_option("--preset", preset, "fur, carpet or towel")
-        ->check(CLI::IsMember({"fur", "carpet", "towel"}));
+    add_preset_option(*sub, preset);
     sub->add_option("--angles", angles, "View angles theta in degrees (angle between tilt and view)")
-        ->delimiter(',')
-        ->capture_default_str();
+        ->delimiter(',');
     sub->add_option("--phi", phis, "Azimuths in degrees: makes an anisotropic unit with every theta x phi")
         ->delimiter(',');
-    sub->add_option("--size", opt.size, "Image height in pixels")->capture_default_str();
-    sub->add_option("--seed", opt.seed, "Random seed of the strand model")->capture_default_str();
-    sub->add_option("--supersampling", opt.supersampling, "Subpixels per pixel side")->capture_default_str();
-    sub->add_option("--name", opt.name, "The unit's name (default: the preset)");
-    sub->add_option("-o,--output", out, "Output unit folder")->required();
+    sub->add_option("--size", opt.size, "Image height in pixels");
+    sub->add_option("--seed", opt.seed, "Random seed of the strand model");
+    sub->add_option("--supersampling", opt.supersampling, "Subpixels per pixel side");
+    sub->add_option("--name", opt.name, "The unit's name (empty: the preset's)");
+    sub->add_option("-o,--output", out, "Output unit folder (an existing unit is replaced only with --force)")
+        ->required();
     add_common_options(*sub);
+    add_force_option(*sub);
     sub->callback([] {
-      apply_common_options();
+      check_output_unit(out);
       opt.preset = parse_strand_preset(preset);
       opt.thetas_deg = angles;
       opt.phis_deg = phis;
@@ -99,27 +100,30 @@ void register_unit(CLI::App& app) {
         ->delimiter(',');
     sub->add_option("--matte", mattes, "Alpha matte of each photograph (instead of keying)");
     sub->add_option("--key", key,
-                    "Backdrop keying: auto (from the border), alpha (the picture's own) or #rrggbb")
-        ->capture_default_str();
-    sub->add_option("--size", size, "Output image height in pixels")->capture_default_str();
+                    "Backdrop keying: auto (from the border), alpha (the picture's own) or #rrggbb");
+    sub->add_option("--size", size, "Output image height in pixels");
     sub->add_option("--root", root,
                     "Root position X,Y as fractions of the picture (x from the left, y from the top)")
         ->delimiter(',')
         ->expected(2);
-    sub->add_option("--name", name, "The unit's name (default: the output folder's name)");
-    sub->add_option("-o,--output", out, "Output unit folder")->required();
+    sub->add_option("--name", name, "The unit's name (empty: the output folder's name)");
+    sub->add_option("-o,--output", out, "Output unit folder (an existing unit is replaced only with --force)")
+        ->required();
     add_common_options(*sub);
+    add_force_option(*sub);
     sub->callback([] {
-      apply_common_options();
-      if (angles.size() != images.size())
-        throw UsageError("unit from-photos: " + std::to_string(images.size()) + " pictures but " +
-                         std::to_string(angles.size()) + " --angles");
-      if (!phis.empty() && phis.size() != images.size())
-        throw UsageError("unit from-photos: " + std::to_string(images.size()) + " pictures but " +
-                         std::to_string(phis.size()) + " --phi");
-      if (!mattes.empty() && mattes.size() != images.size())
-        throw UsageError("unit from-photos: " + std::to_string(images.size()) + " pictures but " +
-                         std::to_string(mattes.size()) + " --matte");
+      auto count = [](const char* option, size_t n) {
+        if (n != images.size())
+          throw UsageError(std::string(option) + ": " + std::to_string(n) + " given for " +
+                           std::to_string(images.size()) + " pictures (one each)");
+      };
+      count("--angles", angles.size());
+      if (!phis.empty()) count("--phi", phis.size());
+      if (!mattes.empty()) count("--matte", mattes.size());
+      std::vector<std::filesystem::path> inputs(images.begin(), images.end());
+      inputs.insert(inputs.end(), mattes.begin(), mattes.end());
+      note_inputs(inputs);
+      check_output_unit(out);
       PhotoUnitOptions opt;
       for (size_t i = 0; i < images.size(); ++i) {
         PhotoView v;
@@ -128,9 +132,10 @@ void register_unit(CLI::App& app) {
         v.theta_deg = angles[i];
         if (!phis.empty()) v.phi_deg = phis[i];
         if (!(v.theta_deg >= 0 && v.theta_deg <= 180))
-          throw UsageError("unit from-photos: --angles must be in [0, 180]");
+          throw UsageError("--angles: expected angles in [0, 180] degrees, got " +
+                           compact_number(v.theta_deg));
         if (!(v.phi_deg >= 0 && v.phi_deg <= 360))
-          throw UsageError("unit from-photos: --phi must be in [0, 360]");
+          throw UsageError("--phi: expected azimuths in [0, 360] degrees, got " + compact_number(v.phi_deg));
         opt.photos.push_back(v);
       }
       opt.anisotropic = !phis.empty();
@@ -157,16 +162,17 @@ void register_unit(CLI::App& app) {
     static ContactSheetOptions opt;
     sub->add_option("DIR", dirs, "Material unit folders, one row each")->required();
     sub->add_option("-o,--output", out, "Output image (.png or .exr)")->required();
-    sub->add_option("--height", opt.cell_height, "Height of each view, pixels")
-        ->capture_default_str()
-        ->check(CLI::Range(8, 2048));
+    sub->add_option("--height", opt.cell_height, "Height of each view, pixels")->check(CLI::Range(8, 2048));
     sub->add_option("--columns", opt.columns, "Views per line before a row wraps")
-        ->capture_default_str()
         ->check(CLI::Range(1, 1000));
-    sub->add_flag("!--no-roots", opt.mark_roots, "Do not mark the roots");
+    static bool no_roots = false;
+    sub->add_flag("--no-roots", no_roots, "Do not mark the roots");
     sub->callback([] {
+      opt.mark_roots = !no_roots;
+      check_output_file(out, {".png", ".exr"}, Replace::Yes);
       std::vector<MaterialUnit> units;
       for (const std::string& d : dirs) units.push_back(load_unit(d));
+      check_output_file(out, {".png", ".exr"}, Replace::Yes);  // again, now the units' images are known
       std::vector<const MaterialUnit*> ptrs;
       for (const MaterialUnit& u : units) ptrs.push_back(&u);
       const Image sheet = make_contact_sheet(ptrs, opt);

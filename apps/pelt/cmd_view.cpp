@@ -22,8 +22,8 @@ struct ViewOptions {
 };
 
 void run(const ViewOptions& o) {
-  apply_common_options();
-  if (!o.screenshot.empty() && o.frames <= 0) throw UsageError("--screenshot needs --frames N");
+  if (!o.screenshot.empty() && o.frames <= 0) throw UsageError("--screenshot: needs --frames N");
+  if (!o.screenshot.empty()) check_output_file(o.screenshot, {".png"}, Replace::Yes);
 #ifdef PELT_HAVE_VIEWER
   gl::ViewerOptions v;
   v.scene = o.scene;
@@ -49,8 +49,8 @@ void register_view(CLI::App& app) {
                                  "screenshot, a panel of settings");
   sub->add_option("SCENE", o.scene, "Scene file (JSON); default: examples/bunny_fur.json");
   sub->add_option("--set", o.sets, "Override a scene key: key.path=value (repeatable)");
-  sub->add_option("--width", o.width, "Window width (default 1024)")->check(CLI::Range(64, 16384));
-  sub->add_option("--height", o.height, "Window height (default 768)")->check(CLI::Range(64, 16384));
+  sub->add_option("--width", o.width, "Window width")->check(CLI::Range(64, 16384));
+  sub->add_option("--height", o.height, "Window height")->check(CLI::Range(64, 16384));
   sub->add_option("--frames", o.frames, "Close after N frames (for scripts and tests)")
       ->check(CLI::Range(1, 1000000));
   sub->add_option("--screenshot", o.screenshot, "With --frames: save the last frame to this PNG");

@@ -7,6 +7,7 @@
 #include <pelt/core/memory.h>
 #include <pelt/core/parallel.h>
 #include <pelt/core/progress.h>
+#include <pelt/core/text.h>
 #include <pelt/io/image_io.h>
 
 #include <algorithm>
@@ -177,7 +178,7 @@ LowPassBtf import_btf(const fs::path& source, const BtfImportOptions& options, B
                                slash - (s2 == std::string::npos ? 0 : s2 + 1));
       }
       Item it;
-      it.display = src + ":" + e.name;
+      it.display = src + ":" + printable(e.name);
       it.zip_index = i;
       it.bytes = e.compressed_size;
       add(std::move(it), base, parent);

@@ -4,6 +4,7 @@
 
 #include <pelt/core/error.h>
 #include <pelt/core/memory.h>
+#include <pelt/core/text.h>
 #include <pelt/io/atomic_file.h>
 
 #include <zlib.h>
@@ -125,7 +126,7 @@ std::string encode_pbtf(const LowPassBtf& btf, PbtfPrecision precision, const st
       put_f32(s, v);
     } else {
       if (std::abs(v) > 65504.0f) {
-        throw InputError(name, "BTF value " + std::to_string(v) +
+        throw InputError(name, "BTF value " + compact_number(v) +
                                    " exceeds the float16 range (65504); use float32 precision");
       }
       const uint16_t h = float_to_half(v);
@@ -210,7 +211,7 @@ LowPassBtf decode_pbtf(const std::string& s, const std::string& name, PbtfInfo* 
       d[i].theta_deg = le_f32(s, at), d[i].phi_deg = le_f32(s, at + 4);
       if (!(d[i].theta_deg >= 0 && d[i].theta_deg <= 90) || !(d[i].phi_deg >= 0 && d[i].phi_deg < 360)) {
         throw fail(std::string(what) + " direction " + std::to_string(i) + " (theta " +
-                   std::to_string(d[i].theta_deg) + ", phi " + std::to_string(d[i].phi_deg) +
+                   compact_number(d[i].theta_deg) + ", phi " + compact_number(d[i].phi_deg) +
                    ") is outside theta in [0, 90], phi in [0, 360)");
       }
     }

@@ -3,6 +3,7 @@
 #include <pelt/btf/pbtf.h>
 #include <pelt/core/error.h>
 #include <pelt/core/memory.h>
+#include <pelt/core/text.h>
 #include <pelt/io/atomic_file.h>
 
 #include <fcntl.h>
@@ -166,7 +167,7 @@ void ZipReader::pread_exact(void* buf, size_t n, uint64_t offset, const std::str
 }
 
 std::string ZipReader::read(const ZipEntry& en) const {
-  const std::string name = path_.string() + ":" + en.name;
+  const std::string name = path_.string() + ":" + printable(en.name);
   if (en.flags & 1u) throw InputError(name, "encrypted zip entries are not supported");
   if (en.method != 0 && en.method != 8) {
     throw InputError(name, "zip compression method " + std::to_string(en.method) +
@@ -185,13 +186,13 @@ std::string ZipReader::read(const ZipEntry& en) const {
   if (en.local_header_offset > size_ || size_ - en.local_header_offset < 30) {
     throw InputError(name, "damaged zip entry (local header outside the archive)");
   }
-  pread_exact(lh, 30, en.local_header_offset, "the local header of '" + en.name + "'");
+  pread_exact(lh, 30, en.local_header_offset, "the local header of " + quote_bytes(en.name, 200));
   if (u32(lh) != kLocalSig) throw InputError(name, "damaged zip entry (bad local header signature)");
   const uint64_t data = en.local_header_offset + 30 + u16(lh + 26) + u16(lh + 28);
   if (data > size_ || en.compressed_size > size_ - data)
     throw InputError(name, "damaged zip entry (data runs past the end)");
   std::string packed(en.compressed_size, '\0');
-  pread_exact(packed.data(), packed.size(), data, "'" + en.name + "'");
+  pread_exact(packed.data(), packed.size(), data, quote_bytes(en.name, 200));
   std::string out;
   if (en.method == 0) {
     if (en.compressed_size != en.size) throw InputError(name, "damaged stored zip entry (sizes disagree)");

@@ -6,6 +6,7 @@
 #include <pelt/geometry/mesh.h>
 
 #include <pelt/core/error.h>
+#include <pelt/core/text.h>
 
 #include "text_scan.h"
 
@@ -32,17 +33,17 @@ Corner parse_corner(std::string_view t, const TextScan& s, size_t nv, size_t nvt
   size_t field = 0, b = 0;
   for (size_t i = 0; i <= t.size(); ++i) {
     if (i == t.size() || t[i] == '/') {
-      if (field > 2) s.fail("malformed face corner '" + std::string(t) + "'");
+      if (field > 2) s.fail("malformed face corner " + quote_bytes(t));
       if (i > b) {
         auto [p, ec] = std::from_chars(t.data() + b, t.data() + i, vals[field]);
-        if (ec != std::errc() || p != t.data() + i) s.fail("malformed face corner '" + std::string(t) + "'");
+        if (ec != std::errc() || p != t.data() + i) s.fail("malformed face corner " + quote_bytes(t));
         present[field] = true;
       }
       ++field;
       b = i + 1;
     }
   }
-  if (!present[0]) s.fail("face corner '" + std::string(t) + "' has no vertex index");
+  if (!present[0]) s.fail("face corner " + quote_bytes(t) + " has no vertex index");
   c.v = resolve(vals[0], nv, s, "vertex");
   if (present[1]) c.vt = resolve(vals[1], nvt, s, "texture coordinate");
   if (present[2]) c.vn = resolve(vals[2], nvn, s, "normal");
@@ -68,8 +69,7 @@ Mesh parse_obj(const std::string& bytes, const std::string& file) {
       const double x = s.number("a texture u", true);
       double y = 0;
       const std::string_view t = s.token_on_line();
-      if (!t.empty() && !TextScan::parse_double(t, y))
-        s.fail("expected a texture v, got '" + std::string(t) + "'");
+      if (!t.empty() && !TextScan::parse_double(t, y)) s.fail("expected a texture v, got " + quote_bytes(t));
       vt.emplace_back(float(x), float(y));
     } else if (kw == "vn") {
       const double x = s.number("a normal x", true), y = s.number("a normal y", true),

@@ -6,6 +6,7 @@
 
 #include <pelt/core/error.h>
 #include <pelt/core/memory.h>
+#include <pelt/core/text.h>
 
 #include "text_scan.h"
 
@@ -19,7 +20,7 @@ Mesh parse_off(const std::string& bytes, const std::string& file) {
   if (h.size() >= 2 && h.substr(0, 2) == "ST") has_st = true, h.remove_prefix(2);
   if (!h.empty() && h[0] == 'C') has_c = true, h.remove_prefix(1);
   if (!h.empty() && h[0] == 'N') has_n = true, h.remove_prefix(1);
-  if (h != "OFF") s.fail("expected an OFF header, got '" + std::string(head.substr(0, 20)) + "'");
+  if (h != "OFF") s.fail("expected an OFF header, got " + quote_bytes(head, 20));
   const int64_t nv = s.integer("the vertex count"), nf = s.integer("the face count");
   s.integer("the edge count");
   if (nv < 0 || nf < 0) s.fail("negative element count");

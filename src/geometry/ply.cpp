@@ -20,6 +20,7 @@
 
 #include <pelt/core/error.h>
 #include <pelt/core/memory.h>
+#include <pelt/core/text.h>
 
 #include "text_scan.h"
 
@@ -126,10 +127,7 @@ struct Header {
 };
 
 std::string show(std::string_view s) {
-  std::string out = "'";
-  out += s.substr(0, 40);
-  if (s.size() > 40) out += "...";
-  return out + "'";
+  return quote_bytes(s);
 }
 
 std::vector<std::string_view> split_words(std::string_view line) {

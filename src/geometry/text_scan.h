@@ -3,6 +3,7 @@
 // numbers parsed with std::from_chars (locale-independent, no allocation).
 
 #include <pelt/core/error.h>
+#include <pelt/core/text.h>
 
 #include <charconv>
 #include <cstdint>
@@ -52,7 +53,7 @@ class TextScan {
   double number(const char* what, bool same_line = false) {
     const std::string_view t = same_line ? token_on_line() : token();
     double v = 0;
-    if (!parse_double(t, v)) fail(std::string("expected ") + what + ", got '" + std::string(t.substr(0, 30)) + "'");
+    if (!parse_double(t, v)) fail(std::string("expected ") + what + ", got " + quote_bytes(t, 30));
     return v;
   }
 
@@ -61,7 +62,7 @@ class TextScan {
     int64_t v = 0;
     auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
     if (ec != std::errc() || p != t.data() + t.size()) {
-      fail(std::string("expected ") + what + ", got '" + std::string(t.substr(0, 30)) + "'");
+      fail(std::string("expected ") + what + ", got " + quote_bytes(t, 30));
     }
     return v;
   }
@@ -82,7 +83,9 @@ class TextScan {
     auto [p, ec] = std::from_chars(b, t.data() + t.size(), v);
     return ec == std::errc() && p == t.data() + t.size();
   }
-  static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f'; }
+  static bool is_space(char c) {
+    return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
+  }
 
  private:
   std::string_view text_;

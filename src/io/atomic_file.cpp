@@ -44,6 +44,11 @@ void refuse_if_input(const fs::path& path) {
   }
 }
 
+std::vector<fs::path> noted_inputs() {
+  std::lock_guard lock(g_inputs_mutex);
+  return {inputs().begin(), inputs().end()};
+}
+
 AtomicOutput::AtomicOutput(fs::path final_path) : final_(std::move(final_path)) {
   refuse_if_input(final_);
   std::error_code ec;
@@ -105,7 +110,11 @@ std::string read_file(const fs::path& path) {
   std::error_code ec;
   const auto size = fs::file_size(path, ec);
   if (ec) throw InputError(path.string(), "cannot read its size: " + ec.message());
-  check_allocation(size, "reading this file");
+  try {
+    check_allocation(size, "reading it");
+  } catch (const MemoryLimitError& e) {
+    throw InputError(path.string(), e.what());
+  }
   std::string s(size, '\0');
   f.read(s.data(), std::streamsize(size));
   if (size_t(f.gcount()) != size) throw InputError(path.string(), "cannot read (short read)");

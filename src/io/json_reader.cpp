@@ -1,6 +1,7 @@
 #include <pelt/io/json_reader.h>
 
 #include <pelt/core/error.h>
+#include <pelt/core/text.h>
 
 #include <cmath>
 #include <limits>
@@ -291,7 +292,16 @@ fs::path JsonReader::file_path(const std::string& key) {
 void JsonReader::finish() const {
   if (!value_.is_object()) return;
   for (auto it = value_.begin(); it != value_.end(); ++it) {
-    if (!read_.count(it.key())) throw InputError(file_, location(it.key()) + ": unknown key");
+    if (read_.count(it.key())) continue;
+    // Every key this object knows has been asked for by now: the nearest is the likely meant one.
+    const std::vector<std::string> known(read_.begin(), read_.end());
+    std::string hint = did_you_mean(it.key(), known);
+    if (hint.empty() && !known.empty() && known.size() <= 12) {
+      hint = " (known keys: ";
+      for (size_t i = 0; i < known.size(); ++i) hint += (i ? ", " : "") + known[i];
+      hint += ")";
+    }
+    throw InputError(file_, printable(location(it.key())) + ": unknown key" + hint);
   }
 }
 

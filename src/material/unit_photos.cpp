@@ -4,6 +4,7 @@
 #include <pelt/core/error.h>
 #include <pelt/core/progress.h>
 #include <pelt/core/rng.h>
+#include <pelt/core/text.h>
 #include <pelt/io/image_io.h>
 
 #include <algorithm>
@@ -74,7 +75,7 @@ Vec3 parse_hex_color(const std::string& text) {
   std::string s = text;
   if (!s.empty() && s[0] == '#') s = s.substr(1);
   auto bad = [&]() -> Vec3 {
-    throw UsageError("--key: expected auto, alpha or a colour #rrggbb, got '" + text + "'");
+    throw UsageError("--key: expected auto, alpha or a colour #rrggbb, got " + quote_bytes(text));
   };
   if (s.size() != 6) return bad();
   Vec3 c;
@@ -313,10 +314,11 @@ double alpha_iou(const Image& a, const Image& b, float threshold) {
 }
 
 MaterialUnit unit_from_photos(const PhotoUnitOptions& opt) {
-  if (opt.photos.empty()) throw UsageError("unit from-photos: no photographs given");
-  if (opt.size < 8 || opt.size > 4096) throw UsageError("unit from-photos: --size must be in [8, 4096]");
+  if (opt.photos.empty()) throw UsageError("IMAGE: no photographs given");
+  if (opt.size < 8 || opt.size > 4096)
+    throw UsageError("--size: expected a height in [8, 4096] pixels, got " + std::to_string(opt.size));
   if (opt.root && !(opt.root->x >= 0 && opt.root->x <= 1 && opt.root->y >= 0 && opt.root->y <= 1))
-    throw UsageError("unit from-photos: --root X,Y takes fractions of the picture in [0, 1]");
+    throw UsageError("--root: expected X,Y as fractions of the picture in [0, 1]");
   const bool key_auto = opt.key == "auto", key_alpha = opt.key == "alpha";
   Vec3 key_srgb(0.0f);
   if (!key_auto && !key_alpha) key_srgb = parse_hex_color(opt.key);

@@ -147,9 +147,11 @@ std::string image_name(const MaterialUnit& unit, size_t i) {
 
 // Refuses to replace `dir` unless it is an empty folder or a unit folder holding no input;
 // messages name it as `shown` (the path as the user gave it).
-void check_replaceable(const fs::path& dir, const std::string& shown) {
+// Whether `dir` is a unit folder that would be replaced (true) or is missing or empty (false);
+// throws when it must not be replaced.
+bool check_replaceable(const fs::path& dir, const std::string& shown) {
   std::error_code ec;
-  if (!fs::exists(dir, ec)) return;
+  if (!fs::exists(dir, ec)) return false;
   if (!fs::is_directory(dir, ec))
     throw InputError(shown, "exists and is not a folder; refusing to replace it");
   const bool empty = fs::is_empty(dir, ec);
@@ -165,18 +167,31 @@ void check_replaceable(const fs::path& dir, const std::string& shown) {
                                   ", an input of this run; refusing to replace the folder");
     }
   }
+  return !empty;
+}
+
+fs::path unit_dir(const fs::path& where) {
+  fs::path dir = fs::absolute(where).lexically_normal();
+  if (dir.filename().empty()) dir = dir.parent_path();
+  return dir;
 }
 
 }  // namespace
 
+bool check_unit_destination(const fs::path& where) {
+  const fs::path dir = unit_dir(where);
+  std::error_code ec;
+  if (!fs::is_directory(dir.parent_path(), ec))
+    throw InputError(where.string(), "its parent folder does not exist");
+  return check_replaceable(dir, where.string());
+}
+
 void save_unit(const MaterialUnit& unit, const fs::path& where) {
   PELT_CHECK(!unit.views.empty());
-  fs::path dir = fs::absolute(where).lexically_normal();
-  if (dir.filename().empty()) dir = dir.parent_path();
+  const fs::path dir = unit_dir(where);
   const fs::path parent = dir.parent_path();
   std::error_code ec;
-  if (!fs::is_directory(parent, ec)) throw InputError(where.string(), "its parent folder does not exist");
-  check_replaceable(dir, where.string());
+  check_unit_destination(where);
   static std::atomic<unsigned> counter{0};
   const std::string tag = std::to_string(getpid()) + "-" + std::to_string(counter++);
   const std::string base = dir.filename().string();

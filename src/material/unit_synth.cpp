@@ -2,6 +2,7 @@
 
 #include <pelt/core/error.h>
 #include <pelt/core/progress.h>
+#include <pelt/core/text.h>
 #include <pelt/material/view_select.h>
 
 #include <algorithm>
@@ -11,12 +12,16 @@
 namespace pelt {
 
 MaterialUnit synth_unit(const UnitSynthOptions& opt) {
-  if (opt.thetas_deg.empty()) throw UsageError("unit synth: no view angles given");
-  if (opt.size < 8 || opt.size > 4096) throw UsageError("unit synth: --size must be in [8, 4096]");
+  // Messages name the command-line option each setting comes from.
+  if (opt.thetas_deg.empty()) throw UsageError("--angles: no view angles given");
+  if (opt.size < 8 || opt.size > 4096)
+    throw UsageError("--size: expected a height in [8, 4096] pixels, got " + std::to_string(opt.size));
   for (float t : opt.thetas_deg)
-    if (!(t >= 0.0f && t <= 180.0f)) throw UsageError("unit synth: view angles must be in [0, 180] degrees");
+    if (!(t >= 0.0f && t <= 180.0f))
+      throw UsageError("--angles: expected view angles in [0, 180] degrees, got " + compact_number(t));
   for (float p : opt.phis_deg)
-    if (!(p >= 0.0f && p <= 360.0f)) throw UsageError("unit synth: azimuths must be in [0, 360] degrees");
+    if (!(p >= 0.0f && p <= 360.0f))
+      throw UsageError("--phi: expected azimuths in [0, 360] degrees, got " + compact_number(p));
   MaterialUnit unit;
   unit.name = opt.name.empty() ? std::string(strand_preset_name(opt.preset)) : opt.name;
   unit.kind = opt.phis_deg.empty() ? UnitKind::Isotropic : UnitKind::Anisotropic;
@@ -41,7 +46,13 @@ MaterialUnit synth_unit(const UnitSynthOptions& opt) {
                             ? dirs[i].theta == dirs[j].theta
                             : glm::length(unit_direction(dirs[i].theta, dirs[i].phi) -
                                           unit_direction(dirs[j].theta, dirs[j].phi)) < 1e-5f;
-      if (same) throw UsageError("unit synth: the same view is asked for twice");
+      if (!same) continue;
+      if (unit.kind == UnitKind::Isotropic)
+        throw UsageError("--angles: " + compact_number(degrees(dirs[i].theta)) + " is given twice");
+      throw UsageError("--angles, --phi: theta " + compact_number(degrees(dirs[i].theta)) + ", phi " +
+                       compact_number(degrees(dirs[i].phi)) + " is the same view as theta " +
+                       compact_number(degrees(dirs[j].theta)) + ", phi " +
+                       compact_number(degrees(dirs[j].phi)));
     }
 
   const StrandPatch tuft = make_tuft(opt.preset, opt.seed);

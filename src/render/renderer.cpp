@@ -15,6 +15,7 @@
 
 #include <bit>
 #include <chrono>
+#include <optional>
 
 namespace pelt {
 namespace {
@@ -128,12 +129,22 @@ float mean_unit_gray(const MaterialUnit& unit) {
 
 Renderer::~Renderer() = default;
 
-Renderer::Renderer(SceneDesc desc) : desc_(std::move(desc)) {
-  mesh_ = load_mesh(desc_.mesh.path);
+Renderer::Renderer(SceneDesc desc, bool show_progress) : desc_(std::move(desc)) {
+  // A stage of the loading, reported when asked for.
+  auto stage = [&](const std::string& label, auto&& work) {
+    std::optional<Progress> p;
+    if (show_progress) p.emplace(label, 0, Progress::Lines::End);
+    work();
+  };
+  stage("loading the mesh " + desc_.mesh.path.filename().string(),
+        [&] { mesh_ = load_mesh(desc_.mesh.path); });
   bounds_ = mesh_.bounds();
   check_tilt_desc(mesh_, desc_.tilt, desc_.mesh.path.string());
-  if (!desc_.unit.path.empty()) unit_ = load_unit(desc_.unit.path);
-  if (!desc_.btf.path.empty()) btf_ = read_pbtf(desc_.btf.path);
+  if (!desc_.unit.path.empty())
+    stage("loading the unit " + desc_.unit.path.filename().string(),
+          [&] { unit_ = load_unit(desc_.unit.path); });
+  if (!desc_.btf.path.empty())
+    stage("loading the BTF " + desc_.btf.path.filename().string(), [&] { btf_ = read_pbtf(desc_.btf.path); });
   lights_ = make_lights(desc_.lights);
   if (btf_)
     shader_ = std::make_unique<BtfShader>(*btf_, lights_, desc_.btf.uv_scale, desc_.exposure);
@@ -166,11 +177,16 @@ Renderer::Renderer(SceneDesc desc) : desc_(std::move(desc)) {
   pattern_.base_gray = desc_.pattern.body_gray;
   if (unit_ && std::isnan(pattern_.base_gray)) pattern_.base_gray = 0.5f * mean_unit_gray(*unit_);
 
-  if (unit_) resample(desc_.sampling, desc_.tilt);
+  if (unit_) {
+    std::optional<Progress> p;
+    if (show_progress)
+      p.emplace("sampling " + std::to_string(desc_.sampling.count) + " points", 1000, Progress::Lines::End);
+    resample(desc_.sampling, desc_.tilt, p ? ProgressRange{&*p} : ProgressRange{});
+  }
   build_geometry();
 }
 
-void Renderer::resample(const SamplingDesc& sampling, const TiltDesc& tilt) {
+void Renderer::resample(const SamplingDesc& sampling, const TiltDesc& tilt, ProgressRange progress) {
   check_tilt_desc(mesh_, tilt, desc_.mesh.path.string());
   desc_.sampling = sampling;
   desc_.tilt = tilt;
@@ -185,9 +201,11 @@ void Renderer::resample(const SamplingDesc& sampling, const TiltDesc& tilt) {
   } catch (const MemoryLimitError& e) {
     throw InputError(desc_.file.string(), std::string("sampling.count: ") + e.what());
   }
-  points_ = sample_surface(mesh_, sampling);
+  points_ = sample_surface(mesh_, sampling, desc_.file.string(), progress.part(0, 0.8));
   compute_tilts(mesh_, tilt, points_);
+  progress.at(0.9);
   build_point_shading();
+  progress.at(1.0);
 }
 
 void Renderer::set_lights(const std::vector<LightDesc>& lights) {

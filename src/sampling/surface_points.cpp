@@ -193,7 +193,7 @@ size_t bytes_per_point(const Mesh& mesh) {
 // Euclidean (fine for radii small against the curvature); pairs whose smooth normals point apart (n_i . n_j
 // <= 0) do not interact, so the two sides of a thin part (an ear) do not thin each other out.
 std::vector<uint32_t> eliminate(const std::vector<Vec3>& pos, const std::vector<Vec3>& nrm, double area,
-                                size_t keep) {
+                                size_t keep, ProgressRange progress) {
   const size_t m = pos.size();
   const float d_max = float(2.0 * poisson_radius(area, keep));
   const float d_min = d_max * float((1.0 - std::pow(double(keep) / double(m), 1.5)) * 0.65);
@@ -248,6 +248,7 @@ std::vector<uint32_t> eliminate(const std::vector<Vec3>& pos, const std::vector<
     }
   });
 
+  progress.at(0.45);
   std::vector<float> w(m, 0.0f);
   parallel_for(m, 1 << 12, [&](size_t b, size_t e) {
     for (size_t s = b; s < e; ++s) {
@@ -278,8 +279,9 @@ std::vector<uint32_t> eliminate(const std::vector<Vec3>& pos, const std::vector<
 
   std::vector<uint8_t> removed(m, 0);
   const size_t removals = m - keep;
-  std::optional<Progress> progress;
-  if (m >= (size_t(1) << 21)) progress.emplace("blue noise", removals);
+  progress.at(0.5);
+  const ProgressRange removing = progress.part(0.5, 1.0);
+  const size_t step = std::max<size_t>(1024, removals / 64);
   size_t top = kLevels - 1;
   for (size_t r = 0; r < removals;) {
     while (stacks[top].empty()) --top;  // never passes level 0: keep > 0 candidates remain filed
@@ -295,9 +297,9 @@ std::vector<uint32_t> eliminate(const std::vector<Vec3>& pos, const std::vector<
     // saves a random read a neighbour.
     for (size_t k = first[s]; k < first[s + 1]; ++k) w[neighbours[k]] -= weight(s, neighbours[k]);
     ++r;
-    if (progress && r % 65536 == 0) progress->advance(65536);
+    if (r % step == 0) removing.at(double(r) / double(removals));
   }
-  if (progress) progress->finish();
+  progress.at(1.0);
 
   std::vector<uint32_t> kept;
   kept.reserve(keep);
@@ -309,29 +311,35 @@ std::vector<uint32_t> eliminate(const std::vector<Vec3>& pos, const std::vector<
 
 }  // namespace
 
-SurfacePoints sample_surface(const Mesh& mesh, const SamplingDesc& desc) {
-  PELT_CHECK(desc.count > 0) << "count " << desc.count;
-  PELT_CHECK(!mesh.triangles.empty() && mesh.normals.size() == mesh.positions.size());
+namespace {
+
+constexpr size_t kOversample = 5;  // Yuksel's recommended candidate ratio
+
+SurfacePoints sample(const Mesh& mesh, const SamplingDesc& desc, const std::string& file,
+                     ProgressRange progress) {
   const size_t count = size_t(desc.count);
   if (desc.method == SamplingMethod::Random) {
     check_allocation(checked_mul(count, bytes_per_point(mesh) + 2 * sizeof(Draw)), "sampling points");
-    return assemble(mesh, draw_random(mesh, count, desc.seed));
+    std::vector<Draw> draws = draw_random(mesh, count, desc.seed);
+    progress.at(0.6);
+    return assemble(mesh, std::move(draws));
   }
 
-  constexpr size_t kOversample = 5;  // Yuksel's recommended candidate ratio
   const size_t m = checked_mul(count, kOversample);
   if (m >= std::numeric_limits<uint32_t>::max())
-    throw InputError("", "sampling.count " + std::to_string(count) +
-                             " is too large for blue_noise (at most " +
-                             std::to_string((std::numeric_limits<uint32_t>::max() - 1) / kOversample) +
-                             "); use method random");
+    throw InputError(file, "sampling.count: " + std::to_string(count) +
+                               " is too large for blue_noise (at most " +
+                               std::to_string((std::numeric_limits<uint32_t>::max() - 1) / kOversample) +
+                               "); use method random");
   // Candidates (triangle, barycentrics, position, normal), the grid (about 64 bytes a candidate),
   // the neighbour lists (about 18 a candidate, held twice while they are gathered), weights and
   // the queue, and the output.
   check_allocation(checked_mul(m, sizeof(Draw) + 2 * sizeof(Vec3) + 64 + 2 * 20 * sizeof(uint32_t) + 24) +
                        checked_mul(count, bytes_per_point(mesh)),
                    "blue-noise candidates");
+  // The phases' shares of the bar, roughly their shares of the time.
   const std::vector<Draw> candidates = draw_random(mesh, m, desc.seed);
+  progress.at(0.1);
   std::vector<Vec3> pos(m), nrm(m);
   parallel_for(m, 1 << 14, [&](size_t b, size_t e) {
     for (size_t i = b; i < e; ++i) {
@@ -341,10 +349,33 @@ SurfacePoints sample_surface(const Mesh& mesh, const SamplingDesc& desc) {
       nrm[i] = smooth_normal(mesh, t, d.bary, face_normal_of(mesh, t));
     }
   });
-  const std::vector<uint32_t> kept = eliminate(pos, nrm, mesh.surface_area(), count);
+  progress.at(0.15);
+  const std::vector<uint32_t> kept =
+      eliminate(pos, nrm, mesh.surface_area(), count, progress.part(0.15, 0.95));
   std::vector<Draw> chosen(kept.size());
   for (size_t k = 0; k < kept.size(); ++k) chosen[k] = candidates[kept[k]];
   return assemble(mesh, std::move(chosen));
+}
+
+}  // namespace
+
+SurfacePoints sample_surface(const Mesh& mesh, const SamplingDesc& desc, const std::string& file,
+                             ProgressRange progress) {
+  PELT_CHECK(desc.count > 0) << "count " << desc.count;
+  PELT_CHECK(!mesh.triangles.empty() && mesh.normals.size() == mesh.positions.size());
+  // Large blue-noise runs show their own bar when the caller gave none.
+  std::optional<Progress> own;
+  if (!progress.progress && desc.method == SamplingMethod::BlueNoise &&
+      size_t(desc.count) >= (size_t(1) << 21) / kOversample)
+    progress = {&own.emplace("sampling " + std::to_string(desc.count) + " points", 1000)};
+  try {
+    SurfacePoints p = sample(mesh, desc, file, progress);
+    progress.at(1.0);
+    return p;
+  } catch (const MemoryLimitError& e) {
+    if (file.empty()) throw;
+    throw InputError(file, std::string("sampling.count: ") + e.what());
+  }
 }
 
 }  // namespace pelt

@@ -244,3 +244,18 @@ put("scenes/valid_scene_named.png", _json.dumps({"mesh": sphere, "image": {"widt
 bad = bytearray(exr(2, 1, [0.5, 0.5]))
 struct.pack_into("<I", bad, 8 + len("channels\0chlist\0"), 1 << 24)
 unit("units/exr_attribute_overrun", [{"image": "overrun.exr", "theta_deg": 90}], {"overrun.exr": bytes(bad)})
+
+# Bytes from binary files never reach a message raw (issue 16): a "PLY" of random bytes (fixed:
+# SHA-256 chained from a seed) and a PLY header line holding a terminal escape and binary bytes.
+import hashlib
+noise, block = b"", b"pelt"
+while len(noise) < 512:
+    block = hashlib.sha256(block).digest()
+    noise += block
+put("meshes/ply_random_bytes.ply", noise)
+put("meshes/ply_binary_header_line.ply", b"ply\nformat ascii 1.0\n\x1b[2J\x00\xff\xfe junk\nend_header\n")
+# A huge number where a small one belongs: the message shows it in a few characters.
+scene("huge_number.json", '{"mesh": "%s", "camera": {"fov_deg": 1%s}}\n' % (sphere, "0" * 300))
+scene("unknown_key_near.json", {"mesh": sphere, "sampling": {"cuont": 10}})
+# A direction of 3e38 degrees: as a number, not its 39 digits.
+put("pbtf/direction_huge.pbtf", pbtf([(0, 0), (3e38, 0)], [(0, 0), (60, 90)], 1))

@@ -415,7 +415,8 @@ TEST(Pbtf, RefusesGarbageWithClearMessages) {
   for (int i = 0; i < 4; ++i) far[size_t(64 + 8 + i)] = char((tv >> (8 * i)) & 0xff);
   const uint32_t c = crc32_of(far.data() + 64, far.size() - 64);
   far = patch32(far, 48, c);
-  EXPECT_NE(message(far).find("f.pbtf: view direction 1 (theta 95.0"), std::string::npos) << message(far);
+  EXPECT_NE(message(far).find("f.pbtf: view direction 1 (theta 95, phi 0)"), std::string::npos)
+      << message(far);
 }
 
 TEST(Pbtf, EverySingleByteCorruptionAndTruncationIsRefused) {

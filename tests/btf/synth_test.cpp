@@ -127,7 +127,7 @@ TEST(Cli, BtfDiscAndSynthErrors) {
   r = testing::run_pelt("btf synth --preset fur --size 8 --lowpass 16 -o '" + (tmp / "x.pbtf").string() +
                         "'");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("--lowpass 16 exceeds --size 8"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--lowpass: 16 exceeds --size 8"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(tmp / "x.pbtf"));
 }
 

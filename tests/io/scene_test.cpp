@@ -59,7 +59,7 @@ TEST(Scene, ErrorsNameFileAndKeyPath) {
   EXPECT_EQ(error_of(R"({"mesh": "m.obj", "sampling": {"count": 2.5}})"),
             "scene.json: sampling.count: expected a positive integer, got 2.5");
   EXPECT_EQ(error_of(R"({"mesh": "m.obj", "sampling": {"cuont": 3}})"),
-            "scene.json: sampling.cuont: unknown key");
+            "scene.json: sampling.cuont: unknown key (did you mean 'count'?)");
   EXPECT_EQ(
       error_of(R"({"mesh": "m.obj", "tilt": {"mode": "sideways"}})"),
       "scene.json: tilt.mode: expected one of normal, direction, toward, away, vertex, got \"sideways\"");
@@ -100,7 +100,10 @@ TEST(Scene, SetOverridesAnyKey) {
   EXPECT_FLOAT_EQ(s.lights[0].color.x, 2.0f);  // --set paths are relative to the working folder
   EXPECT_EQ(error_of(kMinimal, {"sampling.count=-3"}),
             "scene.json: sampling.count (from --set): expected a positive integer, got -3");
-  EXPECT_EQ(error_of(kMinimal, {"sampling.bogus=1"}), "scene.json: sampling.bogus (from --set): unknown key");
+  EXPECT_EQ(error_of(kMinimal, {"sampling.bogus=1"}),
+            "scene.json: sampling.bogus (from --set): unknown key (known keys: count, method, seed)");
+  EXPECT_EQ(error_of(kMinimal, {"camera.fov=30"}),
+            "scene.json: camera.fov (from --set): unknown key (did you mean 'fov_deg'?)");
   EXPECT_EQ(error_of(kMinimal, {"novalue"}), "usage: --set expects key.path=value, got 'novalue'");
 }
 

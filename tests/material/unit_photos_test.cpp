@@ -213,12 +213,12 @@ TEST(UnitPhotos, Errors) {
             "pelt: error: " + rgb + ": has no alpha channel to use (--key alpha)");
   EXPECT_EQ(err(rgb + " --angles 90"),
             "pelt: error: " + rgb + ": no material found: every pixel is transparent (alpha <= 2/255)");
-  EXPECT_EQ(err(rgb + " --angles 90,40"), "pelt: error: unit from-photos: 1 pictures but 2 --angles");
+  EXPECT_EQ(err(rgb + " --angles 90,40"), "pelt: error: --angles: 2 given for 1 pictures (one each)");
   EXPECT_EQ(err(rgb + " --angles 90 --key '#zz0000'"),
             "pelt: error: --key: expected auto, alpha or a colour #rrggbb, got '#zz0000'");
-  EXPECT_EQ(err(rgb + " --angles 200"), "pelt: error: unit from-photos: --angles must be in [0, 180]");
+  EXPECT_EQ(err(rgb + " --angles 200"), "pelt: error: --angles: expected angles in [0, 180] degrees, got 200");
   EXPECT_EQ(err(rgb + " --angles 90 --root 0.5,2"),
-            "pelt: error: unit from-photos: --root X,Y takes fractions of the picture in [0, 1]");
+            "pelt: error: --root: expected X,Y as fractions of the picture in [0, 1]");
   EXPECT_EQ(err((tmp / "missing.png").string() + " --angles 90"),
             "pelt: error: " + (tmp / "missing.png").string() + ": no such file");
   EXPECT_FALSE(fs::exists(tmp / "out"));

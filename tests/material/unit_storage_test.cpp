@@ -189,7 +189,7 @@ TEST(UnitStorage, LoaderErrorsNameTheFileAndKey) {
   unit_dir(tmp, json(R"("kind": "isotropic", "views": [3])"));
   expect_load_error(d, uj + ": views.0: expected an object, got 3");
   unit_dir(tmp, json(R"("kind": "isotropic", "colour": "red", )" + good_views));
-  expect_load_error(d, uj + ": colour: unknown key");
+  expect_load_error(d, uj + ": colour: unknown key (known keys: description, kind, name, version, views)");
   unit_dir(tmp, json(R"("kind": "isotropic", "version": 2, )" + good_views));
   expect_load_error(d, uj + ": version: expected an integer in [1, 1], got 2");
   unit_dir(tmp, json(R"("kind": "isotropic", "views": [{"theta_deg": 90}])"));
@@ -221,7 +221,8 @@ TEST(UnitStorage, LoaderErrorsNameTheFileAndKey) {
       json(R"("kind": "isotropic", "views": [{"image": "a.png", "theta_deg": 90, "crop": [1, 2, 0, 4]}])"));
   expect_load_error(d, uj + ": views.0.crop: expected [x, y, width, height] in pixels, got [1,2,0,4]");
   unit_dir(tmp, json(R"("kind": "isotropic", "views": [{"image": "a.png", "theta_deg": 90, "tint": 1}])"));
-  expect_load_error(d, uj + ": views.0.tint: unknown key");
+  expect_load_error(
+      d, uj + ": views.0.tint: unknown key (known keys: aspect, crop, image, root, source, theta_deg)");
 
   // Duplicate views.
   unit_dir(

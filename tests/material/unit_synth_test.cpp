@@ -98,14 +98,18 @@ TEST(UnitSynth, AnisotropicViewsAndErrors) {
   };
   UnitSynthOptions bad;
   bad.thetas_deg = {90, 40, 90};
-  expect_usage(bad, "unit synth: the same view is asked for twice");
+  expect_usage(bad, "--angles: 90 is given twice");
   bad.thetas_deg = {190};
-  expect_usage(bad, "unit synth: view angles must be in [0, 180] degrees");
+  expect_usage(bad, "--angles: expected view angles in [0, 180] degrees, got 190");
   bad.thetas_deg = {};
-  expect_usage(bad, "unit synth: no view angles given");
+  expect_usage(bad, "--angles: no view angles given");
   bad.thetas_deg = {90};
   bad.size = 4;
-  expect_usage(bad, "unit synth: --size must be in [8, 4096]");
+  expect_usage(bad, "--size: expected a height in [8, 4096] pixels, got 4");
+  bad.size = 16;
+  bad.thetas_deg = {90, 0};
+  bad.phis_deg = {0, 360};
+  expect_usage(bad, "--angles, --phi: theta 90, phi 360 is the same view as theta 90, phi 0");
 }
 
 TEST(UnitCli, SynthInfoSheet) {
@@ -139,7 +143,7 @@ TEST(UnitCli, SynthInfoSheet) {
   EXPECT_NE(r.err.find("velvet"), std::string::npos) << r.err;
   r = run_pelt("unit synth --angles 90,90 -o " + (tmp / "x").string());
   EXPECT_EQ(r.status, 2);
-  EXPECT_EQ(r.err.substr(0, r.err.find('\n')), "pelt: error: unit synth: the same view is asked for twice");
+  EXPECT_EQ(r.err.substr(0, r.err.find('\n')), "pelt: error: --angles: 90 is given twice");
   r = run_pelt("unit info " + (tmp / "nope").string());
   EXPECT_EQ(r.status, 2);
   EXPECT_EQ(r.err, "pelt: error: " + (tmp / "nope").string() + ": no such material unit folder\n");

@@ -45,7 +45,11 @@ TEST(MemoryLimit, ParsesByteSizes) {
 TEST(MemoryLimit, OptionBeforeOrAfterTheSubcommand) {
   const auto before = pt::run_pelt("--memory-limit 1K info " + bunny());
   EXPECT_EQ(before.status, 2) << before.err;
-  EXPECT_NE(before.err.find("pelt: error: reading this file would need "), std::string::npos) << before.err;
+  // The message names the file that would not fit.
+  EXPECT_NE(before.err.find("pelt: error: " + (pt::data_dir() / "meshes/bunny.obj").string() +
+                            ": reading it would need "),
+            std::string::npos)
+      << before.err;
   EXPECT_NE(before.err.find(
                 "more than the memory limit of 1.0 KiB (--memory-limit or PELT_MEMORY_LIMIT changes it)"),
             std::string::npos)

@@ -84,9 +84,10 @@ TEST(Outputs, BtfCommandsRefuseToOverwriteTheirInputs) {
   fs::copy_file(pt::data_dir() / "units/fur/view01_t130.png", tmp / "set/tl045 pl000 tv000 pv000.png");
   const fs::path img = tmp / "set/tl045 pl000 tv000 pv000.png";
   std::string before = listing(tmp.path());
+  // One of the set's images as the output: refused before the import, by its extension.
   expect_refused("btf import -q " + q(tmp / "set") + " -o " + q(img), img,
-                 "pelt: error: " + img.string() + ": refusing to write an output over an input file",
-                 tmp.path(), before);
+                 "pelt: error: " + img.string() + ": unknown output format '.png' (use .pbtf)", tmp.path(),
+                 before);
 
   // A good import, then table and import onto the .pbtf they read.
   const auto ok = pt::run_pelt("btf import -q " + q(tmp / "set") + " -o " + q(tmp / "b.pbtf"));

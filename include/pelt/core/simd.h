@@ -15,6 +15,25 @@ typedef double D4 __attribute__((vector_size(32)));    // two SSE registers with
 typedef uint64_t U2 __attribute__((vector_size(16)));  // two 64-bit lanes
 typedef int64_t I2 __attribute__((vector_size(16)));
 
+// The widest vector instruction set this build was compiled for, for `pelt --version`.
+constexpr const char* simd_level() {
+#if defined(__AVX512F__)
+  return "AVX-512";
+#elif defined(__AVX2__)
+  return "AVX2";
+#elif defined(__AVX__)
+  return "AVX";
+#elif defined(__SSE4_2__)
+  return "SSE4.2";
+#elif defined(__SSE2__)
+  return "SSE2";
+#elif defined(__ARM_NEON)
+  return "NEON";
+#else
+  return "none (scalar loops)";
+#endif
+}
+
 // Bit i set where lane i of the comparison mask `m` is true.
 inline int lane_bits(I4 m) {
 #if defined(__SSE__)

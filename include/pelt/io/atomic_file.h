@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace pelt {
 
@@ -13,6 +14,8 @@ namespace pelt {
 void note_input(const std::filesystem::path& path);
 // Throws InputError(path, ...) when `path` names a file that was read as input.
 void refuse_if_input(const std::filesystem::path& path);
+// Every path noted so far (canonical), in order of their names.
+std::vector<std::filesystem::path> noted_inputs();
 
 // A temporary file that becomes `final_path` on commit(); removed if never committed.
 class AtomicOutput {

@@ -50,4 +50,9 @@ MaterialUnit parse_unit(const std::string& json_text, const std::string& json_fi
 // read by this run; otherwise InputError. Image names are made from the view index and angles.
 void save_unit(const MaterialUnit& unit, const std::filesystem::path& dir);
 
+// The checks save_unit makes of `dir` before writing, for callers to make before the work: its
+// parent folder exists and an existing `dir` is one save_unit may replace. Throws InputError.
+// Returns whether `dir` exists and holds a unit (so replacing it loses one).
+bool check_unit_destination(const std::filesystem::path& dir);
+
 }  // namespace pelt

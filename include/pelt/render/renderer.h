@@ -48,8 +48,10 @@ struct Frame {
 
 class Renderer {
  public:
-  // Loads and prepares everything the scene names; throws InputError naming the bad file.
-  explicit Renderer(SceneDesc desc);
+  // Loads and prepares everything the scene names; throws InputError naming the bad file. With
+  // `show_progress`, each stage (the mesh, the unit, the BTF, the sampling) is reported on
+  // stderr as it runs (core/progress.h: a bar on a terminal, a line per stage otherwise).
+  explicit Renderer(SceneDesc desc, bool show_progress = false);
   ~Renderer();
 
   const SceneDesc& desc() const { return desc_; }
@@ -88,7 +90,7 @@ class Renderer {
   void set_composite(CompositeMode m) { desc_.composite = m; }
   void set_lights(const std::vector<LightDesc>& lights);
   // Resamples the points (count, method, seed) and recomputes tilts (tilt desc).
-  void resample(const SamplingDesc& sampling, const TiltDesc& tilt);
+  void resample(const SamplingDesc& sampling, const TiltDesc& tilt, ProgressRange progress = {});
 
  private:
   void build_geometry();

@@ -9,6 +9,7 @@
 //    until `count` remain, which spreads the points evenly (docs/sampling.md has the numbers).
 
 #include <pelt/core/math.h>
+#include <pelt/core/progress.h>
 #include <pelt/geometry/mesh.h>
 #include <pelt/io/scene.h>
 
@@ -56,8 +57,12 @@ struct SurfacePoints {
 // Area-uniform sampling of desc.count points on `mesh` by desc.method, seeded by desc.seed.
 // The same mesh, desc and seed give bit-identical output on any thread count. Tilts are set to
 // the smooth normal; compute_tilts() (sampling/tilt.h) fills them. Throws MemoryLimitError when
-// the points (or the blue-noise candidates) would not fit under the memory ceiling.
-SurfacePoints sample_surface(const Mesh& mesh, const SamplingDesc& desc);
+// the points (or the blue-noise candidates) would not fit under the memory ceiling; with `file`
+// (the scene desc came from) given, that and a count too large for blue noise are InputErrors
+// naming it and sampling.count. `progress` is advanced through every phase of the run (without
+// one, a large blue-noise run shows its own bar).
+SurfacePoints sample_surface(const Mesh& mesh, const SamplingDesc& desc, const std::string& file = {},
+                             ProgressRange progress = {});
 
 // The triangle-selection table: Walker's alias method built with Vose's algorithm, O(1) a draw.
 // Exposed so tests can check it and benchmarks can time it.

@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 namespace fs = std::filesystem;
@@ -138,13 +139,26 @@ void sync_points(GlRenderer& gl, const Renderer& cpu) {
 }  // namespace
 
 void run_viewer(const ViewerOptions& o) {
+  // A window needs a display: said first, before the scene is loaded, and as what it is (not as
+  // a missing OpenGL driver).
+  const char* x11 = std::getenv("DISPLAY");
+  const char* wayland = std::getenv("WAYLAND_DISPLAY");
+  const bool has_display = (x11 && *x11) || (wayland && *wayland);
+  if (!has_display)
+    throw std::runtime_error(
+        "DISPLAY: not set, so there is no display to open a window on (pelt view needs one; run it in a "
+        "desktop session or under xvfb-run, or use pelt render, which needs none)");
   const fs::path scene_path = o.scene.empty() ? default_scene_path() : o.scene;
   SceneDesc desc = parse_scene(scene_path, o.sets);
   if (!o.screenshot.empty()) refuse_if_input(o.screenshot);
   Renderer cpu(desc);
 
   glfwSetErrorCallback(on_glfw_error);
-  if (!glfwInit()) throw GlUnavailable("cannot open a window: " + g_glfw_error);
+  if (!glfwInit()) {
+    const std::string which =
+        x11 && *x11 ? "DISPLAY=" + std::string(x11) : "WAYLAND_DISPLAY=" + std::string(wayland);
+    throw std::runtime_error(which + ": cannot open the display: " + g_glfw_error);
+  }
   struct GlfwGuard {
     ~GlfwGuard() { glfwTerminate(); }
   } glfw_guard;

@@ -1,0 +1,65 @@
+// Pieces every command shares (commands.h): output checks made before the work, --force, --preset and
+// verbose notes, in one place so every command refuses and reports the same things
+// with the same words.
+#include <pelt/core/error.h>
+#include <pelt/io/atomic_file.h>
+#include <pelt/material/unit_storage.h>
+
+#include "commands.h"
+
+#include <cctype>
+#include <cstdio>
+
+namespace fs = std::filesystem;
+
+namespace pelt::cli {
+
+void add_force_option(CLI::App& sub) {
+  sub.add_flag("--force", common().force, "Replace an existing output (refused otherwise)");
+}
+
+void add_preset_option(CLI::App& sub, std::string& preset) {
+  sub.add_option("--preset", preset, "Material: fur, carpet or towel")
+      ->check(CLI::IsMember({"fur", "carpet", "towel"}));
+}
+
+void note_inputs(const std::vector<fs::path>& inputs) {
+  for (const fs::path& p : inputs) note_input(p);
+}
+
+void check_output_file(const fs::path& path, std::initializer_list<const char*> extensions, Replace replace) {
+  // An input first: `btf import set.zip -o set.zip` says what is really wrong.
+  refuse_if_input(path);
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  bool known = false;
+  std::string list;
+  size_t i = 0;
+  for (const char* e : extensions) {
+    known = known || ext == e;
+    list += (i == 0 ? "" : i + 1 == extensions.size() ? " or " : ", ") + std::string(e);
+    ++i;
+  }
+  if (!known) {
+    throw InputError(path.string(), ext.empty() ? "has no file extension (use " + list + ")"
+                                                : "unknown output format '" + ext + "' (use " + list + ")");
+  }
+  { AtomicOutput probe(path); }  // refuses folders and missing folders; creates nothing
+  std::error_code ec;
+  if (replace == Replace::WithForce && !common().force && fs::exists(path, ec))
+    throw InputError(path.string(), "exists; refusing to replace it (--force replaces it)");
+}
+
+void check_output_unit(const fs::path& dir) {
+  refuse_if_input(dir);
+  const bool is_unit = check_unit_destination(dir);
+  if (is_unit && !common().force)
+    throw InputError(dir.string(),
+                     "is an existing material unit; refusing to replace it (--force replaces it)");
+}
+
+void verbose_note(const std::string& line) {
+  if (common().verbose) std::fprintf(stderr, "pelt: %s\n", line.c_str());
+}
+
+}  // namespace pelt::cli
