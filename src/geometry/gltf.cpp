@@ -643,7 +643,8 @@ std::string_view split_glb(const std::string& bytes, const std::string& file,
 
 }  // namespace
 
-Mesh parse_gltf(const std::string& bytes, const std::string& file, const fs::path& base_dir) {
+Mesh parse_gltf(const std::string& bytes, const std::string& file, const fs::path& base_dir,
+                const MeshOptions& options) {
   std::optional<std::string_view> bin;
   std::string text;
   if (bytes.rfind("glTF", 0) == 0) {
@@ -656,7 +657,8 @@ Mesh parse_gltf(const std::string& bytes, const std::string& file, const fs::pat
   Json doc;
   try {
     doc = parse_json(text, file);
-  } catch (const Json::exception& e) {  // parse_json reports syntax errors; this is the rest (number overflow)
+  } catch (
+      const Json::exception& e) {  // parse_json reports syntax errors; this is the rest (number overflow)
     const std::string msg = e.what();
     const size_t p = msg.find("] ");
     throw InputError(file, "invalid JSON: " + (p == std::string::npos ? msg : msg.substr(p + 2)));
@@ -686,7 +688,7 @@ Mesh parse_gltf(const std::string& bytes, const std::string& file, const fs::pat
     }
   }
   Gltf g(doc, file, base_dir, bin);
-  return finalize_mesh(g.read(), file);
+  return finalize_mesh(g.read(), file, options);
 }
 
 }  // namespace pelt

@@ -5,7 +5,11 @@
 #include <pelt/io/atomic_file.h>
 
 #include <algorithm>
+#include <bit>
 #include <cctype>
+#include <cmath>
+#include <numbers>
+#include <unordered_map>
 
 namespace fs = std::filesystem;
 
@@ -35,7 +39,10 @@ Vec3 Mesh::face_normal(size_t t) const {
   return normalize_or(n, Vec3(0, 0, 1), 0.0f);
 }
 
-std::vector<Vec3> angle_weighted_normals(const std::vector<Vec3>& pos, const std::vector<glm::uvec3>& tris) {
+namespace {
+
+// Per-vertex sums of unit face normals, each weighted by the face's angle at the vertex.
+std::vector<DVec3> angle_weighted_sums(const std::vector<Vec3>& pos, const std::vector<glm::uvec3>& tris) {
   std::vector<DVec3> acc(pos.size(), DVec3(0));
   for (const auto& t : tris) {
     const DVec3 p[3] = {DVec3(pos[t.x]), DVec3(pos[t.y]), DVec3(pos[t.z])};
@@ -50,15 +57,166 @@ std::vector<Vec3> angle_weighted_normals(const std::vector<Vec3>& pos, const std
       acc[t[k]] += angle * n;
     }
   }
-  std::vector<Vec3> out(pos.size());
-  for (size_t i = 0; i < pos.size(); ++i) {
-    const double len = glm::length(acc[i]);
-    out[i] = len > 0 ? Vec3(acc[i] / len) : Vec3(0, 0, 1);  // isolated vertex: any unit vector
+  return acc;
+}
+
+Vec3 unit_or_z(const DVec3& v) {
+  const double len = glm::length(v);
+  return len > 0 ? Vec3(v / len) : Vec3(0, 0, 1);  // isolated vertex: any unit vector
+}
+
+// Union-find over vertex indices; the root of a set is its smallest member.
+struct Sets {
+  std::vector<uint32_t> parent;
+  explicit Sets(size_t n) : parent(n) {
+    for (size_t i = 0; i < n; ++i) parent[i] = uint32_t(i);
   }
+  uint32_t find(uint32_t v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  }
+  void join(uint32_t a, uint32_t b) {
+    a = find(a), b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+}  // namespace
+
+std::vector<Vec3> angle_weighted_normals(const std::vector<Vec3>& pos, const std::vector<glm::uvec3>& tris) {
+  const std::vector<DVec3> acc = angle_weighted_sums(pos, tris);
+  std::vector<Vec3> out(pos.size());
+  for (size_t i = 0; i < pos.size(); ++i) out[i] = unit_or_z(acc[i]);
   return out;
 }
 
-Mesh finalize_mesh(RawMesh raw, const std::string& file) {
+std::vector<uint32_t> weld_positions(const std::vector<Vec3>& pos) {
+  struct Key {
+    float x, y, z;
+    bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z; }  // +0 == -0
+  };
+  struct Hash {
+    size_t operator()(const Key& k) const {
+      // Adding +0 turns -0 into +0, so equal keys hash alike.
+      const uint32_t a = std::bit_cast<uint32_t>(k.x + 0.0f), b = std::bit_cast<uint32_t>(k.y + 0.0f),
+                     c = std::bit_cast<uint32_t>(k.z + 0.0f);
+      uint64_t h = (uint64_t(a) * 0x9E3779B97F4A7C15ull) ^ (uint64_t(b) + 0x632BE59BD9B4E019ull);
+      h = (h ^ (h >> 29)) * 0xBF58476D1CE4E5B9ull ^ uint64_t(c);
+      return size_t(h ^ (h >> 32));
+    }
+  };
+  std::unordered_map<Key, uint32_t, Hash> first;
+  first.reserve(pos.size());
+  std::vector<uint32_t> rep(pos.size());
+  for (size_t i = 0; i < pos.size(); ++i)
+    rep[i] = first.try_emplace(Key{pos[i].x, pos[i].y, pos[i].z}, uint32_t(i)).first->second;
+  return rep;
+}
+
+SeamNormals seam_normals(const std::vector<Vec3>& pos, const std::vector<glm::uvec3>& tris,
+                         float crease_deg) {
+  const std::vector<DVec3> acc = angle_weighted_sums(pos, tris);
+  const size_t nv = pos.size();
+  SeamNormals out;
+  out.normals.resize(nv);
+  const std::vector<uint32_t> rep = weld_positions(pos);
+  std::vector<uint32_t> copies(nv, 0);  // per representative: how many vertices hold its position
+  for (size_t i = 0; i < nv; ++i) ++copies[rep[i]];
+  bool any_shared = false;
+  for (size_t i = 0; i < nv && !any_shared; ++i) any_shared = copies[i] > 1;
+  if (!any_shared) {  // every position its own vertex: the plain normals, bit for bit
+    for (size_t i = 0; i < nv; ++i) out.normals[i] = unit_or_z(acc[i]);
+    return out;
+  }
+
+  // Edges by welded endpoints, for those with an endpoint at a shared position (only they can
+  // join faces that use different vertices): sorted so each edge's faces are adjacent.
+  struct EdgeUse {
+    uint64_t key;          // (smaller rep, larger rep)
+    uint32_t tri, va, vb;  // the face, its vertices at the smaller and the larger rep
+  };
+  size_t shared_uses = 0;
+  for (const auto& t : tris)
+    for (int k = 0; k < 3; ++k) shared_uses += copies[rep[t[k]]] > 1 || copies[rep[t[(k + 1) % 3]]] > 1;
+  check_allocation(checked_mul(shared_uses, sizeof(EdgeUse)), "the mesh's seam edges");
+  std::vector<EdgeUse> uses;
+  uses.reserve(shared_uses);
+  for (size_t f = 0; f < tris.size(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      uint32_t a = tris[f][k], b = tris[f][(k + 1) % 3];
+      if (copies[rep[a]] == 1 && copies[rep[b]] == 1) continue;
+      if (rep[a] == rep[b]) continue;  // two vertices of one face at one point: no edge
+      if (rep[a] > rep[b]) std::swap(a, b);
+      uses.push_back({(uint64_t(rep[a]) << 32) | rep[b], uint32_t(f), a, b});
+    }
+  }
+  std::sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
+    return x.key != y.key ? x.key < y.key : x.tri < y.tri;
+  });
+  auto face_normal = [&](uint32_t f) {
+    const glm::uvec3 t = tris[f];
+    return glm::normalize(glm::cross(DVec3(pos[t.y]) - DVec3(pos[t.x]), DVec3(pos[t.z]) - DVec3(pos[t.x])));
+  };
+  // Joined when the faces' normals differ by less than crease_deg (0: never; 180: unless folded).
+  const double min_cos = std::cos(double(std::clamp(crease_deg, 0.0f, 180.0f)) * (std::numbers::pi / 180.0));
+  Sets sets(nv);
+  for (size_t i = 0; i + 1 < uses.size(); ++i) {
+    // Each face of an edge against the next one (a manifold edge has two; a fin of k faces is
+    // joined in its sorted order, linear in k).
+    const EdgeUse &x = uses[i], &y = uses[i + 1];
+    if (x.key != y.key || (x.va == y.va && x.vb == y.vb)) continue;
+    if (glm::dot(face_normal(x.tri), face_normal(y.tri)) > min_cos) {
+      sets.join(x.va, y.va);
+      sets.join(x.vb, y.vb);
+    }
+  }
+  // Each set's normal from its members' sums, in vertex order (the root is the smallest member).
+  std::vector<DVec3> sum(nv);
+  std::vector<uint32_t> size(nv, 0);
+  for (size_t i = 0; i < nv; ++i) {
+    const uint32_t r = sets.find(uint32_t(i));
+    sum[r] = size[r]++ == 0 ? acc[i] : sum[r] + acc[i];
+  }
+  for (size_t i = 0; i < nv; ++i) out.normals[i] = unit_or_z(sum[sets.find(uint32_t(i))]);
+  // Counts per shared position: joined where a set holds two of its vertices, a crease where its
+  // vertices fall in more than one set.
+  std::vector<uint32_t> first_root(nv, ~0u);
+  std::vector<uint8_t> joined(nv, 0), crease(nv, 0);
+  for (size_t i = 0; i < nv; ++i) {
+    const uint32_t p = rep[i];
+    if (copies[p] < 2) continue;
+    const uint32_t r = sets.find(uint32_t(i));
+    if (size[r] > 1) joined[p] = 1;
+    if (first_root[p] == ~0u)
+      first_root[p] = r;
+    else if (first_root[p] != r)
+      crease[p] = 1;
+  }
+  for (size_t i = 0; i < nv; ++i) out.joined += joined[i], out.creases += crease[i];
+  return out;
+}
+
+std::vector<Vec3> offset_directions(const Mesh& mesh) {
+  const size_t nv = mesh.positions.size();
+  const std::vector<uint32_t> rep = weld_positions(mesh.positions);
+  // Per position: do all its vertices have the same normal (bit for bit)?
+  std::vector<uint8_t> differ(nv, 0);
+  bool any = false;
+  for (size_t i = 0; i < nv; ++i) {
+    const Vec3 a = mesh.normals[i], b = mesh.normals[rep[i]];
+    if (a.x != b.x || a.y != b.y || a.z != b.z) differ[rep[i]] = 1, any = true;
+  }
+  if (!any) return mesh.normals;
+  const std::vector<DVec3> acc = angle_weighted_sums(mesh.positions, mesh.triangles);
+  std::vector<DVec3> sum(nv, DVec3(0));
+  for (size_t i = 0; i < nv; ++i)
+    if (differ[rep[i]]) sum[rep[i]] += acc[i];
+  std::vector<Vec3> out(nv);
+  for (size_t i = 0; i < nv; ++i) out[i] = differ[rep[i]] ? unit_or_z(sum[rep[i]]) : mesh.normals[i];
+  return out;
+}
+
+Mesh finalize_mesh(RawMesh raw, const std::string& file, const MeshOptions& options) {
   const size_t nv = raw.positions.size();
   if (nv == 0) throw InputError(file, "mesh has no vertices");
   for (size_t i = 0; i < nv; ++i) {
@@ -121,7 +279,8 @@ Mesh finalize_mesh(RawMesh raw, const std::string& file) {
                                      " degenerate dropped)"
                                : std::string("mesh has no faces"));
   }
-  const std::vector<Vec3> computed = angle_weighted_normals(m.positions, m.triangles);
+  SeamNormals seams = seam_normals(m.positions, m.triangles, options.crease_deg);
+  const std::vector<Vec3>& computed = seams.normals;
   if (!raw.normals.empty()) {
     m.normals_from_file = true;
     m.normals.resize(nv);
@@ -130,7 +289,9 @@ Mesh finalize_mesh(RawMesh raw, const std::string& file) {
       m.normals[i] = all_finite(n) ? normalize_or(n, computed[i]) : computed[i];
     }
   } else {
-    m.normals = computed;
+    m.seam_positions_joined = seams.joined;
+    m.crease_positions = seams.creases;
+    m.normals = std::move(seams.normals);
   }
   return m;
 }
@@ -142,21 +303,21 @@ std::string lower(std::string s) {
 }
 }  // namespace
 
-Mesh load_mesh(const fs::path& path) {
+Mesh load_mesh(const fs::path& path, const MeshOptions& options) {
   const std::string bytes = read_file(path);
   const std::string file = path.string();
   if (bytes.empty()) throw InputError(file, "file is empty");
   const std::string ext = lower(path.extension().string());
-  if (bytes.rfind("ply", 0) == 0) return parse_ply(bytes, file);
+  if (bytes.rfind("ply", 0) == 0) return parse_ply(bytes, file, options);
   if (bytes.rfind("glTF", 0) == 0 || ext == ".gltf" || ext == ".glb") {
-    return parse_gltf(bytes, file, path.has_parent_path() ? path.parent_path() : fs::path("."));
+    return parse_gltf(bytes, file, path.has_parent_path() ? path.parent_path() : fs::path("."), options);
   }
   if (ext == ".off" || bytes.rfind("OFF", 0) == 0 || bytes.rfind("NOFF", 0) == 0 ||
       bytes.rfind("COFF", 0) == 0) {
-    return parse_off(bytes, file);
+    return parse_off(bytes, file, options);
   }
-  if (ext == ".obj") return parse_obj(bytes, file);
-  if (ext == ".ply") return parse_ply(bytes, file);
+  if (ext == ".obj") return parse_obj(bytes, file, options);
+  if (ext == ".ply") return parse_ply(bytes, file, options);
   throw InputError(file, "unknown mesh format '" + ext + "' (expected .obj, .ply, .off, .gltf or .glb)");
 }
 

@@ -1,6 +1,8 @@
 // Wavefront OBJ: v, vt, vn and f (polygons, fan-triangulated; negative indices count back from
 // the end). Corners are welded by (position, uv) pair; normals given per corner are averaged per
 // welded vertex, which smooths files that store one normal per face (as the bundled bunny does).
+// Computed normals (no vn) are continuous across the uv seams this welding splits: finalize_mesh
+// joins the vertices at one position (see mesh.h, "Seams").
 // Other statements (o, g, s, usemtl, mtllib, l, p) are ignored.
 
 #include <pelt/geometry/mesh.h>
@@ -51,7 +53,7 @@ Corner parse_corner(std::string_view t, const TextScan& s, size_t nv, size_t nvt
 
 }  // namespace
 
-Mesh parse_obj(const std::string& bytes, const std::string& file) {
+Mesh parse_obj(const std::string& bytes, const std::string& file, const MeshOptions& options) {
   TextScan s(bytes, file);
   std::vector<Vec3> v, vn;
   std::vector<Vec2> vt;
@@ -112,7 +114,7 @@ Mesh parse_obj(const std::string& bytes, const std::string& file) {
     raw.polygons.push_back(std::move(poly));
   }
   if (any_vn) raw.normals = std::move(normal_sum);  // zero sums fall back to computed normals
-  return finalize_mesh(std::move(raw), file);
+  return finalize_mesh(std::move(raw), file, options);
 }
 
 }  // namespace pelt

@@ -11,7 +11,7 @@
 
 namespace pelt {
 
-Mesh parse_off(const std::string& bytes, const std::string& file) {
+Mesh parse_off(const std::string& bytes, const std::string& file, const MeshOptions& options) {
   TextScan s(bytes, file);
   std::string_view head = s.token();
   bool has_st = false, has_c = false, has_n = false;
@@ -66,7 +66,7 @@ Mesh parse_off(const std::string& bytes, const std::string& file) {
     s.skip_line();  // optional face colour
     raw.polygons.push_back(std::move(poly));
   }
-  return finalize_mesh(std::move(raw), file);
+  return finalize_mesh(std::move(raw), file, options);
 }
 
 }  // namespace pelt

@@ -470,7 +470,7 @@ void assign_slots(Element& v, const std::string& file, bool& normals, bool& uvs,
 
 }  // namespace
 
-Mesh parse_ply(const std::string& bytes, const std::string& file) {
+Mesh parse_ply(const std::string& bytes, const std::string& file, const MeshOptions& options) {
   Header h = parse_header(bytes, file);
 
   Element* vertex = nullptr;
@@ -609,7 +609,7 @@ Mesh parse_ply(const std::string& bytes, const std::string& file) {
     }
   }
   r.finish();
-  return finalize_mesh(std::move(raw), file);
+  return finalize_mesh(std::move(raw), file, options);
 }
 
 }  // namespace pelt
