@@ -60,7 +60,7 @@ void run_sample(const SampleOptions& o) {
   const std::filesystem::path scene_path =
       o.scene.empty() ? default_scene_path() : std::filesystem::path(o.scene);
   const SceneDesc scene = parse_scene(scene_path, o.sets);
-  const Mesh mesh = load_mesh(scene.mesh.path);
+  const Mesh mesh = load_mesh(scene.mesh.path, MeshOptions{scene.mesh.crease_deg});
   check_tilt_desc(mesh, scene.tilt, scene.mesh.path.string());
   // Both outputs are checked before sampling (inputs, folders, missing folders; nothing is made).
   { AtomicOutput probe(o.output); }

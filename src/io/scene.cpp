@@ -22,6 +22,7 @@ constexpr int64_t kMaxCount = int64_t(1) << 40;
 void read_mesh(JsonReader r, MeshDesc& d) {
   d.path = r.file_path("path");
   if (d.path.empty()) r.fail("path", "a mesh file path");
+  d.crease_deg = float(r.number("crease_deg", d.crease_deg, 0.0, 180.0));
   r.finish();
 }
 

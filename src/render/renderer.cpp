@@ -129,7 +129,7 @@ float mean_unit_gray(const MaterialUnit& unit) {
 Renderer::~Renderer() = default;
 
 Renderer::Renderer(SceneDesc desc) : desc_(std::move(desc)) {
-  mesh_ = load_mesh(desc_.mesh.path);
+  mesh_ = load_mesh(desc_.mesh.path, MeshOptions{desc_.mesh.crease_deg});
   bounds_ = mesh_.bounds();
   check_tilt_desc(mesh_, desc_.tilt, desc_.mesh.path.string());
   if (!desc_.unit.path.empty()) unit_ = load_unit(desc_.unit.path);
@@ -238,9 +238,11 @@ void Renderer::build_geometry() {
   const float inset = desc_.micropolygons.prepass_inset * params_.height;
   separate_prepass_ = offset != 0 || inset != 0;
   surface_geom_ = body_geom_;
+  // Vertices at one position (a uv seam, a crease) move alike, so neither surface tears open.
+  const std::vector<Vec3> push = offset_directions(mesh_);
   for (size_t i = 0; i < mesh_.positions.size(); ++i) {
-    surface_geom_.positions[i] += offset * mesh_.normals[i];
-    body_geom_.positions[i] -= inset * mesh_.normals[i];
+    surface_geom_.positions[i] += offset * push[i];
+    body_geom_.positions[i] -= inset * push[i];
   }
 }
 

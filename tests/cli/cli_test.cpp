@@ -43,6 +43,24 @@ TEST(Cli, InfoPrintsMeshFacts) {
   EXPECT_NE(r.out.find("degenerate: 0 faces dropped"), std::string::npos);
 }
 
+TEST(Cli, InfoCountsSeamsAtTheCreaseAngle) {
+  const std::string spot = (testing::data_dir() / "meshes/spot_uv.obj").string();
+  auto r = run_pelt("info " + spot);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("seams:      277 positions joined, 0 kept split (creases of 60 degrees or more)"),
+            std::string::npos)
+      << r.out;
+  r = run_pelt("info --crease-deg 0 " + spot);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("seams:      0 positions joined, 277 kept split"), std::string::npos) << r.out;
+  r = run_pelt("info --crease-deg 200 " + spot);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--crease-deg"), std::string::npos) << r.err;
+  // Normals from the file: nothing is computed, so no seam line.
+  r = run_pelt("info " + (testing::data_dir() / "meshes/bunny.obj").string());
+  EXPECT_EQ(r.out.find("seams:"), std::string::npos);
+}
+
 TEST(Cli, BadMeshIsExitTwoNamingTheFile) {
   testing::TempDir tmp;
   testing::write_text(tmp / "bad.obj", "v 0 0 0\nf 1 2 3\n");

@@ -1,4 +1,5 @@
 #include <pelt/core/error.h>
+#include <pelt/geometry/mesh.h>
 #include <pelt/io/scene.h>
 
 #include <gtest/gtest.h>
@@ -35,6 +36,21 @@ TEST(Scene, DefaultsAndRelativePaths) {
   EXPECT_FLOAT_EQ(s.micropolygons.size, 0.04f);
   EXPECT_EQ(s.composite, CompositeMode::PerPixel);
   EXPECT_EQ(s.lights.size(), 1u);
+  EXPECT_EQ(s.mesh.crease_deg, 60.0f);
+}
+
+TEST(Scene, MeshCreaseAngle) {
+  // The scene's default is the loaders' own.
+  EXPECT_EQ(SceneDesc().mesh.crease_deg, MeshOptions().crease_deg);
+  EXPECT_EQ(parse_scene_text(R"({"mesh": {"path": "m.obj", "crease_deg": 30}})", "scene.json", "/base")
+                .mesh.crease_deg,
+            30.0f);
+  EXPECT_EQ(parse_scene_text(kMinimal, "scene.json", "/base", {"mesh.crease_deg=180"}).mesh.crease_deg,
+            180.0f);
+  EXPECT_EQ(error_of(R"({"mesh": {"path": "m.obj", "crease_deg": 200}})"),
+            "scene.json: mesh.crease_deg: expected a number in [0, 180], got 200");
+  EXPECT_EQ(error_of(R"({"mesh": {"path": "m.obj", "crease_deg": "sharp"}})"),
+            "scene.json: mesh.crease_deg: expected a number in [0, 180], got \"sharp\"");
 }
 
 TEST(Scene, MeshShorthandAndNestedValues) {

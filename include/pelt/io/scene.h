@@ -16,6 +16,9 @@ namespace pelt {
 
 struct MeshDesc {
   std::filesystem::path path;  // OBJ, PLY, OFF or glTF
+  // Computed normals are joined across seams (vertices at one position) where the faces meet at
+  // less than this angle: MeshOptions::crease_deg (geometry/mesh.h), the same default.
+  float crease_deg = 60.0f;
 };
 
 enum class SamplingMethod { Random, BlueNoise };
