@@ -72,7 +72,7 @@ void run_sample(const SampleOptions& o) {
   if (!o.preview.empty() &&
       std::filesystem::weakly_canonical(o.preview) == std::filesystem::weakly_canonical(o.output))
     throw UsageError("--preview: names the same file as --output");
-  const Mesh mesh = load_mesh(scene.mesh.path);
+  const Mesh mesh = load_mesh(scene.mesh.path, MeshOptions{scene.mesh.crease_deg});
   check_tilt_desc(mesh, scene.tilt, scene.mesh.path.string());
 
   // One bar for the whole run: sampling, tilts, the file (and the comparison and preview).
