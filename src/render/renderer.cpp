@@ -226,13 +226,7 @@ void Renderer::build_geometry() {
   body_geom_.x_axes.resize(verts.size());
   for (size_t i = 0; i < verts.size(); ++i) {
     const Vec3 n = mesh_.normals[i];
-    const Vec3 t = tilt_from_field(field.at(verts, i), n, 0.0f);
-    Vec3 x = t - glm::dot(t, n) * n;
-    if (glm::dot(x, x) < 1e-10f) {
-      Vec3 b;
-      orthonormal_basis(n, x, b);
-    }
-    body_geom_.x_axes[i] = glm::normalize(x);
+    body_geom_.x_axes[i] = tangent_axis(tilt_from_field(field.at(verts, i), n, 0.0f), n);
   }
   const float offset = desc_.btf.offset * bounds_.length();
   const float inset = desc_.micropolygons.prepass_inset * params_.height;
@@ -251,13 +245,7 @@ void Renderer::build_point_shading() {
       ShadePoint& sp = point_shade_[i];
       sp.p = points_.position[i];
       sp.n = points_.normal[i];
-      const Vec3 t = points_.tilt[i];
-      Vec3 x = t - glm::dot(t, sp.n) * sp.n;
-      if (glm::dot(x, x) < 1e-10f) {
-        Vec3 bb;
-        orthonormal_basis(sp.n, x, bb);
-      }
-      sp.x_axis = glm::normalize(x);
+      sp.x_axis = tangent_axis(points_.tilt[i], sp.n);
       sp.uv = points_.has_uv ? points_.uv[i] : Vec2(0);
     }
   });

@@ -15,13 +15,7 @@ ShadePoint interpolate(const SurfaceGeometry& g, uint32_t face, float b1, float 
   sp.p = b0 * g.positions[t.x] + b1 * g.positions[t.y] + b2 * g.positions[t.z];
   const Vec3 n = b0 * g.normals[t.x] + b1 * g.normals[t.y] + b2 * g.normals[t.z];
   sp.n = normalize_or(n, g.normals[t.x]);
-  const Vec3 x = b0 * g.x_axes[t.x] + b1 * g.x_axes[t.y] + b2 * g.x_axes[t.z];
-  Vec3 xp = x - glm::dot(x, sp.n) * sp.n;
-  if (glm::dot(xp, xp) < 1e-12f) {
-    Vec3 b;
-    orthonormal_basis(sp.n, xp, b);
-  }
-  sp.x_axis = glm::normalize(xp);
+  sp.x_axis = tangent_axis(b0 * g.x_axes[t.x] + b1 * g.x_axes[t.y] + b2 * g.x_axes[t.z], sp.n);
   if (!g.uvs.empty()) sp.uv = b0 * g.uvs[t.x] + b1 * g.uvs[t.y] + b2 * g.uvs[t.z];
   return sp;
 }

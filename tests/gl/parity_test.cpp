@@ -29,24 +29,6 @@ struct Parity {
   size_t mps_cpu = 0, mps_gl = 0;
 };
 
-double psnr(const Image& a, const Image& b) {
-  double se = 0;
-  size_t n = 0;
-  for (int y = 0; y < a.height(); ++y)
-    for (int x = 0; x < a.width(); ++x) {
-      const float *p = a.pixel(x, y), *q = b.pixel(x, y);
-      for (int c = 0; c < 3; ++c) {
-        // Straight colour over the alpha, as a viewer shows it over black.
-        const double d = double(linear_to_srgb(std::clamp(p[c] * p[3], 0.0f, 1.0f))) -
-                         double(linear_to_srgb(std::clamp(q[c] * q[3], 0.0f, 1.0f)));
-        se += d * d;
-        ++n;
-      }
-    }
-  const double mse = se / double(n);
-  return mse <= 0 ? 99.0 : 10.0 * std::log10(1.0 / mse);
-}
-
 double mask_agreement(const Frame& a, const Frame& b) {
   const Image& ma = a.pattern.empty() ? a.surface : a.pattern;
   const Image& mb = b.pattern.empty() ? b.surface : b.pattern;
@@ -71,7 +53,7 @@ Parity compare(const SceneDesc& desc, const char* label, int size = 256) {
   EXPECT_EQ(fc.final.width(), fg.final.width());
   EXPECT_EQ(fc.pattern.channels(), fg.pattern.channels()) << label;
   Parity p;
-  p.psnr = psnr(fc.final, fg.final);
+  p.psnr = pelt::testing::psnr(fc.final, fg.final);
   p.mask_agree = mask_agreement(fc, fg);
   p.mps_cpu = fc.micropolygons, p.mps_gl = fg.micropolygons;
   std::printf("parity %-34s PSNR %5.1f dB, masks agree %.4f, micropolygons cpu %zu gl %zu\n", label, p.psnr,

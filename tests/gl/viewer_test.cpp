@@ -31,18 +31,6 @@ int run_view(const std::string& args, const fs::path& log, std::string* err) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : 128;
 }
 
-double psnr_region(const Image& a, const Image& b, int x0, int y0, int x1, int y1) {
-  double se = 0;
-  size_t n = 0;
-  for (int y = y0; y < y1; ++y)
-    for (int x = x0; x < x1; ++x)
-      for (int c = 0; c < 3; ++c) {
-        const double d = double(linear_to_srgb(a.at(x, y, c))) - double(linear_to_srgb(b.at(x, y, c)));
-        se += d * d, ++n;
-      }
-  return se <= 0 ? 99.0 : 10.0 * std::log10(double(n) / se);
-}
-
 }  // namespace
 
 TEST(GlViewer, ScreenshotUnderXvfbShowsTheScene) {
@@ -71,7 +59,7 @@ TEST(GlViewer, ScreenshotUnderXvfbShowsTheScene) {
   ASSERT_EQ(shot.width(), 400);
   ASSERT_EQ(shot.height(), 300);
   // The window shows the scene: the same picture as the headless render of the same camera.
-  const double p = psnr_region(shot, ref, 0, 0, 400, 300);
+  const double p = pelt::testing::psnr(shot, ref, {0, 0, 400, 300});
   std::printf("viewer screenshot vs headless GL render: PSNR %.1f dB\n", p);
   EXPECT_GE(p, 35.0);
   // ... and not an empty window: the bunny covers a good part of it.
@@ -80,8 +68,8 @@ TEST(GlViewer, ScreenshotUnderXvfbShowsTheScene) {
     for (int x = 0; x < 400; ++x) object += linear_to_srgb(ref.at(x, y, 0)) < 0.9f;
   EXPECT_GT(object, size_t(400 * 300 / 10));
   // With the panel: it is drawn at the top left (300 pixels wide), the rest of the window unchanged.
-  EXPECT_LT(psnr_region(panel, shot, 8, 8, 300, 60), 30.0);
-  EXPECT_GE(psnr_region(panel, shot, 320, 0, 400, 300), 35.0);
+  EXPECT_LT(pelt::testing::psnr(panel, shot, {8, 8, 300, 60}), 30.0);
+  EXPECT_GE(pelt::testing::psnr(panel, shot, {320, 0, 400, 300}), 35.0);
 }
 
 // --orbit-step turns the camera each frame: after 3 frames of 30° the window shows the scene from
@@ -107,8 +95,8 @@ TEST(GlViewer, OrbitStepTurnsTheCamera) {
   ASSERT_EQ(r90.status, 0) << r90.err;
   ASSERT_EQ(r0.status, 0) << r0.err;
   const Image turned = read_image(tmp / "turned.png");
-  const double at90 = psnr_region(turned, read_image(tmp / "r90.png"), 0, 0, 200, 160);
-  const double at0 = psnr_region(turned, read_image(tmp / "r0.png"), 0, 0, 200, 160);
+  const double at90 = pelt::testing::psnr(turned, read_image(tmp / "r90.png"), {0, 0, 200, 160});
+  const double at0 = pelt::testing::psnr(turned, read_image(tmp / "r0.png"), {0, 0, 200, 160});
   std::printf("orbit: screenshot vs azimuth 90: %.1f dB, vs azimuth 0: %.1f dB\n", at90, at0);
   EXPECT_GE(at90, 35.0);
   EXPECT_LT(at0, 30.0);

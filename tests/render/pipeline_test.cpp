@@ -26,20 +26,6 @@ Frame render_example(const std::string& name, std::vector<std::string> sets, int
   return r.render(r.camera());
 }
 
-double psnr(const Image& a, const Image& b) {
-  double se = 0;
-  size_t n = 0;
-  for (size_t i = 0; i < a.pixel_count(); ++i)
-    for (int c = 0; c < 3; ++c) {
-      const double d =
-          linear_to_srgb(std::clamp(a.pixel(int(i % a.width()), int(i / a.width()))[c], 0.0f, 1.0f)) -
-          linear_to_srgb(std::clamp(b.pixel(int(i % b.width()), int(i / b.width()))[c], 0.0f, 1.0f));
-      se += d * d, ++n;
-    }
-  const double mse = se / double(n);
-  return mse > 0 ? 10 * std::log10(1.0 / mse) : 99.0;
-}
-
 }  // namespace
 
 TEST(Pipeline, PerPixelFinalIsTheProductOfTheLayersWritten) {
@@ -122,10 +108,7 @@ TEST_P(Golden, MatchesReference) {
   // Compare through the same 8-bit encoding the reference went through.
   testing::TempDir tmp;
   write_png(tmp / "now.png", f.final);
-  const Image now = read_image(tmp / "now.png"), expected = read_image(ref);
-  ASSERT_EQ(now.width(), expected.width());
-  const double p = psnr(now, expected);
-  EXPECT_GE(p, 40.0) << name << ": PSNR " << p << " dB against " << ref;
+  EXPECT_TRUE(testing::matches_golden(name, read_image(tmp / "now.png"), read_image(ref), 40.0)) << ref;
 }
 
 INSTANTIATE_TEST_SUITE_P(Examples, Golden,
@@ -142,7 +125,7 @@ TEST(Pipeline, HalfRateShadingMatchesPerPixel) {
   EXPECT_EQ(full.surface.data().size(), half.surface.data().size());
   for (size_t i = 0; i < full.surface.pixel_count(); ++i)
     ASSERT_EQ(full.surface.data()[i * 4 + 3], half.surface.data()[i * 4 + 3]);  // same coverage
-  EXPECT_GE(psnr(full.final, half.final), 40.0);
+  EXPECT_GE(testing::psnr(full.final, half.final), 40.0);
 }
 
 TEST(Pipeline, LatticeShadingMatchesPerPixel) {
@@ -151,7 +134,7 @@ TEST(Pipeline, LatticeShadingMatchesPerPixel) {
     const Frame lattice = render_example("fig6_btf", {rate}, 256);
     for (size_t i = 0; i < full.surface.pixel_count(); ++i)
       ASSERT_EQ(full.surface.data()[i * 4 + 3], lattice.surface.data()[i * 4 + 3]) << rate;  // same coverage
-    EXPECT_GE(psnr(full.final, lattice.final), 40.0) << rate;
+    EXPECT_GE(testing::psnr(full.final, lattice.final), 40.0) << rate;
   }
 }
 

@@ -4,7 +4,7 @@
 // position to a K x K texel grid (K = 1: one colour per direction pair, a BRDF-like table that
 // still carries the material's anisotropy and self-shadowing).
 //
-// Frame (NOTES.md "BTF"): directions are in the local frame of a shading point, z = the surface
+// Frame (docs/design.md, "Frames"): directions are in the local frame of a shading point, z = the surface
 // normal, x = the tilt (strand) direction projected onto the tangent plane, y = z × x. A direction
 // is (θ, φ): θ from the normal, φ from x towards y, both in degrees. Views point from the surface
 // to the eye, lights from the surface to the light.
@@ -120,7 +120,7 @@ class LowPassBtf {
 };
 
 // The Bonn UBO2003 sampling: θ = 0, 15, 30, 45, 60, 75° with 1, 6, 12, 18, 20, 24 azimuths evenly
-// from φ = 0 — 81 directions (NOTES.md). Used by synthesis; imports read theirs from file names.
+// from φ = 0 — 81 directions (docs/design.md, "The BTF"). Used by synthesis; imports read theirs from file names.
 std::vector<HemiDirection> ubo2003_directions();
 
 }  // namespace pelt

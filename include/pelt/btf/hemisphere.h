@@ -1,5 +1,5 @@
 #pragma once
-// Interpolation over a hemisphere of sampled directions (§3, §4.5; NOTES.md "BTF").
+// Interpolation over a hemisphere of sampled directions (§3, §4.5; docs/design.md, "The BTF").
 //
 // The sample directions (z up, the local frame's normal) are projected to the unit disc with the
 // equal-angle (azimuthal equidistant) map

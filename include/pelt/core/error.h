@@ -1,5 +1,5 @@
 #pragma once
-// Errors in three tiers (DESIGN.md):
+// Errors in three tiers (docs/design.md, "Errors"):
 //  - a broken contract inside pelt: PELT_CHECK(cond) << "context", which aborts with the values;
 //  - bad input from the user: throw InputError(file, "what is wrong"); apps/ prints
 //    "pelt: error: FILE: what is wrong" and exits 2;

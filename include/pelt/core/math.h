@@ -50,6 +50,19 @@ inline void orthonormal_basis(const Vec3& n, Vec3& t, Vec3& b) {
   b = Vec3(bb, sign + n.y * n.y * a, -n.y);
 }
 
+// The BTF frame's first axis at a point with unit normal n and tilt t (docs/design.md, "Frames"):
+// t projected onto the tangent plane and normalised; where t is (nearly) parallel to n, the first
+// axis of orthonormal_basis(n). One copy in GLSL (src/gl/glsl/common.glsl), the same epsilon.
+inline constexpr float kTangentAxisEps = 1e-10f;  // on the squared length of the projection
+inline Vec3 tangent_axis(const Vec3& t, const Vec3& n) {
+  Vec3 x = t - glm::dot(t, n) * n;
+  if (glm::dot(x, x) < kTangentAxisEps) {
+    Vec3 b;
+    orthonormal_basis(n, x, b);
+  }
+  return glm::normalize(x);
+}
+
 // Angle between two unit vectors, accurate near 0 and pi (unlike acos of the dot product).
 inline float angle_between(const Vec3& a, const Vec3& b) {
   return 2.0f * std::atan2(glm::length(a - b), glm::length(a + b));

@@ -16,7 +16,7 @@
 //    z is the surface normal, roots lie at z = 0 in [0, P) x [0, P) (P = `period`), strands grow
 //    towards +z, and the tilt direction lies in the xz plane leaning towards +x:
 //    t = (cos e, 0, sin e) for the preset's elevation e (fur 35°, carpet and towel 90°), the
-//    frame of NOTES.md (x = the tilt projected onto the tangent plane). The tufts are the
+//    BTF frame of docs/design.md (x = the tilt projected onto the tangent plane). The tufts are the
 //    make_tuft() tufts mapped r -> (−sin e, 0, cos e), s -> (0, −1, 0), t -> (cos e, 0, sin e),
 //    turned about z by a per-tuft random angle (small for fur, any for carpet and towel), so
 //    that the patch and the unit agree. Strands may reach outside the square; the patch is

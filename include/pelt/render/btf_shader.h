@@ -1,7 +1,7 @@
 #pragma once
 // The low-pass BTF as a surface shader (§3, §4.5): at each point, the view and every light are
 // expressed in the local frame z = n, x = the tilt direction projected onto the tangent plane,
-// y = z × x (NOTES.md), and the BTF is looked up by (uv, view, light). The BTF's values are the
+// y = z × x (docs/design.md, "Frames"), and the BTF is looked up by (uv, view, light). The BTF's values are the
 // radiance the material sends toward the view under a unit light from that direction (measured
 // sets include the cosine and self-shadowing), so the result is their sum weighted by each
 // light's radiance, scaled by `exposure`.

@@ -2,7 +2,7 @@
 // Micropolygon creation (paper §4.3). One quad per surface point per frame, built from the
 // point's position p, unit normal n and unit tilt t, and the unit vector v from p to the eye.
 //
-// Reading of the paper taken here (see also shared NOTES.md): with α the angle between t and v,
+// Reading of the paper taken here (docs/design.md, "Reading the paper"): with α the angle between t and v,
 // the part of t the viewer sees has length sin α, so the vertical edge is pv = L · t / sin α and
 // its apparent length is exactly L from every view. The paper writes t / |cos φ|; that is the
 // same edge when φ is the angle between t and the image plane (φ = 90° − α), which is the only

@@ -8,7 +8,7 @@
 // whatever order the micropolygons are drawn in and however the work is split between threads.
 //
 // All K layers are filled in one traversal of the geometry: rasterization, interpolation and the
-// texture fetch are shared, only the test and the write are per layer (NOTES.md). A K-pass
+// texture fetch are shared, only the test and the write are per layer (docs/design.md, "Order-free transparency"). A K-pass
 // reference (single_traversal = false) runs the same code once per threshold and must give the
 // identical image.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// The whole frame (DESIGN.md's data flow): a Renderer is built once from a SceneDesc — mesh
+// The whole frame (docs/design.md, "Data flow"): a Renderer is built once from a SceneDesc — mesh
 // loaded, points sampled and tilted, material unit and BTF loaded — then renders any number of
 // frames for any camera, reusing its buffers:
 //

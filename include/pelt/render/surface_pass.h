@@ -13,7 +13,7 @@
 namespace pelt {
 
 // What a shader needs at a surface point. x_axis is the tilt direction projected onto the
-// tangent plane (the BTF frame's first axis, NOTES.md), unit and perpendicular to n.
+// tangent plane (the BTF frame's first axis, docs/design.md "Frames"), unit and perpendicular to n.
 struct ShadePoint {
   Vec3 p, n, x_axis;
   Vec2 uv{0};

@@ -217,14 +217,8 @@ vec3 tint_at(vec3 p, vec3 n, vec3 t, vec2 uv) {
       }
     }
   }
-  vec3 x = t - dot(t, n) * n;
-  if (dot(x, x) < 1e-10) {
-    vec3 b;
-    orthonormal_basis(n, x, b);
-  }
-  x = normalize(x);
   atomicCounterIncrement(c_at_point);
-  return shade(p, n, x, uv, view_vector(p));
+  return shade(p, n, tangent_axis(t, n), uv, view_vector(p));
 }
 
 void main() {

@@ -33,6 +33,18 @@ void orthonormal_basis(vec3 n, out vec3 t, out vec3 b) {
   b = vec3(bb, sgn + n.y * n.y * a, -n.y);
 }
 
+// The BTF frame's first axis, as tangent_axis() on the CPU (docs/design.md, "Frames"): t projected
+// onto the tangent plane of the unit normal n, normalised; where t is (nearly) parallel to n, the
+// first axis of orthonormal_basis(n).
+vec3 tangent_axis(vec3 t, vec3 n) {
+  vec3 x = t - dot(t, n) * n;
+  if (dot(x, x) < 1e-10) {
+    vec3 b;
+    orthonormal_basis(n, x, b);
+  }
+  return normalize(x);
+}
+
 // The per-point inputs (sampling/surface_points.h): position + u, normal + v, tilt.
 struct Point {
   vec4 p_u;

@@ -8,12 +8,7 @@ layout(location = 0) out vec4 o_color;
 void main() {
   vec3 n = v_normal;
   n = dot(n, n) > 1e-12 ? normalize(n) : vec3(0.0, 0.0, 1.0);
-  vec3 xp = v_x_axis - dot(v_x_axis, n) * n;
-  if (dot(xp, xp) < 1e-12) {
-    vec3 b;
-    orthonormal_basis(n, xp, b);
-  }
-  xp = normalize(xp);
+  vec3 xp = tangent_axis(v_x_axis, n);
   vec3 v = view_vector(v_position);
   if (dot(n, v) < 0.0) n = -n;  // a back face seen through a hole
   o_color = vec4(shade(v_position, n, xp, v_uv, v), 1.0);
