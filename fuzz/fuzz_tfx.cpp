@@ -1,5 +1,5 @@
 // libFuzzer target: TressFX .tfx strand files.
-#include <pelt/material/tfx.h>
+#include <pelt/strands/tfx.h>
 
 #include "fuzz.h"
 

@@ -1,5 +1,5 @@
 // pelt strands info FILE: what a TressFX (.tfx) strand file holds.
-#include <pelt/material/tfx.h>
+#include <pelt/strands/tfx.h>
 
 #include "commands.h"
 

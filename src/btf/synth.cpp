@@ -3,7 +3,7 @@
 #include <pelt/btf/lowpass.h>
 #include <pelt/core/error.h>
 #include <pelt/core/progress.h>
-#include <pelt/material/strands.h>
+#include <pelt/strands/strands.h>
 
 #include <cstdio>
 

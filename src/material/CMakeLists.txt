@@ -1,1 +1,1 @@
-pelt_module(material pelt_io)
+pelt_module(material pelt_strands)

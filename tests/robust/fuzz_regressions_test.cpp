@@ -10,7 +10,7 @@
 #include <pelt/geometry/mesh.h>
 #include <pelt/io/image_io.h>
 #include <pelt/io/scene.h>
-#include <pelt/material/tfx.h>
+#include <pelt/strands/tfx.h>
 #include <pelt/material/unit_storage.h>
 
 #include <gtest/gtest.h>

@@ -14,7 +14,7 @@
 // pixels of all views is 0.6.
 
 #include <pelt/material/material_unit.h>
-#include <pelt/material/strands.h>
+#include <pelt/strands/strands.h>
 
 #include <cstdint>
 #include <string>

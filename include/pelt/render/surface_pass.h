@@ -6,7 +6,7 @@
 
 #include <pelt/core/image.h>
 #include <pelt/raster/camera.h>
-#include <pelt/render/mesh_raster.h>
+#include <pelt/raster/mesh_raster.h>
 
 #include <vector>
 

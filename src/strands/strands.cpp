@@ -1,6 +1,6 @@
 // The procedural strand model of strands.h: fur locks, carpet tufts, towel loops, and tileable
 // patches of them.
-#include <pelt/material/strands.h>
+#include <pelt/strands/strands.h>
 
 #include <pelt/core/error.h>
 #include <pelt/core/rng.h>

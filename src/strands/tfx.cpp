@@ -1,4 +1,4 @@
-#include <pelt/material/tfx.h>
+#include <pelt/strands/tfx.h>
 
 #include <pelt/core/bytes.h>
 

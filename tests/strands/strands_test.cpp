@@ -1,6 +1,6 @@
 // The procedural strand model and its renderer (strands.h).
 #include <pelt/core/parallel.h>
-#include <pelt/material/strands.h>
+#include <pelt/strands/strands.h>
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // The offline strand renderer of strands.h: opacity shadow maps per light, analytic-coverage
 // fibre fragments, front-to-back compositing per pixel, Kajiya–Kay shading for many lights.
-#include <pelt/material/strands.h>
+#include <pelt/strands/strands.h>
 
 #include <pelt/core/error.h>
 #include <pelt/core/memory.h>

@@ -1,6 +1,6 @@
 #include <pelt/core/error.h>
 #include <pelt/core/memory.h>
-#include <pelt/material/tfx.h>
+#include <pelt/strands/tfx.h>
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include <pelt/render/mesh_raster.h>
+#include <pelt/raster/mesh_raster.h>
 
 #include <algorithm>
 
