@@ -18,6 +18,8 @@ foreach(dir ${_dirs})
     if(_tsrc)
       add_executable(pelt_${mod}_tests ${_tsrc})
       target_link_libraries(pelt_${mod}_tests PRIVATE pelt_testing GTest::gtest_main pelt_warnings)
+      # A module's tests may include its private headers (src/<module>/*.h), to test stages alone.
+      target_include_directories(pelt_${mod}_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/${mod})
       if(TARGET pelt_gl AND mod STREQUAL "gl")
         target_link_libraries(pelt_${mod}_tests PRIVATE pelt_gl)
       endif()

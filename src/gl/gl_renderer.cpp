@@ -187,7 +187,188 @@ struct GlRenderer::Impl {
     glBindVertexArray(empty_vao.id());
     glDrawArrays(GL_TRIANGLES, 0, 3);
   }
+
+  // The stages of a frame (GlRenderer::draw), in order.
+  void bind_frame(const GlScene& s, const Camera& cam);
+  void surface_pass(const GlScene& s, const Camera& cam);
+  void depth_prepass(const GlScene& s, const Camera& cam, bool layered, bool draw_body);
+  void build_micropolygons(const GlScene& s, const Camera& cam);
+  void pattern_pass(const GlScene& s, const Camera& cam, bool layered);
+  void composite(const GlScene& s, bool has_unit);
+  // The lights and the BTF, for the programs that shade.
+  void shading_uniforms(const GlScene& s, const Program& p) const {
+    glProgramUniform1i(p.id(), p.uniform("u_light_count"), GLint(s.lights.size()));
+    glProgramUniform1f(p.id(), p.uniform("u_exposure"), s.exposure);
+    if (s.btf) set_btf_uniforms(p, *s.btf, tables, s.uv_scale);
+  }
 };
+
+namespace {
+constexpr float kClearColor[4] = {0, 0, 0, 0};
+constexpr float kClearDepth = 1.0f;
+}  // namespace
+
+// The lights (a few, uploaded every frame: the viewer moves them), the storage buffers bound,
+// the fixed state every stage starts from.
+void GlRenderer::Impl::bind_frame(const GlScene& s, const Camera& cam) {
+  std::vector<float> data;
+  for (const Light& l : s.lights) {
+    data.insert(data.end(),
+                {l.direction.x, l.direction.y, l.direction.z, l.type == LightType::Point ? 1.0f : 0.0f,
+                 l.position.x, l.position.y, l.position.z, 1.0f, l.color.x, l.color.y, l.color.z, 0.0f});
+  }
+  buffer_data(lights, data);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kPoints, points.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kMicros, micros.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kViews, views.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kByTheta, by_theta.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kBtf, btf.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kHemi, hemi.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kLights, lights.id());
+  glBindBufferBase(GL_ATOMIC_COUNTER_BUFFER, 0, counters.id());
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  glDisable(GL_SCISSOR_TEST);
+  glViewport(0, 0, cam.width, cam.height);
+  glDepthMask(GL_TRUE);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+}
+
+// 1. Surface pass (two-sided, nearest surface shaded per pixel). Depth first, then shading where
+// the depth is the nearest: each pixel is shaded once, as on the CPU (deferred), instead of once
+// per overlapping fragment (the BTF lookup is the cost).
+void GlRenderer::Impl::surface_pass(const GlScene& s, const Camera& cam) {
+  glBindFramebuffer(GL_FRAMEBUFFER, surface_fbo.id());
+  glClearNamedFramebufferfv(surface_fbo.id(), GL_COLOR, 0, kClearColor);
+  glClearNamedFramebufferfv(surface_fbo.id(), GL_DEPTH, 0, &kClearDepth);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  set_camera(prog.body, cam);
+  glProgramUniform1f(prog.body.id(), prog.body.uniform("u_body_gray"), -1.0f);
+  prog.body.use();
+  surface.draw();
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glDepthMask(GL_FALSE);
+  glDepthFunc(GL_EQUAL);
+  set_camera(prog.surface, cam);
+  shading_uniforms(s, prog.surface);
+  prog.surface.use();
+  surface.draw();
+  glDepthMask(GL_TRUE);
+  glDepthFunc(GL_LESS);
+}
+
+// 2. Depth prepass into every threshold layer: one layered draw, or one draw per layer.
+void GlRenderer::Impl::depth_prepass(const GlScene& s, const Camera& cam, bool layered, bool draw_body) {
+  const Program& p = layered ? prog.body_layered : prog.body;
+  set_camera(p, cam);
+  glProgramUniform1f(p.id(), p.uniform("u_body_gray"), s.pattern.base_gray);
+  // Per image the body between strands is tinted by the surface layer (pattern_pass's body_tint).
+  glProgramUniform1i(p.id(), p.uniform("u_body_tint"), s.composite == CompositeMode::PerImage ? 1 : 0);
+  glBindTextureUnit(1, surface_color.id());
+  auto clear_and_prepass = [&](GLuint fbo, int instances) {
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glClearNamedFramebufferfv(fbo, GL_COLOR, 0, kClearColor);
+    glClearNamedFramebufferfv(fbo, GL_DEPTH, 0, &kClearDepth);
+    if (draw_body) {
+      p.use();
+      body.draw(instances);
+    }
+  };
+  if (layered) {
+    clear_and_prepass(layers_fbo.id(), layers);
+  } else {
+    for (int k = 0; k < layers; ++k) clear_and_prepass(layer_fbo[size_t(k)].id(), 1);
+  }
+}
+
+// 3. Micropolygons built from the points (and per-image tints from the surface layer).
+void GlRenderer::Impl::build_micropolygons(const GlScene& s, const Camera& cam) {
+  glClearNamedBufferData(counters.id(), GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, nullptr);
+  const Program& p = prog.build;
+  const MicropolygonParams& mp = s.micropolygons;
+  set_camera(p, cam);
+  shading_uniforms(s, p);
+  glProgramUniform1ui(p.id(), p.uniform("u_count"), GLuint(point_count));
+  glProgramUniform1f(p.id(), p.uniform("u_height"), mp.height);
+  glProgramUniform1f(p.id(), p.uniform("u_width"), mp.width);
+  glProgramUniform1f(p.id(), p.uniform("u_switch"), mp.switch_rad);
+  glProgramUniform1f(p.id(), p.uniform("u_blend"), mp.blend_rad);
+  glProgramUniform1f(p.id(), p.uniform("u_root_v"), mp.root_v);
+  glProgramUniform1i(p.id(), p.uniform("u_anchor_base"), mp.anchor == Anchor::Base ? 1 : 0);
+  glProgramUniform1i(p.id(), p.uniform("u_cull"), mp.cull_backfacing ? 1 : 0);
+  glProgramUniform2f(p.id(), p.uniform("u_image_size"), float(std::max(1, mp.image_width)),
+                     float(std::max(1, mp.image_height)));
+  glProgramUniform1i(p.id(), p.uniform("u_view_count"), GLint(s.unit->views.size()));
+  glProgramUniform1i(p.id(), p.uniform("u_anisotropic"), s.unit->kind == UnitKind::Anisotropic ? 1 : 0);
+  glProgramUniform1i(p.id(), p.uniform("u_blend_views"), s.select == UnitSelect::Blend ? 1 : 0);
+  glProgramUniform1i(p.id(), p.uniform("u_per_image"), s.composite == CompositeMode::PerImage ? 1 : 0);
+  glProgramUniform1f(p.id(), p.uniform("u_depth_tolerance"), s.tint_depth_tolerance);
+  glBindTextureUnit(1, surface_color.id());
+  glBindTextureUnit(2, surface_depth.id());
+  p.use();
+  glDispatchCompute(GLuint((point_count + 63) / 64), 1, 1);
+  glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_ATOMIC_COUNTER_BARRIER_BIT |
+                  GL_BUFFER_UPDATE_BARRIER_BIT);
+}
+
+// 4. Pattern pass: alpha-tested micropolygons into the K layers, then averaged.
+void GlRenderer::Impl::pattern_pass(const GlScene& s, const Camera& cam, bool layered) {
+  const int K = layers;
+  glBindTextureUnit(0, unit_images.id());
+  const Program& pat = layered ? prog.pattern_layered : prog.pattern;
+  set_camera(pat, cam);
+  glProgramUniform1ui(pat.id(), pat.uniform("u_count"), GLuint(point_count));
+  glBindVertexArray(empty_vao.id());
+  pat.use();
+  if (layered) {
+    float thr[kMaxLayers] = {};
+    for (int k = 0; k < K; ++k) thr[k] = s.pattern.thresholds[size_t(k)];
+    glProgramUniform1fv(pat.id(), pat.uniform("u_thresholds"), kMaxLayers, thr);
+    glBindFramebuffer(GL_FRAMEBUFFER, layers_fbo.id());
+    glDrawArraysInstanced(GL_TRIANGLES, 0, 6, GLsizei(point_count * size_t(K)));
+  } else {
+    for (int k = 0; k < K; ++k) {
+      glProgramUniform1f(pat.id(), pat.uniform("u_threshold"), s.pattern.thresholds[size_t(k)]);
+      glBindFramebuffer(GL_FRAMEBUFFER, layer_fbo[size_t(k)].id());
+      glDrawArraysInstanced(GL_TRIANGLES, 0, 6, GLsizei(point_count));
+    }
+  }
+  glDisable(GL_DEPTH_TEST);
+  glBindFramebuffer(GL_FRAMEBUFFER, pattern_fbo.id());
+  glProgramUniform1i(prog.resolve.id(), prog.resolve.uniform("u_layer_count"), K);
+  glBindTextureUnit(0, layer_color.id());
+  fullscreen(prog.resolve);
+}
+
+// 5. Composite: per pixel (after composite_per_pixel's fill: the nearest drawn surface colour
+// under the fur's silhouette), per image, or the surface alone.
+void GlRenderer::Impl::composite(const GlScene& s, bool has_unit) {
+  const bool per_image = s.composite == CompositeMode::PerImage;
+  GLuint surface_for_composite = surface_color.id();
+  int mode = 2;
+  if (has_unit && !per_image) {
+    mode = 0;
+    glBindFramebuffer(GL_FRAMEBUFFER, fill_fbo.id());
+    glBindTextureUnit(0, surface_color.id());
+    glBindTextureUnit(1, pattern.id());
+    glProgramUniform1i(prog.fill.id(), prog.fill.uniform("u_radius"), kFillRadius);
+    fullscreen(prog.fill);
+    surface_for_composite = fill.id();
+  } else if (has_unit) {
+    mode = 1;
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, final_fbo.id());
+  glBindTextureUnit(0, surface_for_composite);
+  glBindTextureUnit(1, pattern.id());
+  const Program& c = prog.composite;
+  glProgramUniform1i(c.id(), c.uniform("u_mode"), mode);
+  glProgramUniform4f(c.id(), c.uniform("u_background"), s.background.x, s.background.y, s.background.z,
+                     s.background.w);
+  fullscreen(c);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
 
 GlScene gl_scene(const Renderer& r) {
   GlScene s;
@@ -324,186 +505,33 @@ void GlRenderer::draw(const Camera& cam, FrameTimings* timings, bool finish) {
   auto sync = [&] {
     if (finish) glFinish();
   };
-
-  // Lights: a few, uploaded every frame (the viewer moves them).
-  std::vector<float> lights;
-  for (const Light& l : s.lights) {
-    lights.insert(lights.end(),
-                  {l.direction.x, l.direction.y, l.direction.z, l.type == LightType::Point ? 1.0f : 0.0f,
-                   l.position.x, l.position.y, l.position.z, 1.0f, l.color.x, l.color.y, l.color.z, 0.0f});
-  }
-  buffer_data(m.lights, lights);
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kPoints, m.points.id());
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kMicros, m.micros.id());
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kViews, m.views.id());
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kByTheta, m.by_theta.id());
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kBtf, m.btf.id());
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kHemi, m.hemi.id());
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kLights, m.lights.id());
-  glBindBufferBase(GL_ATOMIC_COUNTER_BUFFER, 0, m.counters.id());
-  auto shading_uniforms = [&](const Program& p) {
-    glProgramUniform1i(p.id(), p.uniform("u_light_count"), GLint(s.lights.size()));
-    glProgramUniform1f(p.id(), p.uniform("u_exposure"), s.exposure);
-    if (s.btf) set_btf_uniforms(p, *s.btf, m.tables, s.uv_scale);
-  };
-
-  glDisable(GL_CULL_FACE);
-  glDisable(GL_BLEND);
-  glDisable(GL_SCISSOR_TEST);
-  glViewport(0, 0, cam.width, cam.height);
-  glDepthMask(GL_TRUE);
-  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  const float zero[4] = {0, 0, 0, 0};
-  const float one = 1.0f;
-
-  // 1. Surface pass (two-sided, nearest surface shaded per pixel).
-  glBindFramebuffer(GL_FRAMEBUFFER, m.surface_fbo.id());
-  glClearNamedFramebufferfv(m.surface_fbo.id(), GL_COLOR, 0, zero);
-  glClearNamedFramebufferfv(m.surface_fbo.id(), GL_DEPTH, 0, &one);
-  glEnable(GL_DEPTH_TEST);
-  // Depth first, then shading where the depth is the nearest: each pixel is shaded once, as on
-  // the CPU (deferred), instead of once per overlapping fragment (the BTF lookup is the cost).
-  glDepthFunc(GL_LESS);
-  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-  set_camera(m.prog.body, cam);
-  glProgramUniform1f(m.prog.body.id(), m.prog.body.uniform("u_body_gray"), -1.0f);
-  m.prog.body.use();
-  m.surface.draw();
-  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  glDepthMask(GL_FALSE);
-  glDepthFunc(GL_EQUAL);
-  set_camera(m.prog.surface, cam);
-  shading_uniforms(m.prog.surface);
-  m.prog.surface.use();
-  m.surface.draw();
-  glDepthMask(GL_TRUE);
-  glDepthFunc(GL_LESS);
-
-  // 2. Depth prepass into every threshold layer.
-  const bool use_layered = layered_ && s.pattern.single_traversal;
-  const Program& body = use_layered ? m.prog.body_layered : m.prog.body;
-  set_camera(body, cam);
-  glProgramUniform1f(body.id(), body.uniform("u_body_gray"), s.pattern.base_gray);
-  // Per image the body between strands is tinted by the surface layer (pattern_pass's body_tint).
-  glProgramUniform1i(body.id(), body.uniform("u_body_tint"), s.composite == CompositeMode::PerImage ? 1 : 0);
-  glBindTextureUnit(1, m.surface_color.id());
-  auto clear_and_prepass = [&](GLuint fbo, int instances) {
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-    glClearNamedFramebufferfv(fbo, GL_COLOR, 0, zero);
-    glClearNamedFramebufferfv(fbo, GL_DEPTH, 0, &one);
-    if (has_unit && s.depth_prepass) {
-      body.use();
-      m.body.draw(instances);
-    }
-  };
-  if (use_layered) {
-    clear_and_prepass(m.layers_fbo.id(), K);
-  } else {
-    for (int k = 0; k < K; ++k) clear_and_prepass(m.layer_fbo[size_t(k)].id(), 1);
-  }
+  const bool layered = layered_ && s.pattern.single_traversal;
+  m.bind_frame(s, cam);
+  m.surface_pass(s, cam);
+  m.depth_prepass(s, cam, layered, has_unit && s.depth_prepass);
   sync();
   t.surface_ms = ms_since(t_start);
-
-  // 3. Micropolygons built from the points (and per-image tints from the surface layer).
-  const bool per_image = s.composite == CompositeMode::PerImage;
   uint32_t counts[4] = {0, 0, 0, 0};
   if (has_unit) {
     const auto t0 = Clock::now();
-    glClearNamedBufferData(m.counters.id(), GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, nullptr);
-    const Program& p = m.prog.build;
-    const MicropolygonParams& mp = s.micropolygons;
-    set_camera(p, cam);
-    shading_uniforms(p);
-    glProgramUniform1ui(p.id(), p.uniform("u_count"), GLuint(m.point_count));
-    glProgramUniform1f(p.id(), p.uniform("u_height"), mp.height);
-    glProgramUniform1f(p.id(), p.uniform("u_width"), mp.width);
-    glProgramUniform1f(p.id(), p.uniform("u_switch"), mp.switch_rad);
-    glProgramUniform1f(p.id(), p.uniform("u_blend"), mp.blend_rad);
-    glProgramUniform1f(p.id(), p.uniform("u_root_v"), mp.root_v);
-    glProgramUniform1i(p.id(), p.uniform("u_anchor_base"), mp.anchor == Anchor::Base ? 1 : 0);
-    glProgramUniform1i(p.id(), p.uniform("u_cull"), mp.cull_backfacing ? 1 : 0);
-    glProgramUniform2f(p.id(), p.uniform("u_image_size"), float(std::max(1, mp.image_width)),
-                       float(std::max(1, mp.image_height)));
-    glProgramUniform1i(p.id(), p.uniform("u_view_count"), GLint(s.unit->views.size()));
-    glProgramUniform1i(p.id(), p.uniform("u_anisotropic"), s.unit->kind == UnitKind::Anisotropic ? 1 : 0);
-    glProgramUniform1i(p.id(), p.uniform("u_blend_views"), s.select == UnitSelect::Blend ? 1 : 0);
-    glProgramUniform1i(p.id(), p.uniform("u_per_image"), per_image ? 1 : 0);
-    glProgramUniform1f(p.id(), p.uniform("u_depth_tolerance"), s.tint_depth_tolerance);
-    glBindTextureUnit(1, m.surface_color.id());
-    glBindTextureUnit(2, m.surface_depth.id());
-    p.use();
-    glDispatchCompute(GLuint((m.point_count + 63) / 64), 1, 1);
-    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_ATOMIC_COUNTER_BARRIER_BIT |
-                    GL_BUFFER_UPDATE_BARRIER_BIT);
+    m.build_micropolygons(s, cam);
     sync();
     t.build_ms = ms_since(t0);
-
-    // 4. Pattern pass: alpha-tested micropolygons into the K layers, then averaged.
     const auto t1 = Clock::now();
-    glBindTextureUnit(0, m.unit_images.id());
-    const Program& pat = use_layered ? m.prog.pattern_layered : m.prog.pattern;
-    set_camera(pat, cam);
-    glProgramUniform1ui(pat.id(), pat.uniform("u_count"), GLuint(m.point_count));
-    glBindVertexArray(m.empty_vao.id());
-    pat.use();
-    if (use_layered) {
-      float thr[kMaxLayers] = {};
-      for (int k = 0; k < K; ++k) thr[k] = s.pattern.thresholds[size_t(k)];
-      glProgramUniform1fv(pat.id(), pat.uniform("u_thresholds"), kMaxLayers, thr);
-      glBindFramebuffer(GL_FRAMEBUFFER, m.layers_fbo.id());
-      glDrawArraysInstanced(GL_TRIANGLES, 0, 6, GLsizei(m.point_count * size_t(K)));
-    } else {
-      for (int k = 0; k < K; ++k) {
-        glProgramUniform1f(pat.id(), pat.uniform("u_threshold"), s.pattern.thresholds[size_t(k)]);
-        glBindFramebuffer(GL_FRAMEBUFFER, m.layer_fbo[size_t(k)].id());
-        glDrawArraysInstanced(GL_TRIANGLES, 0, 6, GLsizei(m.point_count));
-      }
-    }
-    glDisable(GL_DEPTH_TEST);
-    glBindFramebuffer(GL_FRAMEBUFFER, m.pattern_fbo.id());
-    glProgramUniform1i(m.prog.resolve.id(), m.prog.resolve.uniform("u_layer_count"), K);
-    glBindTextureUnit(0, m.layer_color.id());
-    m.fullscreen(m.prog.resolve);
+    m.pattern_pass(s, cam, layered);
     sync();
     t.pattern_ms = ms_since(t1);
   }
   glDisable(GL_DEPTH_TEST);
-
-  // 5. Composite.
   const auto t2 = Clock::now();
-  GLuint surface_for_composite = m.surface_color.id();
-  int mode = 2;
-  if (has_unit && !per_image) {
-    mode = 0;
-    // composite_per_pixel's fill: the nearest drawn surface colour under the fur's silhouette.
-    glBindFramebuffer(GL_FRAMEBUFFER, m.fill_fbo.id());
-    glBindTextureUnit(0, m.surface_color.id());
-    glBindTextureUnit(1, m.pattern.id());
-    glProgramUniform1i(m.prog.fill.id(), m.prog.fill.uniform("u_radius"), kFillRadius);
-    m.fullscreen(m.prog.fill);
-    const GLuint src = m.fill.id();
-    surface_for_composite = src;
-  } else if (has_unit) {
-    mode = 1;
-  }
-  glBindFramebuffer(GL_FRAMEBUFFER, m.final_fbo.id());
-  glBindTextureUnit(0, surface_for_composite);
-  glBindTextureUnit(1, m.pattern.id());
-  const Program& c = m.prog.composite;
-  glProgramUniform1i(c.id(), c.uniform("u_mode"), mode);
-  glProgramUniform4f(c.id(), c.uniform("u_background"), s.background.x, s.background.y, s.background.z,
-                     s.background.w);
-  m.fullscreen(c);
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  m.composite(s, has_unit);
   if (has_unit) glGetNamedBufferSubData(m.counters.id(), 0, sizeof counts, counts);
   sync();
   t.composite_ms = ms_since(t2);
   check_gl("rendering a frame");
   last_kept_ = counts[0];
   t.total_ms = ms_since(t_start);
-  if (timings) {
-    *timings = t;
-  }
+  if (timings) *timings = t;
   last_tints_at_point_ = counts[1];
 }
 

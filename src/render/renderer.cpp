@@ -8,13 +8,14 @@
 #include <pelt/material/view_select.h>
 #include <pelt/render/btf_shader.h>
 #include <pelt/render/composite.h>
-#include <pelt/render/pattern_raster.h>
 #include <pelt/render/shaders.h>
 #include <pelt/render/unit_selector.h>
 #include <pelt/sampling/tilt.h>
 
 #include <bit>
 #include <chrono>
+
+#include "pattern_raster.h"
 
 namespace pelt {
 namespace {

@@ -1,13 +1,14 @@
 #include <pelt/core/parallel.h>
 #include <pelt/core/rng.h>
 #include <pelt/render/micropolygons.h>
-#include <pelt/render/pattern_raster.h>
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <limits>
 #include <numeric>
+
+#include "pattern_raster.h"
 
 namespace pelt {
 namespace {
@@ -301,6 +302,103 @@ TEST(Micropolygon, NoNanOrHoleForViewsOverTheSphere) {
     for (float v : img.data()) ASSERT_TRUE(std::isfinite(v));
     EXPECT_GT(img.at(32, 32, 1), 0.0f) << "view " << k;
   }
+}
+
+}  // namespace pelt
+
+// The pattern pass's stages, one at a time (pattern_raster.h).
+namespace pelt {
+namespace {
+
+struct OpaqueSampler {
+  struct Fetcher {
+    void operator()(float, float, float, float& ga, float& a) const { ga = 0.5f, a = 1.0f; }
+  };
+  Fetcher prepare(const Micropolygon&) const { return {}; }
+};
+static_assert(PatternSampler<OpaqueSampler> && !CroppingSampler<OpaqueSampler>);
+static_assert(!BatchFetcher<OpaqueSampler::Fetcher> && !LaneFetcher<OpaqueSampler::Fetcher>);
+
+// A 16 x 16 orthographic view whose pixels are 0.1 world units, and the quad covering pixels
+// [4, 8) x [6, 9) (see OneQuadFillsExactlyTheExpectedPixels).
+Camera pixel_camera() {
+  CameraDesc d;
+  d.projection = Projection::Orthographic;
+  d.eye = Vec3(0, 0, 5), d.target = Vec3(0);
+  d.ortho_height = 1.6f;
+  Bounds b;
+  b.extend(Vec3(-1)), b.extend(Vec3(1));
+  return make_camera(d, b, 16, 16);
+}
+Micropolygon pixel_quad() {
+  Micropolygon m;
+  const Vec3 o(-0.4f, -0.1f, 0);
+  m.corner[0] = o, m.corner[1] = o + Vec3(0.4f, 0, 0), m.corner[2] = o + Vec3(0.4f, 0.3f, 0),
+  m.corner[3] = o + Vec3(0, 0.3f, 0);
+  return m;
+}
+
+}  // namespace
+
+TEST(PatternStages, ProjectQuadGivesThePixelBoundsOrRefusesANearPlaneCrossing) {
+  using namespace pattern_detail;
+  const Camera cam = pixel_camera();
+  PatternScratch::Quad q;
+  ASSERT_TRUE(project_quad(cam, pixel_quad(), OpaqueSampler(), 0.4f, q));
+  EXPECT_EQ(q.bounds.x0, 4);
+  EXPECT_EQ(q.bounds.x1, 8);
+  EXPECT_EQ(q.bounds.y0, 6);
+  EXPECT_EQ(q.bounds.y1, 9);
+  EXPECT_EQ(q.u0, 0.0f);
+  EXPECT_EQ(q.du, 1.0f);
+  // In perspective, a quad reaching from in front of the eye (z = 3) to behind it.
+  const Camera persp = test_camera(64, 64, Vec3(0, 0, 3));
+  Micropolygon behind = pixel_quad();
+  behind.corner[2].z = behind.corner[3].z = 6.0f;
+  EXPECT_FALSE(project_quad(persp, behind, OpaqueSampler(), 0.4f, q));
+  EXPECT_TRUE(q.bounds.empty());
+}
+
+TEST(PatternStages, TileStagesReachOnlyTheQuadsRowsAndResolveTheLayers) {
+  using namespace pattern_detail;
+  const Camera cam = pixel_camera();
+  const std::vector<Micropolygon> mps = {pixel_quad()};
+  PatternSettings s;
+  s.tile_size = 16;
+  s.base_gray = 0.25f;
+  PatternScratch scratch;
+  scratch.quads.resize(1);
+  scratch.quads[0].mp = 0;
+  ASSERT_TRUE(project_quad(cam, mps[0], OpaqueSampler(), 0.4f, scratch.quads[0]));
+  scratch.grid.reset(16, 16, 16);
+  scratch.grid.bin(1, [&](size_t) { return scratch.quads[0].bounds; });
+  scratch.clipped_grid.reset(16, 16, 16);
+  scratch.clipped_grid.bin(0, [&](size_t) { return PixelRect{}; });
+  Image prepass(16, 16, 1, std::numeric_limits<float>::infinity());
+  for (int y = 0; y < 16; ++y) prepass.at(0, y, 0) = 0.5f;  // the body: column 0
+  Image out(16, 16, 2);
+  const PatternTileContext ctx{cam, mps, scratch.quads, scratch, nullptr, &prepass, s, nullptr, out};
+  std::vector<uint64_t> keys(16 * 16 * 3 + kKeySlack);
+  std::vector<float> col(16 * 16 * 3 + kKeySlack);
+  std::vector<uint32_t> order;
+  PatternTile<3, false, OpaqueSampler> tile(ctx, OpaqueSampler(), 0, 3, keys.data(), col.data(), order);
+  tile.find_reach();
+  for (int y = 0; y < 16; ++y) EXPECT_EQ(tile.covered(y), y >= 6 && y < 9) << y;
+  // A row no quad reaches takes the prepass alone: the body's base gray, coverage 1, or nothing.
+  tile.prepass_only(0, 0, 16);
+  EXPECT_EQ(out.at(0, 0, 0), 0.25f);
+  EXPECT_EQ(out.at(0, 0, 1), 1.0f);
+  EXPECT_EQ(out.at(5, 0, 1), 0.0f);
+  // Layers from the prepass, the quad drawn into all three, then resolved.
+  tile.init_layers();
+  tile.traverse<true>(0, 3);
+  tile.resolve();
+  for (int y = 6; y < 9; ++y)
+    for (int x = 0; x < 16; ++x) {
+      const bool quad = x >= 4 && x < 8;
+      EXPECT_EQ(out.at(x, y, 0), quad ? 0.5f : x == 0 ? 0.25f : 0.0f) << x << "," << y;
+      EXPECT_EQ(out.at(x, y, 1), quad || x == 0 ? 1.0f : 0.0f) << x << "," << y;
+    }
 }
 
 }  // namespace pelt

@@ -6,6 +6,8 @@
 
 #include <atomic>
 
+#include "surface_tile.h"
+
 namespace pelt {
 namespace {
 
@@ -292,6 +294,47 @@ TEST(SurfacePass, LatticeCellsAtGrazingViewsKeptWhereTheCentreAgrees) {
   };
   EXPECT_LT(lattice_shader.calls, block_shader.calls);
   EXPECT_LE(worst(lattice), worst(blocks) + 0.005f);
+}
+
+}  // namespace pelt
+
+namespace pelt {
+
+// The surface pass's per-tile stages, one at a time (surface_tile.h).
+TEST(SurfaceStages, ACellOnTheSquareIsInterpolatedAndOneOverItsEdgeSplits) {
+  using namespace surface_detail;
+  const Camera cam = ortho(32);  // the square covers pixels [8, 24) x [8, 24)
+  const SurfaceGeometry g = square();
+  MeshRasterScratch scratch;
+  prepare_mesh_raster(cam, g.positions, g.triangles, false, 32, scratch, 1);
+  AffineShader shader;
+  Image color(32, 32, 4);
+  int tiles = 0;
+  for_each_mesh_tile(cam, scratch, [&](const PixelRect& r, const PixelRect& dr, auto&& fragments) {
+    ++tiles;
+    Visibility vis(dr);
+    ASSERT_TRUE(vis.draw(fragments));
+    EXPECT_EQ(vis.hit(2, 2).tri, ~0u);  // background
+    EXPECT_NE(vis.hit(12, 12).tri, ~0u);
+    SurfaceTileShading s(cam, g, shader, scratch, vis, r, dr, color);
+    s.start_lattice();
+    EXPECT_FALSE(s.cell(4, 4, 8));  // its corner (4, 4) sees no surface
+    const int before = shader.calls;
+    ASSERT_TRUE(s.cell(8, 8, 8));  // inside: interpolated from its four corners
+    EXPECT_EQ(shader.calls - before, 4);
+    // The affine shading, reproduced by the interpolation.
+    Image exact(32, 32, 4);
+    SurfaceTileShading(cam, g, shader, scratch, vis, r, dr, exact).per_pixel(8, 8, 16, 16);
+    for (int y = 8; y < 16; ++y)
+      for (int x = 8; x < 16; ++x)
+        for (int c = 0; c < 4; ++c) EXPECT_NEAR(color.at(x, y, c), exact.at(x, y, c), 1e-5f) << x << "," << y;
+    // A 2x2 block on one triangle: shaded once.
+    const int calls = shader.calls;
+    s.block2(18, 10);
+    EXPECT_EQ(shader.calls - calls, 1);
+    EXPECT_EQ(color.at(19, 11, 3), 1.0f);
+  });
+  EXPECT_EQ(tiles, 1);
 }
 
 }  // namespace pelt
