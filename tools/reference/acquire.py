@@ -1,0 +1,370 @@
+"""Virtual acquisition with Blender's Cycles: a material unit and a BTF image set from strands.
+
+    blender -b --factory-startup --python tools/reference/acquire.py -- \
+        --material fur|carpet|towel [--unit-out DIR] [--btf-out DIR] [--seed N] \
+        [--unit-angles 160,130,90,40,10] [--unit-size 128] [--btf-size 32] [--samples N]
+
+Called by `pelt acquire` (apps/pelt/cmd_acquire.cpp), which checks the outputs first.
+
+Unit (--unit-out): one tuft of grooms.py (the tuft the references plant at every sampling point)
+in its tilt frame (x = r, y = s, z = t), photographed orthographically at each angle theta
+(phi = 90, as `pelt unit synth` does) with one scale for every view (grooms.unit_extent); the
+tilt axis points up each image (docs/units.md). Lit by a key light from the normal side towards
+the tips, a weaker light from the eye and a constant environment; the film is transparent, so
+the matte is Cycles' exact coverage. Gray = Rec. 709 luminance of the linear colour, scaled once
+per unit to a mean of 0.6 over the covered pixels (as unit synth), sRGB-encoded; alpha linear.
+
+BTF (--btf-out): a square patch of the material one period wide (tufts on a jittered grid,
+tilted towards +x at the preset's elevation, turned and scaled as make_patch), drawn with its
+periodic copies around it over an opaque base, seen orthographically from each UBO2003 view
+(theta 0..75, 81 directions). One render per view: every light direction is a sun in its own
+Cycles light group, so each group's pass is the image under that light alone. The lights are
+the UBO2003 directions plus a ring at theta 85 and one at 90 (grazing), 24 azimuths each. Each
+pass is rectified onto the base plane (pixel (i, j) = what is seen along -view through the base
+point ((i+0.5)/N, 1-(j+0.5)/N) of the period), written as an sRGB PNG named
+`tl015 pl000 tv030 pv060.png` for `pelt btf import`.
+"""
+
+import argparse
+import json
+import math
+import os
+import struct
+import sys
+import time
+import zlib
+
+import bpy
+import numpy as np
+from mathutils import Matrix, Vector
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import grooms  # noqa: E402
+import render_reference as rr  # noqa: E402
+
+ELEVATION = {"fur": 35.0, "carpet": 90.0, "towel": 90.0}
+DENSITY = {"fur": 8, "carpet": 7, "towel": 5}  # tufts per unit length, as make_patch
+PATCH_TUFT = {"fur": dict(count=12, spread=0.04), "carpet": dict(per_ply=14), "towel": dict(per_ply=8)}
+
+
+def parse_args():
+    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+    ap = argparse.ArgumentParser(prog="acquire.py")
+    ap.add_argument("--material", required=True, choices=["fur", "carpet", "towel"])
+    ap.add_argument("--unit-out")
+    ap.add_argument("--btf-out")
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--unit-angles", default="160,130,90,40,10")
+    ap.add_argument("--unit-size", type=int, default=128)
+    ap.add_argument("--btf-size", type=int, default=32)
+    ap.add_argument("--samples", type=int, default=0)
+    ap.add_argument("--views", type=int, default=0, help="only the first N views (a quick test)")
+    return ap.parse_args(argv)
+
+
+# ---- small image helpers (no numpy image libraries in Blender's Python) ----
+
+def srgb_encode(x):
+    x = np.clip(x, 0.0, 1.0)
+    return np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.power(x, 1 / 2.4) - 0.055)
+
+
+def write_png(path, pixels):
+    """pixels: [H, W, C] uint8, top row first; C = 2 (gray + alpha) or 3 (RGB)."""
+    h, w, c = pixels.shape
+    color_type = {2: 4, 3: 2, 4: 6}[c]
+    raw = b"".join(b"\x00" + pixels[j].tobytes() for j in range(h))
+
+    def chunk(tag, data):
+        return struct.pack(">I", len(data)) + tag + data + struct.pack(">I", zlib.crc32(tag + data) & 0xFFFFFFFF)
+
+    png = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, color_type, 0, 0, 0))
+    png += chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b"")
+    tmp = path + ".tmp"
+    with open(tmp, "wb") as f:
+        f.write(png)
+    os.replace(tmp, path)
+
+
+def read_exr(path):
+    """[H, W, 4] linear float, top row first (Blender's pixels are bottom-up)."""
+    img = bpy.data.images.load(path)
+    w, h = img.size
+    px = np.empty(w * h * 4, dtype=np.float32)
+    img.pixels.foreach_get(px)
+    bpy.data.images.remove(img)
+    return px.reshape(h, w, 4)[::-1]
+
+
+# ---- scene set-up ----
+
+def base_render(samples, width, height):
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    cam = {"width": width, "height": height}
+    rr.setup_render(None, cam, samples, 0)
+    s = bpy.context.scene
+    s.render.image_settings.file_format = "OPEN_EXR"
+    s.render.image_settings.color_depth = "32"
+    s.render.image_settings.color_mode = "RGBA"
+    s.cycles.adaptive_threshold = 0.01
+    s.cycles.pixel_filter_type = "BOX"
+    s.cycles.filter_width = 1.0
+    return s
+
+
+def ortho_camera(view, up, center, height, aspect):
+    data = bpy.data.cameras.new("cam")
+    data.type = "ORTHO"
+    data.sensor_fit = "VERTICAL" if aspect <= 1 else "HORIZONTAL"
+    data.ortho_scale = height if aspect <= 1 else height * aspect
+    view, up = Vector(view).normalized(), Vector(up)
+    up = (up - up.dot(view) * view).normalized()
+    right = up.cross(view)
+    dist = 50.0
+    eye = Vector(center) + view * dist
+    data.clip_start, data.clip_end = 0.01, 2 * dist
+    obj = bpy.data.objects.new("cam", data)
+    obj.matrix_world = Matrix(((right.x, up.x, view.x, eye.x), (right.y, up.y, view.y, eye.y),
+                               (right.z, up.z, view.z, eye.z), (0, 0, 0, 1)))
+    bpy.context.scene.collection.objects.link(obj)
+    bpy.context.scene.camera = obj
+    return obj, right, up
+
+
+def sun(name, direction, strength, group=None):
+    data = bpy.data.lights.new(name, "SUN")
+    data.angle = math.radians(0.5)
+    data.energy = rr.EXPOSURE * strength
+    obj = bpy.data.objects.new(name, data)
+    obj.rotation_euler = Vector(direction).normalized().to_track_quat("Z", "Y").to_euler()
+    if group:
+        obj.lightgroup = group
+    bpy.context.scene.collection.objects.link(obj)
+    return obj
+
+
+def world(strength):
+    w = bpy.data.worlds.new("env")
+    w.use_nodes = True
+    w.node_tree.nodes["Background"].inputs["Strength"].default_value = strength
+    bpy.context.scene.world = w
+
+
+# ---- the unit ----
+
+def acquire_unit(a):
+    preset = a.material
+    thetas = [float(t) for t in a.unit_angles.split(",")]
+    pts, rad, alb = grooms.TUFTS[preset](np.random.default_rng(a.seed), 1)
+    pts, rad, alb = pts[0], rad[0], alb[0]
+    height = grooms.unit_extent(preset, thetas, a.unit_size)
+    half_width, mids = 0.0, []
+    for th in thetas:
+        t = math.radians(th)
+        up = np.array([0.0, -math.cos(t), math.sin(t)])
+        right = np.array([-1.0, 0.0, 0.0])
+        y = pts.reshape(-1, 3) @ up
+        mids.append(0.5 * (y.min() + y.max()))
+        half_width = max(half_width, np.abs(pts.reshape(-1, 3) @ right).max())
+    half_width = (half_width + rad.max()) * (1.04 + 4.0 / a.unit_size)
+    h_px = a.unit_size
+    w_px = max(8, 2 * int(math.ceil(h_px * half_width / height)))
+    s = base_render(a.samples or 128, w_px, h_px)
+    world(0.1)
+    rr.add_strands(pts, rad, alb, rr.hair_material(preset))
+    key = Vector((0.75, 0.25, 0.6)).normalized()
+    sun("key", key, 0.8)
+    views, tmp = [], a.unit_out + ".exr"
+    os.makedirs(a.unit_out, exist_ok=True)
+    for i, th in enumerate(thetas):
+        t = math.radians(th)
+        view = (0.0, math.sin(t), math.cos(t))  # phi = 90: v = sin(theta) s + cos(theta) t
+        up = np.array([0.0, -math.cos(t), math.sin(t)])
+        cam, _, _ = ortho_camera(view, up, tuple(up * mids[i]), height, w_px / h_px)
+        eye_light = sun("eye", view, 0.45)
+        s.render.filepath = tmp
+        bpy.ops.render.render(write_still=True)
+        bpy.data.objects.remove(eye_light)
+        bpy.data.objects.remove(cam)
+        px = read_exr(tmp)
+        alpha = np.clip(px[..., 3], 0, 1)
+        lum = px[..., 0] * 0.2126 + px[..., 1] * 0.7152 + px[..., 2] * 0.0722  # premultiplied
+        gray = np.where(alpha > 1e-4, lum / np.maximum(alpha, 1e-4), 0.0)
+        views.append({"theta": th, "gray": gray, "alpha": alpha,
+                      "root": [0.5, min(1.0, max(0.0, 0.5 - mids[i] / height))]})
+    os.remove(tmp)
+    num = sum(float((v["gray"] * v["alpha"]).sum()) for v in views)
+    den = sum(float(v["alpha"].sum()) for v in views)
+    k = 0.6 * den / max(num, 1e-9)
+    entries = []
+    for i, v in enumerate(views):
+        name = "view%02d_t%03d.png" % (i, round(v["theta"]))
+        g = np.round(srgb_encode(v["gray"] * k) * 255).astype(np.uint8)
+        al = np.round(v["alpha"] * 255).astype(np.uint8)
+        write_png(os.path.join(a.unit_out, name), np.stack([g, al], -1))
+        entries.append({"aspect": round(w_px / h_px, 4), "image": name,
+                        "root": [0.5, round(v["root"][1], 4)], "theta_deg": v["theta"]})
+    unit = {"description": "Cycles acquisition of %s (tools/reference/acquire.py --material %s --seed %d)"
+            % (preset, preset, a.seed), "kind": "isotropic", "name": preset, "version": 1, "views": entries}
+    with open(os.path.join(a.unit_out, "unit.json"), "w") as f:
+        json.dump(unit, f, indent=2)
+        f.write("\n")
+
+
+# ---- the BTF ----
+
+def ubo_directions():
+    d = []
+    for th, n in ((0, 1), (15, 6), (30, 12), (45, 18), (60, 20), (75, 24)):
+        d += [(th, 360.0 * i / n) for i in range(n)]
+    return d
+
+
+def direction(th, ph):
+    t, p = math.radians(th), math.radians(ph)
+    return (math.sin(t) * math.cos(p), math.sin(t) * math.sin(p), math.cos(t))
+
+
+def patch_strands(preset, seed, copies):
+    """A period-1 patch in the patch frame (z up, tilt towards +x), with its copies within
+    `copies` periods around it."""
+    rng = np.random.default_rng(seed)
+    n = DENSITY[preset]
+    e = math.radians(ELEVATION[preset])
+    pts, rad, alb = grooms.TUFTS[preset](rng, n * n, **PATCH_TUFT[preset])
+    r = np.array([-math.sin(e), 0.0, math.cos(e)])
+    s = np.array([0.0, -1.0, 0.0])
+    t = np.array([math.cos(e), 0.0, math.sin(e)])
+    T = n * n
+    jj, ii = np.divmod(np.arange(T), n)
+    x0 = (ii + 0.5 + 0.7 * (rng.random(T) - 0.5)) / n
+    y0 = (jj + 0.5 + 0.7 * (rng.random(T) - 0.5)) / n
+    turn = np.radians(12.0) * (2 * rng.random(T) - 1) if preset == "fur" else 2 * math.pi * rng.random(T)
+    scale = 0.92 + 0.16 * rng.random(T)  # strand units; the period is 1
+    q = (pts[..., 0:1] * r + pts[..., 1:2] * s + pts[..., 2:3] * t) * scale[:, None, None, None]
+    ct, st = np.cos(turn)[:, None, None], np.sin(turn)[:, None, None]
+    xr, yr = ct * q[..., 0] - st * q[..., 1], st * q[..., 0] + ct * q[..., 1]
+    world_pts = np.stack([xr + x0[:, None, None], yr + y0[:, None, None], np.maximum(q[..., 2], 0.0)], -1)
+    world_pts = world_pts.reshape(-1, pts.shape[2], 3)
+    rad = (rad * scale[:, None, None]).reshape(-1, pts.shape[2])
+    alb = alb.reshape(-1, 3)
+    all_p, all_r, all_a = [], [], []
+    for dj in range(-copies, copies + 1):
+        for di in range(-copies, copies + 1):
+            all_p.append(world_pts + np.array([di, dj, 0.0]))
+            all_r.append(rad)
+            all_a.append(alb)
+    return np.concatenate(all_p), np.concatenate(all_r), np.concatenate(all_a)
+
+
+def acquire_btf(a):
+    preset = a.material
+    views = ubo_directions()
+    lights = ubo_directions() + [(85, 360.0 * i / 24) for i in range(24)] + [(90, 360.0 * i / 24) for i in range(24)]
+    N = a.btf_size
+    # Render resolution: the period's projection at about N pixels across, plus the margin.
+    copies = 4
+    res = 2 * N
+    s = base_render(a.samples or 256, res, res)
+    s.render.film_transparent = False
+    pts, rad, alb = patch_strands(preset, a.seed, copies)
+    # The strands of tufts far from the period cannot be seen through it; they still shade it.
+    rr.add_strands(pts, rad, alb, rr.hair_material(preset))
+    ground = bpy.data.meshes.new("ground")
+    big = copies + 1.0
+    ground.from_pydata([(-big, -big, 0), (big, -big, 0), (big, big, 0), (-big, big, 0)], [], [(0, 1, 2, 3)])
+    gobj = bpy.data.objects.new("ground", ground)
+    ground.materials.append(rr.diffuse_material("base", tuple(0.5 * np.asarray(grooms.BASE_ALBEDO[preset]))))
+    s.collection.objects.link(gobj)
+    w = bpy.data.worlds.new("black")
+    w.use_nodes = True
+    w.node_tree.nodes["Background"].inputs["Strength"].default_value = 0.0
+    s.world = w
+    vl = s.view_layers[0]
+    names = []
+    for k, (th, ph) in enumerate(lights):
+        name = "L%03d" % k
+        vl.lightgroups.add(name=name)
+        sun(name, direction(th, ph), 1.0, group=name)
+        names.append(name)
+    # The compositor writes each light group's pass to its own EXR.
+    s.use_nodes = True
+    nt = s.node_tree
+    nt.nodes.clear()
+    rl = nt.nodes.new("CompositorNodeRLayers")
+    fo = nt.nodes.new("CompositorNodeOutputFile")
+    tmp = os.path.join(a.btf_out, ".passes")
+    os.makedirs(tmp, exist_ok=True)
+    fo.base_path = tmp
+    fo.format.file_format = "OPEN_EXR"
+    fo.format.color_depth = "32"
+    fo.file_slots.clear()
+    for name in names:
+        fo.file_slots.new(name)
+        nt.links.new(rl.outputs["Combined_" + name], fo.inputs[name])
+    s.render.filepath = os.path.join(tmp, "combined.exr")
+    os.makedirs(a.btf_out, exist_ok=True)
+    if a.views:
+        views = views[:a.views]
+    timing = []
+    for vi, (tv, pv) in enumerate(views):
+        t0 = time.time()
+        v = Vector(direction(tv, pv))
+        up_hint = Vector((0, 1, 0)) if abs(v.y) < 0.9 else Vector((1, 0, 0))
+        if tv == 0:
+            up_hint = Vector((0, 1, 0))
+        # Ortho window: the period's base square projected, plus one pixel.
+        up = (up_hint - up_hint.dot(v) * v).normalized()
+        right = up.cross(v)
+        corners = [Vector((x, y, 0)) for x in (0, 1) for y in (0, 1)]
+        xs = [c.dot(right) for c in corners]
+        ys = [c.dot(up) for c in corners]
+        extent = max(max(xs) - min(xs), max(ys) - min(ys)) * (1 + 2.0 / res)
+        center = Vector((0.5, 0.5, 0.0))
+        cam, right, up = ortho_camera(tuple(v), tuple(up), tuple(center), extent, 1.0)
+        s.frame_set(1)
+        bpy.ops.render.render(write_still=False)
+        bpy.data.objects.remove(cam)
+        # Rectify: base point (x, y, 0) -> image position.
+        jj, ii = np.mgrid[0:N, 0:N]
+        bx, by = (ii + 0.5) / N, 1.0 - (jj + 0.5) / N
+        rel = np.stack([bx - 0.5, by - 0.5, np.zeros_like(bx)], -1)
+        u = (rel @ np.array(right)) / extent + 0.5  # 0..1 left to right
+        w_ = 0.5 - (rel @ np.array(up)) / extent  # 0..1 top to bottom
+        px_x, px_y = u * res - 0.5, w_ * res - 0.5
+        for k, name in enumerate(names):
+            path = os.path.join(tmp, "%s%04d.exr" % (name, 1))
+            img = read_exr(path)[..., :3]
+            os.remove(path)
+            x0, y0 = np.clip(np.floor(px_x).astype(int), 0, res - 2), np.clip(np.floor(px_y).astype(int), 0, res - 2)
+            fx, fy = np.clip(px_x - x0, 0, 1)[..., None], np.clip(px_y - y0, 0, 1)[..., None]
+            c = (img[y0, x0] * (1 - fx) * (1 - fy) + img[y0, x0 + 1] * fx * (1 - fy) +
+                 img[y0 + 1, x0] * (1 - fx) * fy + img[y0 + 1, x0 + 1] * fx * fy)
+            tl, pl = lights[k]
+            out = "tl%03d pl%03d tv%03d pv%03d.png" % (round(tl), round(pl), round(tv), round(pv))
+            write_png(os.path.join(a.btf_out, out), np.round(srgb_encode(c) * 255).astype(np.uint8))
+        timing.append(time.time() - t0)
+        print("acquire: view %d/%d (theta %g, phi %g): %.1f s" % (vi + 1, len(views), tv, pv, timing[-1]),
+              flush=True)
+    for f in os.listdir(tmp):
+        os.remove(os.path.join(tmp, f))
+    os.rmdir(tmp)
+    return timing
+
+
+def main():
+    a = parse_args()
+    if not a.unit_out and not a.btf_out:
+        sys.exit("acquire.py: nothing to do (give --unit-out and/or --btf-out)")
+    t0 = time.time()
+    if a.unit_out:
+        acquire_unit(a)
+    t1 = time.time()
+    if a.btf_out:
+        acquire_btf(a)
+    t2 = time.time()
+    print("acquire: unit %.1f s, BTF %.1f s" % (t1 - t0, t2 - t1))
+
+
+if __name__ == "__main__":
+    main()

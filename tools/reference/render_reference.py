@@ -1,0 +1,291 @@
+"""Renders a reference of a pelt scene with Blender's Cycles: explicit strands, path traced.
+
+    blender -b --factory-startup --python tools/reference/render_reference.py -- \
+        --scene SCENE.json --out OUT.png [--points POINTS.ply --seed N] [--bare] \
+        [--samples N] [--timing OUT.json]
+
+--points: the scene's sampling points and tilts (`pelt sample SCENE -o POINTS.ply`); one tuft of
+the scene's material stands at each (grooms.py). --bare: the body alone, white Lambertian 0.8 as
+pelt draws a scene with no unit and no BTF. The light is the scene's key light (a sun) plus a
+constant environment, the camera pelt's own (pelt_scene.camera), the film transparent.
+
+Units: pelt's Lambert shades albedo x cos x colour; Cycles' sun gives albedo x cos x strength / pi
+(a diffuse BSDF is albedo / pi), so the sun's strength is pi x the light's colour: one global
+exposure factor, the same for every scene (README.md).
+"""
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+
+import bpy
+import numpy as np
+from mathutils import Matrix, Vector
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import grooms  # noqa: E402
+import pelt_scene  # noqa: E402
+
+EXPOSURE = math.pi        # Cycles sun strength per unit of pelt light colour
+ENVIRONMENT = 0.08        # constant world radiance (pelt's Lambert ambient share)
+BARE_ALBEDO = 0.8         # pelt's bare-mesh Lambert albedo
+HAIR_ROUGHNESS = {"fur": 0.30, "carpet": 0.45, "towel": 0.60}
+
+
+def parse_args():
+    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+    ap = argparse.ArgumentParser(prog="render_reference.py")
+    ap.add_argument("--scene", required=True)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--points")
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--bare", action="store_true")
+    ap.add_argument("--samples", type=int, default=64)
+    ap.add_argument("--points-per-strand", type=int, default=8)
+    ap.add_argument("--timing")
+    ap.add_argument("--threads", type=int, default=0)
+    a = ap.parse_args(argv)
+    if not a.bare and not a.points:
+        ap.error("--points is needed unless --bare")
+    return a
+
+
+def setup_render(scene, cam, samples, threads):
+    s = bpy.context.scene
+    s.render.engine = "CYCLES"
+    s.cycles.device = "CPU"
+    s.cycles.samples = samples
+    s.cycles.use_adaptive_sampling = True
+    s.cycles.adaptive_threshold = 0.02
+    s.cycles.use_denoising = False  # Debian's Blender 3.4 is built without OpenImageDenoise
+    s.cycles.max_bounces = 8
+    s.cycles.diffuse_bounces = 3
+    s.cycles.glossy_bounces = 4
+    s.cycles.transmission_bounces = 8
+    s.cycles.transparent_max_bounces = 8
+    s.cycles.sample_clamp_indirect = 10.0
+    s.cycles.seed = 0
+    s.cycles_curves.shape = "THICK"
+    s.cycles_curves.subdivisions = 2
+    s.render.film_transparent = True
+    s.render.resolution_x, s.render.resolution_y = cam["width"], cam["height"]
+    s.render.resolution_percentage = 100
+    s.render.pixel_aspect_x = s.render.pixel_aspect_y = 1
+    if threads > 0:
+        s.render.threads_mode = "FIXED"
+        s.render.threads = threads
+    s.view_settings.view_transform = "Standard"
+    s.view_settings.look = "None"
+    s.view_settings.exposure = 0
+    s.view_settings.gamma = 1
+    s.display_settings.display_device = "sRGB"
+    s.render.image_settings.file_format = "PNG"
+    s.render.image_settings.color_mode = "RGBA"
+    s.render.image_settings.color_depth = "8"
+    s.render.image_settings.compression = 90
+
+
+def add_camera(cam):
+    data = bpy.data.cameras.new("pelt_camera")
+    data.sensor_fit = "VERTICAL"
+    if cam["orthographic"]:
+        data.type = "ORTHO"
+        data.ortho_scale = cam["ortho_height"] * max(1.0, cam["width"] / cam["height"])
+        data.sensor_fit = "AUTO"
+    else:
+        data.type = "PERSP"
+        data.sensor_height = 24.0
+        data.lens = 0.5 * data.sensor_height / math.tan(0.5 * cam["fov_y"])
+    data.clip_start = cam["radius"] * 1e-3
+    data.clip_end = cam["radius"] * 1e3 + 10.0 * math.dist(cam["eye"], cam["center"])
+    obj = bpy.data.objects.new("pelt_camera", data)
+    r, u, f, e = cam["right"], cam["up"], cam["forward"], cam["eye"]
+    obj.matrix_world = Matrix(((r[0], u[0], -f[0], e[0]), (r[1], u[1], -f[1], e[1]),
+                               (r[2], u[2], -f[2], e[2]), (0, 0, 0, 1)))
+    bpy.context.scene.collection.objects.link(obj)
+    bpy.context.scene.camera = obj
+
+
+def add_lights(scene):
+    for i, light in enumerate(scene["lights"]):
+        col = light.get("color", [1, 1, 1])
+        strength = max(col)
+        if light.get("type", "directional") == "directional":
+            data = bpy.data.lights.new("key%d" % i, "SUN")
+            data.angle = math.radians(0.5)
+            data.energy = EXPOSURE * strength
+        else:
+            data = bpy.data.lights.new("key%d" % i, "POINT")
+            data.shadow_soft_size = 0.0
+            data.energy = EXPOSURE * strength * 4.0 * math.pi  # W -> radiant intensity (x 1/(4 pi))
+        data.color = [c / strength for c in col] if strength > 0 else [0, 0, 0]
+        obj = bpy.data.objects.new("key%d" % i, data)
+        if light.get("type", "directional") == "directional":
+            d = Vector(light.get("direction", [0.3, 0.6, 0.75])).normalized()
+            obj.rotation_euler = d.to_track_quat("Z", "Y").to_euler()
+        else:
+            obj.location = light.get("position", [0, 2, 2])
+        bpy.context.scene.collection.objects.link(obj)
+    world = bpy.data.worlds.new("environment")
+    world.use_nodes = True
+    bg = world.node_tree.nodes["Background"]
+    bg.inputs["Color"].default_value = (1, 1, 1, 1)
+    bg.inputs["Strength"].default_value = ENVIRONMENT * EXPOSURE / math.pi
+    bpy.context.scene.world = world
+
+
+def diffuse_material(name, albedo):
+    m = bpy.data.materials.new(name)
+    m.use_nodes = True
+    nt = m.node_tree
+    nt.nodes.clear()
+    out = nt.nodes.new("ShaderNodeOutputMaterial")
+    d = nt.nodes.new("ShaderNodeBsdfDiffuse")
+    d.inputs["Color"].default_value = (*albedo, 1)
+    d.inputs["Roughness"].default_value = 0.0
+    nt.links.new(d.outputs["BSDF"], out.inputs["Surface"])
+    return m
+
+
+def hair_material(preset):
+    m = bpy.data.materials.new("hair_" + preset)
+    m.use_nodes = True
+    nt = m.node_tree
+    nt.nodes.clear()
+    out = nt.nodes.new("ShaderNodeOutputMaterial")
+    h = nt.nodes.new("ShaderNodeBsdfHairPrincipled")
+    h.parametrization = "COLOR"
+    h.inputs["Roughness"].default_value = HAIR_ROUGHNESS[preset]
+    h.inputs["Radial Roughness"].default_value = HAIR_ROUGHNESS[preset]
+    h.inputs["Coat"].default_value = 0.0
+    h.inputs["IOR"].default_value = 1.55
+    attr = nt.nodes.new("ShaderNodeAttribute")
+    attr.attribute_type = "GEOMETRY"
+    attr.attribute_name = "albedo"
+    nt.links.new(attr.outputs["Color"], h.inputs["Color"])
+    nt.links.new(h.outputs["BSDF"], out.inputs["Surface"])
+    return m
+
+
+def add_body(pos, tris, material):
+    mesh = bpy.data.meshes.new("body")
+    mesh.from_pydata(pos, [], tris)
+    mesh.polygons.foreach_set("use_smooth", [True] * len(mesh.polygons))
+    mesh.materials.append(material)
+    obj = bpy.data.objects.new("body", mesh)
+    bpy.context.scene.collection.objects.link(obj)
+    return obj
+
+
+def add_strands(points, radius, albedo, material):
+    """Strands as a mesh of edge chains turned into curves by geometry nodes (fast for 10^5-10^6
+    strands), with the radius and the albedo as point attributes."""
+    S, n, _ = points.shape
+    mesh = bpy.data.meshes.new("strands")
+    mesh.vertices.add(S * n)
+    mesh.vertices.foreach_set("co", points.reshape(-1).astype(np.float32))
+    idx = np.arange(S * n).reshape(S, n)
+    edges = np.stack([idx[:, :-1], idx[:, 1:]], -1).reshape(-1)
+    mesh.edges.add(S * (n - 1))
+    mesh.edges.foreach_set("vertices", edges.astype(np.int32))
+    rad = mesh.attributes.new("radius_in", "FLOAT", "POINT")
+    rad.data.foreach_set("value", radius.reshape(-1).astype(np.float32))
+    col = mesh.attributes.new("albedo", "FLOAT_COLOR", "POINT")
+    rgba = np.concatenate([np.repeat(albedo, n, axis=0), np.ones((S * n, 1))], axis=1)
+    col.data.foreach_set("color", rgba.reshape(-1).astype(np.float32))
+    mesh.update()
+    src = bpy.data.objects.new("strand_chains", mesh)
+    bpy.context.scene.collection.objects.link(src)
+    src.hide_render = True
+    # Cycles renders curves as hair only from a Curves object: an empty one whose geometry
+    # nodes fetch the chains, turn them into curves and set their radius and material.
+    obj = bpy.data.objects.new("strands", bpy.data.hair_curves.new("strands"))
+    bpy.context.scene.collection.objects.link(obj)
+
+    g = bpy.data.node_groups.new("to_curves", "GeometryNodeTree")
+    g.inputs.new("NodeSocketGeometry", "Geometry")
+    g.outputs.new("NodeSocketGeometry", "Geometry")
+    gi, go = g.nodes.new("NodeGroupInput"), g.nodes.new("NodeGroupOutput")
+    m2c = g.nodes.new("GeometryNodeMeshToCurve")
+    setr = g.nodes.new("GeometryNodeSetCurveRadius")
+    named = g.nodes.new("GeometryNodeInputNamedAttribute")
+    named.data_type = "FLOAT"
+    named.inputs["Name"].default_value = "radius_in"
+    setm = g.nodes.new("GeometryNodeSetMaterial")
+    setm.inputs["Material"].default_value = material
+    info = g.nodes.new("GeometryNodeObjectInfo")
+    info.transform_space = "RELATIVE"
+    info.inputs["Object"].default_value = src
+    g.links.new(info.outputs["Geometry"], m2c.inputs["Mesh"])
+    g.links.new(m2c.outputs["Curve"], setr.inputs["Curve"])
+    g.links.new(named.outputs["Attribute"], setr.inputs["Radius"])
+    g.links.new(setr.outputs["Curve"], setm.inputs["Geometry"])
+    g.links.new(setm.outputs["Geometry"], go.inputs[0])
+    obj.data.materials.append(material)
+    mod = obj.modifiers.new("to_curves", "NODES")
+    mod.node_group = g
+    return obj
+
+
+def resample(points, radius, count):
+    """Keeps `count` of each strand's points (root and tip included)."""
+    n = points.shape[1]
+    if count >= n:
+        return points, radius
+    keep = np.unique(np.round(np.linspace(0, n - 1, count)).astype(int))
+    return points[:, keep], radius[:, keep]
+
+
+def main():
+    a = parse_args()
+    t0, c0 = time.time(), time.process_time()
+    scene = pelt_scene.load_scene(a.scene)
+    pos, tris = pelt_scene.load_mesh(scene["mesh_path"])
+    cam = pelt_scene.camera(scene, pos)
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    setup_render(scene, cam, a.samples, a.threads)
+    add_camera(cam)
+    add_lights(scene)
+    info = {"scene": os.path.relpath(a.scene, os.path.dirname(os.path.abspath(a.out))),
+            "blender": bpy.app.version_string, "samples": a.samples,
+            "exposure": EXPOSURE, "environment": ENVIRONMENT}
+    if a.bare:
+        add_body(pos, tris, diffuse_material("bare", (BARE_ALBEDO,) * 3))
+        info["kind"] = "bare"
+    else:
+        preset = grooms.preset_of(scene)
+        roots, normals, tilts = grooms.read_points_ply(a.points)
+        thetas = [160, 130, 90, 40, 10]
+        if scene["unit_path"]:
+            with open(os.path.join(scene["unit_path"], "unit.json")) as f:
+                thetas = [v["theta_deg"] for v in json.load(f)["views"]]
+        L = scene["micropolygons"]["size"] * cam["length"]
+        scale = L / grooms.unit_extent(preset, thetas)
+        pts, rad, alb = grooms.build_groom(preset, roots, normals, tilts, scale, a.seed)
+        pts, rad = resample(pts, rad, a.points_per_strand)
+        skin = 0.5 * np.asarray(grooms.BASE_ALBEDO[preset])
+        add_body(pos, tris, diffuse_material("skin", tuple(skin)))
+        add_strands(pts, rad, alb, hair_material(preset))
+        info.update({"kind": "groom", "material": preset, "seed": a.seed, "tufts": len(roots),
+                     "strands": int(pts.shape[0]), "points_per_strand": int(pts.shape[1]),
+                     "strand_scale": scale, "micropolygon_height": L})
+    t1, c1 = time.time(), time.process_time()
+    bpy.context.scene.render.filepath = os.path.abspath(a.out)
+    bpy.ops.render.render(write_still=True)
+    t2, c2 = time.time(), time.process_time()
+    # Wall-clock seconds depend on what else the machine runs; CPU seconds (all threads) less so.
+    info.update({"setup_s": round(t1 - t0, 2), "render_s": round(t2 - t1, 2),
+                 "setup_cpu_s": round(c1 - c0, 2), "render_cpu_s": round(c2 - c1, 2),
+                 "threads": bpy.context.scene.render.threads, "resolution": [cam["width"], cam["height"]]})
+    if a.timing:
+        with open(a.timing, "w") as f:
+            json.dump(info, f, indent=2)
+            f.write("\n")
+    print("reference: %s: %.1f s set-up, %.1f s render" % (a.out, t1 - t0, t2 - t1))
+
+
+if __name__ == "__main__":
+    main()
