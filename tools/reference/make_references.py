@@ -24,7 +24,7 @@ import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
-SAMPLES = {"fur": 64, "carpet": 48, "towel": 48}
+SAMPLES = {"fur": 32, "carpet": 32, "towel": 32}
 POINTS_PER_STRAND = {"fur": 8, "carpet": 8, "towel": 16}
 
 

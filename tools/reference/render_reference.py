@@ -33,6 +33,7 @@ EXPOSURE = math.pi        # Cycles sun strength per unit of pelt light colour
 ENVIRONMENT = 0.08        # constant world radiance (pelt's Lambert ambient share)
 BARE_ALBEDO = 0.8         # pelt's bare-mesh Lambert albedo
 HAIR_ROUGHNESS = {"fur": 0.30, "carpet": 0.45, "towel": 0.60}
+VARIATION = {"fur": 0.18, "carpet": 0.10, "towel": 0.06}  # half-width of the uniform albedo scale
 
 
 def parse_args():
@@ -68,7 +69,7 @@ def setup_render(scene, cam, samples, threads):
     s.cycles.transparent_max_bounces = 8
     s.cycles.sample_clamp_indirect = 10.0
     s.cycles.seed = 0
-    s.cycles_curves.shape = "THICK"
+    s.cycles_curves.shape = "RIBBONS"  # sub-pixel fibres: flat ribbons, much cheaper than 3D curves
     s.cycles_curves.subdivisions = 2
     s.render.film_transparent = True
     s.render.resolution_x, s.render.resolution_y = cam["width"], cam["height"]
@@ -162,10 +163,19 @@ def hair_material(preset):
     h.inputs["Radial Roughness"].default_value = HAIR_ROUGHNESS[preset]
     h.inputs["Coat"].default_value = 0.0
     h.inputs["IOR"].default_value = 1.55
-    attr = nt.nodes.new("ShaderNodeAttribute")
-    attr.attribute_type = "GEOMETRY"
-    attr.attribute_name = "albedo"
-    nt.links.new(attr.outputs["Color"], h.inputs["Color"])
+    # Per-strand albedo: the preset's colour times a uniform 1 +- VARIATION (about the spread of
+    # the model's exp(0.18 g)), from the strand's random number; guard hairs are not told apart.
+    info = nt.nodes.new("ShaderNodeHairInfo")
+    k = nt.nodes.new("ShaderNodeMath")
+    k.operation = "MULTIPLY_ADD"
+    k.inputs[1].default_value = 2 * VARIATION[preset]
+    k.inputs[2].default_value = 1 - VARIATION[preset]
+    nt.links.new(info.outputs["Random"], k.inputs[0])
+    col = nt.nodes.new("ShaderNodeVectorMath")
+    col.operation = "SCALE"
+    col.inputs[0].default_value = grooms.BASE_ALBEDO[preset]
+    nt.links.new(k.outputs[0], col.inputs["Scale"])
+    nt.links.new(col.outputs[0], h.inputs["Color"])
     nt.links.new(h.outputs["BSDF"], out.inputs["Surface"])
     return m
 
@@ -182,7 +192,7 @@ def add_body(pos, tris, material):
 
 def add_strands(points, radius, albedo, material):
     """Strands as a mesh of edge chains turned into curves by geometry nodes (fast for 10^5-10^6
-    strands), with the radius and the albedo as point attributes."""
+    strands), with the radius as a point attribute (the albedo comes from the material)."""
     S, n, _ = points.shape
     mesh = bpy.data.meshes.new("strands")
     mesh.vertices.add(S * n)
@@ -193,9 +203,6 @@ def add_strands(points, radius, albedo, material):
     mesh.edges.foreach_set("vertices", edges.astype(np.int32))
     rad = mesh.attributes.new("radius_in", "FLOAT", "POINT")
     rad.data.foreach_set("value", radius.reshape(-1).astype(np.float32))
-    col = mesh.attributes.new("albedo", "FLOAT_COLOR", "POINT")
-    rgba = np.concatenate([np.repeat(albedo, n, axis=0), np.ones((S * n, 1))], axis=1)
-    col.data.foreach_set("color", rgba.reshape(-1).astype(np.float32))
     mesh.update()
     src = bpy.data.objects.new("strand_chains", mesh)
     bpy.context.scene.collection.objects.link(src)
