@@ -110,6 +110,7 @@ void run(const RenderOptions& o) {
     if (made_layers) fs::remove(layers, ec);
     throw;
   }
+  if (common().quiet) return;  // -q: nothing on either stream unless something goes wrong
   const FrameTimings& t = f.timings;
   std::printf(
       "pelt: wrote %s (%dx%d, %zu points, %zu micropolygons, %zu thresholds, %s; surface %.1f ms, "

@@ -255,6 +255,7 @@ TEST(Grammar, RenderReportsEachStage) {
   r = run_pelt("render -q " + q(tmp / "scene.json") + " -o " + q(tmp / "r.png") + " --threads 2");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err, "");
+  EXPECT_EQ(r.out, "");
 }
 
 TEST(Grammar, SampleProgressCoversTheWholeRun) {
