@@ -24,7 +24,10 @@ foreach(dir ${_dirs})
         target_link_libraries(pelt_${mod}_tests PRIVATE pelt_gl)
       endif()
       add_dependencies(pelt_${mod}_tests pelt)
+      # PRE_TEST: the list is read when CTest runs, so the data-driven suites (the gallery manifest,
+      # the fidelity baseline, the bad-input corpus) follow their files without a rebuild.
       gtest_discover_tests(pelt_${mod}_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                           DISCOVERY_MODE PRE_TEST
                            PROPERTIES TIMEOUT 600)
     endif()
   endif()

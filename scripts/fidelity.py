@@ -1,0 +1,136 @@
+#!/usr/bin/env python3
+"""Measures pelt against the committed Cycles references (data/references/) with `pelt compare`.
+
+    python3 scripts/fidelity.py [--pelt build/pelt] [--write] [NAME...]
+
+For every reference scene NAME (tools/reference/scenes/NAME.json with data/references/NAME.png):
+renders pelt's picture of that scene in each variant (CPU per pixel — the scene as written —,
+CPU per image, and the GL backend when the binary has it), compares each with the reference
+(the bare body NAME_bare.png gives the silhouette band), and compares the second Cycles groom
+NAME_seed2.png with the first: the ceiling. Prints a Markdown table per scene.
+
+--write also stores the numbers the fidelity regression test (tests/fidelity) holds pelt to, in
+tests/fidelity/baseline.tsv, and the tables in docs/fidelity.md between its "fidelity-table"
+markers. Run it after a change that makes the pictures closer, and commit both.
+"""
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SCENES = os.path.join(ROOT, "tools", "reference", "scenes")
+REFS = os.path.join(ROOT, "data", "references")
+
+# name, extra `pelt render` arguments. The test (tests/fidelity/fidelity_test.cpp) uses the same.
+VARIANTS = [
+    ("cpu_per_pixel", []),
+    ("cpu_per_image", ["--set", "composite=per_image", "--set", "btf.offset=0"]),
+    ("gl_per_pixel", ["--backend", "gl"]),
+]
+# The metrics the regression test holds, and the table's columns.
+METRICS = ["coverage_iou", "band_iou", "ssim", "ssim_lowpass", "ssim_coarse", "mean_luminance_ratio",
+           "strand_contrast_ratio", "local_coherence_diff", "luminance_w1", "dark_outliers_fraction"]
+
+
+def run(cmd):
+    r = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+    if r.returncode != 0:
+        raise RuntimeError("%s failed (%d): %s" % (" ".join(cmd), r.returncode, r.stderr.strip()))
+    return r.stdout
+
+
+def compare(pelt, a, b, body):
+    return json.loads(run([pelt, "compare", a, b, "--body", body, "--json", "-q"]))
+
+
+def has_gl(pelt):
+    return "OpenGL backend" in run([pelt, "--version"])
+
+
+def scene_names(names):
+    if names:
+        return names
+    out = []
+    for f in sorted(os.listdir(SCENES)):
+        n = f[:-5]
+        if f.endswith(".json") and not n.endswith("_bare") and os.path.exists(os.path.join(REFS, n + ".png")):
+            out.append(n)
+    return out
+
+
+def cycles_seconds(name):
+    try:
+        with open(os.path.join(REFS, name + ".json")) as f:
+            t = json.load(f)
+        return t.get("setup_s", 0) + t.get("render_s", 0), t.get("setup_cpu_s", 0) + t.get("render_cpu_s", 0)
+    except (OSError, ValueError):
+        return None, None
+
+
+def fmt(v):
+    if v is None:
+        return "–"
+    if isinstance(v, float):
+        return "%.3f" % v
+    return str(v)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("names", nargs="*")
+    ap.add_argument("--pelt", default=os.path.join(ROOT, "build", "pelt"))
+    ap.add_argument("--write", action="store_true")
+    a = ap.parse_args()
+    gl = has_gl(a.pelt)
+    tables, baseline = [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in scene_names(a.names):
+            ref = os.path.join(REFS, name + ".png")
+            body = os.path.join(REFS, name + "_bare.png")
+            scene = os.path.join(SCENES, name + ".json")
+            rows = []
+            for variant, extra in VARIANTS:
+                if variant.startswith("gl") and not gl:
+                    continue
+                out = os.path.join(tmp, "%s_%s.png" % (name, variant))
+                t0 = time.time()
+                run([a.pelt, "render", scene, "-q", "-o", out] + extra)
+                wall = time.time() - t0
+                m = compare(a.pelt, out, ref, body)
+                rows.append((variant, m, "%.2f s" % wall))
+                for k in METRICS:
+                    baseline.append("%s\t%s\t%s\t%.6f" % (name, variant, k, m[k]))
+            seed2 = os.path.join(REFS, name + "_seed2.png")
+            if os.path.exists(seed2):
+                wall, cpu = cycles_seconds(name)
+                rows.append(("ceiling (Cycles seed 2)", compare(a.pelt, seed2, ref, body),
+                             "Cycles %.0f s (%.0f s CPU)" % (wall, cpu) if wall else ""))
+            head = "| %s | " % name + " | ".join(METRICS) + " | time (process) |"
+            lines = ["#### " + name, "", head, "|" + "---|" * (len(METRICS) + 2)]
+            for label, m, t in rows:
+                lines.append("| %s | " % label + " | ".join(fmt(m[k]) for k in METRICS) + " | %s |" % t)
+            tables.append("\n".join(lines))
+    text = "\n\n".join(tables)
+    print(text)
+    if a.write:
+        with open(os.path.join(ROOT, "tests", "fidelity", "baseline.tsv"), "w") as f:
+            f.write("# made by scripts/fidelity.py --write: SCENE\tVARIANT\tMETRIC\tVALUE\n")
+            f.write("\n".join(baseline) + "\n")
+        doc = os.path.join(ROOT, "docs", "fidelity.md")
+        with open(doc) as f:
+            d = f.read()
+        begin, end = "<!-- fidelity-table begin -->", "<!-- fidelity-table end -->"
+        if begin not in d or end not in d:
+            sys.exit("fidelity: docs/fidelity.md has no fidelity-table markers")
+        d = d[:d.index(begin) + len(begin)] + "\n\n" + text + "\n\n" + d[d.index(end):]
+        with open(doc, "w") as f:
+            f.write(d)
+
+
+if __name__ == "__main__":
+    main()

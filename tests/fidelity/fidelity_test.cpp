@@ -1,0 +1,140 @@
+// Fidelity regression: pelt's pictures of the reference scenes (tools/reference/scenes/) measured
+// against the committed Cycles references (data/references/) must not get worse than the numbers
+// in tests/fidelity/baseline.tsv, which scripts/fidelity.py --write measured (docs/fidelity.md has
+// the tables). A change that makes the pictures closer lowers the bar by rerunning that script; a
+// change that makes them further from the path tracer fails here.
+
+#include <pelt/io/image_io.h>
+#include <pelt/metrics/compare.h>
+
+#include <gtest/gtest.h>
+
+#include "testing.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace pelt {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kRoot = PELT_SOURCE_DIR;
+
+// The variants scripts/fidelity.py renders, with the same `pelt render` arguments.
+const std::map<std::string, std::string> kVariants = {
+    {"cpu_per_pixel", ""},
+    {"cpu_per_image", " --set composite=per_image --set btf.offset=0"},
+    {"gl_per_pixel", " --backend gl"},
+};
+
+// How much worse than the baseline a metric may get before the test fails: the renders are
+// deterministic, so this only absorbs other CPUs' rounding and the GL driver's.
+constexpr double kMargin = 0.01;
+
+struct Case {
+  std::string scene, variant;
+  std::map<std::string, double> baseline;
+};
+
+std::vector<Case> load_cases() {
+  std::map<std::pair<std::string, std::string>, Case> cases;
+  std::ifstream in(kRoot / "tests/fidelity/baseline.tsv");
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::stringstream ss(line);
+    std::string scene, variant, metric;
+    double value = 0;
+    std::getline(ss, scene, '\t');
+    std::getline(ss, variant, '\t');
+    std::getline(ss, metric, '\t');
+    ss >> value;
+    Case& c = cases[{scene, variant}];
+    c.scene = scene;
+    c.variant = variant;
+    c.baseline[metric] = value;
+  }
+  std::vector<Case> out;
+  for (auto& [key, c] : cases) out.push_back(c);
+  return out;
+}
+
+double metric(const metrics::CompareResult& r, const std::string& name) {
+  if (name == "coverage_iou") return r.coverage_iou;
+  if (name == "band_iou") return r.band_iou;
+  if (name == "ssim") return r.ssim;
+  if (name == "ssim_lowpass") return r.ssim_lowpass;
+  if (name == "ssim_coarse") return r.ssim_coarse;
+  if (name == "mean_luminance_ratio") return r.mean_luminance_ratio;
+  if (name == "strand_contrast_ratio") return r.strand_contrast_ratio;
+  if (name == "local_coherence_diff") return r.local_coherence_diff;
+  if (name == "luminance_w1") return r.luminance_w1;
+  if (name == "dark_outliers_fraction") return r.dark_outliers_fraction;
+  ADD_FAILURE() << "baseline.tsv names an unknown metric " << name;
+  return NAN;
+}
+
+// The distance from the ideal that must not grow: 1 - x for the similarities, |x - 1| (or its
+// log for a contrast ratio) for the ratios, |x| for differences and distances.
+double badness(const std::string& name, double v) {
+  if (name == "mean_luminance_ratio") return std::abs(v - 1.0);
+  if (name == "strand_contrast_ratio") return std::abs(std::log(v));
+  if (name == "local_coherence_diff" || name == "luminance_w1" || name == "dark_outliers_fraction")
+    return std::abs(v);
+  return 1.0 - v;
+}
+
+class Fidelity : public ::testing::TestWithParam<Case> {};
+
+TEST_P(Fidelity, NoWorseThanTheBaseline) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "the Release suite holds the fidelity; under the sanitizers it only costs time";
+#endif
+  const Case& c = GetParam();
+  ASSERT_TRUE(kVariants.count(c.variant)) << "unknown variant " << c.variant;
+  if (c.variant.rfind("gl", 0) == 0 &&
+      testing::run_pelt("--version").out.find("OpenGL backend") == std::string::npos)
+    GTEST_SKIP() << "this pelt has no GL backend";
+  testing::TempDir tmp;
+  const fs::path out = tmp / "pelt.png";
+  const fs::path scene = kRoot / "tools/reference/scenes" / (c.scene + ".json");
+  const auto r = testing::run_pelt("render " + testing::shell_quote(scene.string()) +
+                                   kVariants.at(c.variant) + " -q -o " + testing::shell_quote(out.string()));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const fs::path refs = kRoot / "data/references";
+  const metrics::NamedImage a{read_image(out), out.string()};
+  const metrics::NamedImage b{read_image(refs / (c.scene + ".png")), c.scene + ".png"};
+  const metrics::NamedImage body{read_image(refs / (c.scene + "_bare.png")), c.scene + "_bare.png"};
+  const metrics::CompareResult m = metrics::compare_images(a, b, &body, metrics::CompareOptions{});
+  for (const auto& [name, base] : c.baseline) {
+    const double v = metric(m, name);
+    EXPECT_LE(badness(name, v), badness(name, base) + kMargin)
+        << c.scene << " " << c.variant << ": " << name << " is " << v << ", the baseline " << base
+        << " (scripts/fidelity.py measures it; a picture further from the reference is a regression)";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(References, Fidelity, ::testing::ValuesIn(load_cases()),
+                         [](const ::testing::TestParamInfo<Case>& p) {
+                           return p.param.scene + "_" + p.param.variant;
+                         });
+
+TEST(FidelityBaseline, CoversEveryReference) {
+  const auto cases = load_cases();
+  for (const auto& f : fs::directory_iterator(kRoot / "tools/reference/scenes")) {
+    const std::string n = f.path().stem().string();
+    if (n.size() > 5 && n.substr(n.size() - 5) == "_bare") continue;
+    if (!fs::exists(kRoot / "data/references" / (n + ".png"))) continue;
+    bool found = false;
+    for (const auto& c : cases) found = found || c.scene == n;
+    EXPECT_TRUE(found) << n << " has a reference but no baseline: run scripts/fidelity.py --write";
+  }
+}
+
+}  // namespace
+}  // namespace pelt
