@@ -48,6 +48,12 @@ for scene in examples/*.json; do
   record "$name.png" 0 0 "$w" "$h" "$scene"
 done
 
+# label IN LABEL OUT: IN with LABEL on a dark band below it.
+label() {
+  convert "$1" -font "$font" -gravity south -background '#222' -fill white -pointsize 16 -splice 0x24 \
+    -annotate +0+4 "$2" "$3"
+}
+
 # strip NAME LABEL1 "SETS1" LABEL2 "SETS2" ...: the default scene (or $scene) rendered with each
 # set of overrides at 384x384, side by side, each labelled below.
 strip() {
@@ -61,12 +67,11 @@ strip() {
     for s in $sets; do args+=(--set "$s"); done
     "$pelt" render "${args[@]}" -o "$tmp/$name-$i.png" -q
     record "$name.png" $((i * 384)) 0 384 384 "${args[@]}"
-    convert "$tmp/$name-$i.png" -font "$font" -gravity south -background '#222' -fill white -pointsize 16 -splice 0x24 \
-      -annotate +0+4 "$label" "$tmp/$name-$i-l.png"
+    label "$tmp/$name-$i.png" "$label" "$tmp/$name-$i-l.png"
     files+=("$tmp/$name-$i-l.png")
     i=$((i + 1))
   done
-  convert "${files[@]}" +append "$out/$name.png"
+  convert "${files[@]}" +append -define png:exclude-chunk=date,time "$out/$name.png"
 }
 
 strip thresholds "1 threshold (0.5)" "pattern.thresholds=[0.5]" "3 thresholds averaged" "pattern.thresholds=[0.4,0.5,0.6]"
@@ -80,6 +85,23 @@ strip composite "per pixel" "composite=per_pixel" "per image" "composite=per_ima
 scene=examples/fig6_btf.json strip shading "BTF per pixel" "btf.shading_rate=1" \
   "2x2 blocks" "btf.shading_rate=2" "8-pixel lattice (default)" "btf.shading_rate=8"
 strip elevation "elevation 10°" "tilt.elevation_deg=10" "30° (paper)" "tilt.elevation_deg=30" "60°" "tilt.elevation_deg=60"
+
+# fidelity_NAME.png: pelt | the Cycles reference | the difference (pelt compare --diff), for every
+# committed reference (data/references/NAME.png of tools/reference/scenes/NAME.json).
+for ref in data/references/*.png; do
+  name=$(basename "$ref" .png)
+  case "$name" in *_bare | *_seed2) continue ;; esac
+  scene=tools/reference/scenes/$name.json
+  [ -f "$scene" ] || continue
+  "$pelt" render "$scene" -o "$tmp/f-pelt.png" -q
+  read -r w h < <(png_size "$tmp/f-pelt.png")
+  record "fidelity_$name.png" 0 0 "$w" "$h" "$scene"
+  "$pelt" compare "$tmp/f-pelt.png" "$ref" --body "data/references/${name}_bare.png" --diff "$tmp/f-diff.png" -q >/dev/null
+  label "$tmp/f-pelt.png" "pelt" "$tmp/f-1.png"
+  label "$ref" "Cycles reference" "$tmp/f-2.png"
+  label "$tmp/f-diff.png" "difference x4 (orange: pelt brighter)" "$tmp/f-3.png"
+  convert "$tmp/f-1.png" "$tmp/f-2.png" "$tmp/f-3.png" +append -define png:exclude-chunk=date,time "$out/fidelity_$name.png"
+done
 
 cp "$manifest" "$out/manifest.tsv"
 echo "gallery: wrote $out/ ($(($(wc -l <"$out/manifest.tsv") - 1)) pictures and panels in manifest.tsv)"
