@@ -3,7 +3,7 @@ project(pelt VERSION 0.1.0 LANGUAGES C CXX)
 
 # pelt: micropolygon + low-pass BTF rendering of fur, carpet and towel.
 # Each module under src/ is its own static library; dependencies point one way:
-#   core -> io -> geometry -> sampling, material, btf -> raster -> render -> apps
+#   core -> io -> geometry -> sampling, material, btf -> raster -> render -> scene -> gl -> apps
 # so an upward include fails to link.
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -68,13 +68,8 @@ endfunction()
 pelt_module(core glm::glm TBB::tbb Threads::Threads)
 pelt_module(io pelt_core nlohmann_json::nlohmann_json)
 target_link_libraries(pelt_io PRIVATE PkgConfig::STB OpenEXR::OpenEXR)
-# The checkout's path is compiled into the one file that looks for the default scene (and into the
-# tests), not into every object: the other objects stay identical between clones, so ccache (with
-# CCACHE_BASEDIR) shares them across worktrees and fresh clones.
-set_source_files_properties(${PROJECT_SOURCE_DIR}/src/io/scene.cpp PROPERTIES COMPILE_DEFINITIONS
-                            PELT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 pelt_module(geometry pelt_io)
-foreach(m sampling material btf raster render gl)
+foreach(m sampling material btf raster render scene gl)
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${m}/CMakeLists.txt)
     add_subdirectory(src/${m})
   endif()
@@ -82,7 +77,7 @@ endforeach()
 
 add_library(pelt_all INTERFACE)
 add_library(pelt::pelt ALIAS pelt_all)
-foreach(m core io geometry sampling material btf raster render)
+foreach(m core io geometry sampling material btf raster render scene)
   if(TARGET pelt_${m})
     target_link_libraries(pelt_all INTERFACE pelt_${m})
   endif()

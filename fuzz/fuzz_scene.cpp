@@ -1,5 +1,5 @@
 // libFuzzer target: scene JSON (parse_scene_text: JSON syntax, types, ranges, unknown keys).
-#include <pelt/io/scene.h>
+#include <pelt/scene/scene_desc.h>
 
 #include "fuzz.h"
 

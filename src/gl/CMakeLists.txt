@@ -11,8 +11,12 @@ if(NOT EPOXY_FOUND)
   return()
 endif()
 
-pelt_module(gl pelt_render pelt_btf PkgConfig::EPOXY ${CMAKE_DL_LIBS})
+pelt_module(gl pelt_scene pelt_btf PkgConfig::EPOXY ${CMAKE_DL_LIBS})
 target_compile_definitions(pelt_gl PUBLIC PELT_HAVE_GL=1)
+# The backend registers itself with make_frame_renderer (scene/frame_renderer.h) from a static
+# object in gl_frame_renderer.cpp; asking the linker for that file's anchor keeps it in every
+# program that links pelt_gl, whether or not the program names the GL types.
+target_link_options(pelt_gl INTERFACE "LINKER:--undefined=pelt_gl_backend_anchor")
 
 # The GLSL sources (src/gl/glsl/*) are compiled into the library as string literals; editing
 # one re-runs this step.

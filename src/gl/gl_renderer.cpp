@@ -31,8 +31,8 @@ enum SsboBinding : GLuint {
   kLights = 6,
 };
 
-constexpr int kMaxLayers = 8;
-constexpr int kFillRadius = 8;  // composite_per_pixel's default
+constexpr int kMaxLayers = int(kMaxThresholds);  // one layer per threshold
+constexpr int kFillRadius = 8;                   // composite_per_pixel's default
 
 Texture make_2d(GLenum format, int w, int h) {
   Texture t = make_texture(GL_TEXTURE_2D);
@@ -189,28 +189,28 @@ struct GlRenderer::Impl {
   }
 };
 
-GlScene gl_scene(const Renderer& r) {
+GlScene gl_scene(const Scene& sc) {
   GlScene s;
-  s.surface = r.surface_geometry();
-  s.body = r.body_geometry();
-  const SurfacePoints& pts = r.points();
+  s.surface = sc.surface_geometry();
+  s.body = sc.body_geometry();
+  const SurfacePoints& pts = sc.points();
   s.positions = pts.position;
   s.normals = pts.normal;
   s.tilts = pts.tilt;
   if (pts.has_uv) s.uvs = pts.uv;
-  s.unit = r.unit();
-  s.btf = r.btf();
-  const SceneDesc& d = r.desc();
+  s.unit = sc.unit();
+  s.btf = sc.btf();
+  const SceneDesc& d = sc.desc();
   s.select = d.unit.select;
   s.uv_scale = d.btf.uv_scale;
   s.exposure = d.exposure;
-  s.lights = r.lights();
-  s.micropolygons = r.micropolygon_params();
-  s.pattern = r.pattern_settings();
+  s.lights = sc.lights();
+  s.micropolygons = sc.micropolygons();
+  s.pattern = sc.pattern();
   s.depth_prepass = d.micropolygons.depth_prepass;
   s.composite = d.composite;
   s.background = d.image.background;
-  s.tint_depth_tolerance = r.tint_depth_tolerance();
+  s.tint_depth_tolerance = sc.tint_depth_tolerance();
   return s;
 }
 

@@ -226,13 +226,18 @@ std::string JsonReader::string(const std::string& key, const std::string& fallba
 
 std::string JsonReader::choice(const std::string& key, const std::string& fallback,
                                std::initializer_list<const char*> choices) {
+  return choice(key, fallback, std::vector<std::string>(choices.begin(), choices.end()));
+}
+
+std::string JsonReader::choice(const std::string& key, const std::string& fallback,
+                               const std::vector<std::string>& choices) {
   const Json* v = find(key);
   if (!v) return fallback;
   std::string list;
-  for (const char* c : choices) list += (list.empty() ? "" : ", ") + std::string(c);
+  for (const std::string& c : choices) list += (list.empty() ? "" : ", ") + c;
   if (!v->is_string()) fail(key, "one of " + list);
   const std::string s = v->get<std::string>();
-  for (const char* c : choices) {
+  for (const std::string& c : choices) {
     if (s == c) return s;
   }
   fail(key, "one of " + list);

@@ -6,14 +6,14 @@
 #include <pelt/gl/gl_renderer.h>
 #include <pelt/material/view_select.h>
 #include <pelt/render/composite.h>
-#include <pelt/render/renderer.h>
 #include <pelt/render/unit_selector.h>
+#include <pelt/scene/cpu_renderer.h>
+#include <pelt/scene/scene.h>
 
 #include "testing.h"
 
 namespace pelt::gl {
 namespace {
-
 
 SceneDesc scene(const char* unit, UnitSelect select, float elevation) {
   SceneDesc d = parse_scene_text(R"({"mesh": "meshes/bunny.obj", "sampling": {"count": 4000},
@@ -26,17 +26,17 @@ SceneDesc scene(const char* unit, UnitSelect select, float elevation) {
 }
 
 void check(const SceneDesc& d, const char* label) {
-  Renderer cpu(d);
-  GlRenderer gl(gl_scene(cpu));
-  const Camera cam = cpu.camera(192, 160);
+  const Scene scene(d);
+  GlRenderer gl(gl_scene(scene));
+  const Camera cam = scene.camera(192, 160);
   gl.draw(cam);
   const std::vector<Micropolygon> g = gl.read_micropolygons();
   std::vector<Micropolygon> c;
-  const SurfacePoints& p = cpu.points();
-  build_micropolygons(p.position.data(), p.normal.data(), p.tilt.data(), p.size(), cam,
-                      cpu.micropolygon_params(), UnitSelector(*cpu.unit(), d.unit.select), c);
+  const SurfacePoints& p = scene.points();
+  build_micropolygons(p.position.data(), p.normal.data(), p.tilt.data(), p.size(), cam, scene.micropolygons(),
+                      UnitSelector(*scene.unit(), d.unit.select), c);
   ASSERT_NEAR(double(g.size()), double(c.size()), 2.0) << label;
-  const float L = cpu.micropolygon_params().height;
+  const float L = scene.micropolygons().height;
   size_t gi = 0, compared = 0, choice_differs = 0, second = 0, corner_differs = 0;
   float worst = 0;
   for (const Micropolygon& mc : c) {
@@ -91,9 +91,10 @@ TEST(GlBuild, PerImageTintsMatchTheCpu) {
   d.composite = CompositeMode::PerImage;
   d.unit.path.clear();
   d.unit.path = pelt::testing::data_dir() / "units/fur";
-  Renderer cpu(d);
-  GlRenderer gl(gl_scene(cpu));
-  const Camera cam = cpu.camera(192, 160);
+  const Scene scene(d);
+  CpuRenderer cpu(scene);
+  GlRenderer gl(gl_scene(scene));
+  const Camera cam = scene.camera(192, 160);
   const Frame fg = gl.render(cam);
   std::vector<Vec3> tints;
   const std::vector<Micropolygon> mps = gl.read_micropolygons(&tints);

@@ -7,8 +7,8 @@
 #include <pelt/btf/btf.h>
 #include <pelt/btf/pbtf.h>
 #include <pelt/gl/gl_renderer.h>
-#include <pelt/io/scene.h>
-#include <pelt/render/renderer.h>
+#include <pelt/scene/cpu_renderer.h>
+#include <pelt/scene/scene.h>
 
 #include "testing.h"
 
@@ -63,10 +63,11 @@ Parity compare(const SceneDesc& desc, const char* label, int size = 256) {
   // with the CPU shading per pixel too.
   SceneDesc per_pixel = desc;
   per_pixel.btf.shading_rate = 1;
-  Renderer cpu(per_pixel);
-  const Camera cam = cpu.camera(size, size);
+  const Scene scene(per_pixel);
+  CpuRenderer cpu(scene);
+  const Camera cam = scene.camera(size, size);
   const Frame fc = cpu.render(cam);
-  GlRenderer gl(gl_scene(cpu));
+  GlRenderer gl(gl_scene(scene));
   const Frame fg = gl.render(cam);
   EXPECT_EQ(fc.final.width(), fg.final.width());
   EXPECT_EQ(fc.pattern.channels(), fg.pattern.channels()) << label;
@@ -210,10 +211,10 @@ TEST(GlParity, LambertMesh) {
 // The one-draw layered scheme gives the same image as K separate passes.
 TEST(GlPattern, LayeredDrawEqualsKPasses) {
   PELT_REQUIRE_GL();
-  Renderer cpu(fur_scene());
-  GlRenderer gl(gl_scene(cpu));
+  const Scene scene(fur_scene());
+  GlRenderer gl(gl_scene(scene));
   if (!gl.layered()) GTEST_SKIP() << "no gl_Layer in vertex shaders on this driver";
-  const Camera cam = cpu.camera(200, 160);
+  const Camera cam = scene.camera(200, 160);
   const Frame one = gl.render(cam);
   gl.scene().pattern.single_traversal = false;
   const Frame k = gl.render(cam);
@@ -225,11 +226,11 @@ TEST(GlPattern, LayeredDrawEqualsKPasses) {
 // size reallocates cleanly.
 TEST(GlPattern, RepeatableAcrossFramesAndSizes) {
   PELT_REQUIRE_GL();
-  Renderer cpu(fur_scene());
-  GlRenderer gl(gl_scene(cpu));
-  const Frame a = gl.render(cpu.camera(128, 128));
-  const Frame b = gl.render(cpu.camera(96, 64));
-  const Frame c = gl.render(cpu.camera(128, 128));
+  const Scene scene(fur_scene());
+  GlRenderer gl(gl_scene(scene));
+  const Frame a = gl.render(scene.camera(128, 128));
+  const Frame b = gl.render(scene.camera(96, 64));
+  const Frame c = gl.render(scene.camera(128, 128));
   EXPECT_EQ(b.final.width(), 96);
   EXPECT_EQ(b.final.height(), 64);
   EXPECT_EQ(a.final.data(), c.final.data());

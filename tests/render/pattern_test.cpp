@@ -64,7 +64,7 @@ std::vector<Micropolygon> random_mps(const Camera& cam, size_t n, uint64_t seed)
   return out;
 }
 
-Image render(const Camera& cam, const std::vector<Micropolygon>& mps, PatternSettings s = {},
+Image render(const Camera& cam, const std::vector<Micropolygon>& mps, PatternParams s = {},
              const Vec3* tints = nullptr) {
   PatternScratch scratch;
   Image out;
@@ -96,7 +96,7 @@ TEST(Pattern, OneQuadFillsExactlyTheExpectedPixels) {
   };
   PatternScratch scratch;
   Image out;
-  pattern_pass(cam, {m}, Opaque(), nullptr, nullptr, PatternSettings{}, scratch, out);
+  pattern_pass(cam, {m}, Opaque(), nullptr, nullptr, PatternParams{}, scratch, out);
   int covered = 0;
   for (int y = 0; y < 16; ++y)
     for (int x = 0; x < 16; ++x) {
@@ -125,7 +125,7 @@ TEST(Pattern, DrawOrderDoesNotMatterBitForBit) {
 TEST(Pattern, SingleTraversalEqualsKSeparatePasses) {
   const Camera cam = test_camera(128, 96);
   const auto mps = random_mps(cam, 2000, 3);
-  PatternSettings one, many;
+  PatternParams one, many;
   many.single_traversal = false;
   const Image a = render(cam, mps, one), b = render(cam, mps, many);
   EXPECT_EQ(a.data(), b.data());
@@ -135,11 +135,11 @@ TEST(Pattern, SingleTraversalEqualsKSeparatePasses) {
     one.thresholds = many.thresholds = thr;
     EXPECT_EQ(render(cam, mps, one).data(), render(cam, mps, many).data());
   }
-  one.thresholds = many.thresholds = PatternSettings{}.thresholds;
+  one.thresholds = many.thresholds = PatternParams{}.thresholds;
   // And the K-pass result equals the average of K single-threshold renders.
   Image avg(128, 96, 2);
   for (float thr : one.thresholds) {
-    PatternSettings s;
+    PatternParams s;
     s.thresholds = {thr};
     const Image layer = render(cam, mps, s);
     for (size_t i = 0; i < layer.pixel_count(); ++i) {
@@ -161,7 +161,7 @@ TEST(Pattern, IdenticalOnAnyThreadCountAndTileSize) {
   const Image a = render(cam, mps);
   set_thread_count(2);
   const Image b = render(cam, mps);
-  PatternSettings s;
+  PatternParams s;
   s.tile_size = 16;
   const Image c = render(cam, mps, s);
   set_thread_count(0);
@@ -180,7 +180,7 @@ TEST(Pattern, BodyBetweenStrandsIsTheBaseGray) {
   for (int y = 0; y < 150; ++y)
     for (int x = 0; x < 120; ++x) prepass.at(x, y, 0) = 0.99f;
   auto draw = [&](int tile_size, bool single) {
-    PatternSettings s;
+    PatternParams s;
     s.base_gray = 0.5f;
     s.tile_size = tile_size;
     s.single_traversal = single;

@@ -1,7 +1,7 @@
 // The complete pipeline end to end: layers, compositing modes, golden images.
 #include <pelt/io/image_io.h>
-#include <pelt/io/scene.h>
-#include <pelt/render/renderer.h>
+#include <pelt/scene/cpu_renderer.h>
+#include <pelt/scene/scene.h>
 
 #include <gtest/gtest.h>
 
@@ -22,8 +22,9 @@ fs::path example(const std::string& name) {
 Frame render_example(const std::string& name, std::vector<std::string> sets, int size = 192) {
   sets.push_back("image.width=" + std::to_string(size));
   sets.push_back("image.height=" + std::to_string(size));
-  Renderer r(parse_scene(example(name), sets));
-  return r.render(r.camera());
+  const Scene scene(parse_scene(example(name), sets));
+  CpuRenderer r(scene);
+  return r.render(scene.camera());
 }
 
 double psnr(const Image& a, const Image& b) {

@@ -9,9 +9,9 @@
 #include <pelt/core/memory.h>
 #include <pelt/geometry/mesh.h>
 #include <pelt/io/image_io.h>
-#include <pelt/io/scene.h>
 #include <pelt/material/tfx.h>
 #include <pelt/material/unit_storage.h>
+#include <pelt/scene/scene_desc.h>
 
 #include <gtest/gtest.h>
 

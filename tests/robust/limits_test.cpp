@@ -3,7 +3,7 @@
 
 #include <pelt/core/error.h>
 #include <pelt/core/memory.h>
-#include <pelt/io/scene.h>
+#include <pelt/scene/scene_desc.h>
 
 #include <gtest/gtest.h>
 

@@ -16,7 +16,7 @@
 //                     silhouette) or per image, over the scene's background.
 //
 // The K thresholds are drawn either by one instanced draw call that routes instance k·N + i to
-// layer k (PatternSettings::single_traversal, the default; needs gl_Layer in the vertex shader,
+// layer k (PatternParams::single_traversal, the default; needs gl_Layer in the vertex shader,
 // GL_ARB_shader_viewport_layer_array), or by K calls, one per layer (the reference); both give
 // the same image.
 //
@@ -33,7 +33,6 @@
 #include <pelt/core/image.h>
 #include <pelt/gl/context.h>
 #include <pelt/gl/objects.h>
-#include <pelt/io/scene.h>
 #include <pelt/material/material_unit.h>
 #include <pelt/raster/camera.h>
 #include <pelt/render/lights.h>
@@ -41,13 +40,16 @@
 #include <pelt/render/pattern_pass.h>
 #include <pelt/render/renderer.h>
 #include <pelt/render/surface_pass.h>
+#include <pelt/scene/frame_renderer.h>
+#include <pelt/scene/scene.h>
 
 #include <memory>
 #include <vector>
 
 namespace pelt::gl {
 
-// Everything the GPU passes read. Built from a Renderer (gl_scene()) or by hand in tests. The
+// Everything the GPU passes read: the GPU-side copy of a Scene (gl_scene()), or built by hand in
+// tests. The
 // unit and the BTF are borrowed and must outlive the GlRenderer.
 struct GlScene {
   SurfaceGeometry surface;  // shaded by the surface pass (possibly the offset surface)
@@ -61,15 +63,19 @@ struct GlScene {
   float uv_scale = 1.0f, exposure = 1.0f;
   std::vector<Light> lights;
   MicropolygonParams micropolygons;
-  PatternSettings pattern;
+  PatternParams pattern;
   bool depth_prepass = true;
   CompositeMode composite = CompositeMode::PerPixel;
   Vec4 background{1, 1, 1, 1};
   float tint_depth_tolerance = 0;  // per image: "visible in the surface layer" (world units)
 };
 
-// The GlScene of a Renderer's current state (its points, settings, unit and BTF).
-GlScene gl_scene(const Renderer& renderer);
+// The GlScene of a Scene's current state (its points, geometry, parameters, unit and BTF).
+GlScene gl_scene(const Scene& scene);
+// Transitional, for apps/pelt/ until it uses make_frame_renderer (render/renderer.h).
+inline GlScene gl_scene(const Renderer& renderer) {
+  return gl_scene(renderer.scene());
+}
 
 class GlRenderer {
  public:
@@ -81,7 +87,7 @@ class GlRenderer {
   GlRenderer(const GlRenderer&) = delete;
   GlRenderer& operator=(const GlRenderer&) = delete;
 
-  // Renders a frame and reads back its layers (same layouts as Renderer::render: surface RGBA,
+  // Renders a frame and reads back its layers (same layouts as CpuRenderer::render: surface RGBA,
   // pattern gray + coverage or RGB + coverage, final RGBA). Timings are wall-clock per pass,
   // each pass finished (glFinish) before the next starts.
   Frame render(const Camera& cam);

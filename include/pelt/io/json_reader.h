@@ -7,6 +7,7 @@
 // silently.
 
 #include <pelt/core/math.h>
+#include <pelt/core/names.h>
 
 #include <nlohmann/json.hpp>
 
@@ -54,12 +55,20 @@ class JsonReader {
   bool boolean(const std::string& key, bool fallback);
   std::string string(const std::string& key, const std::string& fallback);
   // One of `choices`; the message lists them.
-  std::string choice(const std::string& key, const std::string& fallback, std::initializer_list<const char*> choices);
+  std::string choice(const std::string& key, const std::string& fallback,
+                     std::initializer_list<const char*> choices);
+  std::string choice(const std::string& key, const std::string& fallback,
+                     const std::vector<std::string>& choices);
+  // One of the names in an enum's table (core/names.h), as its value.
+  template <class E, size_t N>
+  E enumeration(const std::string& key, E fallback, const NameTable<E, N>& names) {
+    return *names.find(choice(key, std::string(names.name(fallback)), names.names()));
+  }
   std::optional<Vec3> vec3(const std::string& key);
   // A unit-length direction (normalised); zero vectors are refused.
   std::optional<Vec3> direction(const std::string& key);
-  std::vector<double> numbers(const std::string& key, const std::vector<double>& fallback, double min, double max,
-                              size_t min_count = 1);
+  std::vector<double> numbers(const std::string& key, const std::vector<double>& fallback, double min,
+                              double max, size_t min_count = 1);
   // A file path, resolved against the description file's folder (or the working folder when the
   // key was set on the command line). Empty when missing.
   std::filesystem::path file_path(const std::string& key);

@@ -20,12 +20,24 @@
 // Both are allocation-free and cost one pass over the views.
 
 #include <pelt/core/math.h>
-#include <pelt/io/scene.h>
+#include <pelt/core/names.h>
 #include <pelt/material/material_unit.h>
 
 #include <array>
+#include <filesystem>
 
 namespace pelt {
+
+// How a micropolygon's image is chosen from the unit's views: the nearest one, or a blend of up
+// to three (the scene file's unit.select).
+enum class UnitSelect { Nearest, Blend };
+inline constexpr auto kUnitSelectNames =
+    name_table<UnitSelect>({{UnitSelect::Nearest, "nearest"}, {UnitSelect::Blend, "blend"}});
+// The scene file's "unit" section (docs/scene.md).
+struct UnitDesc {
+  std::filesystem::path path;  // a material unit folder (unit.json + images); empty = no pattern pass
+  UnitSelect select = UnitSelect::Nearest;
+};
 
 struct ViewWeight {
   int index = -1;

@@ -4,10 +4,28 @@
 // its centre at (i + 0.5, j + 0.5). Depth is NDC z mapped to [0, 1] (0 = near plane).
 
 #include <pelt/core/math.h>
+#include <pelt/core/names.h>
 #include <pelt/geometry/mesh.h>
-#include <pelt/io/scene.h>
+
+#include <optional>
 
 namespace pelt {
+
+// The scene file's "camera" section (docs/scene.md).
+enum class Projection { Perspective, Orthographic };
+inline constexpr auto kProjectionNames = name_table<Projection>(
+    {{Projection::Perspective, "perspective"}, {Projection::Orthographic, "orthographic"}});
+struct CameraDesc {
+  Projection projection = Projection::Perspective;
+  std::optional<Vec3> eye;     // default: from azimuth/elevation/distance around the target
+  std::optional<Vec3> target;  // default: the mesh's bounds centre
+  Vec3 up{0, 1, 0};
+  float fov_deg = 30.0f;        // vertical field of view (perspective)
+  float ortho_height = 0.0f;    // visible height (orthographic); 0 = fit the mesh
+  float azimuth_deg = 0.0f;     // eye direction around `up`, from +z towards +x
+  float elevation_deg = 10.0f;  // eye elevation above the horizontal plane
+  float distance = 0.0f;        // eye distance from target; 0 = fit the mesh
+};
 
 struct Camera {
   int width = 0, height = 0;

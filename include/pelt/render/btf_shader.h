@@ -10,7 +10,18 @@
 #include <pelt/render/lights.h>
 #include <pelt/render/surface_pass.h>
 
+#include <filesystem>
+
 namespace pelt {
+
+// The scene file's "btf" section (docs/scene.md).
+struct BtfDesc {
+  std::filesystem::path path;  // a .pbtf file; empty = no BTF pass (white shading)
+  float offset = 0.0f;         // offset surface distance, fraction of the model's length
+  float uv_scale = 1.0f;       // texture repeats per unit of mesh uv
+  int shading_rate = 8;        // 1: shade every pixel; 2: once per 2x2 block on one smooth piece of surface;
+                               // 4 (8): on a 4 (8)-pixel lattice, interpolated over cells on one smooth piece
+};
 
 class BtfShader final : public SurfaceShader {
  public:

@@ -8,6 +8,7 @@
 // Backgrounds may be transparent (alpha < 1): the result is then straight (unpremultiplied) RGBA.
 
 #include <pelt/core/image.h>
+#include <pelt/core/names.h>
 #include <pelt/raster/camera.h>
 #include <pelt/render/micropolygons.h>
 #include <pelt/render/surface_pass.h>
@@ -15,6 +16,12 @@
 #include <vector>
 
 namespace pelt {
+
+// How the two layers meet: per pixel (the pattern's gray modulates the surface layer under it)
+// or per image (each micropolygon tinted by the surface layer at its point).
+enum class CompositeMode { PerPixel, PerImage };
+inline constexpr auto kCompositeModeNames = name_table<CompositeMode>(
+    {{CompositeMode::PerPixel, "per_pixel"}, {CompositeMode::PerImage, "per_image"}});
 
 // `surface`: RGBA (alpha = seen); `pattern`: gray + coverage. Pixels the pattern covers where the
 // surface was not drawn (the fur's silhouette beyond the mesh) take the nearest drawn surface

@@ -3,11 +3,22 @@
 // (a position, radiance falling off with the squared distance), several at once.
 
 #include <pelt/core/math.h>
-#include <pelt/io/scene.h>
+#include <pelt/core/names.h>
 
 #include <vector>
 
 namespace pelt {
+
+enum class LightType { Directional, Point };
+inline constexpr auto kLightTypeNames =
+    name_table<LightType>({{LightType::Directional, "directional"}, {LightType::Point, "point"}});
+// One entry of the scene file's "lights" array (docs/scene.md).
+struct LightDesc {
+  LightType type = LightType::Directional;
+  Vec3 direction{0.3f, 0.6f, 0.75f};  // towards the light (directional)
+  Vec3 position{0, 2, 2};             // point lights
+  Vec3 color{1, 1, 1};                // radiance scale (linear RGB)
+};
 
 struct Light {
   LightType type = LightType::Directional;

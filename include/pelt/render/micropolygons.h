@@ -20,13 +20,31 @@
 // root end, 1 at the tip end); corner k of Micropolygon::corner has (u, v) = kCornerUv[k].
 
 #include <pelt/core/math.h>
-#include <pelt/io/scene.h>
+#include <pelt/core/names.h>
 #include <pelt/raster/camera.h>
 
 #include <cstdint>
 #include <vector>
 
 namespace pelt {
+
+// Where a micropolygon stands on its point: centred on it, or with the strand's root on it.
+enum class Anchor { Center, Base };
+inline constexpr auto kAnchorNames = name_table<Anchor>({{Anchor::Center, "center"}, {Anchor::Base, "base"}});
+// The scene file's "micropolygons" section (docs/scene.md); Scene turns it into
+// MicropolygonParams (world-unit sizes, radians).
+struct MicropolygonDesc {
+  float size = 0.04f;   // apparent height L as a fraction of the model's length (§5: 0.04)
+  float aspect = 0.0f;  // width / height; 0 = the material unit's own aspect
+  Anchor anchor = Anchor::Center;
+  float switch_deg = 20.0f;  // second creation rule when the tilt is within this angle of the view
+  float blend_deg = 5.0f;    // the two rules are blended over this band above switch_deg
+  bool cull_backfacing = true;
+  bool depth_prepass = true;  // draw the mesh into the depth buffer first
+  // The prepass draws the mesh pushed inward by this fraction of L, so a quad centred on its
+  // point keeps its lower half (the fur's roots) instead of losing it inside the body.
+  float prepass_inset = 0.5f;
+};
 
 inline constexpr Vec2 kCornerUv[4] = {Vec2(0, 0), Vec2(1, 0), Vec2(1, 1), Vec2(0, 1)};
 
@@ -69,8 +87,8 @@ MicropolygonFrame micropolygon_frame(const Vec3& n, const Vec3& t, const Vec3& v
 struct MicropolygonParams {
   float height = 0.05f;  // L, world units
   float width = 0.025f;  // W, world units
-  float switch_rad = radians(20.0f);
-  float blend_rad = radians(5.0f);
+  float switch_rad = radians(MicropolygonDesc{}.switch_deg);
+  float blend_rad = radians(MicropolygonDesc{}.blend_deg);
   Anchor anchor = Anchor::Center;
   float root_v = 0.0f;  // texture v of the strand root (the base anchor puts it on the point)
   bool cull_backfacing = true;

@@ -17,6 +17,7 @@
 // Coverage is the fraction of thresholds that drew; gray/RGB is the mean of the layers that drew.
 
 #include <pelt/core/image.h>
+#include <pelt/material/unit_texture.h>
 #include <pelt/raster/camera.h>
 #include <pelt/raster/rasterizer.h>
 #include <pelt/raster/tiles.h>
@@ -24,13 +25,28 @@
 
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 namespace pelt {
 
-struct PatternSettings {
-  std::vector<float> thresholds{0.4f, 0.5f, 0.6f};
-  bool single_traversal = true;
+// At most this many alpha thresholds (the scene file's pattern.thresholds, the GL backend's
+// layers, the viewer's panel).
+inline constexpr size_t kMaxThresholds = 8;
+
+// The scene file's "pattern" section (docs/scene.md).
+struct PatternDesc {
+  std::vector<float> thresholds{0.4f, 0.5f, 0.6f};  // §4.4
+  bool single_traversal = true;                     // all thresholds in one traversal
+  // Gray of the body where no micropolygon covers it (gaps between strands); NaN = half the
+  // unit's mean gray; negative = not drawn (transparent).
+  float body_gray = std::numeric_limits<float>::quiet_NaN();
+};
+
+// What the pattern pass reads (Scene derives it from the PatternDesc).
+struct PatternParams {
+  std::vector<float> thresholds = PatternDesc{}.thresholds;
+  bool single_traversal = PatternDesc{}.single_traversal;
   int tile_size = 64;
   // What the body shows where the depth prepass drew it and no micropolygon covers it (gaps
   // between strands): this gray, counted as drawn. Negative: the body is not drawn (coverage 0).
@@ -61,5 +77,21 @@ struct PatternScratch {
 struct PatternStats {
   size_t quads = 0, clipped_triangles = 0, bin_entries = 0;
 };
+
+// The unit's alpha supports per view and mip level at the smallest threshold, kept between
+// frames: the pattern pass crops each quad to the part of its texture that can pass.
+struct UnitSupports {
+  const UnitTexture* texture = nullptr;
+  float cutoff = -1.0f;
+  std::vector<std::vector<UnitTexture::UvBox>> boxes;
+};
+
+// The pattern pass (render/pattern_raster.h) with the material unit's texture as the sampler:
+// trilinear from its mip pyramids, blended views combined premultiplied. `supports` is refreshed
+// when the smallest threshold (or the texture) changes.
+void unit_pattern_pass(const Camera& cam, const std::vector<Micropolygon>& mps, const UnitTexture& tex,
+                       UnitSupports& supports, const Vec3* tints, const DepthImage* prepass,
+                       const PatternParams& params, PatternScratch& scratch, Image& out,
+                       const Image* body_tint = nullptr);
 
 }  // namespace pelt

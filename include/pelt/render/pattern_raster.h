@@ -95,7 +95,7 @@ struct PatternTileContext {
   const PatternScratch& scratch;
   const Vec3* tints;
   const DepthImage* prepass;
-  const PatternSettings& settings;
+  const PatternParams& settings;
   const Image* body_tint;
   Image& out;
 };
@@ -103,7 +103,7 @@ struct PatternTileContext {
 // The tile buffers' layout: the tile's pixel p (row by row, the tile's width a row) has its key
 // in layer k at keys[k * L + p] and its colour at col[(k * L + p) * C + ch], L = layer_size():
 // every layer is contiguous, so four pixels' keys in one layer are one load (or two).
-inline size_t layer_size(const PatternSettings& s) {
+inline size_t layer_size(const PatternParams& s) {
   return size_t(s.tile_size) * size_t(s.tile_size);
 }
 // Keys after the buffer for the loads of four pixels that reach up to three past a span's end.
@@ -475,12 +475,12 @@ void pattern_tile(const PatternTileContext& c, const Sampler& sampler, int tile,
 // `body_tint` (an RGBA image, e.g. the surface layer) times the base gray, when given.
 template <class Sampler>
 PatternStats pattern_pass(const Camera& cam, const std::vector<Micropolygon>& mps, const Sampler& sampler,
-                          const Vec3* tints, const DepthImage* prepass, const PatternSettings& settings,
+                          const Vec3* tints, const DepthImage* prepass, const PatternParams& settings,
                           PatternScratch& scratch, Image& out, const Image* body_tint = nullptr) {
   using namespace pattern_detail;
   const int W = cam.width, H = cam.height;
   const int K = int(settings.thresholds.size());
-  PELT_CHECK(K >= 1 && K <= 8) << K;
+  PELT_CHECK(K >= 1 && size_t(K) <= kMaxThresholds) << K;
   const float cutoff = *std::min_element(settings.thresholds.begin(), settings.thresholds.end());
   const bool color = tints != nullptr;
   PatternStats stats;

@@ -9,14 +9,24 @@
 //    until `count` remain, which spreads the points evenly (docs/sampling.md has the numbers).
 
 #include <pelt/core/math.h>
+#include <pelt/core/names.h>
 #include <pelt/geometry/mesh.h>
-#include <pelt/io/scene.h>
 
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
 namespace pelt {
+
+// The scene file's "sampling" section (docs/scene.md).
+enum class SamplingMethod { Random, BlueNoise };
+inline constexpr auto kSamplingMethodNames = name_table<SamplingMethod>(
+    {{SamplingMethod::Random, "random"}, {SamplingMethod::BlueNoise, "blue_noise"}});
+struct SamplingDesc {
+  int64_t count = 10230;  // the paper's bunny (§5)
+  SamplingMethod method = SamplingMethod::BlueNoise;
+  uint64_t seed = 1;
+};
 
 // One sampling point, gathered from a SurfacePoints (for tests and tools; the renderer reads the
 // arrays directly).

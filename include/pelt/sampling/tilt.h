@@ -29,13 +29,30 @@
 // the stated distribution is exact. Each point draws from its own generator, seeded by
 // (tilt.seed, point index), so results are the same on any thread count.
 
+#include <pelt/core/names.h>
 #include <pelt/geometry/mesh.h>
-#include <pelt/io/scene.h>
 #include <pelt/sampling/surface_points.h>
 
+#include <optional>
 #include <string>
 
 namespace pelt {
+
+// The scene file's "tilt" section (docs/scene.md).
+enum class TiltMode { Normal, Direction, Toward, Away, Vertex };
+inline constexpr auto kTiltModeNames = name_table<TiltMode>({{TiltMode::Normal, "normal"},
+                                                             {TiltMode::Direction, "direction"},
+                                                             {TiltMode::Toward, "toward"},
+                                                             {TiltMode::Away, "away"},
+                                                             {TiltMode::Vertex, "vertex"}});
+struct TiltDesc {
+  TiltMode mode = TiltMode::Normal;
+  Vec3 direction{0, 0, -1};     // mode direction: a world vector
+  std::optional<Vec3> point;    // mode toward/away: a world point (default: the mesh's bounds centre)
+  float elevation_deg = 30.0f;  // angle above the tangent plane; 90 = along the normal (§5: 30°)
+  float jitter_deg = 0.0f;      // random deviation of the tilt, degrees (see jitter_direction)
+  uint64_t seed = 2;
+};
 
 // Below this sine of the angle between the field and the normal the tilt rises toward n
 // (about 5.7 degrees).

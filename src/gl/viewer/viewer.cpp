@@ -2,11 +2,10 @@
 
 #include <pelt/core/error.h>
 #include <pelt/gl/context.h>
-#include <pelt/gl/gl_renderer.h>
+#include <pelt/gl/gl_frame_renderer.h>
 #include <pelt/io/atomic_file.h>
 #include <pelt/io/image_io.h>
-#include <pelt/io/scene.h>
-#include <pelt/render/renderer.h>
+#include <pelt/scene/scene.h>
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -116,32 +115,15 @@ fs::path next_screenshot(const fs::path& dir) {
   return dir / "pelt-view.png";
 }
 
-// The GL scene's settings from the CPU renderer's (which the panel edits).
-void sync_settings(GlRenderer& gl, const Renderer& cpu) {
-  GlScene& s = gl.scene();
-  s.micropolygons = cpu.micropolygon_params();
-  s.pattern = cpu.pattern_settings();
-  s.composite = cpu.desc().composite;
-  s.lights = cpu.lights();
-  s.tint_depth_tolerance = cpu.tint_depth_tolerance();
-}
-
-void sync_points(GlRenderer& gl, const Renderer& cpu) {
-  GlScene& s = gl.scene();
-  const SurfacePoints& p = cpu.points();
-  s.positions = p.position, s.normals = p.normal, s.tilts = p.tilt;
-  s.uvs.clear();
-  if (p.has_uv) s.uvs = p.uv;
-  gl.points_changed();
-}
-
 }  // namespace
 
 void run_viewer(const ViewerOptions& o) {
   const fs::path scene_path = o.scene.empty() ? default_scene_path() : o.scene;
-  SceneDesc desc = parse_scene(scene_path, o.sets);
+  const SceneDesc desc = parse_scene(scene_path, o.sets);
   if (!o.screenshot.empty()) refuse_if_input(o.screenshot);
-  Renderer cpu(desc);
+  // The panel edits the scene through its setters, which re-derive what depends on the value
+  // changed; the GL renderer picks the changes up before each frame.
+  Scene scene(desc);
 
   glfwSetErrorCallback(on_glfw_error);
   if (!glfwInit()) throw GlUnavailable("cannot open a window: " + g_glfw_error);
@@ -183,11 +165,11 @@ void run_viewer(const ViewerOptions& o) {
 
   // Everything GL-side lives in this scope so it dies while the context is current.
   {
-    GlRenderer gl(gl_scene(cpu));
-    const Bounds bounds = cpu.mesh().bounds();
+    GlFrameRenderer gl(scene, GlFrameRenderer::CurrentContext{});
+    CameraDesc view_camera = desc.camera;  // the orbit's: the scene's camera, moved by the input
     {
       // Start where the scene's camera is.
-      const Camera c0 = cpu.camera(o.width, o.height);
+      const Camera c0 = scene.camera(o.width, o.height);
       const Vec3 d = c0.eye - c0.target;
       orbit.distance = glm::length(d);
       const Vec3 up = glm::normalize(desc.camera.up);
@@ -198,17 +180,17 @@ void run_viewer(const ViewerOptions& o) {
       ref_fwd = glm::normalize(ref_fwd - glm::dot(ref_fwd, up) * up);
       const Vec3 ref_right = glm::cross(up, ref_fwd);
       orbit.azimuth = degrees(std::atan2(glm::dot(d, ref_right), glm::dot(d, ref_fwd)));
-      desc.camera.target = c0.target;
+      view_camera.target = c0.target;
     }
     orbit.base_distance = orbit.distance;
 
     // Panel state.
-    int count = int(cpu.desc().sampling.count);
-    float size = cpu.desc().micropolygons.size;
-    float elevation = cpu.desc().tilt.elevation_deg, jitter = cpu.desc().tilt.jitter_deg;
-    std::vector<float> thresholds = cpu.pattern_settings().thresholds;
-    int composite = cpu.desc().composite == CompositeMode::PerImage ? 1 : 0;
-    std::vector<LightDesc> lights = cpu.desc().lights;
+    int count = int(desc.sampling.count);
+    float size = desc.micropolygons.size;
+    float elevation = desc.tilt.elevation_deg, jitter = desc.tilt.jitter_deg;
+    std::vector<float> thresholds = desc.pattern.thresholds;
+    int composite = desc.composite == CompositeMode::PerImage ? 1 : 0;
+    std::vector<LightDesc> lights = desc.lights;
     float light_az = 0, light_el = 45;
     if (!lights.empty()) {
       const Vec3 l = glm::normalize(lights[0].direction);
@@ -220,12 +202,12 @@ void run_viewer(const ViewerOptions& o) {
     std::string status;
 
     auto camera_for = [&](int w, int h) {
-      CameraDesc cd = desc.camera;
+      CameraDesc cd = view_camera;
       cd.eye.reset();
       cd.azimuth_deg = orbit.azimuth;
       cd.elevation_deg = orbit.elevation;
       cd.distance = orbit.distance;
-      return make_camera(cd, bounds, w, h, desc.micropolygons.size);
+      return scene.camera(cd, w, h);
     };
     auto save = [&](const fs::path& path, int w, int h) {
       write_png(path, read_window(w, h));
@@ -267,33 +249,26 @@ void run_viewer(const ViewerOptions& o) {
         ImGui::PushItemWidth(160);
         ImGui::Text("%.1f fps  (GPU frame %.1f ms)", io.Framerate, gpu_ms);
         ImGui::TextWrapped("%s", driver.renderer.c_str());
-        ImGui::Text("%zu points, %zu micropolygons", cpu.points().size(), gl.last_micropolygons());
+        ImGui::Text("%zu points, %zu micropolygons", scene.points().size(), gl.gpu().last_micropolygons());
         ImGui::Separator();
-        if (cpu.has_unit()) {
+        if (scene.unit()) {
           ImGui::SliderInt("count", &count, 100, 500000, "%d", ImGuiSliderFlags_Logarithmic);
           if (ImGui::IsItemDeactivatedAfterEdit()) {
-            SamplingDesc sd = cpu.desc().sampling;
+            SamplingDesc sd = scene.desc().sampling;
             sd.count = count;
-            cpu.resample(sd, cpu.desc().tilt);
-            sync_points(gl, cpu);
+            scene.resample(sd, scene.desc().tilt);
           }
-          if (ImGui::SliderFloat("size", &size, 0.005f, 0.2f, "%.3f x length",
-                                 ImGuiSliderFlags_Logarithmic)) {
-            MicropolygonParams& mp = cpu.micropolygon_params();
-            const float aspect = mp.height > 0 ? mp.width / mp.height : 0.5f;
-            mp.height = size * bounds.length();
-            mp.width = aspect * mp.height;
-          }
+          if (ImGui::SliderFloat("size", &size, 0.005f, 0.2f, "%.3f x length", ImGuiSliderFlags_Logarithmic))
+            scene.set_micropolygon_size(size);
           bool retilt = false;
           ImGui::SliderFloat("tilt elevation", &elevation, 0.0f, 90.0f, "%.0f deg");
           retilt |= ImGui::IsItemDeactivatedAfterEdit();
           ImGui::SliderFloat("tilt jitter", &jitter, 0.0f, 45.0f, "%.0f deg");
           retilt |= ImGui::IsItemDeactivatedAfterEdit();
           if (retilt) {
-            TiltDesc td = cpu.desc().tilt;
+            TiltDesc td = scene.desc().tilt;
             td.elevation_deg = elevation, td.jitter_deg = jitter;
-            cpu.resample(cpu.desc().sampling, td);
-            sync_points(gl, cpu);
+            scene.resample(scene.desc().sampling, td);
           }
           ImGui::Text("alpha thresholds (%zu)", thresholds.size());
           for (size_t k = 0; k < thresholds.size(); ++k) {
@@ -303,12 +278,13 @@ void run_viewer(const ViewerOptions& o) {
           }
           if (ImGui::Button("fewer") && thresholds.size() > 1) thresholds.pop_back();
           ImGui::SameLine();
-          if (ImGui::Button("more") && thresholds.size() < 8) thresholds.push_back(thresholds.back());
-          cpu.pattern_settings().thresholds = thresholds;
+          if (ImGui::Button("more") && thresholds.size() < kMaxThresholds)
+            thresholds.push_back(thresholds.back());
+          scene.set_thresholds(thresholds);
           ImGui::RadioButton("per pixel", &composite, 0);
           ImGui::SameLine();
           ImGui::RadioButton("per image", &composite, 1);
-          cpu.set_composite(composite == 1 ? CompositeMode::PerImage : CompositeMode::PerPixel);
+          scene.set_composite(composite == 1 ? CompositeMode::PerImage : CompositeMode::PerPixel);
         }
         if (!lights.empty()) {
           bool moved = ImGui::SliderFloat("light azimuth", &light_az, -180.0f, 180.0f, "%.0f deg");
@@ -317,7 +293,7 @@ void run_viewer(const ViewerOptions& o) {
             const float a = radians(light_az), e = radians(light_el);
             lights[0].type = LightType::Directional;
             lights[0].direction = Vec3(std::cos(e) * std::sin(a), std::sin(e), std::cos(e) * std::cos(a));
-            cpu.set_lights(lights);
+            scene.set_lights(lights);
           }
         }
         ImGui::Separator();
@@ -327,7 +303,6 @@ void run_viewer(const ViewerOptions& o) {
         ImGui::End();
       }
       ImGui::Render();
-      sync_settings(gl, cpu);
 
       // The frame.
       int fw = 0, fh = 0;
@@ -337,7 +312,7 @@ void run_viewer(const ViewerOptions& o) {
         gl.draw(camera_for(fw, fh), &t, false);
         gpu_ms = t.total_ms;
         const Vec4 bg = desc.image.background;
-        gl.present(fw, fh, Vec3(bg) * bg.w + Vec3(0.5f) * (1 - bg.w));
+        gl.gpu().present(fw, fh, Vec3(bg) * bg.w + Vec3(0.5f) * (1 - bg.w));
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
         ++frame;
         if (frame == 2) fps_start = Clock::now();

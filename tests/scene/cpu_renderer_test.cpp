@@ -1,6 +1,6 @@
 #include <pelt/core/parallel.h>
-#include <pelt/io/scene.h>
-#include <pelt/render/renderer.h>
+#include <pelt/scene/cpu_renderer.h>
+#include <pelt/scene/scene.h>
 
 #include <gtest/gtest.h>
 
@@ -24,11 +24,12 @@ double coverage(const Image& img) {
 }  // namespace
 
 TEST(Renderer, DefaultSceneRendersFiniteFur) {
-  Renderer r(small_scene());
-  ASSERT_TRUE(r.has_unit());
-  const Frame f = r.render(r.camera());
+  const Scene scene(small_scene());
+  CpuRenderer r(scene);
+  ASSERT_NE(scene.unit(), nullptr);
+  const Frame f = r.render(scene.camera());
   EXPECT_GT(f.micropolygons, 1000u);
-  EXPECT_LT(f.micropolygons, r.points().size());  // back faces culled
+  EXPECT_LT(f.micropolygons, scene.points().size());  // back faces culled
   for (float v : f.final.data()) ASSERT_TRUE(std::isfinite(v));
   const double cov = coverage(f.pattern);
   EXPECT_GT(cov, 0.1);
@@ -37,13 +38,14 @@ TEST(Renderer, DefaultSceneRendersFiniteFur) {
 
 TEST(Renderer, MultithreadedImageIsBitIdentical) {
   for (const char* mode : {"per_pixel", "per_image"}) {
-    Renderer r(small_scene({std::string("composite=") + mode}));
+    const Scene scene(small_scene({std::string("composite=") + mode}));
+    CpuRenderer r(scene);
     set_thread_count(1);
-    const Frame a = r.render(r.camera());
+    const Frame a = r.render(scene.camera());
     set_thread_count(2);
-    const Frame b = r.render(r.camera());
+    const Frame b = r.render(scene.camera());
     set_thread_count(3);
-    const Frame c = r.render(r.orbit(0, 160, 160));
+    const Frame c = r.render(scene.orbit(0, 160, 160));
     set_thread_count(0);
     EXPECT_EQ(a.final.data(), b.final.data()) << mode;
     EXPECT_EQ(a.final.data(), c.final.data()) << mode;
@@ -52,9 +54,10 @@ TEST(Renderer, MultithreadedImageIsBitIdentical) {
 }
 
 TEST(Renderer, SceneWithoutUnitDrawsTheShadedMesh) {
-  Renderer r(small_scene({"unit.path=null", "btf.path=null"}));
-  EXPECT_FALSE(r.has_unit());
-  const Frame f = r.render(r.camera());
+  const Scene scene(small_scene({"unit.path=null", "btf.path=null"}));
+  CpuRenderer r(scene);
+  EXPECT_EQ(scene.unit(), nullptr);
+  const Frame f = r.render(scene.camera());
   EXPECT_TRUE(f.pattern.empty());
   EXPECT_EQ(f.micropolygons, 0u);
   EXPECT_GT(coverage(f.surface), 0.1);

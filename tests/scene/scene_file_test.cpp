@@ -1,5 +1,5 @@
 #include <pelt/core/error.h>
-#include <pelt/io/scene.h>
+#include <pelt/scene/scene_desc.h>
 
 #include <gtest/gtest.h>
 

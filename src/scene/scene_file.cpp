@@ -1,4 +1,4 @@
-#include <pelt/io/scene.h>
+#include <pelt/scene/scene_desc.h>
 
 #include <pelt/core/error.h>
 #include <pelt/io/atomic_file.h>
@@ -27,20 +27,13 @@ void read_mesh(JsonReader r, MeshDesc& d) {
 
 void read_sampling(JsonReader r, SamplingDesc& d) {
   d.count = r.integer("count", d.count, 1, kMaxCount);
-  d.method = r.choice("method", "blue_noise", {"random", "blue_noise"}) == "random"
-                 ? SamplingMethod::Random
-                 : SamplingMethod::BlueNoise;
+  d.method = r.enumeration("method", d.method, kSamplingMethodNames);
   d.seed = uint64_t(r.integer("seed", int64_t(d.seed), 0, kMaxI));
   r.finish();
 }
 
 void read_tilt(JsonReader r, TiltDesc& d) {
-  const std::string m = r.choice("mode", "normal", {"normal", "direction", "toward", "away", "vertex"});
-  d.mode = m == "normal"      ? TiltMode::Normal
-           : m == "direction" ? TiltMode::Direction
-           : m == "toward"    ? TiltMode::Toward
-           : m == "away"      ? TiltMode::Away
-                              : TiltMode::Vertex;
+  d.mode = r.enumeration("mode", d.mode, kTiltModeNames);
   if (auto v = r.direction("direction")) d.direction = *v;
   if (auto p = r.vec3("point")) d.point = *p;
   d.elevation_deg = float(r.number("elevation_deg", d.elevation_deg, 0.0, 90.0));
@@ -52,7 +45,7 @@ void read_tilt(JsonReader r, TiltDesc& d) {
 void read_micropolygons(JsonReader r, MicropolygonDesc& d) {
   d.size = float(r.number("size", d.size, 1e-6, 10.0));
   d.aspect = float(r.number("aspect", d.aspect, 0.0, 100.0));
-  d.anchor = r.choice("anchor", "center", {"center", "base"}) == "center" ? Anchor::Center : Anchor::Base;
+  d.anchor = r.enumeration("anchor", d.anchor, kAnchorNames);
   d.switch_deg = float(r.number("switch_deg", d.switch_deg, 0.0, 80.0));
   d.blend_deg = float(r.number("blend_deg", d.blend_deg, 0.0, 30.0));
   d.cull_backfacing = r.boolean("cull_backfacing", d.cull_backfacing);
@@ -63,15 +56,15 @@ void read_micropolygons(JsonReader r, MicropolygonDesc& d) {
 
 void read_unit(JsonReader r, UnitDesc& d) {
   d.path = r.file_path("path");
-  d.select = r.choice("select", "nearest", {"nearest", "blend"}) == "nearest" ? UnitSelect::Nearest
-                                                                              : UnitSelect::Blend;
+  d.select = r.enumeration("select", d.select, kUnitSelectNames);
   r.finish();
 }
 
 void read_pattern(JsonReader r, PatternDesc& d) {
   std::vector<double> def(d.thresholds.begin(), d.thresholds.end());
   const auto t = r.numbers("thresholds", def, 1e-3, 1.0, 1);
-  if (t.size() > 8) r.fail("thresholds", "at most 8 thresholds");
+  if (t.size() > kMaxThresholds)
+    r.fail("thresholds", "at most " + std::to_string(kMaxThresholds) + " thresholds");
   d.thresholds.assign(t.begin(), t.end());
   d.single_traversal = r.boolean("single_traversal", d.single_traversal);
   d.body_gray = float(r.number("body_gray", d.body_gray, -1.0, 1.0));
@@ -90,8 +83,7 @@ void read_btf(JsonReader r, BtfDesc& d) {
 
 LightDesc read_light(JsonReader r) {
   LightDesc d;
-  d.type = r.choice("type", "directional", {"directional", "point"}) == "point" ? LightType::Point
-                                                                                : LightType::Directional;
+  d.type = r.enumeration("type", d.type, kLightTypeNames);
   if (auto v = r.direction("direction"))
     d.direction = *v;
   else
@@ -106,9 +98,7 @@ LightDesc read_light(JsonReader r) {
 }
 
 void read_camera(JsonReader r, CameraDesc& d) {
-  d.projection = r.choice("projection", "perspective", {"perspective", "orthographic"}) == "perspective"
-                     ? Projection::Perspective
-                     : Projection::Orthographic;
+  d.projection = r.enumeration("projection", d.projection, kProjectionNames);
   d.eye = r.vec3("eye");
   d.target = r.vec3("target");
   if (auto u = r.direction("up")) d.up = *u;
@@ -162,9 +152,7 @@ SceneDesc build(const Json& doc, const std::string& file, const fs::path& base_d
   }
   read_camera(r.object("camera"), s.camera);
   read_image(r.object("image"), s.image);
-  s.composite = r.choice("composite", "per_pixel", {"per_pixel", "per_image"}) == "per_pixel"
-                    ? CompositeMode::PerPixel
-                    : CompositeMode::PerImage;
+  s.composite = r.enumeration("composite", s.composite, kCompositeModeNames);
   s.exposure = float(r.number("exposure", s.exposure, 0.0, 1e6));
   r.string("description", "");  // free text for people, ignored
   r.finish();

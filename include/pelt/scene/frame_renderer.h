@@ -1,0 +1,72 @@
+#pragma once
+// Frame renderers: the backends that draw frames of a built Scene (scene/scene.h). One
+// interface, two implementations, chosen by name in one place (make_frame_renderer):
+//
+//   cpu   the passes of render/ on the CPU's cores (scene/cpu_renderer.h);
+//   gl    the same passes as OpenGL 4.3 shaders, headless through EGL or in the viewer's window
+//         (gl/gl_frame_renderer.h); present only where pelt was built with the GL backend.
+//
+// A renderer borrows the scene, which must outlive it; it reads the scene's parameters every
+// frame and, where it keeps copies (the GL backend's buffers), refreshes them when the scene's
+// revisions change, so an edit made through the Scene's setters shows in the next frame.
+
+#include <pelt/core/image.h>
+#include <pelt/core/names.h>
+#include <pelt/raster/camera.h>
+
+#include <memory>
+#include <string>
+
+namespace pelt {
+
+class Scene;
+
+// Milliseconds per stage, each its own span: stages that run concurrently (see CpuRenderer)
+// overlap, so they can add up to more than total_ms, the frame's wall time.
+struct FrameTimings {
+  double build_ms = 0;      // micropolygon creation
+  double surface_ms = 0;    // from the frame's start until the BTF (surface) pass and depth prepass are done
+  double pattern_ms = 0;    // pattern pass
+  double composite_ms = 0;  // per-image tints and compositing
+  double total_ms = 0;
+};
+
+struct Frame {
+  Image surface;  // RGBA: the BTF layer (or Lambert / white)
+  Image pattern;  // gray + coverage (per pixel) or RGB + coverage (per image); empty without a unit
+  Image final;    // RGBA over the scene's background
+  size_t micropolygons = 0;
+  size_t tints_computed_at_point = 0;  // per image: points hidden in the surface layer
+  FrameTimings timings;
+};
+
+enum class Backend { Cpu, Gl };
+inline constexpr auto kBackendNames = name_table<Backend>({{Backend::Cpu, "cpu"}, {Backend::Gl, "gl"}});
+
+class FrameRenderer {
+ public:
+  virtual ~FrameRenderer() = default;
+  // Renders a frame of the scene into `frame`, reusing its buffers (an interactive loop or a
+  // benchmark allocates no images per frame).
+  virtual void render(const Camera& cam, Frame& frame) = 0;
+  Frame render(const Camera& cam) {
+    Frame f;
+    render(cam, f);
+    return f;
+  }
+  // What runs the passes, for reports: "cpu", or the GL driver's renderer string.
+  virtual std::string device() const = 0;
+};
+
+// The backend `backend` for `scene`. Throws std::runtime_error when this pelt was built without
+// it; the GL backend throws GlUnavailable where no OpenGL 4.3 driver can be opened.
+std::unique_ptr<FrameRenderer> make_frame_renderer(Backend backend, const Scene& scene);
+
+// A backend built in a module above this one (the GL backend) registers its factory here when
+// its library is linked (see src/gl/CMakeLists.txt).
+using FrameRendererFactory = std::unique_ptr<FrameRenderer> (*)(const Scene& scene);
+struct BackendRegistration {
+  BackendRegistration(Backend backend, FrameRendererFactory factory);
+};
+
+}  // namespace pelt

@@ -1,0 +1,108 @@
+#pragma once
+// The built scene, backend-neutral: made once from a SceneDesc (mesh loaded, points sampled and
+// tilted, material unit and BTF loaded, lights made) and then handed, read-only, to any number
+// of frame renderers (scene/frame_renderer.h: the CPU passes or the GL backend), which render
+// frames of it for any camera.
+//
+// Every value derived from the description is computed here, in derive(): the micropolygons'
+// world size (MicropolygonParams), the pattern pass's parameters, the offset surface and the
+// inset body the prepass draws, the per-image tint tolerance and the camera's margin. The edits
+// an interactive viewer makes go through the setters below, which change the description and
+// derive again, so nothing derived from a changed value can be left behind. Each edit bumps the
+// revision of what it changed; a renderer that keeps copies (the GL backend's buffers) compares
+// revisions before each frame.
+
+#include <pelt/btf/btf.h>
+#include <pelt/geometry/mesh.h>
+#include <pelt/material/material_unit.h>
+#include <pelt/raster/camera.h>
+#include <pelt/render/lights.h>
+#include <pelt/render/micropolygons.h>
+#include <pelt/render/pattern_pass.h>
+#include <pelt/render/surface_pass.h>
+#include <pelt/sampling/surface_points.h>
+#include <pelt/scene/scene_desc.h>
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace pelt {
+
+class Scene {
+ public:
+  // Loads and prepares everything the description names; throws InputError naming the bad file.
+  explicit Scene(SceneDesc desc);
+
+  const SceneDesc& desc() const { return desc_; }
+  const Mesh& mesh() const { return mesh_; }
+  const Bounds& bounds() const { return bounds_; }
+  const SurfacePoints& points() const { return points_; }
+  const MaterialUnit* unit() const { return unit_ ? &*unit_ : nullptr; }
+  const LowPassBtf* btf() const { return btf_ ? &*btf_ : nullptr; }
+  const std::vector<Light>& lights() const { return lights_; }
+  // Per point, what the per-image tints shade where the surface layer hides the point.
+  const std::vector<ShadePoint>& point_shading() const { return point_shade_; }
+
+  // Derived values (derive()).
+  const MicropolygonParams& micropolygons() const { return micropolygons_; }
+  const PatternParams& pattern() const { return pattern_; }
+  const SurfaceGeometry& surface_geometry() const { return surface_geom_; }  // offset surface, if any
+  const SurfaceGeometry& body_geometry() const { return body_geom_; }        // the (inset) prepass mesh
+  // Whether the prepass draws other geometry than the surface pass (an inset or an offset).
+  bool separate_prepass() const { return separate_prepass_; }
+  // Per image: a point is "visible in the surface layer" when the layer's depth there is within
+  // this distance of its own: a fraction of the micropolygon height, plus the offset, if any.
+  float tint_depth_tolerance() const { return tint_depth_tolerance_; }
+  // The near/far margin cameras keep around the mesh: the micropolygon size (a fraction of the
+  // model's length), so quads standing off the surface are not clipped.
+  float camera_margin() const { return desc_.micropolygons.size; }
+
+  // The scene's camera at the scene's resolution, or at another one; the scene's camera moved
+  // to `azimuth_deg` around its target; or another camera description around this mesh.
+  Camera camera() const { return camera(desc_.image.width, desc_.image.height); }
+  Camera camera(int width, int height) const;
+  Camera orbit(float azimuth_deg, int width, int height) const;
+  Camera camera(const CameraDesc& cd, int width, int height) const;
+
+  // Edits that need no reloading (the viewer's panel, benchmarks). Each re-derives what depends
+  // on the value it changes.
+  void set_micropolygon_size(float size);
+  void set_thresholds(const std::vector<float>& thresholds);
+  void set_composite(CompositeMode mode);
+  void set_lights(const std::vector<LightDesc>& lights);
+  // Resamples the points (count, method, seed) and recomputes tilts and the BTF frames.
+  void resample(const SamplingDesc& sampling, const TiltDesc& tilt);
+
+  // Counters bumped by the edits: points (positions, normals, tilts), geometry (the surface and
+  // body meshes), lights. Parameters read every frame (micropolygons, pattern, composite,
+  // tolerance) need none.
+  struct Revisions {
+    uint64_t points = 0, geometry = 0, lights = 0;
+  };
+  const Revisions& revisions() const { return revisions_; }
+
+ private:
+  void derive();
+  void build_frames();
+  void build_point_shading();
+
+  SceneDesc desc_;
+  Mesh mesh_;
+  Bounds bounds_;
+  SurfacePoints points_;
+  std::optional<MaterialUnit> unit_;
+  std::optional<LowPassBtf> btf_;
+  std::vector<Light> lights_;
+  std::vector<ShadePoint> point_shade_;
+  SurfaceGeometry frames_;  // the mesh with its per-vertex BTF frame axes, before offset or inset
+  MicropolygonParams micropolygons_;
+  PatternParams pattern_;
+  SurfaceGeometry surface_geom_, body_geom_;
+  bool separate_prepass_ = false;
+  float tint_depth_tolerance_ = 0;
+  float unit_gray_ = 0.5f;  // the unit's alpha-weighted mean gray
+  Revisions revisions_;
+};
+
+}  // namespace pelt

@@ -1,0 +1,134 @@
+#include <pelt/scene/cpu_renderer.h>
+
+#include <pelt/core/parallel.h>
+#include <pelt/render/btf_shader.h>
+#include <pelt/render/composite.h>
+#include <pelt/render/shaders.h>
+#include <pelt/render/unit_selector.h>
+
+#include <algorithm>
+#include <chrono>
+
+namespace pelt {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// No unit: the builder is not run, but it needs a selector.
+class NoSelector final : public ViewSelector {
+ public:
+  ImageChoice select(const Vec3&, const Vec3&, const Vec3&) const override { return {}; }
+};
+
+}  // namespace
+
+CpuRenderer::CpuRenderer(const Scene& scene) : scene_(scene) {
+  make_shader();
+  if (scene_.unit())
+    selector_ = std::make_unique<UnitSelector>(*scene_.unit(), scene_.desc().unit.select);
+  else
+    selector_ = std::make_unique<NoSelector>();
+}
+
+CpuRenderer::~CpuRenderer() = default;
+
+void CpuRenderer::make_shader() {
+  const SceneDesc& d = scene_.desc();
+  if (scene_.btf())
+    shader_ = std::make_unique<BtfShader>(*scene_.btf(), scene_.lights(), d.btf.uv_scale, d.exposure);
+  else if (scene_.unit())
+    shader_ = std::make_unique<WhiteShader>();
+  else
+    shader_ = std::make_unique<LambertShader>(scene_.lights());
+  lights_revision_ = scene_.revisions().lights;
+}
+
+void CpuRenderer::render(const Camera& cam, Frame& f) {
+  const Scene& sc = scene_;
+  if (sc.revisions().lights != lights_revision_) make_shader();
+  const SceneDesc& desc = sc.desc();
+  const bool has_unit = sc.unit() != nullptr;
+  f.timings = {};
+  f.micropolygons = 0;
+  f.tints_computed_at_point = 0;
+  const auto t_start = Clock::now();
+  SurfaceLayer layer;
+  layer.color = std::move(f.surface);
+  layer.depth = std::move(surface_depth_);
+  const DepthImage* prepass = nullptr;
+  if (has_unit && desc.micropolygons.depth_prepass)
+    prepass = sc.separate_prepass() ? &prepass_ : &layer.depth;
+  const bool per_image = has_unit && desc.composite == CompositeMode::PerImage;
+  // The stages as jobs. The surface pass, the depth prepass and the micropolygon build need
+  // nothing of each other; the pattern pass needs the build and the prepass, and the surface
+  // layer only per image (the tints) or when the prepass is the surface's own depth. Jobs that
+  // may run concurrently do (parallel_invoke), so each one's serial parts (set-up, binning) and
+  // last tiles overlap the others' work; each stage's time is its own span, so they add up to
+  // more than the frame.
+  double surface_done_ms = 0, prepass_done_ms = 0;
+  auto run_surface = [&] {
+    // The surface's depth is read as the prepass (no separate one) and by the per-image tints.
+    const bool need_depth = prepass == &layer.depth || per_image;
+    surface_pass(cam, sc.surface_geometry(), *shader_, mesh_scratch_, layer, 64, desc.btf.shading_rate,
+                 need_depth);
+    surface_done_ms = ms_since(t_start);
+  };
+  auto run_prepass = [&] {
+    if (prepass != &prepass_) return;
+    depth_pass(cam, sc.body_geometry(), prepass_scratch_, prepass_);
+    prepass_done_ms = ms_since(t_start);
+  };
+  auto run_build = [&] {
+    if (!has_unit) return;
+    const auto t0 = Clock::now();
+    const SurfacePoints& pts = sc.points();
+    build_micropolygons(pts.position.data(), pts.normal.data(), pts.tilt.data(), pts.size(), cam,
+                        sc.micropolygons(), *selector_, mps_);
+    f.micropolygons = mps_.size();
+    f.timings.build_ms = ms_since(t0);
+  };
+  std::vector<Vec3> tints;
+  auto run_pattern = [&] {
+    const auto t0 = Clock::now();
+    unit_pattern_pass(cam, mps_, sc.unit()->texture, supports_, per_image ? tints.data() : nullptr, prepass,
+                      sc.pattern(), pattern_scratch_, f.pattern, &layer.color);
+    f.timings.pattern_ms = ms_since(t0);
+  };
+  if (has_unit && !per_image && prepass != &layer.depth) {
+    parallel_invoke({run_surface, [&] {
+                       parallel_invoke({run_prepass, run_build});
+                       run_pattern();
+                     }});
+  } else {
+    parallel_invoke({run_surface, run_prepass, run_build});
+    if (per_image) {
+      const auto t0 = Clock::now();
+      tints = per_image_tints(cam, mps_, layer, *shader_, sc.point_shading(), sc.tint_depth_tolerance(),
+                              &f.tints_computed_at_point);
+      f.timings.composite_ms = ms_since(t0);
+    }
+    if (has_unit) run_pattern();
+  }
+  f.timings.surface_ms = std::max(surface_done_ms, prepass_done_ms);
+  if (has_unit) {
+    const auto t0 = Clock::now();
+    if (per_image)
+      composite_over(f.pattern, desc.image.background, f.final);
+    else
+      composite_per_pixel(layer.color, f.pattern, desc.image.background, f.final);
+    f.timings.composite_ms += ms_since(t0);
+  } else {
+    f.pattern = Image();
+    const auto t0 = Clock::now();
+    composite_over(layer.color, desc.image.background, f.final);
+    f.timings.composite_ms = ms_since(t0);
+  }
+  f.surface = std::move(layer.color);
+  surface_depth_ = std::move(layer.depth);
+  f.timings.total_ms = ms_since(t_start);
+}
+
+}  // namespace pelt

@@ -1,0 +1,195 @@
+#include <pelt/scene/scene.h>
+
+#include <pelt/btf/pbtf.h>
+#include <pelt/core/error.h>
+#include <pelt/core/memory.h>
+#include <pelt/core/parallel.h>
+#include <pelt/material/unit_storage.h>
+#include <pelt/sampling/tilt.h>
+
+#include <cmath>
+
+namespace pelt {
+namespace {
+
+// Alpha-weighted mean gray of a unit's images: the colour of the fur "between strands".
+float mean_unit_gray(const MaterialUnit& unit) {
+  double ga = 0, a = 0;
+  for (const UnitView& view : unit.views) {
+    const auto& d = view.image.data();
+    for (size_t i = 0; i + 1 < d.size(); i += 2) ga += double(d[i]) * d[i + 1], a += d[i + 1];
+  }
+  return a > 0 ? float(ga / a) : 0.5f;
+}
+
+// The tilt t projected onto the tangent plane of n, unit; any tangent where t is along n.
+Vec3 tangent_axis(const Vec3& t, const Vec3& n) {
+  Vec3 x = t - glm::dot(t, n) * n;
+  if (glm::dot(x, x) < 1e-10f) {
+    Vec3 b;
+    orthonormal_basis(n, x, b);
+  }
+  return glm::normalize(x);
+}
+
+}  // namespace
+
+Scene::Scene(SceneDesc desc) : desc_(std::move(desc)) {
+  mesh_ = load_mesh(desc_.mesh.path);
+  bounds_ = mesh_.bounds();
+  check_tilt_desc(mesh_, desc_.tilt, desc_.mesh.path.string());
+  if (!desc_.unit.path.empty()) {
+    unit_ = load_unit(desc_.unit.path);
+    unit_gray_ = mean_unit_gray(*unit_);
+  }
+  if (!desc_.btf.path.empty()) btf_ = read_pbtf(desc_.btf.path);
+  lights_ = make_lights(desc_.lights);
+  if (unit_) resample(desc_.sampling, desc_.tilt);
+  build_frames();
+  derive();
+}
+
+void Scene::derive() {
+  const MicropolygonDesc& md = desc_.micropolygons;
+  MicropolygonParams& p = micropolygons_;
+  p.height = md.size * bounds_.length();
+  float aspect = md.aspect;
+  if (unit_ && aspect <= 0) aspect = unit_->views.front().aspect;
+  if (aspect <= 0) aspect = 0.5f;
+  p.width = aspect * p.height;
+  p.switch_rad = radians(md.switch_deg);
+  p.blend_rad = radians(md.blend_deg);
+  p.anchor = md.anchor;
+  p.cull_backfacing = md.cull_backfacing;
+  if (unit_) {
+    p.root_v = unit_->views.front().root.y;
+    p.image_width = unit_->views.front().image.width();
+    p.image_height = unit_->views.front().image.height();
+  }
+
+  pattern_.thresholds = desc_.pattern.thresholds;
+  pattern_.single_traversal = desc_.pattern.single_traversal;
+  pattern_.base_gray = desc_.pattern.body_gray;
+  if (unit_ && std::isnan(pattern_.base_gray)) pattern_.base_gray = 0.5f * unit_gray_;
+
+  const float offset = desc_.btf.offset * bounds_.length();
+  const float inset = md.prepass_inset * p.height;
+  separate_prepass_ = offset != 0 || inset != 0;
+  surface_geom_ = frames_;
+  body_geom_ = frames_;
+  for (size_t i = 0; i < mesh_.positions.size(); ++i) {
+    surface_geom_.positions[i] += offset * mesh_.normals[i];
+    body_geom_.positions[i] -= inset * mesh_.normals[i];
+  }
+  tint_depth_tolerance_ = 0.25f * p.height + offset;
+}
+
+void Scene::build_frames() {
+  // Per-vertex BTF frame axis: the tilt field at each vertex projected onto the tangent plane.
+  SurfacePoints verts;
+  verts.resize(mesh_.positions.size());
+  std::vector<uint8_t> seen(mesh_.positions.size(), 0);
+  for (size_t f = 0; f < mesh_.triangles.size(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t vi = mesh_.triangles[f][k];
+      if (seen[vi]) continue;
+      seen[vi] = 1;
+      verts.triangle[vi] = uint32_t(f);
+      verts.bary[vi] = Vec3(k == 0, k == 1, k == 2);
+    }
+  }
+  for (size_t i = 0; i < verts.size(); ++i) {
+    verts.position[i] = mesh_.positions[i];
+    verts.normal[i] = mesh_.normals[i];
+    verts.face_normal[i] = mesh_.normals[i];
+  }
+  const TiltField field(mesh_, desc_.tilt);
+  frames_.positions = mesh_.positions;
+  frames_.normals = mesh_.normals;
+  frames_.uvs = mesh_.uvs;
+  frames_.triangles = mesh_.triangles;
+  frames_.x_axes.resize(verts.size());
+  for (size_t i = 0; i < verts.size(); ++i) {
+    const Vec3 n = mesh_.normals[i];
+    frames_.x_axes[i] = tangent_axis(tilt_from_field(field.at(verts, i), n, 0.0f), n);
+  }
+}
+
+void Scene::build_point_shading() {
+  point_shade_.resize(points_.size());
+  parallel_for(points_.size(), 4096, [&](size_t b, size_t e) {
+    for (size_t i = b; i < e; ++i) {
+      ShadePoint& sp = point_shade_[i];
+      sp.p = points_.position[i];
+      sp.n = points_.normal[i];
+      sp.x_axis = tangent_axis(points_.tilt[i], sp.n);
+      sp.uv = points_.has_uv ? points_.uv[i] : Vec2(0);
+    }
+  });
+}
+
+void Scene::resample(const SamplingDesc& sampling, const TiltDesc& tilt) {
+  check_tilt_desc(mesh_, tilt, desc_.mesh.path.string());
+  // What a frame keeps per point: the point, its shading, its micropolygon (and its keep flag),
+  // its screen box and at least one tile entry. Refused up front, before sampling starts, with
+  // the scene and the key to blame (sample_surface checks its own, smaller, share too).
+  try {
+    const std::string what = std::to_string(sampling.count) + " micropolygons";
+    check_allocation(
+        checked_mul(size_t(sampling.count), sizeof(Micropolygon) + 1 + sizeof(ShadePoint) + 64 + 32),
+        what.c_str());
+  } catch (const MemoryLimitError& e) {
+    throw InputError(desc_.file.string(), std::string("sampling.count: ") + e.what());
+  }
+  const bool built = revisions_.points > 0;  // not the constructor's first sampling
+  desc_.sampling = sampling;
+  desc_.tilt = tilt;
+  points_ = sample_surface(mesh_, sampling);
+  compute_tilts(mesh_, tilt, points_);
+  build_point_shading();
+  ++revisions_.points;
+  if (built) {
+    // The BTF frames follow the tilt field.
+    build_frames();
+    derive();
+    ++revisions_.geometry;
+  }
+}
+
+void Scene::set_micropolygon_size(float size) {
+  if (size == desc_.micropolygons.size) return;
+  desc_.micropolygons.size = size;
+  derive();
+  ++revisions_.geometry;  // the body's inset is a fraction of the size
+}
+
+void Scene::set_thresholds(const std::vector<float>& thresholds) {
+  PELT_CHECK(!thresholds.empty() && thresholds.size() <= kMaxThresholds) << thresholds.size();
+  if (thresholds == desc_.pattern.thresholds) return;
+  desc_.pattern.thresholds = thresholds;
+  derive();
+}
+
+void Scene::set_composite(CompositeMode mode) {
+  desc_.composite = mode;
+}
+
+void Scene::set_lights(const std::vector<LightDesc>& lights) {
+  desc_.lights = lights;
+  lights_ = make_lights(lights);
+  ++revisions_.lights;
+}
+
+Camera Scene::camera(int width, int height) const {
+  return make_camera(desc_.camera, bounds_, width, height, camera_margin());
+}
+
+Camera Scene::orbit(float azimuth_deg, int width, int height) const {
+  return orbit_camera(desc_.camera, bounds_, width, height, azimuth_deg, camera_margin());
+}
+
+Camera Scene::camera(const CameraDesc& cd, int width, int height) const {
+  return make_camera(cd, bounds_, width, height, camera_margin());
+}
+
+}  // namespace pelt
