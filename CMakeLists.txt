@@ -3,7 +3,8 @@ project(pelt VERSION 0.1.0 LANGUAGES C CXX)
 
 # pelt: micropolygon + low-pass BTF rendering of fur, carpet and towel.
 # Each module under src/ is its own static library; dependencies point one way:
-#   core -> io -> geometry -> sampling, material, btf -> raster -> render -> scene -> gl -> apps
+#   core -> io -> geometry -> sampling, strands -> material, btf -> raster -> render -> scene -> gl -> apps
+#   core -> io -> metrics (image comparison: `pelt compare`)
 # so an upward include fails to link.
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -20,6 +21,11 @@ option(PELT_BUILD_GL "Build the OpenGL backend and viewer" ON)
 option(PELT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PELT_NATIVE "Optimise for the build machine's CPU (-march=native)" OFF)
 option(PELT_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+# On by default: pelt builds warning-free with Debian 12's GCC, and a warning is a bug to fix. Both
+# README commands then build with the same flags, so neither rebuilds what the other built. Turn it
+# off for another compiler whose new warnings should not stop the build.
+option(PELT_WERROR "Treat compiler warnings in pelt's own code as errors" ON)
+option(PELT_REQUIRE_GL "Fail the configure step when the OpenGL backend cannot be built" OFF)
 
 find_program(PELT_CCACHE ccache)
 if(PELT_CCACHE)
@@ -38,6 +44,9 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 add_library(pelt_warnings INTERFACE)
 target_compile_options(pelt_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-missing-field-initializers)
+if(PELT_WERROR)
+  target_compile_options(pelt_warnings INTERFACE -Werror)
+endif()
 
 add_library(pelt_options INTERFACE)
 target_compile_definitions(pelt_options INTERFACE GLM_FORCE_XYZW_ONLY PELT_VERSION="${PROJECT_VERSION}")
@@ -69,7 +78,8 @@ pelt_module(core glm::glm TBB::tbb Threads::Threads)
 pelt_module(io pelt_core nlohmann_json::nlohmann_json)
 target_link_libraries(pelt_io PRIVATE PkgConfig::STB OpenEXR::OpenEXR)
 pelt_module(geometry pelt_io)
-foreach(m sampling material btf raster render scene gl)
+pelt_module(metrics pelt_io)
+foreach(m sampling strands material btf raster render scene gl)
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${m}/CMakeLists.txt)
     add_subdirectory(src/${m})
   endif()
@@ -77,7 +87,7 @@ endforeach()
 
 add_library(pelt_all INTERFACE)
 add_library(pelt::pelt ALIAS pelt_all)
-foreach(m core io geometry sampling material btf raster render scene)
+foreach(m core io geometry metrics sampling strands material btf raster render scene)
   if(TARGET pelt_${m})
     target_link_libraries(pelt_all INTERFACE pelt_${m})
   endif()

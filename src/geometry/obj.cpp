@@ -1,11 +1,14 @@
 // Wavefront OBJ: v, vt, vn and f (polygons, fan-triangulated; negative indices count back from
 // the end). Corners are welded by (position, uv) pair; normals given per corner are averaged per
 // welded vertex, which smooths files that store one normal per face (as the bundled bunny does).
+// Computed normals (no vn) are continuous across the uv seams this welding splits: finalize_mesh
+// joins the vertices at one position (see mesh.h, "Seams").
 // Other statements (o, g, s, usemtl, mtllib, l, p) are ignored.
 
 #include <pelt/geometry/mesh.h>
 
 #include <pelt/core/error.h>
+#include <pelt/core/text.h>
 
 #include "text_scan.h"
 
@@ -32,17 +35,17 @@ Corner parse_corner(std::string_view t, const TextScan& s, size_t nv, size_t nvt
   size_t field = 0, b = 0;
   for (size_t i = 0; i <= t.size(); ++i) {
     if (i == t.size() || t[i] == '/') {
-      if (field > 2) s.fail("malformed face corner '" + std::string(t) + "'");
+      if (field > 2) s.fail("malformed face corner " + quote_bytes(t));
       if (i > b) {
         auto [p, ec] = std::from_chars(t.data() + b, t.data() + i, vals[field]);
-        if (ec != std::errc() || p != t.data() + i) s.fail("malformed face corner '" + std::string(t) + "'");
+        if (ec != std::errc() || p != t.data() + i) s.fail("malformed face corner " + quote_bytes(t));
         present[field] = true;
       }
       ++field;
       b = i + 1;
     }
   }
-  if (!present[0]) s.fail("face corner '" + std::string(t) + "' has no vertex index");
+  if (!present[0]) s.fail("face corner " + quote_bytes(t) + " has no vertex index");
   c.v = resolve(vals[0], nv, s, "vertex");
   if (present[1]) c.vt = resolve(vals[1], nvt, s, "texture coordinate");
   if (present[2]) c.vn = resolve(vals[2], nvn, s, "normal");
@@ -51,7 +54,7 @@ Corner parse_corner(std::string_view t, const TextScan& s, size_t nv, size_t nvt
 
 }  // namespace
 
-Mesh parse_obj(const std::string& bytes, const std::string& file) {
+Mesh parse_obj(const std::string& bytes, const std::string& file, const MeshOptions& options) {
   TextScan s(bytes, file);
   std::vector<Vec3> v, vn;
   std::vector<Vec2> vt;
@@ -68,8 +71,7 @@ Mesh parse_obj(const std::string& bytes, const std::string& file) {
       const double x = s.number("a texture u", true);
       double y = 0;
       const std::string_view t = s.token_on_line();
-      if (!t.empty() && !TextScan::parse_double(t, y))
-        s.fail("expected a texture v, got '" + std::string(t) + "'");
+      if (!t.empty() && !TextScan::parse_double(t, y)) s.fail("expected a texture v, got " + quote_bytes(t));
       vt.emplace_back(float(x), float(y));
     } else if (kw == "vn") {
       const double x = s.number("a normal x", true), y = s.number("a normal y", true),
@@ -112,7 +114,7 @@ Mesh parse_obj(const std::string& bytes, const std::string& file) {
     raw.polygons.push_back(std::move(poly));
   }
   if (any_vn) raw.normals = std::move(normal_sum);  // zero sums fall back to computed normals
-  return finalize_mesh(std::move(raw), file);
+  return finalize_mesh(std::move(raw), file, options);
 }
 
 }  // namespace pelt

@@ -6,12 +6,13 @@
 
 #include <pelt/core/error.h>
 #include <pelt/core/memory.h>
+#include <pelt/core/text.h>
 
 #include "text_scan.h"
 
 namespace pelt {
 
-Mesh parse_off(const std::string& bytes, const std::string& file) {
+Mesh parse_off(const std::string& bytes, const std::string& file, const MeshOptions& options) {
   TextScan s(bytes, file);
   std::string_view head = s.token();
   bool has_st = false, has_c = false, has_n = false;
@@ -19,7 +20,7 @@ Mesh parse_off(const std::string& bytes, const std::string& file) {
   if (h.size() >= 2 && h.substr(0, 2) == "ST") has_st = true, h.remove_prefix(2);
   if (!h.empty() && h[0] == 'C') has_c = true, h.remove_prefix(1);
   if (!h.empty() && h[0] == 'N') has_n = true, h.remove_prefix(1);
-  if (h != "OFF") s.fail("expected an OFF header, got '" + std::string(head.substr(0, 20)) + "'");
+  if (h != "OFF") s.fail("expected an OFF header, got " + quote_bytes(head, 20));
   const int64_t nv = s.integer("the vertex count"), nf = s.integer("the face count");
   s.integer("the edge count");
   if (nv < 0 || nf < 0) s.fail("negative element count");
@@ -66,7 +67,7 @@ Mesh parse_off(const std::string& bytes, const std::string& file) {
     s.skip_line();  // optional face colour
     raw.polygons.push_back(std::move(poly));
   }
-  return finalize_mesh(std::move(raw), file);
+  return finalize_mesh(std::move(raw), file, options);
 }
 
 }  // namespace pelt

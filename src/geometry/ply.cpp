@@ -20,6 +20,7 @@
 
 #include <pelt/core/error.h>
 #include <pelt/core/memory.h>
+#include <pelt/core/text.h>
 
 #include "text_scan.h"
 
@@ -126,10 +127,7 @@ struct Header {
 };
 
 std::string show(std::string_view s) {
-  std::string out = "'";
-  out += s.substr(0, 40);
-  if (s.size() > 40) out += "...";
-  return out + "'";
+  return quote_bytes(s);
 }
 
 std::vector<std::string_view> split_words(std::string_view line) {
@@ -470,7 +468,7 @@ void assign_slots(Element& v, const std::string& file, bool& normals, bool& uvs,
 
 }  // namespace
 
-Mesh parse_ply(const std::string& bytes, const std::string& file) {
+Mesh parse_ply(const std::string& bytes, const std::string& file, const MeshOptions& options) {
   Header h = parse_header(bytes, file);
 
   Element* vertex = nullptr;
@@ -609,7 +607,7 @@ Mesh parse_ply(const std::string& bytes, const std::string& file) {
     }
   }
   r.finish();
-  return finalize_mesh(std::move(raw), file);
+  return finalize_mesh(std::move(raw), file, options);
 }
 
 }  // namespace pelt

@@ -44,6 +44,11 @@ void refuse_if_input(const fs::path& path) {
   }
 }
 
+std::vector<fs::path> noted_inputs() {
+  std::lock_guard lock(g_inputs_mutex);
+  return {inputs().begin(), inputs().end()};
+}
+
 AtomicOutput::AtomicOutput(fs::path final_path) : final_(std::move(final_path)) {
   refuse_if_input(final_);
   std::error_code ec;
@@ -52,8 +57,14 @@ AtomicOutput::AtomicOutput(fs::path final_path) : final_(std::move(final_path)) 
   const fs::path dir = final_.has_parent_path() ? final_.parent_path() : fs::path(".");
   if (!fs::is_directory(dir, ec)) throw InputError(final_.string(), "its folder does not exist");
   static std::atomic<unsigned> counter{0};
-  temp_ = dir / ("." + final_.filename().string() + ".tmp-" + std::to_string(getpid()) + "-" +
-                 std::to_string(counter++));
+  // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on `"." + std::string&&`.
+  std::string name = ".";
+  name += final_.filename().string();
+  name += ".tmp-";
+  name += std::to_string(getpid());
+  name += '-';
+  name += std::to_string(counter++);
+  temp_ = dir / name;
 }
 
 AtomicOutput::~AtomicOutput() {
@@ -105,7 +116,11 @@ std::string read_file(const fs::path& path) {
   std::error_code ec;
   const auto size = fs::file_size(path, ec);
   if (ec) throw InputError(path.string(), "cannot read its size: " + ec.message());
-  check_allocation(size, "reading this file");
+  try {
+    check_allocation(size, "reading it");
+  } catch (const MemoryLimitError& e) {
+    throw InputError(path.string(), e.what());
+  }
   std::string s(size, '\0');
   f.read(s.data(), std::streamsize(size));
   if (size_t(f.gcount()) != size) throw InputError(path.string(), "cannot read (short read)");

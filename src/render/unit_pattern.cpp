@@ -1,8 +1,9 @@
 #include <pelt/render/pattern_pass.h>
-#include <pelt/render/pattern_raster.h>
 
 #include <algorithm>
 #include <bit>
+
+#include "pattern_raster.h"
 
 namespace pelt {
 namespace {

@@ -4,10 +4,12 @@
 #include <pelt/core/error.h>
 #include <pelt/core/memory.h>
 #include <pelt/core/parallel.h>
+#include <pelt/core/progress.h>
 #include <pelt/material/unit_storage.h>
 #include <pelt/sampling/tilt.h>
 
 #include <cmath>
+#include <optional>
 
 namespace pelt {
 namespace {
@@ -22,29 +24,34 @@ float mean_unit_gray(const MaterialUnit& unit) {
   return a > 0 ? float(ga / a) : 0.5f;
 }
 
-// The tilt t projected onto the tangent plane of n, unit; any tangent where t is along n.
-Vec3 tangent_axis(const Vec3& t, const Vec3& n) {
-  Vec3 x = t - glm::dot(t, n) * n;
-  if (glm::dot(x, x) < 1e-10f) {
-    Vec3 b;
-    orthonormal_basis(n, x, b);
-  }
-  return glm::normalize(x);
-}
-
 }  // namespace
 
-Scene::Scene(SceneDesc desc) : desc_(std::move(desc)) {
-  mesh_ = load_mesh(desc_.mesh.path);
+Scene::Scene(SceneDesc desc, bool show_progress) : desc_(std::move(desc)) {
+  // A stage of the loading, reported when asked for.
+  auto stage = [&](const std::string& label, auto&& work) {
+    std::optional<Progress> p;
+    if (show_progress) p.emplace(label, 0, Progress::Lines::End);
+    work();
+  };
+  stage("loading the mesh " + desc_.mesh.path.filename().string(),
+        [&] { mesh_ = load_mesh(desc_.mesh.path, MeshOptions{desc_.mesh.crease_deg}); });
   bounds_ = mesh_.bounds();
+  offset_dirs_ = offset_directions(mesh_);
   check_tilt_desc(mesh_, desc_.tilt, desc_.mesh.path.string());
   if (!desc_.unit.path.empty()) {
-    unit_ = load_unit(desc_.unit.path);
+    stage("loading the unit " + desc_.unit.path.filename().string(),
+          [&] { unit_ = load_unit(desc_.unit.path); });
     unit_gray_ = mean_unit_gray(*unit_);
   }
-  if (!desc_.btf.path.empty()) btf_ = read_pbtf(desc_.btf.path);
+  if (!desc_.btf.path.empty())
+    stage("loading the BTF " + desc_.btf.path.filename().string(), [&] { btf_ = read_pbtf(desc_.btf.path); });
   lights_ = make_lights(desc_.lights);
-  if (unit_) resample(desc_.sampling, desc_.tilt);
+  if (unit_) {
+    std::optional<Progress> p;
+    if (show_progress)
+      p.emplace("sampling " + std::to_string(desc_.sampling.count) + " points", 1000, Progress::Lines::End);
+    resample(desc_.sampling, desc_.tilt, p ? ProgressRange{&*p} : ProgressRange{});
+  }
   build_frames();
   derive();
 }
@@ -77,9 +84,10 @@ void Scene::derive() {
   separate_prepass_ = offset != 0 || inset != 0;
   surface_geom_ = frames_;
   body_geom_ = frames_;
+  // Vertices at one position (a uv seam, a crease) move alike, so neither surface tears open.
   for (size_t i = 0; i < mesh_.positions.size(); ++i) {
-    surface_geom_.positions[i] += offset * mesh_.normals[i];
-    body_geom_.positions[i] -= inset * mesh_.normals[i];
+    surface_geom_.positions[i] += offset * offset_dirs_[i];
+    body_geom_.positions[i] -= inset * offset_dirs_[i];
   }
   tint_depth_tolerance_ = 0.25f * p.height + offset;
 }
@@ -128,7 +136,7 @@ void Scene::build_point_shading() {
   });
 }
 
-void Scene::resample(const SamplingDesc& sampling, const TiltDesc& tilt) {
+void Scene::resample(const SamplingDesc& sampling, const TiltDesc& tilt, ProgressRange progress) {
   check_tilt_desc(mesh_, tilt, desc_.mesh.path.string());
   // What a frame keeps per point: the point, its shading, its micropolygon (and its keep flag),
   // its screen box and at least one tile entry. Refused up front, before sampling starts, with
@@ -144,9 +152,11 @@ void Scene::resample(const SamplingDesc& sampling, const TiltDesc& tilt) {
   const bool built = revisions_.points > 0;  // not the constructor's first sampling
   desc_.sampling = sampling;
   desc_.tilt = tilt;
-  points_ = sample_surface(mesh_, sampling);
+  points_ = sample_surface(mesh_, sampling, desc_.file.string(), progress.part(0, 0.8));
   compute_tilts(mesh_, tilt, points_);
+  progress.at(0.9);
   build_point_shading();
+  progress.at(1.0);
   ++revisions_.points;
   if (built) {
     // The BTF frames follow the tilt field.

@@ -1,4 +1,5 @@
 #include <pelt/core/error.h>
+#include <pelt/geometry/mesh.h>
 #include <pelt/scene/scene_desc.h>
 
 #include <gtest/gtest.h>
@@ -35,6 +36,21 @@ TEST(Scene, DefaultsAndRelativePaths) {
   EXPECT_FLOAT_EQ(s.micropolygons.size, 0.04f);
   EXPECT_EQ(s.composite, CompositeMode::PerPixel);
   EXPECT_EQ(s.lights.size(), 1u);
+  EXPECT_EQ(s.mesh.crease_deg, 60.0f);
+}
+
+TEST(Scene, MeshCreaseAngle) {
+  // The scene's default is the loaders' own.
+  EXPECT_EQ(SceneDesc().mesh.crease_deg, MeshOptions().crease_deg);
+  EXPECT_EQ(parse_scene_text(R"({"mesh": {"path": "m.obj", "crease_deg": 30}})", "scene.json", "/base")
+                .mesh.crease_deg,
+            30.0f);
+  EXPECT_EQ(parse_scene_text(kMinimal, "scene.json", "/base", {"mesh.crease_deg=180"}).mesh.crease_deg,
+            180.0f);
+  EXPECT_EQ(error_of(R"({"mesh": {"path": "m.obj", "crease_deg": 200}})"),
+            "scene.json: mesh.crease_deg: expected a number in [0, 180], got 200");
+  EXPECT_EQ(error_of(R"({"mesh": {"path": "m.obj", "crease_deg": "sharp"}})"),
+            "scene.json: mesh.crease_deg: expected a number in [0, 180], got \"sharp\"");
 }
 
 TEST(Scene, MeshShorthandAndNestedValues) {
@@ -59,7 +75,7 @@ TEST(Scene, ErrorsNameFileAndKeyPath) {
   EXPECT_EQ(error_of(R"({"mesh": "m.obj", "sampling": {"count": 2.5}})"),
             "scene.json: sampling.count: expected a positive integer, got 2.5");
   EXPECT_EQ(error_of(R"({"mesh": "m.obj", "sampling": {"cuont": 3}})"),
-            "scene.json: sampling.cuont: unknown key");
+            "scene.json: sampling.cuont: unknown key (did you mean 'count'?)");
   EXPECT_EQ(
       error_of(R"({"mesh": "m.obj", "tilt": {"mode": "sideways"}})"),
       "scene.json: tilt.mode: expected one of normal, direction, toward, away, vertex, got \"sideways\"");
@@ -100,7 +116,10 @@ TEST(Scene, SetOverridesAnyKey) {
   EXPECT_FLOAT_EQ(s.lights[0].color.x, 2.0f);  // --set paths are relative to the working folder
   EXPECT_EQ(error_of(kMinimal, {"sampling.count=-3"}),
             "scene.json: sampling.count (from --set): expected a positive integer, got -3");
-  EXPECT_EQ(error_of(kMinimal, {"sampling.bogus=1"}), "scene.json: sampling.bogus (from --set): unknown key");
+  EXPECT_EQ(error_of(kMinimal, {"sampling.bogus=1"}),
+            "scene.json: sampling.bogus (from --set): unknown key (known keys: count, method, seed)");
+  EXPECT_EQ(error_of(kMinimal, {"camera.fov=30"}),
+            "scene.json: camera.fov (from --set): unknown key (did you mean 'fov_deg'?)");
   EXPECT_EQ(error_of(kMinimal, {"novalue"}), "usage: --set expects key.path=value, got 'novalue'");
 }
 

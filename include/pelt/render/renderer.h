@@ -10,7 +10,8 @@ namespace pelt {
 
 class Renderer {
  public:
-  explicit Renderer(SceneDesc desc) : scene_(std::move(desc)), cpu_(scene_) {}
+  explicit Renderer(SceneDesc desc, bool show_progress = false)
+      : scene_(std::move(desc), show_progress), cpu_(scene_) {}
   const Scene& scene() const { return scene_; }
   const SceneDesc& desc() const { return scene_.desc(); }
   const SurfacePoints& points() const { return scene_.points(); }

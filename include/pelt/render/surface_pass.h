@@ -6,14 +6,14 @@
 
 #include <pelt/core/image.h>
 #include <pelt/raster/camera.h>
-#include <pelt/render/mesh_raster.h>
+#include <pelt/raster/mesh_raster.h>
 
 #include <vector>
 
 namespace pelt {
 
 // What a shader needs at a surface point. x_axis is the tilt direction projected onto the
-// tangent plane (the BTF frame's first axis, NOTES.md), unit and perpendicular to n.
+// tangent plane (the BTF frame's first axis, docs/design.md "Frames"), unit and perpendicular to n.
 struct ShadePoint {
   Vec3 p, n, x_axis;
   Vec2 uv{0};

@@ -12,7 +12,7 @@
 // lights change); everything else it reads from the scene each frame.
 
 #include <pelt/raster/camera.h>
-#include <pelt/render/mesh_raster.h>
+#include <pelt/raster/mesh_raster.h>
 #include <pelt/render/micropolygons.h>
 #include <pelt/render/pattern_pass.h>
 #include <pelt/render/surface_pass.h>

@@ -13,6 +13,7 @@
 // revisions before each frame.
 
 #include <pelt/btf/btf.h>
+#include <pelt/core/progress.h>
 #include <pelt/geometry/mesh.h>
 #include <pelt/material/material_unit.h>
 #include <pelt/raster/camera.h>
@@ -32,7 +33,9 @@ namespace pelt {
 class Scene {
  public:
   // Loads and prepares everything the description names; throws InputError naming the bad file.
-  explicit Scene(SceneDesc desc);
+  // With `show_progress`, each stage (the mesh, the unit, the BTF, the sampling) is reported on
+  // stderr as it runs (core/progress.h: a bar on a terminal, a line per stage otherwise).
+  explicit Scene(SceneDesc desc, bool show_progress = false);
 
   const SceneDesc& desc() const { return desc_; }
   const Mesh& mesh() const { return mesh_; }
@@ -72,7 +75,7 @@ class Scene {
   void set_composite(CompositeMode mode);
   void set_lights(const std::vector<LightDesc>& lights);
   // Resamples the points (count, method, seed) and recomputes tilts and the BTF frames.
-  void resample(const SamplingDesc& sampling, const TiltDesc& tilt);
+  void resample(const SamplingDesc& sampling, const TiltDesc& tilt, ProgressRange progress = {});
 
   // Counters bumped by the edits: points (positions, normals, tilts), geometry (the surface and
   // body meshes), lights. Parameters read every frame (micropolygons, pattern, composite,
@@ -90,6 +93,7 @@ class Scene {
   SceneDesc desc_;
   Mesh mesh_;
   Bounds bounds_;
+  std::vector<Vec3> offset_dirs_;  // per vertex: the offset surface's and the inset body's push
   SurfacePoints points_;
   std::optional<MaterialUnit> unit_;
   std::optional<LowPassBtf> btf_;

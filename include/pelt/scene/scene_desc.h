@@ -8,6 +8,7 @@
 // docs/scene.md.
 
 #include <pelt/core/math.h>
+#include <pelt/geometry/mesh.h>
 #include <pelt/material/view_select.h>
 #include <pelt/raster/camera.h>
 #include <pelt/render/btf_shader.h>
@@ -27,6 +28,9 @@ namespace pelt {
 // The scene file's "mesh" section.
 struct MeshDesc {
   std::filesystem::path path;  // OBJ, PLY, OFF or glTF
+  // Computed normals are joined across seams (vertices at one position) where the faces meet at
+  // less than this angle (geometry/mesh.h).
+  float crease_deg = MeshOptions{}.crease_deg;
 };
 
 // The scene file's "image" section.
