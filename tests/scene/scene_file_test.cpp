@@ -1,6 +1,6 @@
 #include <pelt/core/error.h>
 #include <pelt/geometry/mesh.h>
-#include <pelt/io/scene.h>
+#include <pelt/scene/scene_desc.h>
 
 #include <gtest/gtest.h>
 
