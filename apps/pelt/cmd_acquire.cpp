@@ -3,7 +3,7 @@
 #include <pelt/btf/import.h>
 #include <pelt/btf/pbtf.h>
 #include <pelt/core/error.h>
-#include <pelt/io/scene.h>
+#include <pelt/scene/scene_desc.h>
 
 #include "commands.h"
 

@@ -1,20 +1,15 @@
 // pelt bench [SCENE] [--frames N] [--width W --height H] [--threads N] [--json]: frames of a
 // camera orbit, timed per stage, loading excluded.
 #include <pelt/core/parallel.h>
-#include <pelt/io/scene.h>
-#include <pelt/render/renderer.h>
-
-#ifdef PELT_HAVE_GL
-#include <pelt/gl/context.h>
-#include <pelt/gl/gl_renderer.h>
-#endif
+#include <pelt/scene/frame_renderer.h>
+#include <pelt/scene/scene.h>
+#include <pelt/scene/scene_desc.h>
 
 #include "commands.h"
 
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -43,35 +38,18 @@ double median(std::vector<double> v) {
 void run(const BenchOptions& o) {
   const fs::path scene_path = o.scene.empty() ? default_scene_path() : fs::path(o.scene);
   const SceneDesc desc = parse_scene(scene_path, o.sets);
-  Renderer renderer(desc);
-  // The backend: the CPU renderer, or the GL one fed from it (the same scene, points and settings).
+  const Scene scene(desc);
   // One Frame reused for every frame of the orbit, as an interactive loop would.
-  std::function<void(const Camera&, Frame&)> render = [&](const Camera& cam, Frame& f) {
-    renderer.render(cam, f);
-  };
-  std::string device = "cpu";
-#ifdef PELT_HAVE_GL
-  std::unique_ptr<gl::GlContext> context;
-  std::unique_ptr<gl::GlRenderer> gpu;
-  if (o.backend == "gl") {
-    context = std::make_unique<gl::GlContext>();  // "no OpenGL 4.x driver found: ..." where there is none
-    gpu = std::make_unique<gl::GlRenderer>(gl::gl_scene(renderer));
-    render = [&](const Camera& cam, Frame& f) { f = gpu->render(cam); };
-    device = context->driver().renderer;
-  }
-#else
-  if (o.backend == "gl")
-    throw std::runtime_error(
-        "this pelt was built without the OpenGL backend (--backend gl needs libepoxy-dev)");
-#endif
+  const auto renderer = make_frame_renderer(*kBackendNames.find(o.backend), scene);
+  const std::string device = renderer->device();
   std::vector<double> total, build, surface, pattern, composite;
   size_t mps = 0;
   const float az0 = desc.camera.azimuth_deg;
   Frame f;
   for (int i = -1; i < o.frames; ++i) {  // frame -1 warms caches and buffers, not counted
     const float az = az0 + 360.0f * float(std::max(i, 0)) / float(std::max(o.frames, 1));
-    const Camera cam = renderer.orbit(az, o.width, o.height);
-    render(cam, f);
+    const Camera cam = scene.orbit(az, o.width, o.height);
+    renderer->render(cam, f);
     if (i < 0) continue;
     total.push_back(f.timings.total_ms), build.push_back(f.timings.build_ms),
         surface.push_back(f.timings.surface_ms);
@@ -89,8 +67,8 @@ void run(const BenchOptions& o) {
         "\"ms_per_frame\": %.3f, \"fps\": %.2f, \"stages\": {\"build\": %.3f, \"surface\": %.3f, "
         "\"pattern\": %.3f, \"composite\": %.3f}}\n",
         scene_path.string().c_str(), o.backend.c_str(), device.c_str(), o.frames, o.width, o.height,
-        thread_count(), renderer.points().size(), mps, K,
-        desc.composite == CompositeMode::PerPixel ? "per_pixel" : "per_image", ms, fps, median(build),
+        thread_count(), scene.points().size(), mps, K,
+        std::string(kCompositeModeNames.name(desc.composite)).c_str(), ms, fps, median(build),
         median(surface), median(pattern), median(composite));
     return;
   }
@@ -98,8 +76,8 @@ void run(const BenchOptions& o) {
               device.c_str());
   std::printf(
       "  %dx%d, %d frames of an orbit, %d threads, %zu points, up to %zu micropolygons, %zu thresholds, %s\n",
-      o.width, o.height, o.frames, thread_count(), renderer.points().size(), mps, K,
-      desc.composite == CompositeMode::PerPixel ? "per pixel" : "per image");
+      o.width, o.height, o.frames, thread_count(), scene.points().size(), mps, K,
+      composite_label(desc.composite).c_str());
   std::printf("  %-22s %10s\n", "stage", "median ms");
   std::printf("  %-22s %10.2f\n", "micropolygon build", median(build));
   std::printf("  %-22s %10.2f\n", "BTF (surface) pass", median(surface));
@@ -121,8 +99,7 @@ void register_bench(CLI::App& app) {
   sub->add_option("--height", o.height, "Image height")->check(CLI::Range(1, 16384));
   sub->add_option("--set", o.sets, "Override a scene key: key.path=value (repeatable)");
   sub->add_flag("--json", o.json, "Print one JSON object");
-  sub->add_option("--backend", o.backend, "cpu or gl: OpenGL 4.3+, headless through EGL")
-      ->check(CLI::IsMember({"cpu", "gl"}));
+  add_backend_option(*sub, o.backend);
   add_common_options(*sub);
   sub->callback([] { run(o); });
 }

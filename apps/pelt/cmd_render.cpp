@@ -3,13 +3,9 @@
 #include <pelt/core/progress.h>
 #include <pelt/io/atomic_file.h>
 #include <pelt/io/image_io.h>
-#include <pelt/io/scene.h>
-#include <pelt/render/renderer.h>
-
-#ifdef PELT_HAVE_GL
-#include <pelt/gl/context.h>
-#include <pelt/gl/gl_renderer.h>
-#endif
+#include <pelt/scene/frame_renderer.h>
+#include <pelt/scene/scene.h>
+#include <pelt/scene/scene_desc.h>
 
 #include "commands.h"
 
@@ -64,7 +60,7 @@ void run(const RenderOptions& o) {
   if (!desc.btf.path.empty()) inputs.push_back(desc.btf.path);
   note_inputs(inputs);
   check_outputs();
-  Renderer renderer(desc, !common().quiet);
+  const Scene scene(desc, !common().quiet);
   check_outputs();
   Frame f;
   std::string device;
@@ -73,19 +69,10 @@ void run(const RenderOptions& o) {
     frame_stage.emplace("rendering the frame (" + std::to_string(desc.image.width) + "x" +
                             std::to_string(desc.image.height) + ", " + o.backend + ")",
                         0, Progress::Lines::End);
-  if (o.backend == "gl") {
-#ifdef PELT_HAVE_GL
-    gl::GlContext context;  // throws "no OpenGL 4.x driver found: ..." where there is none
-    gl::GlRenderer gpu(gl::gl_scene(renderer));
-    f = gpu.render(renderer.camera());
-    device = "; gl: " + context.driver().renderer;
-#else
-    throw std::runtime_error(
-        "this pelt was built without the OpenGL backend (--backend gl needs libepoxy-dev)");
-#endif
-  } else {
-    f = renderer.render(renderer.camera());
-  }
+  const Backend backend = *kBackendNames.find(o.backend);  // --backend is checked against the table
+  const auto renderer = make_frame_renderer(backend, scene);
+  renderer->render(scene.camera(), f);
+  if (backend != Backend::Cpu) device = "; " + o.backend + ": " + renderer->device();
   frame_stage.reset();
   // All or nothing: when a later write fails, the files written before it (and a layers folder
   // this run made) are removed again.
@@ -115,9 +102,9 @@ void run(const RenderOptions& o) {
   std::printf(
       "pelt: wrote %s (%dx%d, %zu points, %zu micropolygons, %zu thresholds, %s; surface %.1f ms, "
       "build %.1f ms, pattern %.1f ms, composite %.1f ms, total %.1f ms%s)\n",
-      o.output.c_str(), f.final.width(), f.final.height(), renderer.points().size(), f.micropolygons,
-      desc.pattern.thresholds.size(), desc.composite == CompositeMode::PerPixel ? "per pixel" : "per image",
-      t.surface_ms, t.build_ms, t.pattern_ms, t.composite_ms, t.total_ms, device.c_str());
+      o.output.c_str(), f.final.width(), f.final.height(), scene.points().size(), f.micropolygons,
+      desc.pattern.thresholds.size(), composite_label(desc.composite).c_str(), t.surface_ms, t.build_ms,
+      t.pattern_ms, t.composite_ms, t.total_ms, device.c_str());
 }
 
 void register_render(CLI::App& app) {
@@ -131,8 +118,7 @@ void register_render(CLI::App& app) {
       ->check(CLI::Range(0, 16384));
   sub->add_option("--height", o.height, "Image height (overrides image.height; 0 = the scene's)")
       ->check(CLI::Range(0, 16384));
-  sub->add_option("--backend", o.backend, "cpu or gl: OpenGL 4.3+, headless through EGL")
-      ->check(CLI::IsMember({"cpu", "gl"}));
+  add_backend_option(*sub, o.backend);
   add_common_options(*sub);
   sub->callback([] { run(o); });
 }

@@ -5,12 +5,12 @@
 #include <pelt/geometry/mesh.h>
 #include <pelt/io/atomic_file.h>
 #include <pelt/io/image_io.h>
-#include <pelt/io/scene.h>
 #include <pelt/sampling/point_ply.h>
 #include <pelt/sampling/preview.h>
 #include <pelt/sampling/spacing.h>
 #include <pelt/sampling/surface_points.h>
 #include <pelt/sampling/tilt.h>
+#include <pelt/scene/scene_desc.h>
 
 #include "commands.h"
 

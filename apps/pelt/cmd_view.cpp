@@ -1,8 +1,6 @@
 // pelt view [SCENE] [--set key=value]... [--size WxH] [--frames N --screenshot OUT.png]
-#ifdef PELT_HAVE_VIEWER
-#include <pelt/gl/viewer.h>
-#endif
 #include <pelt/core/error.h>
+#include <pelt/scene/viewer.h>
 
 #include "commands.h"
 
@@ -24,8 +22,7 @@ struct ViewOptions {
 void run(const ViewOptions& o) {
   if (!o.screenshot.empty() && o.frames <= 0) throw UsageError("--screenshot: needs --frames N");
   if (!o.screenshot.empty()) check_output_file(o.screenshot, {".png"}, Replace::Yes);
-#ifdef PELT_HAVE_VIEWER
-  gl::ViewerOptions v;
+  ViewerOptions v;
   v.scene = o.scene;
   v.sets = o.sets;
   v.width = o.width, v.height = o.height;
@@ -33,13 +30,7 @@ void run(const ViewOptions& o) {
   v.screenshot = o.screenshot;
   v.hide_panel = o.hide_panel;
   v.orbit_step_deg = o.orbit_step;
-  gl::run_viewer(v);
-#else
-  (void)o;
-  throw std::runtime_error(
-      "this pelt was built without the viewer (it needs libepoxy-dev, libglfw3-dev and libimgui-dev: "
-      "run scripts/setup.sh and rebuild)");
-#endif
+  run_viewer(v);  // the viewer linked in (scene/viewer.h), or an error saying there is none
 }
 
 void register_view(CLI::App& app) {

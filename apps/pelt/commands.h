@@ -3,6 +3,8 @@
 // and a callback; the callback fills an options struct and calls the library. Only apps/ prints
 // results and chooses exit codes (main.cpp).
 
+#include <pelt/render/composite.h>
+
 #include <CLI/CLI.hpp>
 
 #include <filesystem>
@@ -70,6 +72,14 @@ void check_output_file(const std::filesystem::path& path, std::initializer_list<
 // not a folder of other things, holds no input of this run, and is no existing unit unless
 // --force was given (an empty folder is fine). Throws InputError naming it.
 void check_output_unit(const std::filesystem::path& dir);
+
+// ---- Backends and names shared by render, bench and view. In shared.cpp.
+
+// Adds --backend (a name of kBackendNames, scene/frame_renderer.h; default "cpu") to `sub`.
+void add_backend_option(CLI::App& sub, std::string& backend);
+
+// A composite mode for people: its scene-file name with spaces ("per pixel").
+std::string composite_label(CompositeMode mode);
 
 // Verbose (-v) notes on stderr: "pelt: ..." lines; nothing unless -v.
 void verbose_note(const std::string& line);

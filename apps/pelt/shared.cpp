@@ -4,6 +4,7 @@
 #include <pelt/core/error.h>
 #include <pelt/io/atomic_file.h>
 #include <pelt/material/unit_storage.h>
+#include <pelt/scene/frame_renderer.h>
 
 #include "commands.h"
 
@@ -60,6 +61,23 @@ void check_output_unit(const fs::path& dir) {
 
 void verbose_note(const std::string& line) {
   if (common().verbose) std::fprintf(stderr, "pelt: %s\n", line.c_str());
+}
+
+void add_backend_option(CLI::App& sub, std::string& backend) {
+  const std::vector<std::string> names = kBackendNames.names();
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  sub.add_option("--backend", backend,
+                 "Which renderer draws the frames: " + list + " (gl: OpenGL 4.3+, headless through EGL)")
+      ->check(CLI::IsMember(names))
+      ->capture_default_str();
+}
+
+std::string composite_label(CompositeMode mode) {
+  std::string s(kCompositeModeNames.name(mode));
+  for (char& c : s)
+    if (c == '_') c = ' ';
+  return s;
 }
 
 }  // namespace pelt::cli

@@ -1,4 +1,7 @@
 #include <pelt/gl/gl_frame_renderer.h>
+#ifdef PELT_HAVE_VIEWER
+#include <pelt/gl/viewer.h>
+#endif
 
 namespace pelt::gl {
 
@@ -51,6 +54,11 @@ void GlFrameRenderer::draw(const Camera& cam, FrameTimings* timings, bool finish
 }
 
 namespace {
+#ifdef PELT_HAVE_VIEWER
+// Here, in the object the link anchor keeps (src/gl/CMakeLists.txt), so the viewer comes with the
+// backend into every program that links the GL module.
+const ViewerRegistration viewer_registration(&run_viewer);
+#endif
 const BackendRegistration registration(Backend::Gl, [](const Scene& s) -> std::unique_ptr<FrameRenderer> {
   return std::make_unique<GlFrameRenderer>(s);
 });

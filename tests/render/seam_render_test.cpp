@@ -1,7 +1,8 @@
 // A uv-seamed sphere renders as the same sphere without uvs: shading and the offset surface are
 // continuous across the seam (geometry/mesh.h, "Seams").
-#include <pelt/io/scene.h>
-#include <pelt/render/renderer.h>
+#include <pelt/scene/cpu_renderer.h>
+#include <pelt/scene/scene.h>
+#include <pelt/scene/scene_desc.h>
 
 #include <gtest/gtest.h>
 
@@ -17,11 +18,13 @@ namespace {
 // would change the picture).
 Frame render_sphere(const testing::TempDir& tmp, const std::string& mesh,
                     std::vector<std::string> sets = {}) {
-  const std::string scene = R"({"mesh": {"path": ")" + mesh + R"("}, "btf": {"offset": 0.03, "shading_rate": 1},
+  const std::string scene =
+      R"({"mesh": {"path": ")" + mesh + R"("}, "btf": {"offset": 0.03, "shading_rate": 1},
       "camera": {"azimuth_deg": 70, "elevation_deg": 35}, "image": {"width": 160, "height": 160}})";
   testing::write_text(tmp / "scene.json", scene);
-  Renderer r(parse_scene(tmp / "scene.json", sets));
-  return r.render(r.camera());
+  const Scene s(parse_scene(tmp / "scene.json", sets));
+  CpuRenderer cpu(s);
+  return cpu.render(s.camera());
 }
 
 struct Difference {

@@ -1,5 +1,6 @@
 #pragma once
-// The GPU backend: the passes of render/renderer.h as OpenGL 4.3 shaders (paper §4.2–4.5).
+// The GPU backend: the passes of the CPU renderer (scene/cpu_renderer.h) as OpenGL 4.3 shaders (paper
+// §4.2–4.5).
 //
 //   surface pass      the (offset) mesh rasterised with a depth buffer and shaded per pixel by
 //                     the low-pass BTF (or Lambert, or white), the same lookup as BtfShader;
@@ -38,7 +39,6 @@
 #include <pelt/render/lights.h>
 #include <pelt/render/micropolygons.h>
 #include <pelt/render/pattern_pass.h>
-#include <pelt/render/renderer.h>
 #include <pelt/render/surface_pass.h>
 #include <pelt/scene/frame_renderer.h>
 #include <pelt/scene/scene.h>
@@ -72,10 +72,6 @@ struct GlScene {
 
 // The GlScene of a Scene's current state (its points, geometry, parameters, unit and BTF).
 GlScene gl_scene(const Scene& scene);
-// Transitional, for apps/pelt/ until it uses make_frame_renderer (render/renderer.h).
-inline GlScene gl_scene(const Renderer& renderer) {
-  return gl_scene(renderer.scene());
-}
 
 class GlRenderer {
  public:

@@ -13,25 +13,15 @@
 // For automation (tests, docs) `frames` > 0 closes the window after that many frames and writes
 // `screenshot` first; `orbit_step_deg` turns the camera by that much each frame.
 
-#include <filesystem>
-#include <string>
-#include <vector>
+#include <pelt/scene/viewer.h>
 
 namespace pelt::gl {
 
-struct ViewerOptions {
-  std::filesystem::path scene;                 // empty: the bundled default scene
-  std::vector<std::string> sets;               // --set overrides
-  int width = 1024, height = 768;              // window size (the framebuffer may differ on HiDPI screens)
-  int frames = 0;                              // > 0: quit after this many frames
-  std::filesystem::path screenshot;            // with frames: written after the last frame
-  bool hide_panel = false;                     // no ImGui panel (the scene alone)
-  float orbit_step_deg = 0;                    // camera azimuth step per frame
-  std::filesystem::path screenshot_dir = ".";  // where S saves pelt-view-NNN.png
-};
+using pelt::ViewerOptions;
 
 // Runs the viewer until the window closes (or `frames` have been drawn). Throws GlUnavailable
-// when no window with an OpenGL 4.3 context can be opened (no display, no driver).
+// when no window with an OpenGL 4.3 context can be opened (no display, no driver). Registered as
+// pelt::run_viewer's viewer (scene/viewer.h) wherever the GL module is linked with it.
 void run_viewer(const ViewerOptions& options);
 
 }  // namespace pelt::gl

@@ -3,8 +3,8 @@
 // ViewSelector interface: the view is expressed in the point's tilt frame, then matched against
 // the unit's sampled views, nearest or blended.
 
-#include <pelt/io/scene.h>
 #include <pelt/material/material_unit.h>
+#include <pelt/material/view_select.h>
 #include <pelt/render/micropolygons.h>
 
 namespace pelt {
