@@ -29,24 +29,16 @@ struct SampleOptions {
   int size = 512;
 };
 
-const char* method_name(SamplingMethod m) {
-  return m == SamplingMethod::Random ? "random" : "blue_noise";
+// Names from the tables the scene parser reads (sampling/surface_points.h, sampling/tilt.h).
+std::string method_name(SamplingMethod m) {
+  return std::string(kSamplingMethodNames.name(m));
 }
-
-const char* mode_name(TiltMode m) {
-  switch (m) {
-    case TiltMode::Normal:
-      return "normal";
-    case TiltMode::Direction:
-      return "direction";
-    case TiltMode::Toward:
-      return "toward";
-    case TiltMode::Away:
-      return "away";
-    case TiltMode::Vertex:
-      return "vertex";
-  }
-  return "?";
+std::string mode_name(TiltMode m) {
+  return std::string(kTiltModeNames.name(m));
+}
+// --compare: the sampler the scene does not use.
+SamplingMethod other_method(SamplingMethod m) {
+  return m == SamplingMethod::Random ? SamplingMethod::BlueNoise : SamplingMethod::Random;
 }
 
 void print_stats(const char* label, const SurfacePoints& pts, double area) {
@@ -97,23 +89,23 @@ void run_sample(const SampleOptions& o) {
   std::printf(
       "sampled %zu points (%s, seed %llu) on %s (%zu triangles) in %.1f ms; tilt %s, elevation %g deg, "
       "jitter %g deg -> %s\n",
-      pts.size(), method_name(scene.sampling.method), (unsigned long long)scene.sampling.seed,
-      scene.mesh.path.filename().string().c_str(), mesh.triangles.size(), ms, mode_name(scene.tilt.mode),
-      double(scene.tilt.elevation_deg), double(scene.tilt.jitter_deg), o.output.c_str());
+      pts.size(), method_name(scene.sampling.method).c_str(), (unsigned long long)scene.sampling.seed,
+      scene.mesh.path.filename().string().c_str(), mesh.triangles.size(), ms,
+      mode_name(scene.tilt.mode).c_str(), double(scene.tilt.elevation_deg), double(scene.tilt.jitter_deg),
+      o.output.c_str());
 
   SurfacePoints other;
   if (o.compare) {
     SamplingDesc d = scene.sampling;
-    d.method = d.method == SamplingMethod::Random ? SamplingMethod::BlueNoise : SamplingMethod::Random;
+    d.method = other_method(d.method);
     other = sample_surface(mesh, d, file, whole.part(0.6, o.preview.empty() ? 1.0 : 0.85));
     compute_tilts(mesh, scene.tilt, other);
   }
   whole.at(0.85);
   if (o.stats) {
     const double area = mesh.surface_area();
-    print_stats(method_name(scene.sampling.method), pts, area);
-    if (o.compare)
-      print_stats(scene.sampling.method == SamplingMethod::Random ? "blue_noise" : "random", other, area);
+    print_stats(method_name(scene.sampling.method).c_str(), pts, area);
+    if (o.compare) print_stats(method_name(other_method(scene.sampling.method)).c_str(), other, area);
   }
   if (!o.preview.empty()) {
     PointPreviewDesc pd;
