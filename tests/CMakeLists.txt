@@ -24,11 +24,17 @@ foreach(dir ${_dirs})
         target_link_libraries(pelt_${mod}_tests PRIVATE pelt_gl)
       endif()
       add_dependencies(pelt_${mod}_tests pelt)
-      # PRE_TEST: the list is read when CTest runs, so the data-driven suites (the gallery manifest,
-      # the fidelity baseline, the bad-input corpus) follow their files without a rebuild.
       gtest_discover_tests(pelt_${mod}_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
-                           DISCOVERY_MODE PRE_TEST
                            PROPERTIES TIMEOUT 600)
     endif()
   endif()
 endforeach()
+
+# Data-driven suites: their test lists come from files read when the test binary starts, so a
+# change to one of those files rebuilds the test (and so lists its tests again).
+set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/gallery/gallery_test.cpp APPEND PROPERTY OBJECT_DEPENDS
+             ${PROJECT_SOURCE_DIR}/docs/gallery/manifest.tsv)
+set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/fidelity/fidelity_test.cpp APPEND PROPERTY OBJECT_DEPENDS
+             ${PROJECT_SOURCE_DIR}/tests/fidelity/baseline.tsv)
+set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/robust/bad_inputs_test.cpp APPEND PROPERTY OBJECT_DEPENDS
+             ${PROJECT_SOURCE_DIR}/tests/bad_inputs/cases.json)
