@@ -1,4 +1,4 @@
-// pelt btf import|synth|info|eval|table: low-pass-filtered BTFs (§3, §4.5).
+// pelt btf import|synth|info|eval|table|disc: low-pass-filtered BTFs (§3, §4.5).
 #include <pelt/btf/btf.h>
 #include <pelt/btf/import.h>
 #include <pelt/btf/pbtf.h>
@@ -87,196 +87,248 @@ void print_sizes(const LowPassBtf& btf, PbtfPrecision precision, uint64_t before
               btf.k(), btf.k(), double(before) / double(after));
 }
 
+// ---- btf import
+
+struct BtfImportCliOptions {
+  std::string source, out, precision = "half";
+  int k = 1;
+};
+
+void run(const BtfImportCliOptions& o) {
+  note_inputs({o.source});
+  check_output_file(o.out, {".pbtf"}, Replace::WithForce);
+  BtfImportReport r;
+  const LowPassBtf b = import_btf(o.source, BtfImportOptions{o.k}, &r);
+  write_pbtf(o.out, b, parse_precision(o.precision));
+  std::printf("imported: %s (%s, %s layout): %zu images, %d views x %d lights, %d x %d texels each\n",
+              o.source.c_str(), r.container.c_str(), r.layout.c_str(), r.images, r.views, r.lights, r.width,
+              r.height);
+  if (r.ignored_files) std::printf("ignored:  %zu files that are not images\n", r.ignored_files);
+  std::printf("stored:   %s in the image files as given\n", bytes_text(r.stored_bytes).c_str());
+  print_sizes(b, parse_precision(o.precision), r.raw_bytes, "as 8-bit RGB");
+  std::printf("wrote:    %s (%s)\n", o.out.c_str(), bytes_text(std::filesystem::file_size(o.out)).c_str());
+}
+
+void register_btf_import(CLI::App& btf) {
+  static BtfImportCliOptions o;
+  auto* sub = btf.add_subcommand(
+      "import", "Import a measured BTF set (UBO2003/ATRIUM or UTIA; folder or zip) into a .pbtf");
+  sub->add_option("SOURCE", o.source,
+                  "Folder or .zip of images named 'tl015 pl000 tv030 pv060.jpg' (or UTIA per-view folders)")
+      ->required();
+  sub->add_option("-o,--output", o.out, "Output .pbtf file (an existing one is replaced only with --force)")
+      ->required();
+  sub->add_option("--lowpass", o.k,
+                  "Texels a side after the low-pass filter (K; 1 = one colour per direction pair)")
+      ->check(CLI::Range(1, 4096));
+  sub->add_option("--precision", o.precision, "Stored values: half (float16) or float (float32)")
+      ->check(CLI::IsMember({"half", "float"}));
+  add_common_options(*sub);
+  add_force_option(*sub);
+  sub->callback([] { run(o); });
+}
+
+// ---- btf synth
+
+struct BtfSynthCliOptions {
+  std::string preset = "fur", out, precision = "half";
+  int k = 1, size = 64;
+  uint64_t seed = 1;
+};
+
+void run(const BtfSynthCliOptions& o) {
+  if (o.k > o.size)
+    throw UsageError("--lowpass: " + std::to_string(o.k) + " exceeds --size " + std::to_string(o.size));
+  check_output_file(o.out, {".pbtf"}, Replace::WithForce);
+  BtfSynthOptions opt;
+  opt.preset = o.preset;
+  opt.k = o.k;
+  opt.size = o.size;
+  opt.seed = o.seed;
+  BtfSynthReport r;
+  const LowPassBtf b = synthesize_btf(opt, &r);
+  write_pbtf(o.out, b, parse_precision(o.precision));
+  std::printf("rendered: %s patch, %d views x %d lights = %zu images of %d x %d pixels\n", o.preset.c_str(),
+              b.view_count(), b.light_count(), r.images, o.size, o.size);
+  print_sizes(b, parse_precision(o.precision), r.raw_bytes, "as 8-bit RGB");
+  std::printf("wrote:    %s (%s)\n", o.out.c_str(), bytes_text(std::filesystem::file_size(o.out)).c_str());
+}
+
+void register_btf_synth(CLI::App& btf) {
+  static BtfSynthCliOptions o;
+  auto* sub = btf.add_subcommand(
+      "synth", "Synthesise a BTF by rendering a procedural strand patch under the UBO2003 sampling");
+  add_preset_option(*sub, o.preset);
+  sub->add_option("-o,--output", o.out, "Output .pbtf file (an existing one is replaced only with --force)")
+      ->required();
+  sub->add_option("--lowpass", o.k, "Texels a side after the low-pass filter (K)")->check(CLI::Range(1, 256));
+  sub->add_option("--size", o.size, "Pixels a side of each rendered (view, light) image before filtering")
+      ->check(CLI::Range(8, 1024));
+  sub->add_option("--seed", o.seed, "Seed of the procedural patch");
+  sub->add_option("--precision", o.precision, "Stored values: half (float16) or float (float32)")
+      ->check(CLI::IsMember({"half", "float"}));
+  add_common_options(*sub);
+  add_force_option(*sub);
+  sub->callback([] { run(o); });
+}
+
+// ---- btf info
+
+struct BtfInfoOptions {
+  std::string file;
+  bool list = false;  // --directions
+};
+
+// Every view and light direction, one a line (btf info --directions).
+void print_directions(const LowPassBtf& b) {
+  for (int pass = 0; pass < 2; ++pass) {
+    const auto& d = pass == 0 ? b.views() : b.lights();
+    for (size_t i = 0; i < d.size(); ++i) {
+      std::printf("%s %3zu: theta %g, phi %g\n", pass == 0 ? "view " : "light", i, double(d[i].theta_deg),
+                  double(d[i].phi_deg));
+    }
+  }
+}
+
+void run(const BtfInfoOptions& o) {
+  PbtfInfo info;
+  const LowPassBtf b = read_pbtf(o.file, &info);
+  float lo = INFINITY, hi = -INFINITY;
+  double sum = 0;
+  for (float v : b.data()) lo = std::min(lo, v), hi = std::max(hi, v), sum += v;
+  std::printf("file:        %s\n", o.file.c_str());
+  std::printf("format:      .pbtf version %u, %s values\n", info.version,
+              info.precision == PbtfPrecision::Half ? "float16" : "float32");
+  std::printf("size:        %s in the file, %s of values\n", bytes_text(info.file_bytes).c_str(),
+              bytes_text(info.data_bytes).c_str());
+  std::printf("views:       %d directions; theta (azimuths): %s\n", b.view_count(), rings(b.views()).c_str());
+  std::printf("lights:      %d directions; theta (azimuths): %s\n", b.light_count(),
+              rings(b.lights()).c_str());
+  std::printf("texels:      %d x %d (K = %d)\n", b.k(), b.k(), b.k());
+  std::printf("table:       %d views x %d lights x %d texels x RGB = %zu values (%s as float in memory)\n",
+              b.view_count(), b.light_count(), b.k() * b.k(), b.data().size(),
+              format_bytes(b.data().size() * 4).c_str());
+  std::printf("values:      min %.6g, mean %.6g, max %.6g (linear RGB)\n", double(lo),
+              sum / double(b.data().size()), double(hi));
+  std::printf("description: %s\n", b.description.empty() ? "(none)" : printable(b.description).c_str());
+  if (o.list) print_directions(b);
+}
+
+void register_btf_info(CLI::App& btf) {
+  static BtfInfoOptions o;
+  auto* sub = btf.add_subcommand("info", "Print a .pbtf file's sampling, texel grid and size");
+  sub->add_option("FILE", o.file, ".pbtf file")->required();
+  sub->add_flag("--directions", o.list, "List every view and light direction");
+  sub->callback([] { run(o); });
+}
+
+// ---- btf eval
+
+struct BtfEvalOptions {
+  std::string file, view, light, uv = "0.5,0.5";
+};
+
+void run(const BtfEvalOptions& o) {
+  const Vec2 v = parse_pair(o.view, "--view", 0, 180, -360, 360);
+  const Vec2 l = parse_pair(o.light, "--light", 0, 180, -360, 360);
+  const Vec2 t = parse_pair(o.uv, "--uv", -1e6f, 1e6f, -1e6f, 1e6f);
+  const LowPassBtf b = read_pbtf(o.file);
+  const Vec3 rgb = b.eval(t, direction_from_angles(v.x, v.y), direction_from_angles(l.x, l.y));
+  std::printf("%.6f %.6f %.6f\n", double(rgb.x), double(rgb.y), double(rgb.z));
+}
+
+void register_btf_eval(CLI::App& btf) {
+  static BtfEvalOptions o;
+  auto* sub = btf.add_subcommand(
+      "eval", "Print the interpolated linear RGB for a view and a light direction (degrees)");
+  sub->add_option("FILE", o.file, ".pbtf file")->required();
+  sub->add_option("--view", o.view,
+                  "View direction THETA,PHI in degrees (theta > 90: below the horizon, clamped)")
+      ->required();
+  sub->add_option("--light", o.light, "Light direction THETA,PHI in degrees (theta >= 90: no light)")
+      ->required();
+  sub->add_option("--uv", o.uv, "Texture coordinates U,V (wrap)");
+  sub->callback([] { run(o); });
+}
+
+// ---- btf table
+
+struct BtfTableOptions {
+  std::string file, out;
+  int cell = 6;
+  float exposure = 0;
+};
+
+void run(const BtfTableOptions& o) {
+  note_inputs({o.file});
+  check_output_file(o.out, {".png", ".exr"}, Replace::Yes);
+  const LowPassBtf b = read_pbtf(o.file);
+  const Image img = btf_table_image(b, o.cell, o.exposure);
+  write_image(o.out, img);
+  std::printf("wrote: %s (%d x %d pixels: %d views down, %d lights across, K x K texels per cell)\n",
+              o.out.c_str(), img.width(), img.height(), b.view_count(), b.light_count());
+}
+
+void register_btf_table(CLI::App& btf) {
+  static BtfTableOptions o;
+  auto* sub = btf.add_subcommand("table", "Render a .pbtf as a picture: one cell per (view, light) pair");
+  sub->add_option("FILE", o.file, ".pbtf file")->required();
+  sub->add_option("-o,--output", o.out, "Output PNG or EXR")->required();
+  sub->add_option("--cell", o.cell, "Pixels a side of each (view, light) cell")->check(CLI::Range(1, 64));
+  sub->add_option("--exposure", o.exposure, "Scale applied before writing (0 = map the 99th percentile to 1)")
+      ->check(CLI::NonNegativeNumber);
+  sub->callback([] { run(o); });
+}
+
+// ---- btf disc
+
+struct BtfDiscOptions {
+  std::string file, out, view = "45,0", uv = "0.5,0.5";
+  int size = 256;
+  float exposure = 0;
+  bool marks = false;
+};
+
+void run(const BtfDiscOptions& o) {
+  const Vec2 v = parse_pair(o.view, "--view", 0, 180, -360, 360);
+  const Vec2 t = parse_pair(o.uv, "--uv", -1e6f, 1e6f, -1e6f, 1e6f);
+  note_inputs({o.file});
+  check_output_file(o.out, {".png", ".exr"}, Replace::Yes);
+  const LowPassBtf b = read_pbtf(o.file);
+  write_image(o.out,
+              btf_light_disc_image(b, direction_from_angles(v.x, v.y), t, o.size, o.exposure, o.marks));
+  std::printf("wrote: %s (%d x %d pixels: light hemisphere, centre = normal, rim = horizon, +x = tilt)\n",
+              o.out.c_str(), o.size, o.size);
+}
+
+void register_btf_disc(CLI::App& btf) {
+  static BtfDiscOptions o;
+  auto* sub =
+      btf.add_subcommand("disc", "Render the interpolated BTF over the light hemisphere for one view");
+  sub->add_option("FILE", o.file, ".pbtf file")->required();
+  sub->add_option("-o,--output", o.out, "Output PNG or EXR")->required();
+  sub->add_option("--view", o.view, "View direction THETA,PHI in degrees");
+  sub->add_option("--uv", o.uv, "Texture coordinates U,V");
+  sub->add_option("--size", o.size, "Pixels a side")->check(CLI::Range(8, 4096));
+  sub->add_option("--exposure", o.exposure,
+                  "Scale applied before writing (0 = the brightest value maps to 1)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_flag("--marks", o.marks, "Dot the sampled light directions");
+  sub->callback([] { run(o); });
+}
+
+// ---- btf: the parent command, which only holds its sub-subcommands
+
 void register_btf(CLI::App& app) {
   auto* btf = app.add_subcommand(
       "btf", "Low-pass-filtered BTFs: import measured sets, synthesise, inspect, evaluate");
   btf->require_subcommand(1);
-
-  // import
-  {
-    auto* sub = btf->add_subcommand(
-        "import", "Import a measured BTF set (UBO2003/ATRIUM or UTIA; folder or zip) into a .pbtf");
-    static std::string source, out, precision = "half";
-    static int k = 1;
-    sub->add_option("SOURCE", source,
-                    "Folder or .zip of images named 'tl015 pl000 tv030 pv060.jpg' (or UTIA per-view folders)")
-        ->required();
-    sub->add_option("-o,--output", out, "Output .pbtf file (an existing one is replaced only with --force)")
-        ->required();
-    sub->add_option("--lowpass", k,
-                    "Texels a side after the low-pass filter (K; 1 = one colour per direction pair)")
-        ->check(CLI::Range(1, 4096));
-    sub->add_option("--precision", precision, "Stored values: half (float16) or float (float32)")
-        ->check(CLI::IsMember({"half", "float"}));
-    add_common_options(*sub);
-    add_force_option(*sub);
-    sub->callback([] {
-      note_inputs({source});
-      check_output_file(out, {".pbtf"}, Replace::WithForce);
-      BtfImportReport r;
-      const LowPassBtf b = import_btf(source, BtfImportOptions{k}, &r);
-      write_pbtf(out, b, parse_precision(precision));
-      std::printf("imported: %s (%s, %s layout): %zu images, %d views x %d lights, %d x %d texels each\n",
-                  source.c_str(), r.container.c_str(), r.layout.c_str(), r.images, r.views, r.lights, r.width,
-                  r.height);
-      if (r.ignored_files) std::printf("ignored:  %zu files that are not images\n", r.ignored_files);
-      std::printf("stored:   %s in the image files as given\n", bytes_text(r.stored_bytes).c_str());
-      print_sizes(b, parse_precision(precision), r.raw_bytes, "as 8-bit RGB");
-      std::printf("wrote:    %s (%s)\n", out.c_str(), bytes_text(std::filesystem::file_size(out)).c_str());
-    });
-  }
-
-  // synth
-  {
-    auto* sub = btf->add_subcommand(
-        "synth", "Synthesise a BTF by rendering a procedural strand patch under the UBO2003 sampling");
-    static std::string preset = "fur", out, precision = "half";
-    static int k = 1, size = 64;
-    static uint64_t seed = 1;
-    add_preset_option(*sub, preset);
-    sub->add_option("-o,--output", out, "Output .pbtf file (an existing one is replaced only with --force)")
-        ->required();
-    sub->add_option("--lowpass", k, "Texels a side after the low-pass filter (K)")->check(CLI::Range(1, 256));
-    sub->add_option("--size", size, "Pixels a side of each rendered (view, light) image before filtering")
-        ->check(CLI::Range(8, 1024));
-    sub->add_option("--seed", seed, "Seed of the procedural patch");
-    sub->add_option("--precision", precision, "Stored values: half (float16) or float (float32)")
-        ->check(CLI::IsMember({"half", "float"}));
-    add_common_options(*sub);
-    add_force_option(*sub);
-    sub->callback([] {
-      if (k > size)
-        throw UsageError("--lowpass: " + std::to_string(k) + " exceeds --size " + std::to_string(size));
-      check_output_file(out, {".pbtf"}, Replace::WithForce);
-      BtfSynthOptions o;
-      o.preset = preset;
-      o.k = k;
-      o.size = size;
-      o.seed = seed;
-      BtfSynthReport r;
-      const LowPassBtf b = synthesize_btf(o, &r);
-      write_pbtf(out, b, parse_precision(precision));
-      std::printf("rendered: %s patch, %d views x %d lights = %zu images of %d x %d pixels\n", preset.c_str(),
-                  b.view_count(), b.light_count(), r.images, size, size);
-      print_sizes(b, parse_precision(precision), r.raw_bytes, "as 8-bit RGB");
-      std::printf("wrote:    %s (%s)\n", out.c_str(), bytes_text(std::filesystem::file_size(out)).c_str());
-    });
-  }
-
-  // info
-  {
-    auto* sub = btf->add_subcommand("info", "Print a .pbtf file's sampling, texel grid and size");
-    static std::string file;
-    static bool list = false;
-    sub->add_option("FILE", file, ".pbtf file")->required();
-    sub->add_flag("--directions", list, "List every view and light direction");
-    sub->callback([] {
-      PbtfInfo info;
-      const LowPassBtf b = read_pbtf(file, &info);
-      float lo = INFINITY, hi = -INFINITY;
-      double sum = 0;
-      for (float v : b.data()) lo = std::min(lo, v), hi = std::max(hi, v), sum += v;
-      std::printf("file:        %s\n", file.c_str());
-      std::printf("format:      .pbtf version %u, %s values\n", info.version,
-                  info.precision == PbtfPrecision::Half ? "float16" : "float32");
-      std::printf("size:        %s in the file, %s of values\n", bytes_text(info.file_bytes).c_str(),
-                  bytes_text(info.data_bytes).c_str());
-      std::printf("views:       %d directions; theta (azimuths): %s\n", b.view_count(),
-                  rings(b.views()).c_str());
-      std::printf("lights:      %d directions; theta (azimuths): %s\n", b.light_count(),
-                  rings(b.lights()).c_str());
-      std::printf("texels:      %d x %d (K = %d)\n", b.k(), b.k(), b.k());
-      std::printf(
-          "table:       %d views x %d lights x %d texels x RGB = %zu values (%s as float in memory)\n",
-          b.view_count(), b.light_count(), b.k() * b.k(), b.data().size(),
-          format_bytes(b.data().size() * 4).c_str());
-      std::printf("values:      min %.6g, mean %.6g, max %.6g (linear RGB)\n", double(lo),
-                  sum / double(b.data().size()), double(hi));
-      std::printf("description: %s\n", b.description.empty() ? "(none)" : printable(b.description).c_str());
-      if (list) {
-        for (int pass = 0; pass < 2; ++pass) {
-          const auto& d = pass == 0 ? b.views() : b.lights();
-          for (size_t i = 0; i < d.size(); ++i) {
-            std::printf("%s %3zu: theta %g, phi %g\n", pass == 0 ? "view " : "light", i,
-                        double(d[i].theta_deg), double(d[i].phi_deg));
-          }
-        }
-      }
-    });
-  }
-
-  // eval
-  {
-    auto* sub = btf->add_subcommand(
-        "eval", "Print the interpolated linear RGB for a view and a light direction (degrees)");
-    static std::string file, view, light, uv = "0.5,0.5";
-    sub->add_option("FILE", file, ".pbtf file")->required();
-    sub->add_option("--view", view,
-                    "View direction THETA,PHI in degrees (theta > 90: below the horizon, clamped)")
-        ->required();
-    sub->add_option("--light", light, "Light direction THETA,PHI in degrees (theta >= 90: no light)")
-        ->required();
-    sub->add_option("--uv", uv, "Texture coordinates U,V (wrap)");
-    sub->callback([] {
-      const Vec2 v = parse_pair(view, "--view", 0, 180, -360, 360);
-      const Vec2 l = parse_pair(light, "--light", 0, 180, -360, 360);
-      const Vec2 t = parse_pair(uv, "--uv", -1e6f, 1e6f, -1e6f, 1e6f);
-      const LowPassBtf b = read_pbtf(file);
-      const Vec3 rgb = b.eval(t, direction_from_angles(v.x, v.y), direction_from_angles(l.x, l.y));
-      std::printf("%.6f %.6f %.6f\n", double(rgb.x), double(rgb.y), double(rgb.z));
-    });
-  }
-
-  // table
-  {
-    auto* sub = btf->add_subcommand("table", "Render a .pbtf as a picture: one cell per (view, light) pair");
-    static std::string file, out;
-    static int cell = 6;
-    static float exposure = 0;
-    sub->add_option("FILE", file, ".pbtf file")->required();
-    sub->add_option("-o,--output", out, "Output PNG or EXR")->required();
-    sub->add_option("--cell", cell, "Pixels a side of each (view, light) cell")->check(CLI::Range(1, 64));
-    sub->add_option("--exposure", exposure, "Scale applied before writing (0 = map the 99th percentile to 1)")
-        ->check(CLI::NonNegativeNumber);
-    sub->callback([] {
-      note_inputs({file});
-      check_output_file(out, {".png", ".exr"}, Replace::Yes);
-      const LowPassBtf b = read_pbtf(file);
-      const Image img = btf_table_image(b, cell, exposure);
-      write_image(out, img);
-      std::printf("wrote: %s (%d x %d pixels: %d views down, %d lights across, K x K texels per cell)\n",
-                  out.c_str(), img.width(), img.height(), b.view_count(), b.light_count());
-    });
-  }
-
-  // disc
-  {
-    auto* sub =
-        btf->add_subcommand("disc", "Render the interpolated BTF over the light hemisphere for one view");
-    static std::string file, out, view = "45,0", uv = "0.5,0.5";
-    static int size = 256;
-    static float exposure = 0;
-    static bool marks = false;
-    sub->add_option("FILE", file, ".pbtf file")->required();
-    sub->add_option("-o,--output", out, "Output PNG or EXR")->required();
-    sub->add_option("--view", view, "View direction THETA,PHI in degrees");
-    sub->add_option("--uv", uv, "Texture coordinates U,V");
-    sub->add_option("--size", size, "Pixels a side")->check(CLI::Range(8, 4096));
-    sub->add_option("--exposure", exposure,
-                    "Scale applied before writing (0 = the brightest value maps to 1)")
-        ->check(CLI::NonNegativeNumber);
-    sub->add_flag("--marks", marks, "Dot the sampled light directions");
-    sub->callback([] {
-      const Vec2 v = parse_pair(view, "--view", 0, 180, -360, 360);
-      const Vec2 t = parse_pair(uv, "--uv", -1e6f, 1e6f, -1e6f, 1e6f);
-      note_inputs({file});
-      check_output_file(out, {".png", ".exr"}, Replace::Yes);
-      const LowPassBtf b = read_pbtf(file);
-      write_image(out, btf_light_disc_image(b, direction_from_angles(v.x, v.y), t, size, exposure, marks));
-      std::printf("wrote: %s (%d x %d pixels: light hemisphere, centre = normal, rim = horizon, +x = tilt)\n",
-                  out.c_str(), size, size);
-    });
-  }
+  register_btf_import(*btf);
+  register_btf_synth(*btf);
+  register_btf_info(*btf);
+  register_btf_eval(*btf);
+  register_btf_table(*btf);
+  register_btf_disc(*btf);
 }
 Registration reg(40, register_btf);
 
