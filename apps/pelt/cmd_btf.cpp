@@ -46,6 +46,12 @@ Vec2 parse_pair(const std::string& text, const char* option, float lo0, float hi
   return Vec2(a, b);
 }
 
+// --precision half|float, for the commands that write a .pbtf.
+void add_precision_option(CLI::App& sub, std::string& precision) {
+  sub.add_option("--precision", precision, "Stored values: half (float16) or float (float32)")
+      ->check(CLI::IsMember({"half", "float"}));
+}
+
 PbtfPrecision parse_precision(const std::string& p) {
   return p == "float" ? PbtfPrecision::Float : PbtfPrecision::Half;
 }
@@ -121,8 +127,7 @@ void register_btf_import(CLI::App& btf) {
   sub->add_option("--lowpass", o.k,
                   "Texels a side after the low-pass filter (K; 1 = one colour per direction pair)")
       ->check(CLI::Range(1, 4096));
-  sub->add_option("--precision", o.precision, "Stored values: half (float16) or float (float32)")
-      ->check(CLI::IsMember({"half", "float"}));
+  add_precision_option(*sub, o.precision);
   add_common_options(*sub);
   add_force_option(*sub);
   sub->callback([] { run(o); });
@@ -165,8 +170,7 @@ void register_btf_synth(CLI::App& btf) {
   sub->add_option("--size", o.size, "Pixels a side of each rendered (view, light) image before filtering")
       ->check(CLI::Range(8, 1024));
   sub->add_option("--seed", o.seed, "Seed of the procedural patch");
-  sub->add_option("--precision", o.precision, "Stored values: half (float16) or float (float32)")
-      ->check(CLI::IsMember({"half", "float"}));
+  add_precision_option(*sub, o.precision);
   add_common_options(*sub);
   add_force_option(*sub);
   sub->callback([] { run(o); });
