@@ -93,6 +93,13 @@ void print_sizes(const LowPassBtf& btf, PbtfPrecision precision, uint64_t before
               btf.k(), btf.k(), double(before) / double(after));
 }
 
+// The sizes of a BTF just written to `out` (from `raw_bytes` of 8-bit RGB images) and the file.
+void report_written(const LowPassBtf& b, const std::string& precision, uint64_t raw_bytes,
+                    const std::string& out) {
+  print_sizes(b, parse_precision(precision), raw_bytes, "as 8-bit RGB");
+  std::printf("wrote:    %s (%s)\n", out.c_str(), bytes_text(std::filesystem::file_size(out)).c_str());
+}
+
 // ---- btf import
 
 struct BtfImportCliOptions {
@@ -111,8 +118,7 @@ void run(const BtfImportCliOptions& o) {
               r.height);
   if (r.ignored_files) std::printf("ignored:  %zu files that are not images\n", r.ignored_files);
   std::printf("stored:   %s in the image files as given\n", bytes_text(r.stored_bytes).c_str());
-  print_sizes(b, parse_precision(o.precision), r.raw_bytes, "as 8-bit RGB");
-  std::printf("wrote:    %s (%s)\n", o.out.c_str(), bytes_text(std::filesystem::file_size(o.out)).c_str());
+  report_written(b, o.precision, r.raw_bytes, o.out);
 }
 
 void register_btf_import(CLI::App& btf) {
@@ -155,8 +161,7 @@ void run(const BtfSynthCliOptions& o) {
   write_pbtf(o.out, b, parse_precision(o.precision));
   std::printf("rendered: %s patch, %d views x %d lights = %zu images of %d x %d pixels\n", o.preset.c_str(),
               b.view_count(), b.light_count(), r.images, o.size, o.size);
-  print_sizes(b, parse_precision(o.precision), r.raw_bytes, "as 8-bit RGB");
-  std::printf("wrote:    %s (%s)\n", o.out.c_str(), bytes_text(std::filesystem::file_size(o.out)).c_str());
+  report_written(b, o.precision, r.raw_bytes, o.out);
 }
 
 void register_btf_synth(CLI::App& btf) {
