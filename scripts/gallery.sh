@@ -78,8 +78,12 @@ strip thresholds "1 threshold (0.5)" "pattern.thresholds=[0.5]" "3 thresholds av
 strip selection "nearest view (paper)" "unit.select=nearest camera.azimuth_deg=35" \
   "blended views" "unit.select=blend camera.azimuth_deg=35"
 strip prepass "no depth prepass" "micropolygons.depth_prepass=false" "depth prepass (default)" "micropolygons.depth_prepass=true"
-strip culling "back-facing points drawn" "micropolygons.cull_backfacing=false camera.elevation_deg=40" "culled (default)" "micropolygons.cull_backfacing=true camera.elevation_deg=40"
-strip anchor "centred quads (paper)" "micropolygons.anchor=center" "root on the point" "micropolygons.anchor=base"
+strip culling "back-facing points drawn" "micropolygons.cull_backfacing=false camera.elevation_deg=40" \
+  "culled at the silhouette" "micropolygons.cull_margin_deg=0 camera.elevation_deg=40" \
+  "culled 30° past it (default)" "micropolygons.cull_backfacing=true camera.elevation_deg=40"
+strip anchor "centred quads, inset prepass (paper)" "micropolygons.anchor=center micropolygons.prepass_inset=0.5" \
+  "root on the point (default)" "micropolygons.anchor=base"
+strip normalize "unit gray as stored (paper)" "unit.normalize=none" "mean-1 modulation (default)" "unit.normalize=view"
 strip sampling "random points" "sampling.method=random" "blue-noise points (default)" "sampling.method=blue_noise"
 strip composite "per pixel" "composite=per_pixel" "per image" "composite=per_image btf.offset=0"
 scene=examples/fig6_btf.json strip shading "BTF per pixel" "btf.shading_rate=1" \

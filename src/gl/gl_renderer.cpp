@@ -29,10 +29,10 @@ enum SsboBinding : GLuint {
   kBtf = 4,
   kHemi = 5,
   kLights = 6,
+  kRoots = 7,
 };
 
 constexpr int kMaxLayers = int(kMaxThresholds);  // one layer per threshold
-constexpr int kFillRadius = 8;                   // composite_per_pixel's default
 
 Texture make_2d(GLenum format, int w, int h) {
   Texture t = make_texture(GL_TEXTURE_2D);
@@ -143,7 +143,7 @@ struct GlRenderer::Impl {
   Programs prog;
   GpuMesh surface, body;
   VertexArray empty_vao;
-  Buffer points, micros, views, by_theta, btf, hemi, lights, counters;
+  Buffer points, micros, views, by_theta, roots, btf, hemi, lights, counters;
   size_t point_count = 0;
   BtfTables tables;
   Texture unit_images;
@@ -194,7 +194,7 @@ struct GlRenderer::Impl {
   void depth_prepass(const GlScene& s, const Camera& cam, bool layered, bool draw_body);
   void build_micropolygons(const GlScene& s, const Camera& cam);
   void pattern_pass(const GlScene& s, const Camera& cam, bool layered);
-  void composite(const GlScene& s, bool has_unit);
+  void composite(const GlScene& s, const Camera& cam, bool has_unit);
   // The lights and the BTF, for the programs that shade.
   void shading_uniforms(const GlScene& s, const Program& p) const {
     glProgramUniform1i(p.id(), p.uniform("u_light_count"), GLint(s.lights.size()));
@@ -222,6 +222,7 @@ void GlRenderer::Impl::bind_frame(const GlScene& s, const Camera& cam) {
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kMicros, micros.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kViews, views.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kByTheta, by_theta.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kRoots, roots.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kBtf, btf.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kHemi, hemi.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kLights, lights.id());
@@ -295,9 +296,9 @@ void GlRenderer::Impl::build_micropolygons(const GlScene& s, const Camera& cam) 
   glProgramUniform1f(p.id(), p.uniform("u_width"), mp.width);
   glProgramUniform1f(p.id(), p.uniform("u_switch"), mp.switch_rad);
   glProgramUniform1f(p.id(), p.uniform("u_blend"), mp.blend_rad);
-  glProgramUniform1f(p.id(), p.uniform("u_root_v"), mp.root_v);
   glProgramUniform1i(p.id(), p.uniform("u_anchor_base"), mp.anchor == Anchor::Base ? 1 : 0);
   glProgramUniform1i(p.id(), p.uniform("u_cull"), mp.cull_backfacing ? 1 : 0);
+  glProgramUniform1f(p.id(), p.uniform("u_cull_min_cos"), mp.cull_min_cos);
   glProgramUniform2f(p.id(), p.uniform("u_image_size"), float(std::max(1, mp.image_width)),
                      float(std::max(1, mp.image_height)));
   glProgramUniform1i(p.id(), p.uniform("u_view_count"), GLint(s.unit->views.size()));
@@ -344,7 +345,7 @@ void GlRenderer::Impl::pattern_pass(const GlScene& s, const Camera& cam, bool la
 
 // 5. Composite: per pixel (after composite_per_pixel's fill: the nearest drawn surface colour
 // under the fur's silhouette), per image, or the surface alone.
-void GlRenderer::Impl::composite(const GlScene& s, bool has_unit) {
+void GlRenderer::Impl::composite(const GlScene& s, const Camera& cam, bool has_unit) {
   const bool per_image = s.composite == CompositeMode::PerImage;
   GLuint surface_for_composite = surface_color.id();
   int mode = 2;
@@ -353,7 +354,8 @@ void GlRenderer::Impl::composite(const GlScene& s, bool has_unit) {
     glBindFramebuffer(GL_FRAMEBUFFER, fill_fbo.id());
     glBindTextureUnit(0, surface_color.id());
     glBindTextureUnit(1, pattern.id());
-    glProgramUniform1i(prog.fill.id(), prog.fill.uniform("u_radius"), kFillRadius);
+    glProgramUniform1i(prog.fill.id(), prog.fill.uniform("u_radius"),
+                       fill_radius_for(cam, s.bounds, s.micropolygons.height));
     fullscreen(prog.fill);
     surface_for_composite = fill.id();
   } else if (has_unit) {
@@ -392,6 +394,7 @@ GlScene gl_scene(const Scene& sc) {
   s.composite = d.composite;
   s.background = d.image.background;
   s.tint_depth_tolerance = sc.tint_depth_tolerance();
+  s.bounds = sc.bounds();
   return s;
 }
 
@@ -402,6 +405,7 @@ GlRenderer::GlRenderer(GlScene scene) : scene_(std::move(scene)), impl_(std::mak
   m.prog = compile_programs(m.shading, layered_);
   m.empty_vao = make_vertex_array();
   m.points = make_buffer(), m.micros = make_buffer(), m.views = make_buffer(), m.by_theta = make_buffer();
+  m.roots = make_buffer();
   m.btf = make_buffer(), m.hemi = make_buffer(), m.lights = make_buffer(), m.counters = make_buffer();
   buffer_data(m.counters, 16, nullptr);
   geometry_changed();
@@ -454,9 +458,13 @@ GlRenderer::GlRenderer(GlScene scene) : scene_(std::move(scene)), impl_(std::mak
     for (int v = 0; v < n; ++v) views.emplace_back(u.directions[size_t(v)], u.views[size_t(v)].theta);
     buffer_data(m.views, views);
     buffer_data(m.by_theta, u.by_theta);
+    std::vector<float> roots;
+    for (const UnitView& v : u.views) roots.push_back(v.root.y);
+    buffer_data(m.roots, roots);
   } else {
     buffer_data(m.views, 16, nullptr);
     buffer_data(m.by_theta, 16, nullptr);
+    buffer_data(m.roots, 16, nullptr);
   }
   check_gl("uploading the scene");
 }
@@ -524,7 +532,7 @@ void GlRenderer::draw(const Camera& cam, FrameTimings* timings, bool finish) {
   }
   glDisable(GL_DEPTH_TEST);
   const auto t2 = Clock::now();
-  m.composite(s, has_unit);
+  m.composite(s, cam, has_unit);
   if (has_unit) glGetNamedBufferSubData(m.counters.id(), 0, sizeof counts, counts);
   sync();
   t.composite_ms = ms_since(t2);

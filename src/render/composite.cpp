@@ -93,6 +93,26 @@ void composite_per_pixel(const Image& surface, const Image& pattern, const Vec4&
   });
 }
 
+int fill_radius_for(const Camera& cam, const Bounds& bounds, float height, int max_radius) {
+  const Camera::PixelSize ps = cam.pixel_size();
+  float depth = 1.0f;
+  if (!cam.orthographic()) {
+    // The nearest point of the box, fur included, along the view direction (not closer than the
+    // near plane: the eye may be inside the box).
+    depth = std::numeric_limits<float>::max();
+    for (int k = 0; k < 8; ++k) {
+      const Vec3 c((k & 1) ? bounds.max.x + height : bounds.min.x - height,
+                   (k & 2) ? bounds.max.y + height : bounds.min.y - height,
+                   (k & 4) ? bounds.max.z + height : bounds.min.z - height);
+      depth = std::min(depth, glm::dot(c - cam.eye, cam.forward));
+    }
+    depth = std::max(depth, cam.near_plane);
+  }
+  const float px = height / std::max(ps.at(depth), 1e-12f);
+  if (!(px < float(max_radius))) return max_radius;
+  return std::max(8, int(std::ceil(px)) + 1);
+}
+
 Image composite_per_pixel(const Image& surface, const Image& pattern, const Vec4& background,
                           int fill_radius) {
   Image out;

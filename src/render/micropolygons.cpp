@@ -80,7 +80,8 @@ void build_micropolygons(const Vec3* positions, const Vec3* normals, const Vec3*
   parallel_for(count, kGrain, [&](size_t b, size_t e) {
     size_t kept = 0;
     for (size_t i = b; i < e; ++i) {
-      const bool k = !(prm.cull_backfacing && glm::dot(normals[i], cam.view_vector(positions[i])) < 0);
+      const bool k =
+          !(prm.cull_backfacing && glm::dot(normals[i], cam.view_vector(positions[i])) < prm.cull_min_cos);
       keep[i] = k;
       kept += k;
     }
@@ -90,7 +91,6 @@ void build_micropolygons(const Vec3* positions, const Vec3* normals, const Vec3*
   out.resize(offset[chunks]);
   const float img_h = float(std::max(1, prm.image_height)), img_w = float(std::max(1, prm.image_width));
   const Camera::PixelSize pixel_size = cam.pixel_size();
-  const float v0 = prm.anchor == Anchor::Center ? -0.5f : -prm.root_v;
   parallel_for(count, kGrain, [&](size_t b, size_t e) {
     size_t w = offset[b / kGrain];
     for (size_t i = b; i < e; ++i) {
@@ -100,7 +100,14 @@ void build_micropolygons(const Vec3* positions, const Vec3* normals, const Vec3*
       const MicropolygonFrame f =
           micropolygon_frame(n, t, v, prm.height, prm.width, prm.switch_rad, prm.blend_rad, cam.right);
       Micropolygon& m = out[w++];
-      // Centre anchor: the quad's centre on the point (the paper); base: the root on the point.
+      m.images = selector.select(n, t, v);
+      // Centre anchor: the quad's centre on the point (the paper); base: the root on the point,
+      // the root of the view drawn (of the heaviest, when views are blended): each view of a unit
+      // frames its tuft differently (0.05 from the side, 0.4 seen along the strands).
+      const size_t img = m.images.image[0];
+      const float v0 = prm.anchor == Anchor::Center   ? -0.5f
+                       : img < prm.view_root_v.size() ? -prm.view_root_v[img]
+                                                      : -prm.root_v;
       const Vec3 base = p + v0 * f.pv - 0.5f * f.ph;
       m.corner[0] = base;
       m.corner[1] = base + f.ph;
@@ -109,7 +116,6 @@ void build_micropolygons(const Vec3* positions, const Vec3* normals, const Vec3*
       m.point = p;
       m.id = uint32_t(i);
       m.second_rule = f.rule1_weight < 1;
-      m.images = selector.select(n, t, v);
       const float depth = cam.orthographic() ? 1.0f : std::max(1e-6f, glm::dot(p - cam.eye, cam.forward));
       const float px = pixel_size.at(depth);
       const float h_px = prm.height / px, w_px = glm::length(f.ph) / px;

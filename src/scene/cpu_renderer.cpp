@@ -118,7 +118,8 @@ void CpuRenderer::render(const Camera& cam, Frame& f) {
     if (per_image)
       composite_over(f.pattern, desc.image.background, f.final);
     else
-      composite_per_pixel(layer.color, f.pattern, desc.image.background, f.final);
+      composite_per_pixel(layer.color, f.pattern, desc.image.background, f.final,
+                          fill_radius_for(cam, sc.bounds(), sc.micropolygons().height));
     f.timings.composite_ms += ms_since(t0);
   } else {
     f.pattern = Image();

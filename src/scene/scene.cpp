@@ -41,6 +41,9 @@ Scene::Scene(SceneDesc desc, bool show_progress) : desc_(std::move(desc)) {
   if (!desc_.unit.path.empty()) {
     stage("loading the unit " + desc_.unit.path.filename().string(),
           [&] { unit_ = load_unit(desc_.unit.path); });
+    const UnitNormalize nz = desc_.unit.normalize;
+    if (nz == UnitNormalize::View || (nz == UnitNormalize::Auto && !desc_.btf.path.empty()))
+      normalize_view_gray(*unit_);
     unit_gray_ = mean_unit_gray(*unit_);
   }
   if (!desc_.btf.path.empty())
@@ -68,8 +71,11 @@ void Scene::derive() {
   p.blend_rad = radians(md.blend_deg);
   p.anchor = md.anchor;
   p.cull_backfacing = md.cull_backfacing;
+  p.cull_min_cos = -std::sin(radians(md.cull_margin_deg));
   if (unit_) {
     p.root_v = unit_->views.front().root.y;
+    p.view_root_v.clear();
+    for (const UnitView& v : unit_->views) p.view_root_v.push_back(v.root.y);
     p.image_width = unit_->views.front().image.width();
     p.image_height = unit_->views.front().image.height();
   }

@@ -50,6 +50,7 @@ void read_micropolygons(JsonReader r, MicropolygonDesc& d) {
   d.switch_deg = float(r.number("switch_deg", d.switch_deg, 0.0, 80.0));
   d.blend_deg = float(r.number("blend_deg", d.blend_deg, 0.0, 30.0));
   d.cull_backfacing = r.boolean("cull_backfacing", d.cull_backfacing);
+  d.cull_margin_deg = float(r.number("cull_margin_deg", d.cull_margin_deg, 0.0, 90.0));
   d.depth_prepass = r.boolean("depth_prepass", d.depth_prepass);
   d.prepass_inset = float(r.number("prepass_inset", d.prepass_inset, 0.0, 4.0));
   r.finish();
@@ -58,6 +59,7 @@ void read_micropolygons(JsonReader r, MicropolygonDesc& d) {
 void read_unit(JsonReader r, UnitDesc& d) {
   d.path = r.file_path("path");
   d.select = r.enumeration("select", d.select, kUnitSelectNames);
+  d.normalize = r.enumeration("normalize", d.normalize, kUnitNormalizeNames);
   r.finish();
 }
 

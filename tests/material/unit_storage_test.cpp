@@ -309,3 +309,38 @@ TEST(UnitStorage, BundledUnitsLoad) {
 }
 
 }  // namespace pelt
+
+namespace pelt {
+
+// unit.normalize=view: every view's alpha-weighted mean gray becomes 1, its alpha and the
+// relative gray (strand contrast) unchanged, and the texture rebuilt from the new images.
+TEST(UnitStorage, NormalizeViewGrayMakesEachViewAMeanOneModulation) {
+  MaterialUnit u = load_unit(testing::data_dir() / "units" / "fur");
+  const MaterialUnit before = u;
+  const std::vector<float> f = normalize_view_gray(u);
+  ASSERT_EQ(f.size(), u.views.size());
+  auto mean = [](const Image& img) {
+    double ga = 0, a = 0;
+    for (size_t i = 0; i + 1 < img.data().size(); i += 2)
+      ga += double(img.data()[i]) * img.data()[i + 1], a += img.data()[i + 1];
+    return ga / a;
+  };
+  for (size_t v = 0; v < u.views.size(); ++v) {
+    EXPECT_NEAR(mean(u.views[v].image), 1.0, 1e-4) << v;
+    EXPECT_NEAR(f[v] * mean(before.views[v].image), 1.0, 1e-4) << v;
+    EXPECT_GT(f[v], 1.2f) << "the bundled unit's views are darker than mean 1";
+    for (size_t i = 1; i < u.views[v].image.data().size(); i += 97 * 2) {
+      EXPECT_EQ(u.views[v].image.data()[i], before.views[v].image.data()[i]);  // alpha
+      EXPECT_NEAR(u.views[v].image.data()[i - 1], f[v] * before.views[v].image.data()[i - 1], 1e-5f);
+    }
+    // The texture's level 0 holds the new gray.
+    const GrayAlpha s = u.texture.sample(int(v), 0.5f, 0.3f, 0.0f);
+    const GrayAlpha s0 = before.texture.sample(int(v), 0.5f, 0.3f, 0.0f);
+    EXPECT_NEAR(s.alpha, s0.alpha, 1e-6f);
+    if (s0.alpha > 0.01f) {
+      EXPECT_NEAR(s.gray, f[v] * s0.gray, 1e-4f);
+    }
+  }
+}
+
+}  // namespace pelt

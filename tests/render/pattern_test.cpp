@@ -402,3 +402,70 @@ TEST(PatternStages, TileStagesReachOnlyTheQuadsRowsAndResolveTheLayers) {
 }
 
 }  // namespace pelt
+
+namespace pelt {
+namespace {
+struct ViewByIndex : ViewSelector {
+  uint16_t view = 0;
+  ImageChoice select(const Vec3&, const Vec3&, const Vec3&) const override {
+    ImageChoice c;
+    c.image[0] = view;
+    return c;
+  }
+};
+}  // namespace
+
+// A point a little behind the silhouette carries strands that reach past it: kept within the
+// cull margin, dropped beyond it or with no margin.
+TEST(Micropolygon, CullingKeepsPointsWithinTheMarginBehindTheSilhouette) {
+  const Camera cam = test_camera(64, 64, Vec3(0, 0, 3));
+  const Vec3 p(0, 0, 0);
+  const Vec3 v = cam.view_vector(p);
+  auto kept = [&](float behind_deg, float margin_deg) {
+    // A normal `behind_deg` past perpendicular to the view, away from the eye.
+    Vec3 side, up;
+    orthonormal_basis(v, side, up);
+    const float b = radians(behind_deg);
+    const Vec3 n = glm::normalize(std::cos(b) * side - std::sin(b) * v);
+    const Vec3 t = glm::normalize(n + side);
+    MicropolygonParams prm;
+    prm.cull_min_cos = -std::sin(radians(margin_deg));
+    std::vector<Micropolygon> out;
+    build_micropolygons(&p, &n, &t, 1, cam, prm, ViewByIndex(), out);
+    return out.size();
+  };
+  EXPECT_EQ(kept(10, 30), 1u);
+  EXPECT_EQ(kept(25, 30), 1u);
+  EXPECT_EQ(kept(40, 30), 0u);
+  EXPECT_EQ(kept(10, 0), 0u);
+  EXPECT_EQ(kept(-10, 0), 1u);  // in front of the silhouette: always drawn
+}
+
+// The base anchor puts the root of the view drawn on the point: each view frames its tuft with
+// its own root.
+TEST(Micropolygon, BaseAnchorUsesTheDrawnViewsRoot) {
+  const Camera cam = test_camera(64, 64, Vec3(0, 0, 3));
+  const Vec3 p(0.1f, 0.2f, 0), n(0, 0, 1), t = glm::normalize(Vec3(0, 1, 0.5f));
+  MicropolygonParams prm;
+  prm.anchor = Anchor::Base;
+  prm.view_root_v = {0.05f, 0.4f};
+  for (uint16_t view : {0, 1}) {
+    ViewByIndex sel;
+    sel.view = view;
+    std::vector<Micropolygon> out;
+    build_micropolygons(&p, &n, &t, 1, cam, prm, sel, out);
+    ASSERT_EQ(out.size(), 1u);
+    const Micropolygon& m = out[0];
+    // The point sits at (u, v) = (0.5, root) of the quad.
+    const Vec3 pv = m.corner[3] - m.corner[0], ph = m.corner[1] - m.corner[0];
+    const Vec3 at = m.corner[0] + 0.5f * ph + prm.view_root_v[view] * pv;
+    EXPECT_NEAR(glm::length(at - p), 0.0f, 1e-5f) << "view " << view;
+  }
+  prm.anchor = Anchor::Center;
+  std::vector<Micropolygon> out;
+  build_micropolygons(&p, &n, &t, 1, cam, prm, ViewByIndex(), out);
+  const Vec3 centre = 0.25f * (out[0].corner[0] + out[0].corner[1] + out[0].corner[2] + out[0].corner[3]);
+  EXPECT_NEAR(glm::length(centre - p), 0.0f, 1e-5f);
+}
+
+}  // namespace pelt

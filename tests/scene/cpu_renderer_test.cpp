@@ -64,3 +64,39 @@ TEST(Renderer, SceneWithoutUnitDrawsTheShadedMesh) {
 }
 
 }  // namespace pelt
+
+namespace pelt {
+namespace {
+// Mean of the final picture over the pixels the pattern covers fully and the BTF layer was drawn
+// at, over the BTF layer's mean there: how much of the BTF's radiance the composite keeps.
+double kept_energy(const Frame& f) {
+  double fin = 0, btf = 0;
+  for (int y = 0; y < f.final.height(); ++y)
+    for (int x = 0; x < f.final.width(); ++x) {
+      const float* p = f.pattern.pixel(x, y);
+      const float* s = f.surface.pixel(x, y);
+      if (p[f.pattern.channels() - 1] < 1.0f || s[3] <= 0) continue;
+      const float* o = f.final.pixel(x, y);
+      fin += o[0] + o[1] + o[2];
+      btf += s[0] + s[1] + s[2];
+    }
+  return btf > 0 ? fin / btf : 0;
+}
+}  // namespace
+
+// Issue 19's energy check: where the fur is opaque, the product of the two layers keeps the BTF's
+// radiance (the unit a mean-1 modulation over its strands; what it loses is the body seen between
+// the tufts at half the strands' gray, about a third of the pixels here), where the paper's
+// reading (the unit's gray, lit in the unit's own way, times the BTF) loses about half of it.
+TEST(Renderer, CompositeKeepsTheBtfEnergyWhereTheFurIsOpaque) {
+  const Scene mean1(small_scene());
+  const Scene as_stored(small_scene({"unit.normalize=none"}));
+  CpuRenderer a(mean1), b(as_stored);
+  const double kept = kept_energy(a.render(mean1.camera()));
+  const double paper = kept_energy(b.render(as_stored.camera()));
+  EXPECT_GT(kept, 0.75);
+  EXPECT_LT(kept, 1.1);
+  EXPECT_LT(paper, 0.7 * kept) << kept;
+}
+
+}  // namespace pelt

@@ -53,6 +53,26 @@ TEST(Scene, MeshCreaseAngle) {
             "scene.json: mesh.crease_deg: expected a number in [0, 180], got \"sharp\"");
 }
 
+// The look keys of issue 19: their defaults (the root anchor, no inset, culling 30 degrees past
+// the silhouette, the unit as a mean-1 modulation) and their values.
+TEST(Scene, AnchoringCullingAndUnitNormalizeKeys) {
+  const SceneDesc d = parse_scene_text(kMinimal, "scene.json", "/base");
+  EXPECT_EQ(d.micropolygons.anchor, Anchor::Base);
+  EXPECT_EQ(d.micropolygons.prepass_inset, 0.0f);
+  EXPECT_EQ(d.micropolygons.cull_margin_deg, 30.0f);
+  EXPECT_EQ(d.unit.normalize, UnitNormalize::Auto);
+  const SceneDesc s = parse_scene_text(
+      kMinimal, "scene.json", "/base",
+      {"micropolygons.cull_margin_deg=0", "unit.normalize=none", "micropolygons.anchor=center"});
+  EXPECT_EQ(s.micropolygons.cull_margin_deg, 0.0f);
+  EXPECT_EQ(s.unit.normalize, UnitNormalize::None);
+  EXPECT_EQ(s.micropolygons.anchor, Anchor::Center);
+  EXPECT_EQ(error_of(kMinimal, {"unit.normalize=mean"}),
+            "scene.json: unit.normalize (from --set): expected one of auto, view, none, got \"mean\"");
+  EXPECT_EQ(error_of(R"({"mesh": "m.obj", "micropolygons": {"cull_margin_deg": 100}})"),
+            "scene.json: micropolygons.cull_margin_deg: expected a number in [0, 90], got 100");
+}
+
 TEST(Scene, MeshShorthandAndNestedValues) {
   const SceneDesc s = parse_scene_text(R"({"mesh": "../m.obj", "tilt": {"mode": "toward", "point": [1,2,3],
       "elevation_deg": 30}, "image": {"background": "transparent"}, "composite": "per_image",

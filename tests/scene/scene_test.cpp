@@ -48,7 +48,8 @@ void expect_same_derived(const Scene& a, const Scene& b) {
 }  // namespace
 
 TEST(Scene, MovingTheSizeMovesEveryDerivedValue) {
-  const SceneDesc d = small_scene();
+  SceneDesc d = small_scene();
+  d.micropolygons.prepass_inset = 0.5f;  // an inset prepass: the body then moves with the size
   const float size = 2.5f * d.micropolygons.size;
   Scene moved(d);
   const Scene before(d);

@@ -68,6 +68,7 @@ struct GlScene {
   CompositeMode composite = CompositeMode::PerPixel;
   Vec4 background{1, 1, 1, 1};
   float tint_depth_tolerance = 0;  // per image: "visible in the surface layer" (world units)
+  Bounds bounds;                   // the mesh's: the per-pixel fill radius (fill_radius_for)
 };
 
 // The GlScene of a Scene's current state (its points, geometry, parameters, unit and BTF).

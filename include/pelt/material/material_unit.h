@@ -71,6 +71,11 @@ struct MaterialUnit {
   bool finalized() const { return texture.view_count() == int(views.size()) && !views.empty(); }
 };
 
+// Scales each view's gray so that its alpha-weighted mean (over the covered texels) is 1, and
+// rebuilds the texture: the unit becomes a mean-1 modulation (UnitNormalize::View). A view with
+// no coverage or no gray is left as it is. Returns each view's factor.
+std::vector<float> normalize_view_gray(MaterialUnit& unit);
+
 // The view vector for (θ, φ) in (r, s, t) coordinates: (sinθ cosφ, sinθ sinφ, cosθ); exactly
 // (0, 0, ±1) at the poles θ = 0 and θ >= π (float π is a little above π, where sin < 0).
 inline Vec3 unit_direction(float theta, float phi) {

@@ -33,10 +33,20 @@ namespace pelt {
 enum class UnitSelect { Nearest, Blend };
 inline constexpr auto kUnitSelectNames =
     name_table<UnitSelect>({{UnitSelect::Nearest, "nearest"}, {UnitSelect::Blend, "blend"}});
+// How the unit's gray enters the picture (the scene file's unit.normalize). A unit's images hold
+// the material lit the way it was photographed or synthesised, and the BTF shades the pattern
+// again; with a BTF the unit should only add strand structure and coverage, so `View` rescales
+// each view's gray to an alpha-weighted mean of 1 (a mean-1 modulation of the BTF's radiance,
+// which then owns all view and light dependence). `None` keeps the gray as stored (the paper).
+// `Auto`: `View` when a BTF shades the pattern, `None` otherwise (the pattern alone is a picture).
+enum class UnitNormalize { Auto, View, None };
+inline constexpr auto kUnitNormalizeNames = name_table<UnitNormalize>(
+    {{UnitNormalize::Auto, "auto"}, {UnitNormalize::View, "view"}, {UnitNormalize::None, "none"}});
 // The scene file's "unit" section (docs/scene.md).
 struct UnitDesc {
   std::filesystem::path path;  // a material unit folder (unit.json + images); empty = no pattern pass
   UnitSelect select = UnitSelect::Nearest;
+  UnitNormalize normalize = UnitNormalize::Auto;
 };
 
 struct ViewWeight {

@@ -32,6 +32,13 @@ Image composite_per_pixel(const Image& surface, const Image& pattern, const Vec4
 void composite_per_pixel(const Image& surface, const Image& pattern, const Vec4& background, Image& out,
                          int fill_radius = 8);
 
+// The fill radius that reaches every pixel a tuft can put outside the drawn surface: a tuft
+// stands out past the outline by up to its apparent height, so the micropolygon height `height`
+// (world units) in pixels at the nearest point of `bounds` (the body, fur included when grown by
+// `height`), rounded up, at least 8 (the fixed radius before) and at most `max_radius`. A fixed
+// radius left the tips of long tufts (a towel's loops, fur seen close) black.
+int fill_radius_for(const Camera& cam, const Bounds& bounds, float height, int max_radius = 48);
+
 // `pattern`: RGB + coverage (already tinted per micropolygon) or gray + coverage.
 Image composite_over(const Image& pattern, const Vec4& background);
 void composite_over(const Image& pattern, const Vec4& background, Image& out);

@@ -36,14 +36,25 @@ inline constexpr auto kAnchorNames = name_table<Anchor>({{Anchor::Center, "cente
 struct MicropolygonDesc {
   float size = 0.04f;   // apparent height L as a fraction of the model's length (§5: 0.04)
   float aspect = 0.0f;  // width / height; 0 = the material unit's own aspect
-  Anchor anchor = Anchor::Center;
+  // The strand's root on the point, so each tuft grows out of the body as it does in the world
+  // (the paper centres the quad on its point, which puts half of every tuft inside the body and
+  // keeps the fur from standing out past the silhouette).
+  Anchor anchor = Anchor::Base;
   float switch_deg = 20.0f;  // second creation rule when the tilt is within this angle of the view
   float blend_deg = 5.0f;    // the two rules are blended over this band above switch_deg
   bool cull_backfacing = true;
+  // Culling keeps the points up to this angle behind the silhouette (n . v >= -sin(margin)): their
+  // strands still reach out past it. A strand of apparent length L rooted at angle b behind the
+  // outline of a body of local radius R reaches past it when R b^2 / 2 < L, about 35 degrees for
+  // the paper's L = 0.04 model lengths on a body a fifth of the model across; the prepass's
+  // depth hides the rest of those quads.
+  float cull_margin_deg = 30.0f;
   bool depth_prepass = true;  // draw the mesh into the depth buffer first
-  // The prepass draws the mesh pushed inward by this fraction of L, so a quad centred on its
-  // point keeps its lower half (the fur's roots) instead of losing it inside the body.
-  float prepass_inset = 0.5f;
+  // The prepass draws the mesh pushed inward by this fraction of L. With the centre anchor 0.5
+  // keeps the quads' lower halves (the fur's roots) from vanishing inside the body; with the base
+  // anchor nothing of a tuft is inside the body and 0 is right (an inset would show the gaps
+  // between tufts as holes onto the far side of the body).
+  float prepass_inset = 0.0f;
 };
 
 inline constexpr Vec2 kCornerUv[4] = {Vec2(0, 0), Vec2(1, 0), Vec2(1, 1), Vec2(0, 1)};
@@ -89,9 +100,12 @@ struct MicropolygonParams {
   float width = 0.025f;  // W, world units
   float switch_rad = radians(MicropolygonDesc{}.switch_deg);
   float blend_rad = radians(MicropolygonDesc{}.blend_deg);
-  Anchor anchor = Anchor::Center;
+  Anchor anchor = Anchor::Base;
   float root_v = 0.0f;  // texture v of the strand root (the base anchor puts it on the point)
+  // Per unit view, its root's v (the base anchor uses the heaviest chosen view's); empty: root_v.
+  std::vector<float> view_root_v;
   bool cull_backfacing = true;
+  float cull_min_cos = -0.5f;               // culling drops points with n . v below this (-sin(cull margin))
   int image_width = 64, image_height = 64;  // for the mip level
 };
 

@@ -8,13 +8,16 @@ layout(std430, binding = 1) writeonly buffer Micros { Micro micros[]; };
 // The unit's views: direction in the tilt frame (r, s, t) and θ; by_theta: indices sorted by θ.
 layout(std430, binding = 2) readonly buffer Views { vec4 views[]; };
 layout(std430, binding = 3) readonly buffer ByTheta { int by_theta[]; };
+// Per view, its root's v (the base anchor's).
+layout(std430, binding = 7) readonly buffer Roots { float view_root_v[]; };
 layout(binding = 0, offset = 0) uniform atomic_uint c_kept;
 layout(binding = 0, offset = 4) uniform atomic_uint c_at_point;
 
 uniform uint u_count;
-uniform float u_height, u_width, u_switch, u_blend, u_root_v;
+uniform float u_height, u_width, u_switch, u_blend;
 uniform int u_anchor_base;
 uniform int u_cull;
+uniform float u_cull_min_cos;
 uniform vec2 u_image_size;
 uniform int u_view_count;
 uniform int u_anisotropic;
@@ -231,7 +234,7 @@ void main() {
   m.img = ivec4(0);
   m.wl = vec4(0.0);
   m.tint = vec4(1.0);
-  if (u_cull != 0 && dot(n, v) < 0.0) {
+  if (u_cull != 0 && dot(n, v) < u_cull_min_cos) {
     for (int k = 0; k < 4; ++k) m.c[k] = vec4(0.0);
     micros[i] = m;
     return;
@@ -239,12 +242,6 @@ void main() {
   vec3 pv, ph;
   float w1;
   micropolygon_frame(n, t, v, u_height, u_width, pv, ph, w1);
-  float v0 = u_anchor_base == 0 ? -0.5 : -u_root_v;
-  vec3 base = p + v0 * pv - 0.5 * ph;
-  m.c[0] = vec4(base, 1.0);
-  m.c[1] = vec4(base + ph, w1);  // w: the first rule's weight (for read-back; drawing uses xyz)
-  m.c[2] = vec4(base + ph + pv, 1.0);
-  m.c[3] = vec4(base + pv, 1.0);
   float theta, phi;
   view_angles(t, n, v, theta, phi);
   ivec3 img;
@@ -252,6 +249,13 @@ void main() {
   int count;
   choose_views(theta, phi, img, w, count);
   m.img = ivec4(img, count);
+  // The root of the heaviest view drawn (build_micropolygons).
+  float v0 = u_anchor_base == 0 ? -0.5 : -view_root_v[img.x];
+  vec3 base = p + v0 * pv - 0.5 * ph;
+  m.c[0] = vec4(base, 1.0);
+  m.c[1] = vec4(base + ph, w1);  // w: the first rule's weight (for read-back; drawing uses xyz)
+  m.c[2] = vec4(base + ph + pv, 1.0);
+  m.c[3] = vec4(base + pv, 1.0);
   float depth = u_ortho != 0 ? 1.0 : max(1e-6, dot(p - u_eye, u_forward));
   float px = u_ortho != 0 ? u_ortho_height / float(u_size.y) : 2.0 * depth * u_tan_half_fov / float(u_size.y);
   float h_px = u_height / px, w_px = length(ph) / px;
