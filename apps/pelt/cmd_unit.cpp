@@ -39,6 +39,9 @@ void print_unit(const MaterialUnit& u, const std::string& dir) {
     std::printf("  %-20s  %-9s  (%.3f,%.3f)  %6.3f  %8.3f  %4d\n", v.file.empty() ? "-" : v.file.c_str(),
                 size, v.root.x, v.root.y, v.aspect, cov, u.texture.level_count(int(i)));
   }
+  std::printf(
+      "strand: %.2f texels wide (median run of alpha >= %.1f across the rows; pattern.mip_level strand)\n",
+      u.texture.strand_width(), UnitTexture::kCoverageThreshold);
   std::printf("memory: %.1f KiB of mipmaps\n", double(u.texture.memory_bytes()) / 1024.0);
 }
 

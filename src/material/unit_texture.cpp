@@ -34,6 +34,22 @@ float coverage_scale(const Image& img, double target, float threshold) {
   return hi;
 }
 
+// Appends the lengths of the runs of texels with alpha >= threshold along each row of `img`.
+void add_runs(const Image& img, float threshold, std::vector<int>& runs) {
+  for (int y = 0; y < img.height(); ++y) {
+    const float* row = img.pixel(0, y);
+    int len = 0;
+    for (int x = 0; x <= img.width(); ++x) {
+      if (x < img.width() && row[2 * x + 1] >= threshold) {
+        ++len;
+      } else if (len > 0) {
+        runs.push_back(len);
+        len = 0;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 UnitTexture::UnitTexture(const std::vector<const Image*>& images, bool preserve_coverage) {
@@ -49,6 +65,12 @@ UnitTexture::UnitTexture(const std::vector<const Image*>& images, bool preserve_
   }
   check_allocation(total * sizeof(float), "material unit mipmaps");
   texels_.reserve(total);
+  std::vector<int> runs;
+  for (const Image* img : images) add_runs(*img, kCoverageThreshold, runs);
+  if (!runs.empty()) {
+    std::nth_element(runs.begin(), runs.begin() + runs.size() / 2, runs.end());
+    strand_width_ = float(runs[runs.size() / 2]);
+  }
   for (const Image* img : images) {
     first_level_.push_back(int(levels_.size()));
     // Level 0 straight from the image, flipped so rows run bottom-up, gray premultiplied.

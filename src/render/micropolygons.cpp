@@ -113,8 +113,9 @@ void build_micropolygons(const Vec3* positions, const Vec3* normals, const Vec3*
       const float depth = cam.orthographic() ? 1.0f : std::max(1e-6f, glm::dot(p - cam.eye, cam.forward));
       const float px = pixel_size.at(depth);
       const float h_px = prm.height / px, w_px = glm::length(f.ph) / px;
-      m.lod = std::max(
+      const float footprint = std::max(
           0.0f, std::max(std::log2(img_h / std::max(h_px, 1e-3f)), std::log2(img_w / std::max(w_px, 1e-3f))));
+      m.lod = micropolygon_lod(footprint, prm.strand_texels);
     }
   });
 }

@@ -4,6 +4,7 @@
 #include <pelt/core/rng.h>
 #include <pelt/material/image_ops.h>
 #include <pelt/material/unit_texture.h>
+#include <pelt/render/micropolygons.h>
 
 #include <gtest/gtest.h>
 
@@ -288,6 +289,65 @@ TEST(UnitTexture, LodFromFootprint) {
   EXPECT_NEAR(t.lod(0, 4.0f / 64.0f, 0.0f), 2.0f, 1e-6f);
   EXPECT_NEAR(t.lod(0, 0.0f, 8.0f / 32.0f), 3.0f, 1e-6f);
   EXPECT_EQ(t.lod(0, 0.1f / 64.0f, 0.0f), 0.0f);  // magnified: full resolution
+}
+
+// Vertical strands `width` texels wide every `period` texels (alpha 1, gaps 0).
+Image strands_image(int w, int h, int width, int period) {
+  Image img(w, h, 2, 0.0f);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (x % period < width) img.at(x, y, 0) = 0.8f, img.at(x, y, 1) = 1.0f;
+  return img;
+}
+
+TEST(UnitTexture, StrandWidthIsTheMedianRunAcrossTheRows) {
+  for (int width : {1, 2, 3, 5}) {
+    const Image img = strands_image(64, 32, width, width + 4);
+    EXPECT_EQ(UnitTexture({&img}).strand_width(), float(width)) << width;
+  }
+  // A few wide clumps among many thin strands: the median is the thin strands' width.
+  Image img = strands_image(64, 32, 2, 6);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 20; ++x) img.at(x, y, 1) = 1.0f;
+  EXPECT_EQ(UnitTexture({&img}).strand_width(), 2.0f);
+  // Alpha under the threshold is no strand; an image without one has width 0.
+  const Image faint(16, 16, 2, 0.4f);
+  EXPECT_EQ(UnitTexture({&faint}).strand_width(), 0.0f);
+}
+
+TEST(Micropolygon, LodFromStrandWidth) {
+  // The footprint rule is the footprint's level.
+  EXPECT_EQ(micropolygon_lod(3.2f, 0.0f), 3.2f);
+  // A strand 2 texels wide is one texel wide at level 1: sampled there when the footprint asks
+  // for a coarser level, however much coarser up to kMaxSharpen.
+  EXPECT_FLOAT_EQ(micropolygon_lod(3.2f, 2.0f), 1.0f);
+  EXPECT_FLOAT_EQ(micropolygon_lod(2.5f, 4.0f), 2.0f);
+  // Never more than kMaxSharpen levels finer than the footprint's.
+  EXPECT_FLOAT_EQ(micropolygon_lod(5.5f, 2.0f), 5.5f - kMaxSharpen);
+  // Strands as wide as a pixel or wider: the footprint's level (never coarser).
+  EXPECT_FLOAT_EQ(micropolygon_lod(0.5f, 2.0f), 0.5f);
+  EXPECT_FLOAT_EQ(micropolygon_lod(0.0f, 8.0f), 0.0f);
+  // Strands under a texel: level 0 at most.
+  EXPECT_FLOAT_EQ(micropolygon_lod(2.0f, 0.5f), 0.0f);
+}
+
+// The property the strand rule is for: at the footprint's level, strands 2 texels wide and 6
+// apart at 8 texels per pixel are averaged into a flat gray field (no contrast left between strand
+// and gap); at the strand rule's level they stay apart, as in the image.
+TEST(UnitTexture, StrandLevelKeepsTheStrandsApart) {
+  const Image img = strands_image(128, 128, 2, 8);
+  const UnitTexture t({&img}, false);
+  auto contrast = [&](float lod) {
+    float lo = 1, hi = 0;
+    for (int i = 0; i < 128; ++i) {
+      const float a = t.sample(0, (float(i) + 0.5f) / 128.0f, 0.5f, lod).alpha;
+      lo = std::min(lo, a), hi = std::max(hi, a);
+    }
+    return hi - lo;
+  };
+  const float footprint = 3.0f;
+  EXPECT_LT(contrast(footprint), 0.05f);
+  EXPECT_GT(contrast(micropolygon_lod(footprint, t.strand_width())), 0.9f);
 }
 
 TEST(ImageOps, ResizeKeepsAlphaLikeAMatteAlone) {

@@ -118,6 +118,12 @@ class UnitTexture {
   explicit UnitTexture(const std::vector<const Image*>& images, bool preserve_coverage = true);
   static constexpr float kCoverageThreshold = 0.5f;
 
+  // The strands' typical width in level-0 texels, measured across the image's rows (the strands
+  // run up the image): the median length of the runs of texels with alpha >= kCoverageThreshold,
+  // over every row of every view (the median, as strands that cross merge into fewer, longer
+  // runs). 0 for images with no such texel. The micropolygons' mip level uses it (micropolygon_lod).
+  float strand_width() const { return strand_width_; }
+
   int view_count() const { return int(first_level_.size()); }
   int level_count(int view) const { return count_[size_t(view)]; }
   const Level& level(int view, int k) const { return levels_[size_t(first_level_[size_t(view)] + k)]; }
@@ -335,6 +341,7 @@ class UnitTexture {
   std::vector<Level> levels_;
   std::vector<int> first_level_;  // per view: index of its level 0 in levels_
   std::vector<int> count_;        // per view: number of levels
+  float strand_width_ = 0.0f;
 };
 
 }  // namespace pelt

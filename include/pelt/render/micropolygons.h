@@ -23,6 +23,8 @@
 #include <pelt/core/names.h>
 #include <pelt/raster/camera.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -93,7 +95,29 @@ struct MicropolygonParams {
   float root_v = 0.0f;  // texture v of the strand root (the base anchor puts it on the point)
   bool cull_backfacing = true;
   int image_width = 64, image_height = 64;  // for the mip level
+  // The unit's strand width in level-0 texels (UnitTexture::strand_width) for the strand rule
+  // of micropolygon_lod; 0: the footprint rule (pattern.mip_level = footprint).
+  float strand_texels = 0.0f;
 };
+
+// The strand rule never samples the unit more than 2^kMaxSharpen times finer than the pixel
+// footprint: beyond that the alpha test would see under 1/64 of the texels under a pixel, and the
+// picture would turn into noise that changes with every small camera move.
+inline constexpr float kMaxSharpen = 3.0f;
+
+// The mip level of a micropolygon whose pixel footprint asks for level `footprint_lod` (log2 of
+// level-0 texels per pixel, >= 0). The footprint rule (strand_texels <= 0) returns it: the
+// texture averaged over the pixel, in which strands narrower than a pixel fade into their
+// neighbours and the gray between them flattens. The strand rule keeps a strand's texels apart
+// from the gaps beside it: it samples the level at which a strand is one texel wide,
+// log2(strand_texels), when that is finer than the footprint's, so a sub-pixel strand is still drawn
+// by the alpha test as a line about a pixel wide, with the contrast of the unit's image; never
+// more than kMaxSharpen levels finer than the footprint's.
+inline float micropolygon_lod(float footprint_lod, float strand_texels) {
+  if (!(strand_texels > 0.0f)) return footprint_lod;
+  const float strand_level = strand_texels > 1.0f ? std::log2(strand_texels) : 0.0f;
+  return std::min(footprint_lod, std::max(strand_level, footprint_lod - kMaxSharpen));
+}
 
 // Builds the micropolygons of all points for `camera` (parallel; deterministic output order =
 // point order, culled points skipped).

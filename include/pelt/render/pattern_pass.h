@@ -8,9 +8,9 @@
 // whatever order the micropolygons are drawn in and however the work is split between threads.
 //
 // All K layers are filled in one traversal of the geometry: rasterization, interpolation and the
-// texture fetch are shared, only the test and the write are per layer (docs/design.md, "Order-free transparency"). A K-pass
-// reference (single_traversal = false) runs the same code once per threshold and must give the
-// identical image.
+// texture fetch are shared, only the test and the write are per layer (docs/design.md, "Order-free
+// transparency"). A K-pass reference (single_traversal = false) runs the same code once per threshold and
+// must give the identical image.
 //
 // The layer written is gray + coverage (2 channels) for per-pixel compositing, or RGB + coverage
 // (4 channels) when each micropolygon carries its own tint (per-image compositing, §4.5).
@@ -34,8 +34,15 @@ namespace pelt {
 // layers, the viewer's panel).
 inline constexpr size_t kMaxThresholds = 8;
 
+// How a micropolygon's mip level is chosen (micropolygon_lod): from the unit's strand width
+// (a sub-pixel strand stays a line about a pixel wide) or from the pixel footprint alone.
+enum class MipLevel { Strand, Footprint };
+inline constexpr auto kMipLevelNames =
+    name_table<MipLevel>({{MipLevel::Strand, "strand"}, {MipLevel::Footprint, "footprint"}});
+
 // The scene file's "pattern" section (docs/scene.md).
 struct PatternDesc {
+  MipLevel mip_level = MipLevel::Strand;
   std::vector<float> thresholds{0.4f, 0.5f, 0.6f};  // §4.4
   bool single_traversal = true;                     // all thresholds in one traversal
   // Gray of the body where no micropolygon covers it (gaps between strands); NaN = half the

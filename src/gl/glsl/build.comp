@@ -16,6 +16,8 @@ uniform float u_height, u_width, u_switch, u_blend, u_root_v;
 uniform int u_anchor_base;
 uniform int u_cull;
 uniform vec2 u_image_size;
+uniform float u_strand_texels;  // MicropolygonParams::strand_texels
+uniform float u_max_sharpen;    // kMaxSharpen
 uniform int u_view_count;
 uniform int u_anisotropic;
 uniform int u_blend_views;
@@ -256,6 +258,11 @@ void main() {
   float px = u_ortho != 0 ? u_ortho_height / float(u_size.y) : 2.0 * depth * u_tan_half_fov / float(u_size.y);
   float h_px = u_height / px, w_px = length(ph) / px;
   float lod = max(0.0, max(log2(u_image_size.y / max(h_px, 1e-3)), log2(u_image_size.x / max(w_px, 1e-3))));
+  // micropolygon_lod: the strand rule (u_strand_texels > 0) or the footprint's level.
+  if (u_strand_texels > 0.0) {
+    float strand_level = u_strand_texels > 1.0 ? log2(u_strand_texels) : 0.0;
+    lod = min(lod, max(strand_level, lod - u_max_sharpen));
+  }
   m.wl = vec4(w, lod);
   if (u_per_image != 0) m.tint = vec4(tint_at(p, n, t, vec2(P.p_u.w, P.n_v.w)), 1.0);
   atomicCounterIncrement(c_kept);

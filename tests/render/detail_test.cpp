@@ -1,0 +1,41 @@
+// Issue 19, "detail that vanishes": dense, small micropolygons keep their strands.
+#include <pelt/metrics/compare.h>
+#include <pelt/scene/cpu_renderer.h>
+#include <pelt/scene/scene.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "testing.h"
+
+namespace pelt {
+namespace {
+
+// The strand contrast (RMS of the high-passed luminance over its mean, docs/fidelity.md) of the
+// furry bunny with many small micropolygons, a few pixels high, the mip level chosen by `rule`.
+double dense_fur_contrast(const std::string& rule) {
+  const std::filesystem::path scene_file = std::filesystem::path(PELT_SOURCE_DIR) / "examples/bunny_fur.json";
+  const Scene scene(
+      parse_scene(scene_file, {"sampling.count=40000", "micropolygons.size=0.015",
+                               "pattern.mip_level=" + rule, "image.width=256", "image.height=256"}));
+  CpuRenderer r(scene);
+  const metrics::NamedImage a{r.render(scene.camera()).final, rule};
+  return metrics::compare_images(a, a, nullptr, metrics::CompareOptions{}).a.strand_contrast;
+}
+
+}  // namespace
+
+// At the footprint's level the strands, a fraction of a pixel wide, are averaged into a smooth
+// surface (contrast 0.20 when written); the strand rule keeps them (0.39).
+TEST(Detail, DenseSmallMicropolygonsKeepTheirStrands) {
+  const double footprint = dense_fur_contrast("footprint"), strand = dense_fur_contrast("strand");
+  std::printf("strand contrast at 40k points, size 0.015, 256 px: footprint %.3f, strand %.3f\n", footprint,
+              strand);
+  EXPECT_GT(strand, 1.5 * footprint);
+  EXPECT_GT(strand, 0.3);
+}
+
+}  // namespace pelt
