@@ -78,6 +78,7 @@ void Scene::derive() {
     for (const UnitView& v : unit_->views) p.view_root_v.push_back(v.root.y);
     p.image_width = unit_->views.front().image.width();
     p.image_height = unit_->views.front().image.height();
+    p.strand_texels = desc_.pattern.mip_level == MipLevel::Strand ? unit_->texture.strand_width() : 0.0f;
   }
 
   pattern_.thresholds = desc_.pattern.thresholds;
