@@ -54,7 +54,8 @@ void run(const RenderOptions& o) {
     std::error_code ec;
     if (fs::exists(layers, ec) && !fs::is_directory(layers, ec))
       throw InputError(layers.string(), "exists and is not a folder (--layers names a folder)");
-    for (const char* name : {"pattern.png", "btf.png", "final.png"}) outputs.push_back(layers / name);
+    for (const char* name : {"pattern.png", "pattern.exr", "btf.png", "final.png"})
+      outputs.push_back(layers / name);
   }
   std::vector<fs::path> inputs{desc.mesh.path};
   if (!desc.btf.path.empty()) inputs.push_back(desc.btf.path);
@@ -86,8 +87,12 @@ void run(const RenderOptions& o) {
       made_layers = !fs::exists(layers, ec);
       fs::create_directories(layers, ec);
       if (ec) throw InputError(layers.string(), "cannot create the layers folder: " + ec.message());
-      if (!f.pattern.empty())
+      if (!f.pattern.empty()) {
+        // The pattern's gray is a modulation around 1 (unit.normalize), above 1 on the bright
+        // strands: the PNG shows it clamped, the EXR holds it exactly.
         write_png(layers / "pattern.png", f.pattern), written.push_back(layers / "pattern.png");
+        write_exr(layers / "pattern.exr", f.pattern), written.push_back(layers / "pattern.exr");
+      }
       write_png(layers / "btf.png", f.surface), written.push_back(layers / "btf.png");
       write_png(layers / "final.png", f.final), written.push_back(layers / "final.png");
     }
@@ -112,7 +117,9 @@ void register_render(CLI::App& app) {
   auto* sub = app.add_subcommand("render", "Render a scene (default: the bundled furry bunny) to PNG or EXR");
   sub->add_option("SCENE", o.scene, "Scene file (JSON); default: examples/bunny_fur.json");
   sub->add_option("-o,--output", o.output, "Output image, .png or .exr (replaced if it exists)");
-  sub->add_option("--layers", o.layers, "Also write pattern.png, btf.png and final.png into this folder");
+  sub->add_option(
+      "--layers", o.layers,
+      "Also write pattern.png (and pattern.exr, unclamped), btf.png and final.png into this folder");
   sub->add_option("--set", o.sets, "Override a scene key: key.path=value (repeatable)");
   sub->add_option("--width", o.width, "Image width (overrides image.width; 0 = the scene's)")
       ->check(CLI::Range(0, 16384));

@@ -33,13 +33,26 @@ DirWeights LowPassBtf::view_weights(const Vec3& v) const {
   return view_interp_.weights_at(rho > 1e-12f ? Vec2(v.x, v.y) / rho : Vec2(1, 0));
 }
 
+void LowPassBtf::set_light_below_horizon_deg(float deg) {
+  below_deg_ = std::clamp(deg, 0.0f, 60.0f);
+  below_sin_ = std::sin(radians(below_deg_));
+}
+
 DirWeights LowPassBtf::light_weights(const Vec3& l) const {
   const float len = glm::length(l);
-  if (!(len > 0) || !(l.z > 0)) return DirWeights{};
-  DirWeights w = light_interp_.weights(l);
-  const float c = l.z / len;  // cos θ
+  if (!(len > 0)) return DirWeights{};
+  const float c = l.z / len;  // cos θ; below the horizon, minus the sine of the depth
+  if (!(c > -below_sin_) || (below_sin_ == 0.0f && !(l.z > 0))) return DirWeights{};
+  DirWeights w;
+  if (l.z > 0) {
+    w = light_interp_.weights(l);
+  } else {
+    // Below the horizon: the horizon direction with the same azimuth (any, when straight down).
+    const float rho = std::sqrt(l.x * l.x + l.y * l.y);
+    w = light_interp_.weights_at(rho > 1e-12f ? Vec2(l.x, l.y) / rho : Vec2(1, 0));
+  }
   if (c < fade_cos_) {
-    const float t = c / fade_cos_;
+    const float t = (c + below_sin_) / (fade_cos_ + below_sin_);
     const float s = t * t * (3.0f - 2.0f * t);
     for (int i = 0; i < w.count; ++i) w.weight[i] *= s;
   }

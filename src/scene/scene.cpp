@@ -47,7 +47,10 @@ Scene::Scene(SceneDesc desc, bool show_progress) : desc_(std::move(desc)) {
     unit_gray_ = mean_unit_gray(*unit_);
   }
   if (!desc_.btf.path.empty())
-    stage("loading the BTF " + desc_.btf.path.filename().string(), [&] { btf_ = read_pbtf(desc_.btf.path); });
+    stage("loading the BTF " + desc_.btf.path.filename().string(), [&] {
+      btf_ = read_pbtf(desc_.btf.path);
+      btf_->set_light_below_horizon_deg(desc_.btf.below_horizon_deg);
+    });
   lights_ = make_lights(desc_.lights);
   if (unit_) {
     std::optional<Progress> p;

@@ -80,6 +80,7 @@ void read_btf(JsonReader r, BtfDesc& d) {
   d.offset = float(r.number("offset", d.offset, 0.0, 1.0));
   d.uv_scale = float(r.number("uv_scale", d.uv_scale, 1e-6, 1e6));
   d.shading_rate = int(r.integer("shading_rate", d.shading_rate, 1, 8));
+  d.below_horizon_deg = float(r.number("below_horizon_deg", d.below_horizon_deg, 0.0, 60.0));
   if (d.shading_rate != 1 && d.shading_rate != 2 && d.shading_rate != 4 && d.shading_rate != 8)
     r.fail("shading_rate", "1, 2, 4 or 8");
   r.finish();

@@ -257,6 +257,36 @@ TEST(LowPassBtf, EvalIsBoundedWrapsAndHandlesTheHorizon) {
   EXPECT_LT(prev, 0.01f);
 }
 
+// btf.below_horizon_deg: the fade from the last ring runs on to that depth below the horizon,
+// continuously and monotonically, looked up at the horizon with the light's azimuth; nothing
+// deeper; 0 keeps the fade ending at the horizon.
+TEST(LowPassBtf, LightBelowTheHorizonFadesOutAtTheSetDepth) {
+  LowPassBtf b = make_btf(2);
+  b.set_light_below_horizon_deg(20.0f);
+  EXPECT_FLOAT_EQ(b.light_below_horizon_deg(), 20.0f);
+  const Vec2 uv(0.3f, 0.6f);
+  const Vec3 v = direction_from_angles(20, 0);
+  EXPECT_GT(b.light_weights(direction_from_angles(90, 30)).total(), 0.05f);  // the horizon: lit
+  EXPECT_GT(b.light_weights(direction_from_angles(100, 30)).total(), 0.0f);
+  EXPECT_EQ(b.light_weights(direction_from_angles(110.5f, 30)).count, 0);
+  float prev = 1.0f;
+  for (float t = 75.0f; t < 111.0f; t += 0.05f) {
+    const float s = b.light_weights(direction_from_angles(t, 30)).total();
+    EXPECT_LE(s, prev + 1e-6f) << "theta " << t;
+    EXPECT_LT(prev - s, 0.02f) << "theta " << t;
+    prev = s;
+  }
+  EXPECT_LT(prev, 1e-3f);
+  // Below the horizon the light is looked up at the horizon, scaled by the fade.
+  const DirWeights h = b.light_weights(direction_from_angles(90, 30)),
+                   d = b.light_weights(direction_from_angles(100, 30));
+  const Vec3 at = b.eval(b.texel_weights(uv), b.view_weights(v), h);
+  const Vec3 below = b.eval(b.texel_weights(uv), b.view_weights(v), d);
+  EXPECT_NEAR(below.x / at.x, d.total() / h.total(), 1e-4f);
+  b.set_light_below_horizon_deg(0.0f);
+  EXPECT_EQ(b.light_weights(direction_from_angles(90.5f, 30)).count, 0);
+}
+
 TEST(LowPassBtf, SplitEvaluationMatchesDirect) {
   const LowPassBtf b = make_btf(4);
   Rng r(2);

@@ -37,7 +37,9 @@ TEST(Pipeline, PerPixelFinalIsTheProductOfTheLayersWritten) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("pelt: wrote"), std::string::npos);
   const Image pattern = read_image_data(tmp / "layers/pattern.png");  // gray is written sRGB-encoded
-  const Image pattern_srgb = read_image(tmp / "layers/pattern.png");
+  // The gray modulates around 1 (unit.normalize): exact in the EXR, clamped in the PNG.
+  const Image pattern_exr = read_image(tmp / "layers/pattern.exr");
+  ASSERT_GE(pattern_exr.channels(), 1);  // EXR is read as RGBA: gray in channel 0
   const Image btf = read_image(tmp / "layers/btf.png");
   const Image final = read_image(tmp / "layers/final.png");
   const Image out = read_image(tmp / "out.png");
@@ -48,7 +50,7 @@ TEST(Pipeline, PerPixelFinalIsTheProductOfTheLayersWritten) {
   int checked = 0;
   for (int y = 0; y < 128; ++y)
     for (int x = 0; x < 128; ++x) {
-      const float cov = pattern.at(x, y, 1), gray = pattern_srgb.at(x, y, 0);
+      const float cov = pattern.at(x, y, 1), gray = pattern_exr.at(x, y, 0);
       if (btf.at(x, y, 3) < 1) continue;  // the silhouette fill is not in btf.png
       for (int c = 0; c < 3; ++c) {
         const float expect = cov * btf.at(x, y, c) * gray + (1 - cov) * bg[c];

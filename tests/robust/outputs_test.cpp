@@ -159,6 +159,7 @@ TEST(Outputs, RenderWithABadLayersFolderWritesNothing) {
   const auto r =
       pt::run_pelt("render -q " + q(scene) + " -o " + q(tmp / "out.png") + " --layers " + q(tmp / "layers"));
   ASSERT_EQ(r.status, 0) << r.err;
-  for (const char* f : {"out.png", "layers/pattern.png", "layers/btf.png", "layers/final.png"})
+  for (const char* f :
+       {"out.png", "layers/pattern.png", "layers/pattern.exr", "layers/btf.png", "layers/final.png"})
     EXPECT_TRUE(fs::is_regular_file(tmp / f)) << f;
 }

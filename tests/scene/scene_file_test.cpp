@@ -61,6 +61,10 @@ TEST(Scene, AnchoringCullingAndUnitNormalizeKeys) {
   EXPECT_EQ(d.micropolygons.prepass_inset, 0.0f);
   EXPECT_EQ(d.micropolygons.cull_margin_deg, 30.0f);
   EXPECT_EQ(d.unit.normalize, UnitNormalize::Auto);
+  EXPECT_EQ(d.btf.below_horizon_deg, 20.0f);
+  EXPECT_EQ(
+      parse_scene_text(kMinimal, "scene.json", "/base", {"btf.below_horizon_deg=0"}).btf.below_horizon_deg,
+      0.0f);
   const SceneDesc s = parse_scene_text(
       kMinimal, "scene.json", "/base",
       {"micropolygons.cull_margin_deg=0", "unit.normalize=none", "micropolygons.anchor=center"});

@@ -23,10 +23,12 @@
 // at most three (index, weight) pairs each — barycentric on a Delaunay triangulation of each
 // hemisphere's samples, see hemisphere.h — and eval() sums at most 4 texels × 3 × 3 samples.
 // Directions below the horizon: a view with z < 0 is clamped to the horizon (z = 0, same azimuth);
-// a light with z <= 0 gives no light (empty weights, eval returns 0). Between the highest sampled
-// light elevation θmax and the horizon the light weights (clamped to the outermost samples) fade
-// with s(cos θ / cos θmax), s(t) = 3t² − 2t³: 1 at θmax, 0 at the horizon, C¹ on both ends, so a
-// light setting below the horizon darkens smoothly instead of switching off.
+// a light more than d = light_below_horizon_deg() below it gives no light (empty weights, eval
+// returns 0), one less far below is looked up at the horizon (same azimuth). Between the highest
+// sampled light elevation θmax and that depth the light weights (clamped to the outermost samples)
+// fade with s((cos θ + sin d) / (cos θmax + sin d)), s(t) = 3t² − 2t³: 1 at θmax, 0 at d below the
+// horizon, C¹ on both ends, so a setting light darkens smoothly instead of switching off. d is 0
+// (the fade ends at the horizon) unless set; scenes set btf.below_horizon_deg (20).
 
 #include <pelt/btf/hemisphere.h>
 #include <pelt/core/math.h>
@@ -76,7 +78,8 @@ class LowPassBtf {
 
   // Weights over the view samples for `view_local` (non-zero; z < 0 clamps to the horizon).
   DirWeights view_weights(const Vec3& view_local) const;
-  // Weights over the light samples (count 0 for z <= 0; faded near the horizon, see above).
+  // Weights over the light samples (count 0 for z <= -sin(light_below_horizon_deg()); faded near
+  // and below the horizon, see above).
   DirWeights light_weights(const Vec3& light_local) const;
   // Bilinear texel weights for `uv` (wrapping; any real uv).
   TexelWeights texel_weights(Vec2 uv) const;
@@ -111,16 +114,30 @@ class LowPassBtf {
   // The highest sampled light elevation, where the horizon fade starts (degrees, at most 89).
   float light_fade_start_deg() const { return fade_start_deg_; }
 
+  // How far below a point's horizon a light still reaches the fur (degrees; 0: the fade ends
+  // at the horizon, as measured sets have it). Fur is a volume: a light a little below the
+  // horizon of the skin still lights the upper parts of the strands (over a body of radius R
+  // with fur of height h, up to acos(R / (R + h)), 20-25 degrees for the bundled meshes), so the
+  // fade from the top sample runs on to this depth, with the light looked up at the horizon
+  // (its azimuth kept) once it is below it. Without it every surface past the terminator is
+  // black at once, and so is every silhouette pixel whose normal turns away from the light.
+  void set_light_below_horizon_deg(float deg);
+  float light_below_horizon_deg() const { return below_deg_; }
+  // sin of that depth, for shaders that mirror light_weights().
+  float light_below_horizon_sin() const { return below_sin_; }
+
  private:
   std::vector<HemiDirection> views_, lights_;
   int k_ = 0;
   std::vector<float> data_;
   HemisphereInterpolator view_interp_, light_interp_;
   float fade_start_deg_ = 89.0f, fade_cos_ = 0.0f;
+  float below_deg_ = 0.0f, below_sin_ = 0.0f;
 };
 
 // The Bonn UBO2003 sampling: θ = 0, 15, 30, 45, 60, 75° with 1, 6, 12, 18, 20, 24 azimuths evenly
-// from φ = 0 — 81 directions (docs/design.md, "The BTF"). Used by synthesis; imports read theirs from file names.
+// from φ = 0 — 81 directions (docs/design.md, "The BTF"). Used by synthesis; imports read theirs from file
+// names.
 std::vector<HemiDirection> ubo2003_directions();
 
 }  // namespace pelt

@@ -1,10 +1,10 @@
 #pragma once
 // The low-pass BTF as a surface shader (§3, §4.5): at each point, the view and every light are
 // expressed in the local frame z = n, x = the tilt direction projected onto the tangent plane,
-// y = z × x (docs/design.md, "Frames"), and the BTF is looked up by (uv, view, light). The BTF's values are the
-// radiance the material sends toward the view under a unit light from that direction (measured
-// sets include the cosine and self-shadowing), so the result is their sum weighted by each
-// light's radiance, scaled by `exposure`.
+// y = z × x (docs/design.md, "Frames"), and the BTF is looked up by (uv, view, light). The BTF's values are
+// the radiance the material sends toward the view under a unit light from that direction (measured sets
+// include the cosine and self-shadowing), so the result is their sum weighted by each light's radiance,
+// scaled by `exposure`.
 
 #include <pelt/btf/btf.h>
 #include <pelt/render/lights.h>
@@ -19,8 +19,11 @@ struct BtfDesc {
   std::filesystem::path path;  // a .pbtf file; empty = no BTF pass (white shading)
   float offset = 0.0f;         // offset surface distance, fraction of the model's length
   float uv_scale = 1.0f;       // texture repeats per unit of mesh uv
-  int shading_rate = 8;        // 1: shade every pixel; 2: once per 2x2 block on one smooth piece of surface;
-                               // 4 (8): on a 4 (8)-pixel lattice, interpolated over cells on one smooth piece
+  int shading_rate =
+      8;  // 1: shade every pixel; 2: once per 2x2 block on one smooth piece of surface;
+          // 4 (8): on a 4 (8)-pixel lattice, interpolated over cells on one smooth piece  // How far below
+          // the horizon a light still reaches the fur (LowPassBtf::set_light_below_horizon_deg).
+  float below_horizon_deg = 20.0f;
 };
 
 class BtfShader final : public SurfaceShader {

@@ -33,6 +33,7 @@ uniform int u_btf_k;
 uniform int u_btf_views;
 uniform int u_btf_lights;
 uniform float u_fade_cos;
+uniform float u_below_sin;
 uniform float u_uv_scale;
 
 struct DirW {
@@ -138,16 +139,23 @@ DirW view_weights(vec3 v) {
   return hemi_weights_at(0, rho > 1e-12 ? v.xy / rho : vec2(1.0, 0.0));
 }
 
-// LowPassBtf::light_weights: none below the horizon, faded between the top sample and it.
+// LowPassBtf::light_weights: faded from the top sample to u_below_sin below the horizon, looked
+// up at the horizon (same azimuth) below it.
 DirW light_weights(vec3 l) {
   DirW w;
   w.count = 0;
   float len = length(l);
-  if (!(len > 0.0) || !(l.z > 0.0)) return w;
-  w = hemi_weights_at(1, disc_point(l));
+  if (!(len > 0.0)) return w;
   float c = l.z / len;
+  if (!(c > -u_below_sin) || (u_below_sin == 0.0 && !(l.z > 0.0))) return w;
+  if (l.z > 0.0) {
+    w = hemi_weights_at(1, disc_point(l));
+  } else {
+    float rho = sqrt(l.x * l.x + l.y * l.y);
+    w = hemi_weights_at(1, rho > 1e-12 ? l.xy / rho : vec2(1.0, 0.0));
+  }
   if (c < u_fade_cos) {
-    float t = c / u_fade_cos;
+    float t = (c + u_below_sin) / (u_fade_cos + u_below_sin);
     w.w *= t * t * (3.0 - 2.0 * t);
   }
   return w;
