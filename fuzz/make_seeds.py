@@ -202,3 +202,17 @@ def tfx(strands, per):
 
 put("tfx", "three.tfx", tfx(3, 4))
 put("tfx", "zero_length.tfx", tfx(1, 2)[:148] + struct.pack("<6f", 1, 1, 1, 1, 1, 1))
+
+
+# Radiance .hdr (io/hdr.h): flat pixels, the old (1, 1, 1, n) repeat and the adaptive run-length
+# scanlines (a run and literals in each channel).
+def hdr(w, h, body, header=b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\nEXPOSURE=1.0\n"):
+    return header + b"\n" + b"-Y %d +X %d\n" % (h, w) + body
+
+
+put("hdr", "flat.hdr", hdr(2, 2, bytes([128, 64, 32, 129, 0, 0, 0, 0, 255, 255, 255, 140, 10, 20, 30, 100])))
+put("hdr", "old_repeat.hdr", hdr(4, 1, bytes([128, 64, 32, 129, 1, 1, 1, 3]), header=b"#?RGBE\n"))
+rle_line = bytes([2, 2, 0, 8])
+for c in range(4):
+    rle_line += bytes([128 + 5, 100 + c, 3, 1, 2, 3])  # a run of 5, then 3 literals
+put("hdr", "rle.hdr", hdr(8, 2, rle_line * 2))

@@ -5,6 +5,7 @@
 #include <pelt/core/error.h>
 #include <pelt/core/memory.h>
 #include <pelt/io/atomic_file.h>
+#include <pelt/io/hdr.h>
 
 #include <ImfArray.h>
 #include <ImfChannelList.h>
@@ -216,6 +217,7 @@ Image read_any(const fs::path& path, bool srgb) {
   const std::string bytes = read_file(path);
   if (bytes.empty()) throw InputError(path.string(), "file is empty");
   if (is_exr_bytes(bytes)) return read_exr(path, bytes);
+  if (is_hdr_bytes(bytes)) return parse_hdr(bytes, path.string());
   return read_stb(path, bytes, srgb);
 }
 
@@ -255,6 +257,7 @@ Image read_image_data(const fs::path& path) {
 Image decode_image(const std::string& bytes, const fs::path& name) {
   if (bytes.empty()) throw InputError(name.string(), "file is empty");
   if (is_exr_bytes(bytes)) return read_exr(name, bytes);
+  if (is_hdr_bytes(bytes)) return parse_hdr(bytes, name.string());
   return read_stb(name, bytes, true);
 }
 

@@ -1,5 +1,6 @@
 #pragma once
-// Image files: PNG, JPEG (8-bit, sRGB-encoded) and OpenEXR (linear half/float) in; PNG (8-bit sRGB
+// Image files: PNG, JPEG (8-bit, sRGB-encoded), OpenEXR (linear half/float) and Radiance .hdr
+// (linear RGBE, io/hdr.h) in; PNG (8-bit sRGB
 // with alpha) and EXR (linear float with alpha) out. In memory always linear float.
 
 #include <pelt/core/image.h>
@@ -9,7 +10,7 @@
 
 namespace pelt {
 
-// Reads PNG, JPEG or EXR into linear float with the file's channels kept (1..4); 8-bit data is
+// Reads PNG, JPEG, EXR or Radiance .hdr into linear float with the file's channels kept (1..4); 8-bit data is
 // decoded through the sRGB transfer, except the alpha channel, which is linear coverage.
 // 16-bit PNGs are read as 16-bit. Throws InputError naming the file on any problem.
 Image read_image(const std::filesystem::path& path);
