@@ -27,7 +27,11 @@ void GlFrameRenderer::sync() {
   s.composite = scene_.desc().composite;
   s.tint_depth_tolerance = scene_.tint_depth_tolerance();
   const Scene::Revisions& now = scene_.revisions();
-  if (now.lights != seen_.lights) s.lights = scene_.lights();
+  if (now.lights != seen_.lights) {
+    s.lights = scene_.lights();
+    s.environment = scene_.environment();
+    s.env_response = scene_.env_response();
+  }
   if (now.points != seen_.points) {
     const SurfacePoints& p = scene_.points();
     s.positions = p.position, s.normals = p.normal, s.tilts = p.tilt;

@@ -29,6 +29,7 @@ enum SsboBinding : GLuint {
   kBtf = 4,
   kHemi = 5,
   kLights = 6,
+  kEnvResponse = 7,
 };
 
 constexpr int kMaxLayers = int(kMaxThresholds);  // one layer per threshold
@@ -143,7 +144,9 @@ struct GlRenderer::Impl {
   Programs prog;
   GpuMesh surface, body;
   VertexArray empty_vao;
-  Buffer points, micros, views, by_theta, btf, hemi, lights, counters;
+  Buffer points, micros, views, by_theta, btf, hemi, lights, counters, env_response;
+  const BtfEnvResponse* env_response_uploaded = nullptr;
+  Texture env_map;  // the environment's prefiltered map (texture unit 3)
   size_t point_count = 0;
   BtfTables tables;
   Texture unit_images;
@@ -200,6 +203,16 @@ struct GlRenderer::Impl {
     glProgramUniform1i(p.id(), p.uniform("u_light_count"), GLint(s.lights.size()));
     glProgramUniform1f(p.id(), p.uniform("u_exposure"), s.exposure);
     if (s.btf) set_btf_uniforms(p, *s.btf, tables, s.uv_scale);
+    if (s.btf || !s.unit) {  // the programs that light (BTF, Lambert) read the environment
+      const bool env = s.environment && (!s.btf || s.env_response);
+      glProgramUniform1i(p.id(), p.uniform("u_env"), env ? 1 : 0);
+      if (env) {
+        const Environment& e = *s.environment;
+        glProgramUniform3f(p.id(), p.uniform("u_env_up"), e.up().x, e.up().y, e.up().z);
+        glProgramUniform3f(p.id(), p.uniform("u_env_forward"), e.forward().x, e.forward().y, e.forward().z);
+        glProgramUniform3f(p.id(), p.uniform("u_env_right"), e.right().x, e.right().y, e.right().z);
+      }
+    }
   }
 };
 
@@ -218,6 +231,21 @@ void GlRenderer::Impl::bind_frame(const GlScene& s, const Camera& cam) {
                  l.position.x, l.position.y, l.position.z, 1.0f, l.color.x, l.color.y, l.color.z, 0.0f});
   }
   buffer_data(lights, data);
+  // The environment's map (small: uploaded every frame, as the lights) and the BTF's response to
+  // it (once per response).
+  if (s.environment) {
+    std::vector<float> rgba;
+    const std::vector<float>& rgb = s.environment->map();
+    for (size_t i = 0; i + 2 < rgb.size(); i += 3)
+      rgba.insert(rgba.end(), {rgb[i], rgb[i + 1], rgb[i + 2], 1.0f});
+    glTextureSubImage2D(env_map.id(), 0, 0, 0, Environment::kMapWidth, Environment::kMapHeight, GL_RGBA,
+                        GL_FLOAT, rgba.data());
+  }
+  if (s.env_response && s.env_response != env_response_uploaded) {
+    buffer_data(env_response, s.env_response->data());
+    env_response_uploaded = s.env_response;
+  }
+  glBindTextureUnit(3, env_map.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kPoints, points.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kMicros, micros.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kViews, views.id());
@@ -225,6 +253,7 @@ void GlRenderer::Impl::bind_frame(const GlScene& s, const Camera& cam) {
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kBtf, btf.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kHemi, hemi.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kLights, lights.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kEnvResponse, env_response.id());
   glBindBufferBase(GL_ATOMIC_COUNTER_BUFFER, 0, counters.id());
   glDisable(GL_CULL_FACE);
   glDisable(GL_BLEND);
@@ -386,6 +415,8 @@ GlScene gl_scene(const Scene& sc) {
   s.uv_scale = d.btf.uv_scale;
   s.exposure = d.exposure;
   s.lights = sc.lights();
+  s.environment = sc.environment();
+  s.env_response = sc.env_response();
   s.micropolygons = sc.micropolygons();
   s.pattern = sc.pattern();
   s.depth_prepass = d.micropolygons.depth_prepass;
@@ -404,6 +435,9 @@ GlRenderer::GlRenderer(GlScene scene) : scene_(std::move(scene)), impl_(std::mak
   m.points = make_buffer(), m.micros = make_buffer(), m.views = make_buffer(), m.by_theta = make_buffer();
   m.btf = make_buffer(), m.hemi = make_buffer(), m.lights = make_buffer(), m.counters = make_buffer();
   buffer_data(m.counters, 16, nullptr);
+  m.env_response = make_buffer();
+  buffer_data(m.env_response, 16, nullptr);
+  m.env_map = make_2d(GL_RGBA32F, Environment::kMapWidth, Environment::kMapHeight);
   geometry_changed();
   points_changed();
 

@@ -4,8 +4,9 @@ namespace pelt {
 
 Vec3 BtfShader::shade(const ShadePoint& sp, const Vec3& v) const {
   const Vec3 z = sp.n, x = sp.x_axis, y = glm::cross(z, x);
-  // The view and texel weights only once a light reaches the point: about a third of the points
-  // face away from every light, and the view lookup costs as much as a light's.
+  // The view and texel weights only once a light reaches the point (or for the environment):
+  // about a third of the points face away from every light, and the view lookup costs as much as
+  // a light's.
   DirWeights vw;
   TexelWeights tw;
   bool looked_up = false;
@@ -23,6 +24,18 @@ Vec3 BtfShader::shade(const ShadePoint& sp, const Vec3& v) const {
       looked_up = true;
     }
     sum += radiance * btf_.eval(tw, vw, lw);
+  }
+  if (env_) {
+    if (!looked_up) {
+      const Vec3 vl(glm::dot(v, x), glm::dot(v, y), glm::dot(v, z));
+      vw = btf_.view_weights(vl);
+      tw = btf_.texel_weights(sp.uv * uv_scale_);
+    }
+    Vec3 a, d;
+    response_->eval(tw, vw, a, d);
+    // The bent normal in world space (the normal itself where the texel sends nothing).
+    const Vec3 dw = d.x * x + d.y * y + d.z * z;
+    sum += a * env_->irradiance(glm::dot(dw, dw) > 1e-20f ? dw : z);
   }
   return sum * exposure_;
 }

@@ -38,11 +38,12 @@ CpuRenderer::~CpuRenderer() = default;
 void CpuRenderer::make_shader() {
   const SceneDesc& d = scene_.desc();
   if (scene_.btf())
-    shader_ = std::make_unique<BtfShader>(*scene_.btf(), scene_.lights(), d.btf.uv_scale, d.exposure);
+    shader_ = std::make_unique<BtfShader>(*scene_.btf(), scene_.lights(), d.btf.uv_scale, d.exposure,
+                                          scene_.environment(), scene_.env_response());
   else if (scene_.unit())
     shader_ = std::make_unique<WhiteShader>();
   else
-    shader_ = std::make_unique<LambertShader>(scene_.lights());
+    shader_ = std::make_unique<LambertShader>(scene_.lights(), 0.8f, 0.08f, scene_.environment());
   lights_revision_ = scene_.revisions().lights;
 }
 

@@ -5,6 +5,7 @@
 #include <pelt/core/memory.h>
 #include <pelt/core/parallel.h>
 #include <pelt/core/progress.h>
+#include <pelt/io/image_io.h>
 #include <pelt/material/unit_storage.h>
 #include <pelt/sampling/tilt.h>
 
@@ -46,6 +47,7 @@ Scene::Scene(SceneDesc desc, bool show_progress) : desc_(std::move(desc)) {
   if (!desc_.btf.path.empty())
     stage("loading the BTF " + desc_.btf.path.filename().string(), [&] { btf_ = read_pbtf(desc_.btf.path); });
   lights_ = make_lights(desc_.lights);
+  build_environment();
   if (unit_) {
     std::optional<Progress> p;
     if (show_progress)
@@ -187,7 +189,36 @@ void Scene::set_composite(CompositeMode mode) {
 void Scene::set_lights(const std::vector<LightDesc>& lights) {
   desc_.lights = lights;
   lights_ = make_lights(lights);
+  build_environment();
   ++revisions_.lights;
+}
+
+void Scene::build_environment() {
+  std::vector<LightDesc> entries;
+  std::vector<const Image*> images;
+  for (size_t i = 0; i < desc_.lights.size(); ++i) {
+    const LightDesc& d = desc_.lights[i];
+    if (d.type != LightType::Environment) continue;
+    const Image* img = nullptr;
+    if (d.environment == EnvironmentKind::Image) {
+      auto it = env_images_.find(d.image);
+      if (it == env_images_.end()) {
+        try {
+          it = env_images_.emplace(d.image, read_image(d.image)).first;  // gray or RGB; alpha unused
+        } catch (const InputError& e) {
+          throw InputError(e.file(), e.detail() + " (image of lights." + std::to_string(i) + " in " +
+                                         desc_.file.string() + ")");
+        }
+      }
+      img = &it->second;
+    }
+    entries.push_back(d);
+    images.push_back(img);
+  }
+  environment_.reset();
+  if (entries.empty()) return;
+  environment_ = std::make_unique<Environment>(entries, images, desc_.camera.up);
+  if (btf_ && !env_response_) env_response_.emplace(*btf_);
 }
 
 Camera Scene::camera(int width, int height) const {

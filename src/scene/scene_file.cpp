@@ -8,6 +8,7 @@
 
 #include <limits>
 #include <memory>
+#include <optional>
 
 namespace fs = std::filesystem;
 
@@ -82,18 +83,52 @@ void read_btf(JsonReader r, BtfDesc& d) {
   r.finish();
 }
 
+std::optional<Vec3> read_color(JsonReader& r, const char* key) {
+  auto c = r.vec3(key);
+  if (c && (c->x < 0 || c->y < 0 || c->z < 0)) r.fail(key, "non-negative RGB");
+  return c;
+}
+
+// An environment entry: `color`, or a sky (`zenith`, `horizon`, `ground`), or an `image`.
+void read_environment(JsonReader& r, LightDesc& d) {
+  const bool image = r.has("image"), sky = r.has("zenith") || r.has("horizon") || r.has("ground");
+  if (image && sky) r.fail("image", "no image beside a sky's zenith, horizon or ground (one or the other)");
+  if ((image || sky) && r.has("color"))
+    r.fail("color", std::string("no color beside ") +
+                        (image ? "an image" : "a sky's zenith, horizon or ground") +
+                        " (intensity scales it)");
+  if (image) {
+    d.environment = EnvironmentKind::Image;
+    d.image = r.file_path("image");
+    if (d.image.empty()) r.fail("image", "an .hdr or .exr image path");
+  } else if (sky) {
+    d.environment = EnvironmentKind::Sky;
+    if (auto c = read_color(r, "zenith")) d.zenith = *c;
+    if (auto c = read_color(r, "horizon")) d.horizon = *c;
+    d.ground = d.horizon;
+    if (auto c = read_color(r, "ground")) d.ground = *c;
+  } else {
+    d.environment = EnvironmentKind::Constant;
+    if (auto c = read_color(r, "color")) d.color = *c;
+  }
+  d.rotation_deg = float(r.number("rotation_deg", d.rotation_deg, -3600.0, 3600.0));
+  d.intensity = float(r.number("intensity", d.intensity, 0.0, 1e6));
+}
+
 LightDesc read_light(JsonReader r) {
   LightDesc d;
   d.type = r.enumeration("type", d.type, kLightTypeNames);
+  if (d.type == LightType::Environment) {
+    read_environment(r, d);
+    r.finish();
+    return d;
+  }
   if (auto v = r.direction("direction"))
     d.direction = *v;
   else
     d.direction = glm::normalize(d.direction);
   if (auto p = r.vec3("position")) d.position = *p;
-  if (auto c = r.vec3("color")) {
-    if (c->x < 0 || c->y < 0 || c->z < 0) r.fail("color", "non-negative RGB");
-    d.color = *c;
-  }
+  if (auto c = read_color(r, "color")) d.color = *c;
   r.finish();
   return d;
 }

@@ -259,3 +259,29 @@ scene("huge_number.json", '{"mesh": "%s", "camera": {"fov_deg": 1%s}}\n' % (sphe
 scene("unknown_key_near.json", {"mesh": sphere, "sampling": {"cuont": 10}})
 # A direction of 3e38 degrees: as a number, not its 39 digits.
 put("pbtf/direction_huge.pbtf", pbtf([(0, 0), (3e38, 0)], [(0, 0), (60, 90)], 1))
+
+# Radiance .hdr environment images (io/hdr.h), each read through a scene's environment entry.
+def hdr(w, h, pixels=None, resolution=None, header=b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n"):
+    res = resolution if resolution is not None else b"-Y %d +X %d\n" % (h, w)
+    body = pixels if pixels is not None else bytes([128, 64, 32, 129]) * (w * h)
+    return header + b"\n" + res + body
+
+
+def env_scene(name, image):
+    scene(name, {"mesh": sphere, "lights": [{"type": "environment", "image": image}],
+                 "image": {"width": 32, "height": 32}})
+
+
+put("env/truncated.hdr", hdr(4, 4, bytes([128, 64, 32, 129]) * 7))
+put("env/bad_signature.hdr", b"#?PICTURE\n\n-Y 1 +X 1\n\x80\x80\x80\x81")
+put("env/flipped.hdr", hdr(2, 2, resolution=b"+Y 2 +X 2\n"))
+put("env/xyze.hdr", hdr(2, 2, header=b"#?RADIANCE\nFORMAT=32-bit_rle_xyze\n"))
+put("env/huge.hdr", hdr(1, 1, resolution=b"-Y 100000 +X 100000\n"))
+# An adaptive run-length scanline of 8 pixels whose first run claims 100.
+put("env/run_overrun.hdr", hdr(8, 1, bytes([2, 2, 0, 8, 128 + 100, 7])))
+for n in ["truncated", "bad_signature", "flipped", "xyze", "huge", "run_overrun"]:
+    env_scene("env_%s.json" % n, "../env/%s.hdr" % n)
+env_scene("env_missing_image.json", "../env/no_such.hdr")
+scene("env_color_and_sky.json", {"mesh": sphere, "lights": [
+    {"type": "environment", "color": [0.1, 0.1, 0.1], "zenith": [0.2, 0.3, 0.5]}]})
+scene("env_direction.json", {"mesh": sphere, "lights": [{"type": "environment", "direction": [0, 1, 0]}]})

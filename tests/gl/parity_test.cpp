@@ -7,6 +7,7 @@
 #include <pelt/btf/btf.h>
 #include <pelt/btf/pbtf.h>
 #include <pelt/gl/gl_renderer.h>
+#include <pelt/io/hdr.h>
 #include <pelt/scene/cpu_renderer.h>
 #include <pelt/scene/scene.h>
 
@@ -188,6 +189,58 @@ TEST(GlParity, LambertMesh) {
   SceneDesc d = fur_scene();
   d.unit.path.clear();
   compare(d, "bare mesh, Lambert");
+}
+
+// Environment light on both backends: the BTF's response (A, D) and the prefiltered map on the
+// GPU against the CPU's, through the surface pass and the per-image tints, and Lambert's
+// irradiance; seen from behind, where only the environment lights the body.
+TEST(GlParity, EnvironmentLit) {
+  PELT_REQUIRE_GL();
+  pelt::testing::TempDir tmp;
+  // A sky image with a bright warm patch off to one side.
+  Image sky(48, 24, 3);
+  for (int y = 0; y < 24; ++y)
+    for (int x = 0; x < 48; ++x) {
+      const float up = 1.0f - float(y) / 23.0f,
+                  glow = std::exp(-0.02f * float((x - 12) * (x - 12) + (y - 8) * (y - 8)));
+      sky.at(x, y, 0) = 0.2f + 0.3f * up + 3.0f * glow;
+      sky.at(x, y, 1) = 0.25f + 0.35f * up + 2.0f * glow;
+      sky.at(x, y, 2) = 0.3f + 0.6f * up + 0.5f * glow;
+    }
+  write_hdr(tmp / "sky.hdr", sky);
+  LightDesc image_env;
+  image_env.type = LightType::Environment;
+  image_env.environment = EnvironmentKind::Image;
+  image_env.image = tmp / "sky.hdr";
+  image_env.rotation_deg = 40;
+  LightDesc sky_env = image_env;
+  sky_env.environment = EnvironmentKind::Sky;
+  sky_env.zenith = Vec3(0.3f, 0.45f, 0.9f), sky_env.horizon = Vec3(0.9f, 0.8f, 0.7f),
+  sky_env.ground = Vec3(0.1f);
+  LightDesc constant_env = image_env;
+  constant_env.environment = EnvironmentKind::Constant;
+  constant_env.color = Vec3(0.5f, 0.45f, 0.4f);
+
+  const fs::path btf = write_test_btf(tmp.path(), 4);
+  SceneDesc d = fur_scene(btf);
+  d.unit.path.clear();
+  d.camera.azimuth_deg = 150;
+  d.lights = {LightDesc{}, sky_env};
+  compare(d, "BTF surface, sky, from behind");
+  d.lights = {LightDesc{}, image_env};
+  compare(d, "BTF surface, HDR image, from behind");
+  d = fur_scene(btf);
+  d.lights = {LightDesc{}, constant_env};
+  d.composite = CompositeMode::PerImage;
+  d.btf.offset = 0.02f;  // hidden points shaded at the point (build.comp)
+  compare(d, "fur + BTF, constant environment, per image");
+  d = fur_scene(pelt::testing::data_dir() / "btf/fur.pbtf");
+  d.lights = {LightDesc{}, image_env};
+  d.camera.azimuth_deg = 200;
+  compare(d, "fur + fur.pbtf, HDR image, per pixel");
+  d.unit.path.clear();
+  d.btf.path.clear();
+  compare(d, "bare mesh, Lambert, HDR image");
 }
 
 // The one-draw layered scheme gives the same image as K separate passes.

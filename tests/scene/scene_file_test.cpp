@@ -86,7 +86,7 @@ TEST(Scene, ErrorsNameFileAndKeyPath) {
   EXPECT_EQ(error_of(R"({"mesh": "m.obj", "camera": "front"})"),
             "scene.json: camera: expected an object, got \"front\"");
   EXPECT_EQ(error_of(R"({"mesh": "m.obj", "lights": [{"type": "area"}]})"),
-            "scene.json: lights.0.type: expected one of directional, point, got \"area\"");
+            "scene.json: lights.0.type: expected one of directional, point, environment, got \"area\"");
   EXPECT_EQ(error_of(R"({"mesh": "m.obj", "pattern": {"thresholds": []}})"),
             "scene.json: pattern.thresholds: expected an array of at least 1 number in [0.001, 1], got []");
   EXPECT_EQ(error_of(R"({"sampling": {}})"),
@@ -148,6 +148,49 @@ TEST(Scene, BundledExamplesParse) {
       EXPECT_TRUE(fs::exists(s.btf.path)) << s.btf.path;
     }
   }
+}
+
+}  // namespace pelt
+
+namespace pelt {
+
+TEST(Scene, EnvironmentEntries) {
+  const SceneDesc d = parse_scene_text(R"({"mesh": "m.obj", "lights": [
+      {"type": "directional", "direction": [0, 1, 0]},
+      {"type": "environment", "color": [0.08, 0.08, 0.08]},
+      {"type": "environment", "zenith": [0.1, 0.2, 0.6], "horizon": [0.7, 0.7, 0.8], "intensity": 0.5},
+      {"type": "environment", "zenith": [0.1, 0.2, 0.6], "ground": [0.1, 0.1, 0.05]},
+      {"type": "environment", "image": "sky.hdr", "rotation_deg": -30, "intensity": 2}]})",
+                                       "scene.json", "/base");
+  ASSERT_EQ(d.lights.size(), 5u);
+  EXPECT_EQ(d.lights[1].type, LightType::Environment);
+  EXPECT_EQ(d.lights[1].environment, EnvironmentKind::Constant);
+  EXPECT_FLOAT_EQ(d.lights[1].color.y, 0.08f);
+  EXPECT_EQ(d.lights[2].environment, EnvironmentKind::Sky);
+  EXPECT_FLOAT_EQ(d.lights[2].zenith.z, 0.6f);
+  EXPECT_FLOAT_EQ(d.lights[2].ground.x, 0.7f);  // the horizon's, unless given
+  EXPECT_FLOAT_EQ(d.lights[2].intensity, 0.5f);
+  EXPECT_FLOAT_EQ(d.lights[3].horizon.x, 1.0f);
+  EXPECT_FLOAT_EQ(d.lights[3].ground.z, 0.05f);
+  EXPECT_EQ(d.lights[4].environment, EnvironmentKind::Image);
+  EXPECT_EQ(d.lights[4].image, fs::path("/base/sky.hdr"));
+  EXPECT_FLOAT_EQ(d.lights[4].rotation_deg, -30.0f);
+  EXPECT_EQ(make_lights(d.lights).size(), 1u);  // environments are not lights
+  const std::string head = R"({"mesh": "m.obj", "lights": [{"type": "environment", )";
+  EXPECT_EQ(error_of(head + R"("image": "a.hdr", "horizon": [1, 1, 1]}]})"),
+            "scene.json: lights.0.image: expected no image beside a sky's zenith, horizon or ground (one or "
+            "the other), got \"a.hdr\"");
+  EXPECT_EQ(
+      error_of(head + R"("image": "a.hdr", "color": [1, 1, 1]}]})"),
+      "scene.json: lights.0.color: expected no color beside an image (intensity scales it), got [1,1,1]");
+  EXPECT_EQ(error_of(head + R"("zenith": [1, -1, 1]}]})"),
+            "scene.json: lights.0.zenith: expected non-negative RGB, got [1,-1,1]");
+  EXPECT_EQ(error_of(head + R"("intensity": -1}]})"),
+            "scene.json: lights.0.intensity: expected a number in [0, 1e+06], got -1");
+  EXPECT_EQ(error_of(head + R"("position": [0, 1, 0]}]})"),
+            "scene.json: lights.0.position: unknown key (known keys: color, intensity, rotation_deg, type)");
+  EXPECT_EQ(error_of(R"({"mesh": "m.obj", "lights": [{"type": "directional", "zenith": [1, 1, 1]}]})"),
+            "scene.json: lights.0.zenith: unknown key (known keys: color, direction, position, type)");
 }
 
 }  // namespace pelt

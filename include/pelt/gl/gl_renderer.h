@@ -31,11 +31,13 @@
 // window) and must be used and destroyed with that context current.
 
 #include <pelt/btf/btf.h>
+#include <pelt/btf/env_response.h>
 #include <pelt/core/image.h>
 #include <pelt/gl/context.h>
 #include <pelt/gl/objects.h>
 #include <pelt/material/material_unit.h>
 #include <pelt/raster/camera.h>
+#include <pelt/render/environment.h>
 #include <pelt/render/lights.h>
 #include <pelt/render/micropolygons.h>
 #include <pelt/render/pattern_pass.h>
@@ -62,6 +64,9 @@ struct GlScene {
   const LowPassBtf* btf = nullptr;  // null: white (with a unit) or Lambert shading
   float uv_scale = 1.0f, exposure = 1.0f;
   std::vector<Light> lights;
+  // The environment light (null: none) and, with a BTF, the BTF's response to it (both borrowed).
+  const Environment* environment = nullptr;
+  const BtfEnvResponse* env_response = nullptr;
   MicropolygonParams micropolygons;
   PatternParams pattern;
   bool depth_prepass = true;
@@ -100,7 +105,7 @@ class GlRenderer {
   size_t last_tints_at_point() const { return last_tints_at_point_; }
 
   // Settings read every frame: micropolygon parameters, thresholds, composite mode, background,
-  // lights. Changing points or geometry needs the calls below.
+  // lights, the environment. Changing points or geometry needs the calls below.
   GlScene& scene() { return scene_; }
   const GlScene& scene() const { return scene_; }
   void points_changed();    // after editing positions / normals / tilts / uvs

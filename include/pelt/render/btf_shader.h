@@ -1,12 +1,17 @@
 #pragma once
 // The low-pass BTF as a surface shader (§3, §4.5): at each point, the view and every light are
 // expressed in the local frame z = n, x = the tilt direction projected onto the tangent plane,
-// y = z × x (docs/design.md, "Frames"), and the BTF is looked up by (uv, view, light). The BTF's values are the
-// radiance the material sends toward the view under a unit light from that direction (measured
-// sets include the cosine and self-shadowing), so the result is their sum weighted by each
-// light's radiance, scaled by `exposure`.
+// y = z × x (docs/design.md, "Frames"), and the BTF is looked up by (uv, view, light). The BTF's values are
+// the radiance the material sends toward the view under a unit light from that direction (measured sets
+// include the cosine and self-shadowing), so the result is their sum weighted by each light's radiance,
+// scaled by `exposure`. With an environment, each point also gets the BTF's response to it: A · E(D), A and D
+// from btf/env_response.h interpolated with the view and texel weights of the lookup, E the environment's
+// cosine-filtered radiance at D turned into world space (exact for a constant environment; docs/btf.md,
+// "Environment light").
 
 #include <pelt/btf/btf.h>
+#include <pelt/btf/env_response.h>
+#include <pelt/render/environment.h>
 #include <pelt/render/lights.h>
 #include <pelt/render/surface_pass.h>
 
@@ -25,14 +30,23 @@ struct BtfDesc {
 
 class BtfShader final : public SurfaceShader {
  public:
-  BtfShader(const LowPassBtf& btf, std::vector<Light> lights, float uv_scale, float exposure)
-      : btf_(btf), lights_(std::move(lights)), uv_scale_(uv_scale), exposure_(exposure) {}
+  // `environment` and `response` (both or neither; borrowed) add the environment light.
+  BtfShader(const LowPassBtf& btf, std::vector<Light> lights, float uv_scale, float exposure,
+            const Environment* environment = nullptr, const BtfEnvResponse* response = nullptr)
+      : btf_(btf),
+        lights_(std::move(lights)),
+        uv_scale_(uv_scale),
+        exposure_(exposure),
+        env_(environment && response ? environment : nullptr),
+        response_(response) {}
   Vec3 shade(const ShadePoint& sp, const Vec3& v) const override;
 
  private:
   const LowPassBtf& btf_;
   std::vector<Light> lights_;
   float uv_scale_, exposure_;
+  const Environment* env_;
+  const BtfEnvResponse* response_;
 };
 
 }  // namespace pelt

@@ -1,6 +1,7 @@
 #pragma once
 // Surface shaders for the surface pass.
 
+#include <pelt/render/environment.h>
 #include <pelt/render/lights.h>
 #include <pelt/render/surface_pass.h>
 
@@ -8,20 +9,25 @@
 
 namespace pelt {
 
-// Diffuse white with a little ambient: the bare mesh, used when a scene has no BTF and no unit.
+// Diffuse white: the bare mesh, used when a scene has no BTF and no unit. Without an
+// environment a fixed ambient (albedo · ambient) stands in for it; with one (borrowed), the
+// environment's cosine-weighted irradiance replaces the ambient: albedo · E(n).
 class LambertShader final : public SurfaceShader {
  public:
-  explicit LambertShader(std::vector<Light> lights, float albedo = 0.8f, float ambient = 0.08f)
-      : lights_(std::move(lights)), albedo_(albedo), ambient_(ambient) {}
+  explicit LambertShader(std::vector<Light> lights, float albedo = 0.8f, float ambient = 0.08f,
+                         const Environment* environment = nullptr)
+      : lights_(std::move(lights)), albedo_(albedo), ambient_(ambient), env_(environment) {}
   Vec3 shade(const ShadePoint& sp, const Vec3& v) const override;
 
  private:
   std::vector<Light> lights_;
   float albedo_, ambient_;
+  const Environment* env_;
 };
 
 // Constant white: the surface layer when a scene has a unit but no BTF, so the final image is
-// the pattern alone (the paper's figure 5 b, c).
+// the pattern alone (the paper's figure 5 b, c). Lit by nothing: neither the lights nor an
+// environment change it.
 class WhiteShader final : public SurfaceShader {
  public:
   Vec3 shade(const ShadePoint&, const Vec3&) const override { return Vec3(1); }

@@ -13,10 +13,12 @@
 // revisions before each frame.
 
 #include <pelt/btf/btf.h>
+#include <pelt/btf/env_response.h>
 #include <pelt/core/progress.h>
 #include <pelt/geometry/mesh.h>
 #include <pelt/material/material_unit.h>
 #include <pelt/raster/camera.h>
+#include <pelt/render/environment.h>
 #include <pelt/render/lights.h>
 #include <pelt/render/micropolygons.h>
 #include <pelt/render/pattern_pass.h>
@@ -25,6 +27,8 @@
 #include <pelt/scene/scene_desc.h>
 
 #include <cstdint>
+#include <map>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -44,6 +48,10 @@ class Scene {
   const MaterialUnit* unit() const { return unit_ ? &*unit_ : nullptr; }
   const LowPassBtf* btf() const { return btf_ ? &*btf_ : nullptr; }
   const std::vector<Light>& lights() const { return lights_; }
+  // The environment entries of the lights, summed (null when there are none), and the BTF's
+  // response to environment light (null without a BTF or without an environment).
+  const Environment* environment() const { return environment_.get(); }
+  const BtfEnvResponse* env_response() const { return env_response_ ? &*env_response_ : nullptr; }
   // Per point, what the per-image tints shade where the surface layer hides the point.
   const std::vector<ShadePoint>& point_shading() const { return point_shade_; }
 
@@ -89,6 +97,7 @@ class Scene {
   void derive();
   void build_frames();
   void build_point_shading();
+  void build_environment();  // from desc_.lights; reads (and keeps) the images the entries name
 
   SceneDesc desc_;
   Mesh mesh_;
@@ -98,6 +107,9 @@ class Scene {
   std::optional<MaterialUnit> unit_;
   std::optional<LowPassBtf> btf_;
   std::vector<Light> lights_;
+  std::map<std::filesystem::path, Image> env_images_;
+  std::unique_ptr<Environment> environment_;
+  std::optional<BtfEnvResponse> env_response_;
   std::vector<ShadePoint> point_shade_;
   SurfaceGeometry frames_;  // the mesh with its per-vertex BTF frame axes, before offset or inset
   MicropolygonParams micropolygons_;

@@ -1,6 +1,7 @@
 // Surface shading (render/shaders.h, render/btf_shader.h): the low-pass BTF looked up in the
 // point's frame with the hemisphere interpolation of btf/hemisphere.h, Lambert for a bare mesh,
-// or white. Exactly one of SHADE_BTF, SHADE_LAMBERT, SHADE_WHITE is defined.
+// or white. Exactly one of SHADE_BTF, SHADE_LAMBERT, SHADE_WHITE is defined. BTF and Lambert
+// shading add the environment light where the scene has one (u_env != 0).
 
 struct Light {
   vec4 dir_type;  // direction toward the light (unit); w: 0 directional, 1 point
@@ -23,6 +24,34 @@ void light_at(int i, vec3 p, out vec3 l, out vec3 radiance) {
   l = d / sqrt(d2);
   radiance = L.color.rgb / d2;
 }
+
+#if defined(SHADE_BTF) || defined(SHADE_LAMBERT)
+// The environment's cosine-filtered radiance (render/environment.h): its prefiltered
+// equirectangular map (RGB in RGBA32F, texel row 0 on the zenith, the last on the nadir), bilinear as
+// Environment::irradiance, in the frame up U, forward F, right R.
+uniform int u_env;
+uniform vec3 u_env_up;
+uniform vec3 u_env_forward;
+uniform vec3 u_env_right;
+layout(binding = 3) uniform sampler2D u_env_map;
+
+vec3 env_irradiance(vec3 d) {
+  vec3 n = dot(d, d) > 1e-12 ? normalize(d) : u_env_up;
+  float u = 0.5 + atan(dot(n, u_env_right), -dot(n, u_env_forward)) / (2.0 * kPi);
+  u -= floor(u);
+  if (u >= 1.0) u = 0.0;
+  float v = acos(clamp(dot(n, u_env_up), -1.0, 1.0)) / kPi;
+  ivec2 sz = textureSize(u_env_map, 0);
+  float x = u * float(sz.x) - 0.5, y = clamp(v * float(sz.y - 1), 0.0, float(sz.y - 1));
+  float fx0 = floor(x), fy0 = floor(y);
+  float fx = x - fx0, fy = y - fy0;
+  int x0 = (int(fx0) + sz.x) % sz.x, x1 = (x0 + 1) % sz.x;
+  int y0 = int(fy0), y1 = min(y0 + 1, sz.y - 1);
+  vec3 c00 = texelFetch(u_env_map, ivec2(x0, y0), 0).rgb, c10 = texelFetch(u_env_map, ivec2(x1, y0), 0).rgb;
+  vec3 c01 = texelFetch(u_env_map, ivec2(x0, y1), 0).rgb, c11 = texelFetch(u_env_map, ivec2(x1, y1), 0).rgb;
+  return (1.0 - fy) * ((1.0 - fx) * c00 + fx * c10) + fy * ((1.0 - fx) * c01 + fx * c11);
+}
+#endif
 
 #if defined(SHADE_BTF)
 // The BTF table in the CPU layout: data[(((j * K + i) * V + view) * L + light) * 3 + c].
@@ -191,7 +220,34 @@ vec3 btf_eval(vec2 uv, DirW vw, DirW lw) {
   return sum;
 }
 
-// BtfShader::shade: view and lights in the frame z = n, x = x_axis, y = z × x.
+// The BTF's response to environment light (btf/env_response.h, the CPU layout:
+// env_resp[((j * K + i) * V + view) * 6 + 0..5] = A rgb, D xyz), interpolated like btf_eval.
+layout(std430, binding = 7) readonly buffer EnvResp { float env_resp[]; };
+
+void env_response(vec2 uv, DirW vw, out vec3 a, out vec3 d) {
+  int x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  float fx = 0.0, fy = 0.0;
+  if (u_btf_k > 1) {
+    texel_axis(uv.x, x0, x1, fx);
+    texel_axis(uv.y, y0, y1, fy);
+  }
+  a = vec3(0.0), d = vec3(0.0);
+  for (int k = 0; k < 4; ++k) {
+    float wt = ((k & 1) == 0 ? 1.0 - fx : fx) * ((k & 2) == 0 ? 1.0 - fy : fy);
+    if (!(wt > 0.0)) continue;
+    int xi = (k & 1) == 0 ? x0 : x1, yi = (k & 2) == 0 ? y0 : y1;
+    uint base = uint(yi * u_btf_k + xi) * uint(u_btf_views) * 6u;
+    for (int b = 0; b < vw.count; ++b) {
+      uint o = base + vw.idx[b] * 6u;
+      float w = wt * vw.w[b];
+      a += w * vec3(env_resp[o], env_resp[o + 1u], env_resp[o + 2u]);
+      d += w * vec3(env_resp[o + 3u], env_resp[o + 4u], env_resp[o + 5u]);
+    }
+  }
+}
+
+// BtfShader::shade: view and lights in the frame z = n, x = x_axis, y = z × x; the environment
+// as A · E(D), D the bent normal turned into world space.
 vec3 shade(vec3 p, vec3 n, vec3 x_axis, vec2 uv, vec3 v) {
   vec3 z = n, x = x_axis, y = cross(z, x);
   vec3 vl = vec3(dot(v, x), dot(v, y), dot(v, z));
@@ -204,13 +260,20 @@ vec3 shade(vec3 p, vec3 n, vec3 x_axis, vec2 uv, vec3 v) {
     if (lw.count == 0) continue;
     sum += rad * btf_eval(uv * u_uv_scale, vw, lw);
   }
+  if (u_env != 0) {
+    vec3 a, d;
+    env_response(uv * u_uv_scale, vw, a, d);
+    vec3 dw = d.x * x + d.y * y + d.z * z;
+    sum += a * env_irradiance(dot(dw, dw) > 1e-20 ? dw : z);
+  }
   return sum * u_exposure;
 }
 #elif defined(SHADE_LAMBERT)
-// LambertShader with its default albedo and ambient.
+// LambertShader with its default albedo and ambient; the environment's irradiance replaces the
+// ambient where there is one.
 const float kAlbedo = 0.8, kAmbient = 0.08;
 vec3 shade(vec3 p, vec3 n, vec3 x_axis, vec2 uv, vec3 v) {
-  vec3 c = vec3(kAmbient * kAlbedo);
+  vec3 c = u_env != 0 ? kAlbedo * env_irradiance(n) : vec3(kAmbient * kAlbedo);
   for (int i = 0; i < u_light_count; ++i) {
     vec3 l, rad;
     light_at(i, p, l, rad);

@@ -206,8 +206,11 @@ void run_viewer(const ViewerOptions& o) {
     int composite = desc.composite == CompositeMode::PerImage ? 1 : 0;
     std::vector<LightDesc> lights = desc.lights;
     float light_az = 0, light_el = 45;
-    if (!lights.empty()) {
-      const Vec3 l = glm::normalize(lights[0].direction);
+    // The panel turns the first light that has a direction (an environment has none).
+    size_t key = 0;
+    while (key < lights.size() && lights[key].type == LightType::Environment) ++key;
+    if (key < lights.size()) {
+      const Vec3 l = glm::normalize(lights[key].direction);
       light_el = degrees(std::asin(std::clamp(l.y, -1.0f, 1.0f)));
       light_az = degrees(std::atan2(l.x, l.z));
     }
@@ -300,13 +303,13 @@ void run_viewer(const ViewerOptions& o) {
           ImGui::RadioButton("per image", &composite, 1);
           scene.set_composite(composite == 1 ? CompositeMode::PerImage : CompositeMode::PerPixel);
         }
-        if (!lights.empty()) {
+        if (key < lights.size()) {
           bool moved = ImGui::SliderFloat("light azimuth", &light_az, -180.0f, 180.0f, "%.0f deg");
           moved |= ImGui::SliderFloat("light elevation", &light_el, -89.0f, 89.0f, "%.0f deg");
           if (moved) {
             const float a = radians(light_az), e = radians(light_el);
-            lights[0].type = LightType::Directional;
-            lights[0].direction = Vec3(std::cos(e) * std::sin(a), std::sin(e), std::cos(e) * std::cos(a));
+            lights[key].type = LightType::Directional;
+            lights[key].direction = Vec3(std::cos(e) * std::sin(a), std::sin(e), std::cos(e) * std::cos(a));
             scene.set_lights(lights);
           }
         }
