@@ -6,12 +6,15 @@
 
 --points: the scene's sampling points and tilts (`pelt sample SCENE -o POINTS.ply`); one tuft of
 the scene's material stands at each (grooms.py). --bare: the body alone, white Lambertian 0.8 as
-pelt draws a scene with no unit and no BTF. The light is the scene's key light (a sun) plus a
-constant environment, the camera pelt's own (pelt_scene.camera), the film transparent.
+pelt draws a scene with no unit and no BTF. The lights are the scene's own: its key light (a
+sun) and its constant environment entry ({"type": "environment", "color": ...}, the world
+background; none: a black world), the camera pelt's own (pelt_scene.camera), the film transparent.
 
 Units: pelt's Lambert shades albedo x cos x colour; Cycles' sun gives albedo x cos x strength / pi
 (a diffuse BSDF is albedo / pi), so the sun's strength is pi x the light's colour: one global
-exposure factor, the same for every scene (README.md).
+exposure factor, the same for every scene (README.md). An environment of radiance L gives both
+albedo x L on a Lambertian surface, so the world's colour is the environment's, with strength
+EXPOSURE / pi = 1. Only constant environments can be rendered here (skies and images are refused).
 """
 
 import argparse
@@ -30,7 +33,6 @@ import grooms  # noqa: E402
 import pelt_scene  # noqa: E402
 
 EXPOSURE = math.pi        # Cycles sun strength per unit of pelt light colour
-ENVIRONMENT = 0.08        # constant world radiance (pelt's Lambert ambient share)
 BARE_ALBEDO = 0.8         # pelt's bare-mesh Lambert albedo
 HAIR_ROUGHNESS = {"fur": 0.30, "carpet": 0.45, "towel": 0.60}
 VARIATION = {"fur": 0.18, "carpet": 0.10, "towel": 0.06}  # half-width of the uniform albedo scale
@@ -110,8 +112,24 @@ def add_camera(cam):
     bpy.context.scene.camera = obj
 
 
+def environment_of(scene):
+    """The world's RGB radiance: the sum of the scene's constant environment entries."""
+    env = [0.0, 0.0, 0.0]
+    for light in scene["lights"]:
+        if light.get("type", "directional") != "environment":
+            continue
+        if any(k in light for k in ("image", "zenith", "horizon", "ground")):
+            sys.exit("render_reference.py: %s: only constant environments (\"color\") can be rendered"
+                     % scene["file"])
+        col, k = light.get("color", [1, 1, 1]), light.get("intensity", 1.0)
+        env = [e + k * c for e, c in zip(env, col)]
+    return env
+
+
 def add_lights(scene):
     for i, light in enumerate(scene["lights"]):
+        if light.get("type", "directional") == "environment":
+            continue
         col = light.get("color", [1, 1, 1])
         strength = max(col)
         if light.get("type", "directional") == "directional":
@@ -133,8 +151,8 @@ def add_lights(scene):
     world = bpy.data.worlds.new("environment")
     world.use_nodes = True
     bg = world.node_tree.nodes["Background"]
-    bg.inputs["Color"].default_value = (1, 1, 1, 1)
-    bg.inputs["Strength"].default_value = ENVIRONMENT * EXPOSURE / math.pi
+    bg.inputs["Color"].default_value = (*environment_of(scene), 1)
+    bg.inputs["Strength"].default_value = EXPOSURE / math.pi
     bpy.context.scene.world = world
 
 
@@ -258,7 +276,7 @@ def main():
     add_lights(scene)
     info = {"scene": os.path.relpath(a.scene, os.path.dirname(os.path.abspath(a.out))),
             "blender": bpy.app.version_string, "samples": a.samples,
-            "exposure": EXPOSURE, "environment": ENVIRONMENT}
+            "exposure": EXPOSURE, "environment": environment_of(scene)}
     if a.bare:
         add_body(pos, tris, diffuse_material("bare", (BARE_ALBEDO,) * 3))
         info["kind"] = "bare"
