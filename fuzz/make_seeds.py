@@ -147,7 +147,10 @@ put("scene", "all_keys.json", json.dumps({
                       "cull_backfacing": False, "depth_prepass": True},
     "unit": {"path": "u", "select": "blend"}, "pattern": {"thresholds": [0.5], "single_traversal": False, "body_gray": -1},
     "btf": {"path": "b.pbtf", "offset": 0.01, "uv_scale": 2},
-    "lights": [{"type": "point", "position": [1, 2, 3], "color": [1, 1, 1]}, {"direction": [0, 1, 0]}],
+    "lights": [{"type": "point", "position": [1, 2, 3], "color": [1, 1, 1]}, {"direction": [0, 1, 0]},
+               {"type": "environment", "color": [0.1, 0.1, 0.1], "intensity": 2},
+               {"type": "environment", "zenith": [0.1, 0.2, 0.5], "horizon": [0.5, 0.5, 0.5], "ground": [0.1, 0.1, 0.1]},
+               {"type": "environment", "image": "sky.hdr", "rotation_deg": 90}],
     "camera": {"projection": "orthographic", "eye": [0, 0, 5], "target": [0, 0, 0], "up": [0, 1, 0], "ortho_height": 2},
     "image": {"width": 64, "height": 48, "background": "transparent"}, "composite": "per_image", "exposure": 1.5}, indent=1))
 put("scene", "short.json", '{"mesh": "a.obj", "camera": {"azimuth_deg": 30, "distance": 3}, "image": {"background": [0, 0, 0, 0.5]}}')
