@@ -9,7 +9,7 @@ layout(std430, binding = 1) writeonly buffer Micros { Micro micros[]; };
 layout(std430, binding = 2) readonly buffer Views { vec4 views[]; };
 layout(std430, binding = 3) readonly buffer ByTheta { int by_theta[]; };
 // Per view, its root's v (the base anchor's).
-layout(std430, binding = 7) readonly buffer Roots { float view_root_v[]; };
+layout(std430, binding = 8) readonly buffer Roots { float view_root_v[]; };
 layout(binding = 0, offset = 0) uniform atomic_uint c_kept;
 layout(binding = 0, offset = 4) uniform atomic_uint c_at_point;
 
