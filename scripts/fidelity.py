@@ -105,8 +105,15 @@ def main():
                 rows.append((variant, m, "%.2f s" % wall))
                 for k in METRICS:
                     baseline.append("%s\t%s\t%s\t%.6f" % (name, variant, k, m[k]))
+                if variant == "cpu_per_pixel":
+                    first, first_out = m, out
             seed2 = os.path.join(REFS, name + "_seed2.png")
             if os.path.exists(seed2):
+                # The same pelt picture against the second groom: a renderer faithful to the groom
+                # (not fitted to one picture's strands) scores alike on both (issue 19: within 0.02).
+                m2 = compare(a.pelt, first_out, seed2, body)
+                spread = max(abs(m2[k] - first[k]) for k in METRICS if m2[k] is not None and first[k] is not None)
+                rows.append(("cpu_per_pixel vs Cycles seed 2", m2, "largest difference %.3f" % spread))
                 wall, cpu = cycles_seconds(name)
                 rows.append(("ceiling (Cycles seed 2)", compare(a.pelt, seed2, ref, body),
                              "Cycles %.0f s (%.0f s CPU)" % (wall, cpu) if wall else ""))

@@ -124,6 +124,42 @@ INSTANTIATE_TEST_SUITE_P(References, Fidelity, ::testing::ValuesIn(load_cases())
                            return p.param.scene + "_" + p.param.variant;
                          });
 
+// Issue 19, point 3: no black fringes or light holes. No pixel pelt covers is darker than the
+// reference's darkest 1 % unless the reference has fur that dark within 2 px (the compare tool's
+// dark outliers; the light below the horizon and the environment put light on every covered
+// pixel). The fur and towel references, on both backends; the carpet's tuft gaps are still
+// darker than Cycles' (65 and 463 of ~70k covered pixels), which the fidelity floor above holds.
+class NoBlackFringes : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(NoBlackFringes, NoCoveredPixelDarkerThanTheReferenceAllows) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "the Release suite checks the pictures; under the sanitizers it only costs time";
+#endif
+  const std::string name = GetParam();
+  const fs::path refs = kRoot / "data/references";
+  const metrics::NamedImage b{read_image(refs / (name + ".png")), name + ".png"};
+  const metrics::NamedImage body{read_image(refs / (name + "_bare.png")), name + "_bare.png"};
+  const bool gl = testing::run_pelt("--version").out.find("OpenGL backend") != std::string::npos;
+  for (const std::string backend : {"cpu", "gl"}) {
+    if (backend == "gl" && !gl) continue;
+    testing::TempDir tmp;
+    const fs::path out = tmp / "pelt.png";
+    const fs::path scene = kRoot / "tools/reference/scenes" / (name + ".json");
+    const auto r = testing::run_pelt("render " + testing::shell_quote(scene.string()) + " --backend " +
+                                     backend + " -q -o " + testing::shell_quote(out.string()));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const metrics::NamedImage a{read_image(out), out.string()};
+    const metrics::CompareResult m = metrics::compare_images(a, b, &body, metrics::CompareOptions{});
+    EXPECT_GT(m.dark_threshold, 0.0) << "the reference has no dark floor to hold pelt to";
+    EXPECT_EQ(m.dark_outliers_px, 0u) << name << " on " << backend << ": " << m.dark_outliers_px
+                                      << " covered pixels darker than " << m.dark_threshold;
+    EXPECT_EQ(m.a.black_px, 0u) << name << " on " << backend;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(References, NoBlackFringes,
+                         ::testing::Values("bunny_fur", "cat_fur", "towel_torus"));
+
 TEST(FidelityBaseline, CoversEveryReference) {
   const auto cases = load_cases();
   for (const auto& f : fs::directory_iterator(kRoot / "tools/reference/scenes")) {
