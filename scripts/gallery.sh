@@ -25,15 +25,20 @@ font=/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf
 [ -f "$font" ] || { echo "gallery: $font not found (apt-get install fonts-dejavu-core)" >&2; exit 1; }
 
 manifest="$tmp/manifest.tsv"
-printf '# made by scripts/gallery.sh: FILE\tX\tY\tW\tH\tARGS of `pelt render` that draw that region of FILE\n' >"$manifest"
+printf '# made by scripts/gallery.sh: FILE\tX\tY\tW\tH\tARGS of `pelt render` that draw that region of FILE[\tCX,CY,CW,CH,S: the crop of that render, enlarged S x]\n' >"$manifest"
 
-# record FILE X Y W H ARG...: one manifest line, the arguments single-quoted for a shell.
+# record FILE X Y W H ARG...: one manifest line, the arguments single-quoted for a shell; with
+# CROP=CX,CY,CW,CH,S set, that region of the render enlarged S times is what the region shows.
 record() {
   local file=$1 x=$2 y=$3 w=$4 h=$5
   shift 5
   local quoted=() a q="'"
   for a in "$@"; do quoted+=("$q${a//$q/$q\\$q$q}$q"); done
-  printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$file" "$x" "$y" "$w" "$h" "${quoted[*]}" >>"$manifest"
+  if [ -n "${CROP:-}" ]; then
+    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$file" "$x" "$y" "$w" "$h" "${quoted[*]}" "$CROP" >>"$manifest"
+  else
+    printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$file" "$x" "$y" "$w" "$h" "${quoted[*]}" >>"$manifest"
+  fi
 }
 
 # png_size FILE: "W H" from the PNG header.
@@ -105,6 +110,23 @@ for ref in data/references/*.png; do
   label "$ref" "Cycles reference" "$tmp/f-2.png"
   label "$tmp/f-diff.png" "difference x4 (orange: pelt brighter)" "$tmp/f-3.png"
   convert "$tmp/f-1.png" "$tmp/f-2.png" "$tmp/f-3.png" +append -define png:exclude-chunk=date,time "$out/fidelity_$name.png"
+  # Up close: a 128 x 128 crop across the silhouette (the rightmost covered column of the
+  # reference, at the height of the covered area's middle), each pixel shown 3 x 3, so strand
+  # structure, fuzz and fringes are seen at the pixel scale. The Cycles references exist at the
+  # default distance only, so "close" is the same renders enlarged, not a closer camera.
+  read -r bw bh bx by < <(convert "$ref" -alpha extract -threshold 50% -format "%@\n" info: | tr 'x+' '  ')
+  cx=$((bx + bw - 88)) cy=$((by + bh / 2 - 64))
+  cx=$((cx < 0 ? 0 : cx > w - 128 ? w - 128 : cx)) cy=$((cy < 0 ? 0 : cy > h - 128 ? h - 128 : cy))
+  k=1
+  for f in "$tmp/f-pelt.png" "$ref" "$tmp/f-diff.png"; do
+    convert "$f" -crop "128x128+$cx+$cy" +repage -scale 300% "$tmp/c-$k.png"
+    k=$((k + 1))
+  done
+  CROP="$cx,$cy,128,128,3" record "fidelity_${name}_close.png" 0 0 384 384 "$scene"
+  label "$tmp/c-1.png" "pelt, up close" "$tmp/c-1l.png"
+  label "$tmp/c-2.png" "Cycles, up close" "$tmp/c-2l.png"
+  label "$tmp/c-3.png" "difference x4" "$tmp/c-3l.png"
+  convert "$tmp/c-1l.png" "$tmp/c-2l.png" "$tmp/c-3l.png" +append -define png:exclude-chunk=date,time "$out/fidelity_${name}_close.png"
 done
 
 cp "$manifest" "$out/manifest.tsv"

@@ -35,8 +35,23 @@ struct Entry {
   std::string file;
   int x = 0, y = 0, w = 0, h = 0;
   std::string args;
+  // A close-up (optional 7th column "CX,CY,CW,CH,S"): the region (CX, CY, CW, CH) of the render,
+  // each pixel repeated S x S times, is what (X, Y, W, H) of FILE shows.
+  bool crop = false;
+  int cx = 0, cy = 0, cw = 0, ch = 0, scale = 1;
   int line = 0;
 };
+
+// The close-up of an entry: its crop of `img`, enlarged by pixel repetition.
+Image close_up(const Image& img, const Entry& e) {
+  Image out(e.cw * e.scale, e.ch * e.scale, img.channels());
+  for (int y = 0; y < out.height(); ++y)
+    for (int x = 0; x < out.width(); ++x) {
+      const float* p = img.pixel(e.cx + x / e.scale, e.cy + y / e.scale);
+      std::copy(p, p + img.channels(), out.pixel(x, y));
+    }
+  return out;
+}
 
 std::vector<Entry> load_manifest() {
   std::vector<Entry> entries;
@@ -51,7 +66,14 @@ std::vector<Entry> load_manifest() {
     for (std::string col; std::getline(ss, col, '\t');) f.push_back(col);
     Entry e;
     e.line = line;
-    if (f.size() == 6) {
+    if (f.size() == 7) {
+      char comma[4];
+      std::stringstream cs(f[6]);
+      e.crop = bool(cs >> e.cx >> comma[0] >> e.cy >> comma[1] >> e.cw >> comma[2] >> e.ch >> comma[3] >> e.scale) &&
+               e.cw > 0 && e.ch > 0 && e.scale > 0;
+      if (!e.crop) f.clear();  // malformed
+    }
+    if (f.size() == 6 || f.size() == 7) {
       e.file = f[0];
       e.x = std::stoi(f[1]);
       e.y = std::stoi(f[2]);
@@ -99,7 +121,12 @@ TEST_P(GalleryEntry, MatchesWhatTheBinaryDraws) {
   const auto r = testing::run_pelt_in(PELT_SOURCE_DIR,
                                       "render " + e.args + " -q -o " + testing::shell_quote(out.string()));
   ASSERT_EQ(r.status, 0) << r.err;
-  const Image now = read_image(out);
+  Image now = read_image(out);
+  if (e.crop) {
+    ASSERT_LE(e.cx + e.cw, now.width()) << e.file;
+    ASSERT_LE(e.cy + e.ch, now.height()) << e.file;
+    now = close_up(now, e);
+  }
   ASSERT_EQ(now.width(), e.w) << e.file;
   ASSERT_EQ(now.height(), e.h) << e.file;
   const double p = region_psnr(committed, e.x, e.y, now);
