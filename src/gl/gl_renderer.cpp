@@ -352,6 +352,7 @@ void GlRenderer::Impl::pattern_pass(const GlScene& s, const Camera& cam, bool la
   const Program& pat = layered ? prog.pattern_layered : prog.pattern;
   set_camera(pat, cam);
   glProgramUniform1ui(pat.id(), pat.uniform("u_count"), GLuint(point_count));
+  glProgramUniform1f(pat.id(), pat.uniform("u_threshold_jitter"), s.pattern.threshold_jitter);
   glBindVertexArray(empty_vao.id());
   pat.use();
   if (layered) {

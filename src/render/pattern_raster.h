@@ -181,6 +181,7 @@ class PatternTile {
         order_(order) {
     for (int k = 0; k < K_; ++k)
       thr_[k] = c.settings.thresholds[size_t(k)], thr_min_ = std::min(thr_min_, thr_[k]);
+    jitter_ = c.settings.threshold_jitter;
   }
 
   // The whole tile.
@@ -310,6 +311,16 @@ class PatternTile {
     PELT_INLINE int kb() const { return kAll ? 0 : k0; }
     PELT_INLINE int ke() const { return kAll && KT > 0 ? KT : k1; }
 
+    // The same writes with every threshold moved by `d` (a micropolygon's threshold offset): its
+    // layers stay in threshold order, so a fragment a layer takes passes every lower one's test.
+    PELT_INLINE LayerWriter shifted(float d) const {
+      LayerWriter o = *this;
+      // Within [1e-3, 1]: alpha 0 never passes, alpha 1 always does (the clamp keeps the order).
+      o.min_threshold = std::clamp(o.min_threshold + d, 1e-3f, 1.0f);
+      for (float& t : o.thr) t = std::clamp(t + d, 1e-3f, 1.0f);
+      return o;
+    }
+
     // The writes at pixel p of a fragment with depth key `key` that passed the depth test, given
     // its sample (gray premultiplied by alpha, alpha).
     PELT_INLINE void write(size_t p, uint64_t key, const Vec3& tint, float ga, float a) const {
@@ -415,12 +426,13 @@ class PatternTile {
   // Half `half` of micropolygon mi as a screen triangle, one fragment at a time, each fetched only
   // when it passes the depth test (early depth rejection).
   template <class Writer>
-  PELT_INLINE void draw_triangle(const Writer& w, uint32_t mi, const ScreenTriangle& t, int half) const {
+  PELT_INLINE void draw_triangle(const Writer& w0, uint32_t mi, const ScreenTriangle& t, int half) const {
     const Micropolygon& m = c_.mps[mi];
+    const Writer w = jitter_ > 0.0f ? w0.shifted(threshold_offset(m.id, jitter_)) : w0;
     const PatternScratch::Quad& q = c_.quads[mi];
     const Vec3 tint = kColor ? c_.tints[mi] : Vec3(1);
     const auto fetch = sampler_.prepare(m);
-    const float cutoff = thr_min_;
+    const float cutoff = w.min_threshold;
     rasterize(t, r_, [&](int x, int y, float z, float b1, float b2) {
       const float u = q.u0 + q.du * (half == 0 ? b1 + b2 : b1), v = q.v0 + q.dv * (half == 0 ? b2 : b1 + b2);
       const size_t p = at(x, y);
@@ -437,8 +449,9 @@ class PatternTile {
   // the writes per pixel (RGB) or four at a time (gray). Lanes past a span's end are computed and
   // dropped (the keys read there lie in the buffer: the next pixels, or kKeySlack).
   template <class Writer>
-  PELT_INLINE void draw_quad(const Writer& w, const PatternScratch::Quad& q, const QuadRaster& qr) const {
+  PELT_INLINE void draw_quad(const Writer& w0, const PatternScratch::Quad& q, const QuadRaster& qr) const {
     const Micropolygon& m = c_.mps[q.mp];
+    const Writer w = jitter_ > 0.0f ? w0.shifted(threshold_offset(m.id, jitter_)) : w0;
     const Vec3 tint = kColor ? c_.tints[q.mp] : Vec3(1);
     const auto fetch = sampler_.prepare(m);
     const I4 id = I4{} + int32_t(m.id);
@@ -586,7 +599,8 @@ class PatternTile {
   std::vector<uint32_t>& order_;
   float thr_[8] = {};
   float thr_min_ = 1e30f;
-  uint64_t rows_ = 0;  // bit j: row r.y0 + j is reached (tiles of at most 64 rows)
+  float jitter_ = 0.0f;  // PatternParams::threshold_jitter
+  uint64_t rows_ = 0;    // bit j: row r.y0 + j is reached (tiles of at most 64 rows)
   int x0_ = 0, x1_ = 0;
 };
 
@@ -700,7 +714,7 @@ PatternStats pattern_pass(const Camera& cam, const std::vector<Micropolygon>& mp
   const int W = cam.width, H = cam.height;
   const int K = int(settings.thresholds.size());
   PELT_CHECK(K >= 1 && size_t(K) <= kMaxThresholds) << K;
-  const float cutoff = *std::min_element(settings.thresholds.begin(), settings.thresholds.end());
+  const float cutoff = settings.lowest_threshold();
   PatternStats stats;
 
   // 1. Corners to screen space; near-plane crossings go to the clipped list.

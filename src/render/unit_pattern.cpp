@@ -98,7 +98,7 @@ void unit_pattern_pass(const Camera& cam, const std::vector<Micropolygon>& mps, 
                        UnitSupports& supports, const Vec3* tints, const DepthImage* prepass,
                        const PatternParams& params, PatternScratch& scratch, Image& out,
                        const Image* body_tint) {
-  const float cutoff = *std::min_element(params.thresholds.begin(), params.thresholds.end());
+  const float cutoff = params.lowest_threshold();
   if (cutoff != supports.cutoff || supports.texture != &tex) {
     supports.boxes.assign(size_t(tex.view_count()), {});
     for (int v = 0; v < tex.view_count(); ++v)

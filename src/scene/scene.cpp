@@ -88,6 +88,7 @@ void Scene::derive() {
 
   pattern_.thresholds = desc_.pattern.thresholds;
   pattern_.single_traversal = desc_.pattern.single_traversal;
+  pattern_.threshold_jitter = desc_.pattern.threshold_jitter;
   pattern_.base_gray = desc_.pattern.body_gray;
   if (unit_ && std::isnan(pattern_.base_gray)) pattern_.base_gray = 0.5f * unit_gray_;
 

@@ -71,6 +71,7 @@ void read_pattern(JsonReader r, PatternDesc& d) {
     r.fail("thresholds", "at most " + std::to_string(kMaxThresholds) + " thresholds");
   d.thresholds.assign(t.begin(), t.end());
   d.single_traversal = r.boolean("single_traversal", d.single_traversal);
+  d.threshold_jitter = float(r.number("threshold_jitter", d.threshold_jitter, 0.0, 0.5));
   d.mip_level = r.enumeration("mip_level", d.mip_level, kMipLevelNames);
   d.body_gray = float(r.number("body_gray", d.body_gray, -1.0, 1.0));
   r.finish();

@@ -182,6 +182,13 @@ TEST(GlParity, VariantsOfTheCreationAndSelection) {
   d.pattern.thresholds = {0.2f, 0.35f, 0.5f, 0.65f, 0.8f};
   d.pattern.body_gray = -1;
   compare(d, "five thresholds, no body gray");
+  d = fur_scene();
+  d.pattern.threshold_jitter = 0.3f;  // the same hash in GLSL
+  compare(d, "threshold jitter");
+  d.micropolygons.anchor = Anchor::Center;
+  d.micropolygons.prepass_inset = 0.5f;
+  d.micropolygons.cull_margin_deg = 0.0f;
+  compare(d, "the paper's anchoring and culling");
 }
 
 TEST(GlParity, LambertMesh) {

@@ -16,11 +16,13 @@ namespace {
 
 // The strand contrast (RMS of the high-passed luminance over its mean, docs/fidelity.md) of the
 // furry bunny with many small micropolygons, a few pixels high, the mip level chosen by `rule`.
-double dense_fur_contrast(const std::string& rule) {
+// The threshold jitter is held at 0: on the footprint's blurred levels it turns the soft tufts
+// into per-micropolygon grain, which the contrast would count as strands.
+double dense_fur_contrast(const std::string& rule, const std::string& jitter = "0") {
   const std::filesystem::path scene_file = std::filesystem::path(PELT_SOURCE_DIR) / "examples/bunny_fur.json";
-  const Scene scene(
-      parse_scene(scene_file, {"sampling.count=40000", "micropolygons.size=0.015",
-                               "pattern.mip_level=" + rule, "image.width=256", "image.height=256"}));
+  const Scene scene(parse_scene(
+      scene_file, {"sampling.count=40000", "micropolygons.size=0.015", "pattern.mip_level=" + rule,
+                   "pattern.threshold_jitter=" + jitter, "image.width=256", "image.height=256"}));
   CpuRenderer r(scene);
   const metrics::NamedImage a{r.render(scene.camera()).final, rule};
   return metrics::compare_images(a, a, nullptr, metrics::CompareOptions{}).a.strand_contrast;
@@ -36,6 +38,7 @@ TEST(Detail, DenseSmallMicropolygonsKeepTheirStrands) {
               strand);
   EXPECT_GT(strand, 1.5 * footprint);
   EXPECT_GT(strand, 0.3);
+  EXPECT_GT(dense_fur_contrast("strand", "0.3"), 0.3);  // and with the threshold jitter
 }
 
 }  // namespace pelt

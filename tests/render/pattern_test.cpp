@@ -469,3 +469,62 @@ TEST(Micropolygon, BaseAnchorUsesTheDrawnViewsRoot) {
 }
 
 }  // namespace pelt
+
+namespace pelt {
+namespace {
+// Every texel of alpha `alpha` and gray 0.5.
+struct FlatSampler {
+  float alpha = 0.25f;
+  struct Fetcher {
+    float alpha;
+    void operator()(float, float, float, float& ga, float& a) const { a = alpha, ga = 0.5f * alpha; }
+  };
+  Fetcher prepare(const Micropolygon&) const { return {alpha}; }
+};
+
+double mean_coverage(const Image& img) {
+  double c = 0;
+  for (size_t i = 0; i < img.pixel_count(); ++i) c += img.data()[i * 2 + 1];
+  return c / double(img.pixel_count());
+}
+}  // namespace
+
+// pattern.threshold_jitter: the offset is a fixed function of the point, spread over
+// (-jitter, 0]; alpha below the lowest threshold, never drawn by the paper's test, is drawn by
+// some micropolygons (fractional coverage in expectation), what the paper draws by every one.
+TEST(Pattern, ThresholdJitterGivesFractionalCoverageAndKeepsOpaqueTexels) {
+  double sum = 0, lo = 1, hi = -1;
+  for (uint32_t id = 0; id < 20000; ++id) {
+    const float d = threshold_offset(id, 0.3f);
+    ASSERT_EQ(d, threshold_offset(id, 0.3f));
+    ASSERT_GT(d, -0.3f);
+    ASSERT_LE(d, 0.0f);
+    sum += d, lo = std::min<double>(lo, d), hi = std::max<double>(hi, d);
+  }
+  EXPECT_NEAR(sum / 20000, -0.15, 0.01);
+  EXPECT_LT(lo, -0.29);
+  EXPECT_GT(hi, -0.01);
+
+  const Camera cam = test_camera(96, 96);
+  const auto mps = random_mps(cam, 400, 3);
+  PatternParams s;
+  auto draw = [&](float alpha, float jitter) {
+    s.threshold_jitter = jitter;
+    PatternScratch scratch;
+    Image out;
+    pattern_pass(cam, mps, FlatSampler{alpha}, nullptr, nullptr, s, scratch, out);
+    return out;
+  };
+  EXPECT_EQ(mean_coverage(draw(0.25f, 0.0f)), 0.0);  // below every threshold
+  const Image faint = draw(0.25f, 0.3f);
+  const Image opaque = draw(1.0f, 0.0f), opaque_j = draw(1.0f, 0.3f);
+  const double drawn = mean_coverage(opaque);
+  EXPECT_GT(mean_coverage(faint), 0.05 * drawn);
+  EXPECT_LT(mean_coverage(faint), 0.6 * drawn);
+  EXPECT_EQ(opaque.data(), opaque_j.data());  // alpha 1 passes every shifted threshold
+  // Downward only: a texel the paper draws at a layer is drawn there with the jitter too.
+  const Image mid = draw(0.45f, 0.0f), mid_j = draw(0.45f, 0.3f);
+  EXPECT_GE(mean_coverage(mid_j), mean_coverage(mid));
+}
+
+}  // namespace pelt

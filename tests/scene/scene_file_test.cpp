@@ -62,6 +62,9 @@ TEST(Scene, AnchoringCullingAndUnitNormalizeKeys) {
   EXPECT_EQ(d.micropolygons.cull_margin_deg, 30.0f);
   EXPECT_EQ(d.unit.normalize, UnitNormalize::Auto);
   EXPECT_EQ(d.btf.below_horizon_deg, 20.0f);
+  EXPECT_EQ(d.pattern.threshold_jitter, 0.0f);
+  EXPECT_EQ(error_of(kMinimal, {"pattern.threshold_jitter=0.7"}),
+            "scene.json: pattern.threshold_jitter (from --set): expected a number in [0, 0.5], got 0.7");
   EXPECT_EQ(
       parse_scene_text(kMinimal, "scene.json", "/base", {"btf.below_horizon_deg=0"}).btf.below_horizon_deg,
       0.0f);

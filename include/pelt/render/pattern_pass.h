@@ -23,6 +23,7 @@
 #include <pelt/raster/tiles.h>
 #include <pelt/render/micropolygons.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -48,7 +49,28 @@ struct PatternDesc {
   // Gray of the body where no micropolygon covers it (gaps between strands); NaN = half the
   // unit's mean gray; negative = not drawn (transparent).
   float body_gray = std::numeric_limits<float>::quiet_NaN();
+  // Each micropolygon's thresholds lowered together by its own offset in [0, jitter) (a hash of
+  // its point, stable from frame to frame): a texel of alpha a below the lowest threshold t is
+  // then drawn by the fraction (t - a) / jitter of the micropolygons instead of by none, so thin
+  // strand tips and overlapping fringes add up to fractional coverage (the idea of hashed alpha
+  // testing, Wyman & McGuire 2017, per micropolygon so that the layers stay ordered; downward
+  // only, so no texel the paper's test draws is dropped and no hole opens). 0 (the default): the
+  // paper's fixed thresholds. Measured at 0.3 (docs/fidelity.md): band IoU bunny 0.83 -> 0.87,
+  // cat 0.84 -> 0.88, strand contrast 0.80 -> 0.72, and two isolated dark pixels on the towel
+  // (faint dark texels let in), which is why it is not the default.
+  float threshold_jitter = 0.0f;
 };
+
+// The threshold offset of the micropolygon of point `id` (PatternDesc::threshold_jitter), the
+// same on the CPU and in the GL shaders: a PCG-style integer hash to 24 bits, mapped to
+// (-jitter, 0].
+inline float threshold_offset(uint32_t id, float jitter) {
+  uint32_t h = id * 747796405u + 2891336453u;
+  h = ((h >> ((h >> 28u) + 4u)) ^ h) * 277803737u;
+  h = (h >> 22u) ^ h;
+  const float u = float(h >> 8u) * (1.0f / 16777216.0f);
+  return -u * jitter;
+}
 
 // What the pattern pass reads (Scene derives it from the PatternDesc).
 struct PatternParams {
@@ -58,6 +80,13 @@ struct PatternParams {
   // What the body shows where the depth prepass drew it and no micropolygon covers it (gaps
   // between strands): this gray, counted as drawn. Negative: the body is not drawn (coverage 0).
   float base_gray = -1.0f;
+  float threshold_jitter = 0.0f;  // PatternDesc::threshold_jitter
+  // The smallest threshold any micropolygon uses (what the texture supports are cut at), never
+  // below 1e-3 so that a texel of alpha 0 is never drawn.
+  float lowest_threshold() const {
+    float t = thresholds.empty() ? 0.5f : *std::min_element(thresholds.begin(), thresholds.end());
+    return std::max(1e-3f, t - threshold_jitter);
+  }
 };
 
 // Reusable buffers for the pattern pass (keep one per renderer to avoid per-frame allocation).

@@ -6,6 +6,16 @@ layout(std430, binding = 1) readonly buffer Micros { Micro micros[]; };
 uniform uint u_count;
 uniform float u_thresholds[8];
 uniform float u_threshold;
+uniform float u_threshold_jitter;
+
+// threshold_offset() of render/pattern_pass.h, bit for bit.
+float threshold_offset(uint id, float jitter) {
+  uint h = id * 747796405u + 2891336453u;
+  h = ((h >> ((h >> 28u) + 4u)) ^ h) * 277803737u;
+  h = (h >> 22u) ^ h;
+  float u = float(h >> 8u) * (1.0 / 16777216.0);
+  return -u * jitter;
+}
 out vec2 v_uv;
 flat out ivec4 v_img;
 flat out vec4 v_wl;
@@ -25,6 +35,8 @@ void main() {
   uint id = uint(gl_InstanceID);
   v_threshold = u_threshold;
 #endif
+  if (u_threshold_jitter > 0.0)
+    v_threshold = clamp(v_threshold + threshold_offset(id, u_threshold_jitter), 1e-3, 1.0);
   Micro m = micros[id];
   int k = kCorner[gl_VertexID];
   v_uv = kCornerUv[k];
