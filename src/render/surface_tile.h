@@ -263,12 +263,21 @@ class SurfaceTileShading {
     perspective_barycentrics(scratch_.tris[h.tri], h.l1, h.l2, o.b1, o.b2);
     return o;
   }
-  // The shading inputs at a hit, the normal turned toward the eye (a back face seen through a
-  // hole is shaded as seen).
+  // The shading inputs at a hit, the normal turned toward the eye where the triangle itself is
+  // seen from behind (a back face seen through a hole is shaded as seen). Whether it is: its
+  // geometric normal, taken on the eye's side, against the interpolated normal (so the test does
+  // not depend on the winding). At a silhouette of a closed mesh the interpolated normal often
+  // faces a little away while the triangle faces the eye: it is kept (the BTF clamps the view to
+  // the horizon), where turning it over put every light below the horizon, a black rim.
   ShadePoint point_at(uint32_t face, float b1, float b2, Vec3& v) const {
     ShadePoint sp = interpolate(g_, face, b1, b2);
     v = cam_.view_vector(sp.p);
-    if (glm::dot(sp.n, v) < 0) sp.n = -sp.n;
+    if (glm::dot(sp.n, v) < 0) {
+      const glm::uvec3 t = g_.triangles[face];
+      Vec3 ng = glm::cross(g_.positions[t.y] - g_.positions[t.x], g_.positions[t.z] - g_.positions[t.x]);
+      if (glm::dot(ng, v) < 0) ng = -ng;
+      if (glm::dot(ng, sp.n) < 0) sp.n = -sp.n;
+    }
     return sp;
   }
   Vec3 shade_at(uint32_t face, float b1, float b2) const {

@@ -338,3 +338,57 @@ TEST(SurfaceStages, ACellOnTheSquareIsInterpolatedAndOneOverItsEdgeSplits) {
 }
 
 }  // namespace pelt
+
+namespace pelt {
+namespace {
+// Shades 1 where the normal it is given points to the +z side of the plane it was built facing,
+// 0 where it was turned over.
+class NormalSideShader final : public SurfaceShader {
+ public:
+  Vec3 shade(const ShadePoint& sp, const Vec3&) const override { return Vec3(sp.n.z > 0 ? 1.0f : 0.0f); }
+};
+}  // namespace
+
+// Which shading normal a pixel gets: a triangle facing the eye keeps its interpolated normal even
+// where that normal faces a little away (the silhouette of a smooth, closed mesh: turning it over
+// put every light below its horizon, a black rim), and a triangle seen from behind (an open mesh
+// seen through a hole) gets it turned toward the eye. Either winding.
+TEST(SurfacePass, NormalTurnedOverOnlyWhereTheTriangleIsSeenFromBehind) {
+  const Camera cam = ortho(32);
+  for (bool reversed : {false, true}) {
+    // The square turned 70 degrees about y, so it faces the eye (+z) at a grazing angle, with
+    // vertex normals 25 degrees further round: they face a little away from the eye, as at a
+    // smooth mesh's silhouette, while the triangle faces it.
+    SurfaceGeometry g = square();
+    const float a = radians(70.0f), an = radians(95.0f);
+    for (Vec3& p : g.positions) p = Vec3(p.x * std::cos(a), p.y, -p.x * std::sin(a));
+    if (reversed)
+      for (auto& t : g.triangles) std::swap(t.y, t.z);
+    g.normals.assign(4, Vec3(std::sin(an), 0.0f, std::cos(an)));
+    NormalSideShader shader;
+    MeshRasterScratch scratch;
+    SurfaceLayer layer;
+    surface_pass(cam, g, shader, scratch, layer, 64, 1);
+    int seen = 0;
+    for (int y = 0; y < 32; ++y)
+      for (int x = 0; x < 32; ++x)
+        if (layer.color.at(x, y, 3) > 0) {
+          ++seen;
+          EXPECT_EQ(layer.color.at(x, y, 0), 0.0f) << "turned over at " << x << "," << y;
+        }
+    EXPECT_GT(seen, 80);
+    // The same square seen from behind: every normal is turned toward the eye.
+    SurfaceGeometry back = square();
+    for (auto& p : back.positions) p.x = -p.x;  // mirrored: the winding reverses
+    back.normals.assign(4, Vec3(0, 0, -1));     // facing away: its back is what the eye sees
+    SurfaceLayer layer2;
+    surface_pass(cam, back, shader, scratch, layer2, 64, 1);
+    for (int y = 0; y < 32; ++y)
+      for (int x = 0; x < 32; ++x)
+        if (layer2.color.at(x, y, 3) > 0) {
+          EXPECT_EQ(layer2.color.at(x, y, 0), 1.0f) << x << "," << y;
+        }
+  }
+}
+
+}  // namespace pelt

@@ -10,6 +10,12 @@ void main() {
   n = dot(n, n) > 1e-12 ? normalize(n) : vec3(0.0, 0.0, 1.0);
   vec3 xp = tangent_axis(v_x_axis, n);
   vec3 v = view_vector(v_position);
-  if (dot(n, v) < 0.0) n = -n;  // a back face seen through a hole
+  // Turned over only where the triangle is seen from behind (a back face through a hole):
+  // point_at() in render/surface_tile.h, the geometric normal from the position's derivatives.
+  if (dot(n, v) < 0.0) {
+    vec3 ng = cross(dFdx(v_position), dFdy(v_position));
+    if (dot(ng, v) < 0.0) ng = -ng;
+    if (dot(ng, n) < 0.0) n = -n;
+  }
   o_color = vec4(shade(v_position, n, xp, v_uv, v), 1.0);
 }
