@@ -26,11 +26,18 @@ LowPassBtf::LowPassBtf(std::vector<HemiDirection> views, std::vector<HemiDirecti
   data_.assign(n, 0.0f);
 }
 
+namespace {
+// A direction below the horizon as the horizon direction with the same azimuth (any, when
+// straight down), as a point of the hemisphere's disc.
+Vec2 horizon_point(const Vec3& d) {
+  const float rho = std::sqrt(d.x * d.x + d.y * d.y);
+  return rho > 1e-12f ? Vec2(d.x, d.y) / rho : Vec2(1, 0);
+}
+}  // namespace
+
 DirWeights LowPassBtf::view_weights(const Vec3& v) const {
   if (v.z >= 0) return view_interp_.weights(v);
-  // Below the horizon: the horizon direction with the same azimuth (any, when straight down).
-  const float rho = std::sqrt(v.x * v.x + v.y * v.y);
-  return view_interp_.weights_at(rho > 1e-12f ? Vec2(v.x, v.y) / rho : Vec2(1, 0));
+  return view_interp_.weights_at(horizon_point(v));
 }
 
 void LowPassBtf::set_light_below_horizon_deg(float deg) {
@@ -47,9 +54,7 @@ DirWeights LowPassBtf::light_weights(const Vec3& l) const {
   if (l.z > 0) {
     w = light_interp_.weights(l);
   } else {
-    // Below the horizon: the horizon direction with the same azimuth (any, when straight down).
-    const float rho = std::sqrt(l.x * l.x + l.y * l.y);
-    w = light_interp_.weights_at(rho > 1e-12f ? Vec2(l.x, l.y) / rho : Vec2(1, 0));
+    w = light_interp_.weights_at(horizon_point(l));
   }
   if (c < fade_cos_) {
     const float t = (c + below_sin_) / (fade_cos_ + below_sin_);

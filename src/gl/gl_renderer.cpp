@@ -495,8 +495,9 @@ GlRenderer::GlRenderer(GlScene scene) : scene_(std::move(scene)), impl_(std::mak
     for (int v = 0; v < n; ++v) views.emplace_back(u.directions[size_t(v)], u.views[size_t(v)].theta);
     buffer_data(m.views, views);
     buffer_data(m.by_theta, u.by_theta);
-    std::vector<float> roots;
-    for (const UnitView& v : u.views) roots.push_back(v.root.y);
+    // build_micropolygons()'s roots, a view not listed at v = 0.
+    std::vector<float> roots = scene_.micropolygons.view_root_v;
+    roots.resize(size_t(n), 0.0f);
     buffer_data(m.roots, roots);
   } else {
     buffer_data(m.views, 16, nullptr);

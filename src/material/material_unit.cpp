@@ -72,13 +72,17 @@ void MaterialUnit::finalize(const std::string& file) {
   texture = UnitTexture(images);
 }
 
+void GraySums::add(const Image& gray_alpha) {
+  const auto& d = gray_alpha.data();
+  for (size_t i = 0; i + 1 < d.size(); i += 2) ga += double(d[i]) * d[i + 1], a += d[i + 1];
+}
+
 std::vector<float> normalize_view_gray(MaterialUnit& unit) {
   std::vector<float> factors;
   for (UnitView& v : unit.views) {
-    double ga = 0, a = 0;
-    const auto& d = v.image.data();
-    for (size_t i = 0; i + 1 < d.size(); i += 2) ga += double(d[i]) * d[i + 1], a += d[i + 1];
-    const float f = a > 0 && ga > 0 ? float(a / ga) : 1.0f;
+    GraySums sums;
+    sums.add(v.image);
+    const float f = sums.a > 0 && sums.ga > 0 ? float(sums.a / sums.ga) : 1.0f;
     auto& w = v.image.data();
     for (size_t i = 0; i + 1 < w.size(); i += 2) w[i] *= f;
     factors.push_back(f);

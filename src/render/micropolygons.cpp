@@ -107,7 +107,7 @@ void build_micropolygons(const Vec3* positions, const Vec3* normals, const Vec3*
       const size_t img = m.images.image[0];
       const float v0 = prm.anchor == Anchor::Center   ? -0.5f
                        : img < prm.view_root_v.size() ? -prm.view_root_v[img]
-                                                      : -prm.root_v;
+                                                      : 0.0f;
       const Vec3 base = p + v0 * f.pv - 0.5f * f.ph;
       m.corner[0] = base;
       m.corner[1] = base + f.ph;

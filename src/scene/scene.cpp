@@ -17,12 +17,9 @@ namespace {
 
 // Alpha-weighted mean gray of a unit's images: the colour of the fur "between strands".
 float mean_unit_gray(const MaterialUnit& unit) {
-  double ga = 0, a = 0;
-  for (const UnitView& view : unit.views) {
-    const auto& d = view.image.data();
-    for (size_t i = 0; i + 1 < d.size(); i += 2) ga += double(d[i]) * d[i + 1], a += d[i + 1];
-  }
-  return a > 0 ? float(ga / a) : 0.5f;
+  GraySums sums;
+  for (const UnitView& view : unit.views) sums.add(view.image);
+  return float(sums.mean(0.5));
 }
 
 }  // namespace
@@ -78,7 +75,6 @@ void Scene::derive() {
   p.cull_backfacing = md.cull_backfacing;
   p.cull_min_cos = -std::sin(radians(md.cull_margin_deg));
   if (unit_) {
-    p.root_v = unit_->views.front().root.y;
     p.view_root_v.clear();
     for (const UnitView& v : unit_->views) p.view_root_v.push_back(v.root.y);
     p.image_width = unit_->views.front().image.width();

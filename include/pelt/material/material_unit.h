@@ -71,6 +71,14 @@ struct MaterialUnit {
   bool finalized() const { return texture.view_count() == int(views.size()) && !views.empty(); }
 };
 
+// Σ gray·alpha and Σ alpha of a gray + alpha image (straight gray): its alpha-weighted mean gray
+// is ga / a, the mean over the covered texels.
+struct GraySums {
+  double ga = 0, a = 0;
+  void add(const Image& gray_alpha);
+  double mean(double if_empty) const { return a > 0 ? ga / a : if_empty; }
+};
+
 // Scales each view's gray so that its alpha-weighted mean (over the covered texels) is 1, and
 // rebuilds the texture: the unit becomes a mean-1 modulation (UnitNormalize::View). A view with
 // no coverage or no gray is left as it is. Returns each view's factor.

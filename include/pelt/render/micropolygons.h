@@ -103,8 +103,8 @@ struct MicropolygonParams {
   float switch_rad = radians(MicropolygonDesc{}.switch_deg);
   float blend_rad = radians(MicropolygonDesc{}.blend_deg);
   Anchor anchor = Anchor::Base;
-  float root_v = 0.0f;  // texture v of the strand root (the base anchor puts it on the point)
-  // Per unit view, its root's v (the base anchor uses the heaviest chosen view's); empty: root_v.
+  // Per unit view, the texture v of its strand root (the base anchor puts the heaviest chosen
+  // view's on the point); a view not listed has its root at v = 0.
   std::vector<float> view_root_v;
   bool cull_backfacing = true;
   float cull_min_cos = -0.5f;               // culling drops points with n . v below this (-sin(cull margin))

@@ -162,10 +162,15 @@ DirW hemi_weights_at(int table, vec2 p) {
 }
 
 // LowPassBtf::view_weights: below the horizon, the horizon direction with the same azimuth.
+// horizon_point() of btf/btf.cpp: below the horizon, the horizon direction with the same azimuth.
+vec2 horizon_point(vec3 d) {
+  float rho = sqrt(d.x * d.x + d.y * d.y);
+  return rho > 1e-12 ? d.xy / rho : vec2(1.0, 0.0);
+}
+
 DirW view_weights(vec3 v) {
   if (v.z >= 0.0) return hemi_weights_at(0, disc_point(v));
-  float rho = sqrt(v.x * v.x + v.y * v.y);
-  return hemi_weights_at(0, rho > 1e-12 ? v.xy / rho : vec2(1.0, 0.0));
+  return hemi_weights_at(0, horizon_point(v));
 }
 
 // LowPassBtf::light_weights: faded from the top sample to u_below_sin below the horizon, looked
@@ -180,8 +185,7 @@ DirW light_weights(vec3 l) {
   if (l.z > 0.0) {
     w = hemi_weights_at(1, disc_point(l));
   } else {
-    float rho = sqrt(l.x * l.x + l.y * l.y);
-    w = hemi_weights_at(1, rho > 1e-12 ? l.xy / rho : vec2(1.0, 0.0));
+    w = hemi_weights_at(1, horizon_point(l));
   }
   if (c < u_fade_cos) {
     float t = (c + u_below_sin) / (u_fade_cos + u_below_sin);
