@@ -50,6 +50,7 @@ Scene::Scene(SceneDesc desc, bool show_progress) : desc_(std::move(desc)) {
       btf_->set_light_below_horizon_deg(desc_.btf.below_horizon_deg);
     });
   lights_ = make_lights(desc_.lights);
+  still_lights_ = desc_.lights;
   build_environment();
   if (unit_) {
     std::optional<Progress> p;
@@ -194,6 +195,11 @@ void Scene::set_composite(CompositeMode mode) {
 }
 
 void Scene::set_lights(const std::vector<LightDesc>& lights) {
+  still_lights_ = lights;
+  apply_lights(lights);
+}
+
+void Scene::apply_lights(const std::vector<LightDesc>& lights) {
   desc_.lights = lights;
   lights_ = make_lights(lights);
   build_environment();
@@ -238,6 +244,16 @@ Camera Scene::orbit(float azimuth_deg, int width, int height) const {
 
 Camera Scene::camera(const CameraDesc& cd, int width, int height) const {
   return make_camera(cd, bounds_, width, height, camera_margin());
+}
+
+Camera Scene::frame_camera(int frame, int width, int height) const {
+  return animated_camera(desc_.animation, desc_.camera, bounds_, width, height, camera_margin(), frame);
+}
+
+void Scene::set_lights_for_camera(const Camera& cam) {
+  if (!any_light_follows_camera(still_lights_)) return;
+  // The still camera at cam's resolution: the rotation between the two does not depend on it.
+  apply_lights(lights_for_camera(still_lights_, camera(cam.width, cam.height), cam));
 }
 
 }  // namespace pelt

@@ -3,6 +3,7 @@
 #include <pelt/core/error.h>
 #include <pelt/io/atomic_file.h>
 #include <pelt/io/json_reader.h>
+#include <pelt/scene/animation.h>
 
 #include <unistd.h>
 
@@ -124,6 +125,8 @@ LightDesc read_light(JsonReader r) {
   LightDesc d;
   d.type = r.enumeration("type", d.type, kLightTypeNames);
   if (d.type == LightType::Environment) {
+    if (r.has("follow_camera"))
+      r.fail("follow_camera", "a directional or point light (an environment does not follow the camera)");
     read_environment(r, d);
     r.finish();
     return d;
@@ -134,6 +137,7 @@ LightDesc read_light(JsonReader r) {
     d.direction = glm::normalize(d.direction);
   if (auto p = r.vec3("position")) d.position = *p;
   if (auto c = read_color(r, "color")) d.color = *c;
+  d.follow_camera = r.boolean("follow_camera", d.follow_camera);
   r.finish();
   return d;
 }
@@ -193,6 +197,7 @@ SceneDesc build(const Json& doc, const std::string& file, const fs::path& base_d
   }
   read_camera(r.object("camera"), s.camera);
   read_image(r.object("image"), s.image);
+  read_animation(r.object("animation"), s.animation);
   s.composite = r.enumeration("composite", s.composite, kCompositeModeNames);
   s.exposure = float(r.number("exposure", s.exposure, 0.0, 1e6));
   r.string("description", "");  // free text for people, ignored

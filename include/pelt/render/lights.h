@@ -30,6 +30,9 @@ struct LightDesc {
   std::filesystem::path image;                              // equirectangular .hdr or .exr
   float rotation_deg = 0;                                   // about up, counter-clockwise from above
   float intensity = 1;                                      // scales the whole entry
+  // Directional and point lights: carried with the camera along an animation's camera path
+  // (scene/animation.h); as given for the still camera.
+  bool follow_camera = false;
 };
 
 struct Light {

@@ -75,6 +75,13 @@ class Scene {
   Camera camera(int width, int height) const;
   Camera orbit(float azimuth_deg, int width, int height) const;
   Camera camera(const CameraDesc& cd, int width, int height) const;
+  // The camera at `frame` of the scene's animation (scene/animation.h; the still camera when
+  // there is none), at the scene's resolution or at another one.
+  Camera frame_camera(int frame) const { return frame_camera(frame, desc_.image.width, desc_.image.height); }
+  Camera frame_camera(int frame, int width, int height) const;
+  // Points the lights that follow the camera for `cam` (a frame_camera at any resolution), from
+  // the lights the scene was built with; does nothing when no light follows the camera.
+  void set_lights_for_camera(const Camera& cam);
 
   // Edits that need no reloading (the viewer's panel, benchmarks). Each re-derives what depends
   // on the value it changes.
@@ -97,7 +104,10 @@ class Scene {
   void derive();
   void build_frames();
   void build_point_shading();
-  void build_environment();  // from desc_.lights; reads (and keeps) the images the entries name
+  void build_environment();
+  void apply_lights(
+      const std::vector<LightDesc>& lights);  // set_lights without the still lights  // from desc_.lights;
+                                              // reads (and keeps) the images the entries name
 
   SceneDesc desc_;
   Mesh mesh_;
@@ -119,6 +129,7 @@ class Scene {
   float tint_depth_tolerance_ = 0;
   float unit_gray_ = 0.5f;  // the unit's alpha-weighted mean gray
   Revisions revisions_;
+  std::vector<LightDesc> still_lights_;  // the lights as given, for set_lights_for_camera
 };
 
 }  // namespace pelt

@@ -18,6 +18,7 @@
 #include <pelt/render/pattern_pass.h>
 #include <pelt/sampling/surface_points.h>
 #include <pelt/sampling/tilt.h>
+#include <pelt/scene/animation.h>
 
 #include <filesystem>
 #include <string>
@@ -53,6 +54,7 @@ struct SceneDesc {
   ImageDesc image;
   CompositeMode composite = CompositeMode::PerPixel;
   float exposure = 1.0f;
+  AnimationDesc animation;  // the camera path of `pelt render --frames` (scene/animation.h)
 };
 
 // Reads and validates a scene file, then applies `overrides` ("key.path=value", from --set).
