@@ -6,6 +6,7 @@
 #include <pelt/core/memory.h>
 #include <pelt/io/atomic_file.h>
 #include <pelt/io/hdr.h>
+#include <pelt/io/image_layers.h>
 
 #include <ImfArray.h>
 #include <ImfChannelList.h>
@@ -225,7 +226,7 @@ void stb_write_cb(void* ctx, void* data, int size) {
   static_cast<std::string*>(ctx)->append(static_cast<const char*>(data), size_t(size));
 }
 
-void write_png_impl(const fs::path& path, const Image& image, bool srgb) {
+void write_png_impl(const fs::path& path, const Image& image, bool srgb, const ImageMetadata& meta = {}) {
   if (image.empty()) throw InputError(path.string(), "cannot write an empty image");
   const int n = image.channels();
   std::vector<uint8_t> px(image.data().size());
@@ -242,6 +243,7 @@ void write_png_impl(const fs::path& path, const Image& image, bool srgb) {
                               image.width() * n)) {
     throw InputError(path.string(), "PNG encoding failed");
   }
+  if (!meta.empty()) out = png_with_text(out, meta, path.string());
   write_file_atomic(path, out);
 }
 
@@ -294,6 +296,16 @@ void write_image(const fs::path& path, const Image& image) {
   if (e == ".png") return write_png(path, image);
   if (e == ".exr") return write_exr(path, image);
   throw InputError(path.string(), "unknown output format '" + e + "' (use .png or .exr)");
+}
+
+void write_image(const fs::path& path, const Image& image, ExrPrecision precision,
+                 const ImageMetadata& meta) {
+  const std::string e = lower_ext(path);
+  if (e == ".png") return write_png_impl(path, image, true, meta);
+  if (e != ".exr") throw InputError(path.string(), "unknown output format '" + e + "' (use .png or .exr)");
+  if (image.empty()) throw InputError(path.string(), "cannot write an empty image");
+  const Image rgba = image.converted(4);
+  write_exr_layers(path, {{&rgba, {"R", "G", "B", "A"}}}, precision, meta);
 }
 
 }  // namespace pelt
