@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 
 namespace pelt {
 namespace {
@@ -22,6 +24,20 @@ class NoSelector final : public ViewSelector {
  public:
   ImageChoice select(const Vec3&, const Vec3&, const Vec3&) const override { return {}; }
 };
+
+// The surface pass's depth ([0, 1], glm's projection mapped) as distance along the view direction.
+void linear_depth(const Camera& cam, const DepthImage& d, Image& out) {
+  out.reshape(d.width(), d.height(), 1);
+  const float n = cam.near_plane, f = cam.far_plane;
+  for (size_t i = 0; i < d.data().size(); ++i) {
+    const float z = d.data()[i];
+    if (!std::isfinite(z)) {
+      out.data()[i] = std::numeric_limits<float>::infinity();
+      continue;
+    }
+    out.data()[i] = cam.orthographic() ? n + z * (f - n) : 2 * n * f / (f + n - (2 * z - 1) * (f - n));
+  }
+}
 
 }  // namespace
 
@@ -72,7 +88,7 @@ void CpuRenderer::render(const Camera& cam, Frame& f) {
   double surface_done_ms = 0, prepass_done_ms = 0;
   auto run_surface = [&] {
     // The surface's depth is read as the prepass (no separate one) and by the per-image tints.
-    const bool need_depth = prepass == &layer.depth || per_image;
+    const bool need_depth = prepass == &layer.depth || per_image || f.want_depth;
     surface_pass(cam, sc.surface_geometry(), *shader_, mesh_scratch_, layer, 64, desc.btf.shading_rate,
                  need_depth);
     surface_done_ms = ms_since(t_start);
@@ -129,6 +145,7 @@ void CpuRenderer::render(const Camera& cam, Frame& f) {
     f.timings.composite_ms = ms_since(t0);
   }
   f.surface = std::move(layer.color);
+  if (f.want_depth) linear_depth(cam, layer.depth, f.depth);
   surface_depth_ = std::move(layer.depth);
   f.timings.total_ms = ms_since(t_start);
 }

@@ -35,6 +35,11 @@ struct Frame {
   Image surface;  // RGBA: the BTF layer (or Lambert / white)
   Image pattern;  // gray + coverage (per pixel) or RGB + coverage (per image); empty without a unit
   Image final;    // RGBA over the scene's background
+  // Asked for by the caller before render() (production outputs, `pelt render -o x.exr`): the
+  // surface layer's depth, 1 channel, the distance from the eye along the view direction
+  // (+inf where no surface is seen). Left empty otherwise, at no cost; the CPU backend fills it.
+  bool want_depth = false;
+  Image depth;
   size_t micropolygons = 0;
   size_t tints_computed_at_point = 0;  // per image: points hidden in the surface layer
   FrameTimings timings;
