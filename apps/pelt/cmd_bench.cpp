@@ -6,8 +6,12 @@
 #include <pelt/scene/scene_desc.h>
 
 #include "commands.h"
+#include "render_output.h"
+
+#include <pelt/core/image.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -26,6 +30,9 @@ struct BenchOptions {
   int width = 1024, height = 1024;
   bool json = false;
   std::string backend = "cpu";
+  bool flicker = false;   // measure popping instead of time
+  float step_deg = 0.5f;  // --flicker: the turntable's step per frame
+  int samples = 1;        // --flicker: N x N samples a pixel, as pelt render --samples
 };
 
 double median(std::vector<double> v) {
@@ -35,7 +42,90 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// ---- --flicker: how much a slow turntable changes from frame to frame, against the bare body.
+
+// Luminance of the sRGB-encoded colour, as a display shows it (Rec. 709 weights).
+float display_luma(float r, float g, float b) {
+  auto enc = [](float v) { return float(linear_to_srgb8(v)) / 255.0f; };
+  return 0.2126f * enc(r) + 0.7152f * enc(g) + 0.0722f * enc(b);
+}
+
+// Per pixel luminance of `img` (RGBA) over `bg`.
+std::vector<float> luma_over(const Image& img, const Vec4& bg) {
+  const Image rgba = img.converted(4);
+  std::vector<float> y(rgba.pixel_count());
+  for (size_t i = 0; i < y.size(); ++i) {
+    const float* p = rgba.data().data() + 4 * i;
+    const float a = p[3];
+    y[i] = display_luma(p[0] * a + bg.x * (1 - a), p[1] * a + bg.y * (1 - a), p[2] * a + bg.z * (1 - a));
+  }
+  return y;
+}
+
+struct FlickerStats {
+  double mean = 0;  // mean |dY| over pixels and frame pairs
+  double pops = 0;  // fraction of pixel changes above 0.1 (a tenth of the display's range)
+  void add(const std::vector<float>& a, const std::vector<float>& b) {
+    for (size_t i = 0; i < a.size(); ++i) {
+      const double d = std::abs(double(a[i]) - double(b[i]));
+      mean += d, pops += d > 0.1 ? 1 : 0;
+    }
+  }
+  void normalize(size_t samples) { mean /= double(samples), pops /= double(samples); }
+};
+
+// The fur's change and the bare body's (the surface layer alone: the same motion, no strands)
+// over `frames` frames of a turntable turning `step_deg` a frame, with views selected `select`.
+std::pair<FlickerStats, FlickerStats> measure_flicker(const BenchOptions& o, const fs::path& scene_path,
+                                                      const std::string& select) {
+  std::vector<std::string> sets = o.sets;
+  sets.push_back("unit.select=" + select);
+  const SceneDesc desc = parse_scene(scene_path, sets);
+  const Scene scene(desc);
+  const auto renderer = make_frame_renderer(*kBackendNames.find(o.backend), scene);
+  FlickerStats fur, body;
+  std::vector<float> prev_fur, prev_body;
+  Frame f;
+  for (int i = 0; i <= o.frames; ++i) {
+    const float az = desc.camera.azimuth_deg + o.step_deg * float(i);
+    renderer->render(scene.orbit(az, o.width * o.samples, o.height * o.samples), f);
+    downsample_frame(f, o.samples);
+    std::vector<float> y_fur = luma_over(f.final, desc.image.background);
+    std::vector<float> y_body = luma_over(f.surface, desc.image.background);
+    if (i > 0) fur.add(prev_fur, y_fur), body.add(prev_body, y_body);
+    prev_fur = std::move(y_fur), prev_body = std::move(y_body);
+  }
+  const size_t n = size_t(o.frames) * size_t(o.width) * size_t(o.height);
+  fur.normalize(n), body.normalize(n);
+  return {fur, body};
+}
+
+void run_flicker(const BenchOptions& o) {
+  const fs::path scene_path = o.scene.empty() ? default_scene_path() : fs::path(o.scene);
+  const auto [nearest, body] = measure_flicker(o, scene_path, "nearest");
+  const auto blend = measure_flicker(o, scene_path, "blend").first;
+  if (o.json) {
+    std::printf(
+        "{\"scene\": \"%s\", \"frames\": %d, \"step_deg\": %.3f, \"width\": %d, \"height\": %d, \"samples\": "
+        "%d, "
+        "\"body\": {\"mean\": %.6f, \"pops\": %.6f}, \"nearest\": {\"mean\": %.6f, \"pops\": %.6f, "
+        "\"ratio\": %.4f}, \"blend\": {\"mean\": %.6f, \"pops\": %.6f, \"ratio\": %.4f}}\n",
+        scene_path.string().c_str(), o.frames, o.step_deg, o.width, o.height, o.samples, body.mean, body.pops,
+        nearest.mean, nearest.pops, nearest.mean / body.mean, blend.mean, blend.pops, blend.mean / body.mean);
+    return;
+  }
+  std::printf(
+      "pelt bench --flicker: %s, %dx%d (%d x %d samples), %d frames of a turntable at %.2f deg a frame\n",
+      scene_path.string().c_str(), o.width, o.height, o.samples, o.samples, o.frames, o.step_deg);
+  std::printf("  %-16s %14s %12s %18s\n", "", "mean |dY|", "pops >0.1", "vs the bare body");
+  std::printf("  %-16s %14.5f %12.5f %18s\n", "bare body", body.mean, body.pops, "1.00");
+  std::printf("  %-16s %14.5f %12.5f %18.2f\n", "fur, nearest", nearest.mean, nearest.pops,
+              nearest.mean / body.mean);
+  std::printf("  %-16s %14.5f %12.5f %18.2f\n", "fur, blend", blend.mean, blend.pops, blend.mean / body.mean);
+}
+
 void run(const BenchOptions& o) {
+  if (o.flicker) return run_flicker(o);
   const fs::path scene_path = o.scene.empty() ? default_scene_path() : fs::path(o.scene);
   const SceneDesc desc = parse_scene(scene_path, o.sets);
   const Scene scene(desc);
@@ -99,6 +189,14 @@ void register_bench(CLI::App& app) {
   sub->add_option("--height", o.height, "Image height")->check(CLI::Range(1, 16384));
   sub->add_option("--set", o.sets, "Override a scene key: key.path=value (repeatable)");
   sub->add_flag("--json", o.json, "Print one JSON object");
+  sub->add_flag("--flicker", o.flicker,
+                "Measure popping instead: mean frame-to-frame luminance change of a slow turntable, fur with "
+                "nearest and with blended views, against the bare body's");
+  sub->add_option("--samples", o.samples, "--flicker: N x N samples a pixel, as pelt render --samples")
+      ->check(CLI::Range(1, 8));
+  sub->add_option("--step-deg", o.step_deg, "--flicker: the turntable's turn per frame")
+      ->check(CLI::Range(0.01, 90.0))
+      ->capture_default_str();
   add_backend_option(*sub, o.backend);
   add_common_options(*sub);
   sub->callback([] { run(o); });

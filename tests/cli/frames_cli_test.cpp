@@ -55,7 +55,8 @@ TEST(RenderFrames, AFrameIsTheSameBytesWhicheverFramesTheRunRenders) {
   pt::TempDir tmp;
   const fs::path scene = turntable_scene(tmp.path());
   fs::create_directories(tmp / "a"), fs::create_directories(tmp / "b");
-  auto r = pt::run_pelt("render -q " + q(scene) + " --threads 2 --frames 1-4 -o " + q(tmp / "a/out_####.png"));
+  auto r =
+      pt::run_pelt("render -q " + q(scene) + " --threads 2 --frames 1-4 -o " + q(tmp / "a/out_####.png"));
   ASSERT_EQ(r.status, 0) << r.err;
   r = pt::run_pelt("render -q " + q(scene) + " --frames 3-4 -o " + q(tmp / "b/out_####.png"));
   ASSERT_EQ(r.status, 0) << r.err;
@@ -189,6 +190,21 @@ TEST(RenderOutputs, VideoThroughFfmpegOrAClearError) {
   EXPECT_GT(fs::file_size(tmp / "v.mp4"), 100u);
   for (const auto& e : fs::directory_iterator(tmp.path()))
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+TEST(BenchFlicker, ReportsTheFurAgainstTheBareBody) {
+  pt::TempDir tmp;
+  const fs::path scene = turntable_scene(tmp.path());
+  const auto r = pt::run_pelt("bench " + q(scene) + " --flicker --frames 3 --width 40 --height 40 --json -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* key : {"\"body\": {\"mean\": ", "\"nearest\": {\"mean\": ", "\"blend\": {\"mean\": "})
+    EXPECT_NE(r.out.find(key), std::string::npos) << key << " in " << r.out;
+  // The body turns, so it changes; the fur changes more (its strands move over the pixels).
+  const double body = std::stod(r.out.substr(r.out.find("\"body\": {\"mean\": ") + 18));
+  const size_t at = r.out.find("\"ratio\": ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  EXPECT_GT(body, 0.0);
+  EXPECT_GT(std::stod(r.out.substr(at + 9)), 1.0);
 }
 
 }  // namespace pelt
