@@ -16,10 +16,15 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 pelt=${3:-$root/build/pelt}
 mkdir -p "$out"
 
+# Binaries that write metadata (pelt render --metadata) put timings in by default: left out, so
+# equal pixels give equal bytes.
+meta=()
+if "$pelt" render --help 2>&1 | grep -q -- '--metadata'; then meta=(--metadata none); fi
+
 render() {  # NAME ARGS...
   local name=$1
   shift
-  "$pelt" render -q "$@" -o "$out/$name.exr"
+  "$pelt" render -q "$@" "${meta[@]}" -o "$out/$name.exr"
 }
 
 for scene in "$root"/examples/*.json; do
