@@ -64,14 +64,20 @@ if(PELT_SANITIZE)
   target_link_options(pelt_options INTERFACE -fsanitize=address,undefined)
 endif()
 
-# pelt_module(NAME DEPS...): a static library from src/NAME/*.cpp, public headers in include/.
+# Library kind, position-independent code and install paths (cmake/PeltLibrary.cmake).
+include(${PROJECT_SOURCE_DIR}/cmake/PeltLibrary.cmake)
+
+# pelt_module(NAME DEPS...): a library (static, or shared with PELT_SHARED) from src/NAME/*.cpp,
+# public headers in include/.
 function(pelt_module name)
   file(GLOB _src CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
-  add_library(pelt_${name} STATIC ${_src})
+  add_library(pelt_${name} ${PELT_LIBRARY_TYPE} ${_src})
   add_library(pelt::${name} ALIAS pelt_${name})
-  target_include_directories(pelt_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include
+  target_include_directories(pelt_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                                           PRIVATE ${PROJECT_SOURCE_DIR}/src/${name})
   target_link_libraries(pelt_${name} PUBLIC pelt_options ${ARGN} PRIVATE pelt_warnings)
+  pelt_library_properties(pelt_${name} ${name})
 endfunction()
 
 pelt_module(core glm::glm TBB::tbb Threads::Threads)
@@ -111,3 +117,6 @@ endif()
 if(PELT_FUZZ AND EXISTS ${PROJECT_SOURCE_DIR}/fuzz/CMakeLists.txt)
   add_subdirectory(fuzz)
 endif()
+
+# Install rules, the CMake package (find_package(pelt CONFIG): pelt::pelt, pelt::gl) and pelt.pc.
+include(${PROJECT_SOURCE_DIR}/cmake/PeltInstall.cmake)
