@@ -120,3 +120,5 @@ endif()
 
 # Install rules, the CMake package (find_package(pelt CONFIG): pelt::pelt, pelt::gl) and pelt.pc.
 include(${PROJECT_SOURCE_DIR}/cmake/PeltInstall.cmake)
+# The Python module (PELT_BUILD_PYTHON, on when pybind11 is found).
+include(${PROJECT_SOURCE_DIR}/cmake/PeltPython.cmake)

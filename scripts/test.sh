@@ -6,8 +6,9 @@
 #      run therefore proves that the two commands work one after the other on the same build/,
 #      whatever that left there (render.sh configures build/ without tests or benchmarks);
 #   3. configures build/ with every option the suite needs forced on (tests, benchmarks, the GL
-#      backend required, warnings as errors: the Release build must be warning-free), builds, and
-#      runs CTest with --no-tests=error;
+#      backend and the Python module required, warnings as errors: the Release build must be
+#      warning-free), builds, and runs CTest with --no-tests=error (which includes the install
+#      test and the Python module's tests);
 #   4. builds the suite with AddressSanitizer + UndefinedBehaviorSanitizer (gcc, build-asan/) and
 #      runs it;
 #   5. runs every libFuzzer target for FUZZ_SECONDS (default here 20) each (scripts/fuzz.sh).
@@ -59,17 +60,20 @@ stage "Release build and tests"
 # Every option is given, not inherited: render.sh (or anything else) may have left build/ with the
 # tests, benchmarks or GL backend switched off.
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DPELT_BUILD_TESTS=ON -DPELT_BUILD_BENCH=ON \
-  -DPELT_BUILD_GL=ON -DPELT_REQUIRE_GL=ON -DPELT_WERROR=ON -DPELT_SANITIZE=OFF -DPELT_FUZZ=OFF
+  -DPELT_BUILD_GL=ON -DPELT_REQUIRE_GL=ON -DPELT_BUILD_PYTHON=ON -DPELT_REQUIRE_PYTHON=ON -DPELT_WERROR=ON \
+  -DPELT_SANITIZE=OFF -DPELT_FUZZ=OFF
 cmake --build build -j"$jobs"
 run_ctest release build
 
 if [ "${PELT_TEST_SANITIZE:-1}" != "0" ]; then
   stage "AddressSanitizer + UndefinedBehaviorSanitizer build and tests"
   # -O1: quick to build, still fast enough to run; no benchmarks; the OpenGL backend is tested by
-  # the Release suite (its drivers are not built with the sanitizers).
+  # the Release suite (its drivers are not built with the sanitizers), and so is the Python module
+  # (an instrumented module cannot load into Debian's uninstrumented python3).
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
     -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DPELT_SANITIZE=ON -DPELT_BUILD_TESTS=ON -DPELT_BUILD_BENCH=OFF \
-    -DPELT_BUILD_GL=OFF -DPELT_REQUIRE_GL=OFF -DPELT_FUZZ=OFF -DPELT_WERROR=OFF
+    -DPELT_BUILD_GL=OFF -DPELT_REQUIRE_GL=OFF -DPELT_BUILD_PYTHON=OFF -DPELT_REQUIRE_PYTHON=OFF \
+    -DPELT_FUZZ=OFF -DPELT_WERROR=OFF
   cmake --build build-asan -j"$jobs"
   (
     export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
