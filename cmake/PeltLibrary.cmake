@@ -29,7 +29,10 @@ function(pelt_library_properties target name)
   # the compiler's default.
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
   if(PELT_SHARED)
-    set_target_properties(${target} PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+    # No <target>_EXPORTS define (nothing uses it): the objects compile exactly as in a static
+    # build, so ccache shares them between the two kinds.
+    set_target_properties(${target} PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+                                               DEFINE_SYMBOL "")
     target_link_options(${target} PRIVATE "LINKER:--no-undefined")
   endif()
 endfunction()

@@ -47,8 +47,11 @@ is_png "$tmp/cmake.png" || fail "the CMake consumer wrote no PNG"
 # 4. The same program through pelt.pc.
 export PKG_CONFIG_PATH="$pcdir${PKG_CONFIG_PATH:+:$PKG_CONFIG_PATH}"
 flags="$(pkg-config --cflags --libs pelt)" || fail "pkg-config --cflags --libs pelt"
+# A shared pelt in a prefix off the loader's path is found through the program's run path.
+libdir="$(pkg-config --variable=libdir pelt)"
 # shellcheck disable=SC2086
-"${CXX:-c++}" -std=c++20 -O1 "$consumer/main.cpp" -o "$tmp/consumer-pc" $flags || fail "building with pkg-config"
+"${CXX:-c++}" -std=c++20 -O1 "$consumer/main.cpp" -o "$tmp/consumer-pc" $flags -Wl,-rpath,"$libdir" ||
+  fail "building with pkg-config"
 "$tmp/consumer-pc" "$p/share/pelt/examples/towel_torus.json" "$tmp/pc.png" || fail "running the pkg-config consumer"
 is_png "$tmp/pc.png" || fail "the pkg-config consumer wrote no PNG"
 
