@@ -83,6 +83,18 @@ class SceneTest(unittest.TestCase):
         s.set("unit", None)
         self.assertNotIn("pattern", s.render_layers())
 
+    def test_gl_backend(self):
+        # The GL backend (headless EGL; llvmpipe without a GPU) draws the CPU picture closely
+        # (tests/gl holds the parity itself); skipped where pelt has no GL or no driver opens.
+        s = small_scene()
+        cpu = s.render()
+        try:
+            gl = s.render(backend="gl")
+        except RuntimeError as e:
+            self.skipTest(f"no GL backend here: {e}")
+        self.assertEqual(gl.shape, cpu.shape)
+        self.assertLess(float(np.abs(gl - cpu).mean()), 0.01)
+
     def test_points(self):
         s = small_scene()
         p = s.points()
