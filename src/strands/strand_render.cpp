@@ -84,30 +84,24 @@ struct ShadowGrid {
   }
 };
 
-// Fills transmittance (stride `stride`) of every point, and of the ground cells for periodic
-// patches, for one light.
-void shadow_light(const Flat& f, float period, const StrandLight& light, const StrandRenderOptions& opt,
-                  float* point_t, float* ground_t, int ground_res, size_t stride) {
-  const size_t np = f.pos.size();
-  const Vec3 l = glm::normalize(light.direction);
+// Sets the transmittance of every point, and of the ground cells, to `value`.
+void fill_transmittance(size_t np, float* point_t, float* ground_t, int ground_res, size_t stride,
+                        float value) {
+  for (size_t i = 0; i < np; ++i) point_t[i * stride] = value;
+  for (int i = 0; i < ground_res * ground_res; ++i) ground_t[size_t(i) * stride] = value;
+}
+
+// The grid of one light: across it the light's view of the patch (sheared and wrapping for
+// periodic patches, an orthographic window around the strands else), along it depth slices
+// spanning the strands.
+ShadowGrid make_shadow_grid(const Flat& f, float period, const Vec3& l, const StrandRenderOptions& opt,
+                            int ground_res, float maxr) {
   const bool periodic = period > 0.0f;
-  if (periodic && l.z <= 0.02f) {  // at or below the horizon: nothing is lit
-    for (size_t i = 0; i < np; ++i) point_t[i * stride] = 0.0f;
-    for (int i = 0; i < ground_res * ground_res; ++i) ground_t[size_t(i) * stride] = 0.0f;
-    return;
-  }
-  if (!opt.self_shadowing) {
-    for (size_t i = 0; i < np; ++i) point_t[i * stride] = 1.0f;
-    for (int i = 0; i < ground_res * ground_res; ++i) ground_t[size_t(i) * stride] = 1.0f;
-    return;
-  }
   ShadowGrid g;
   g.periodic = periodic, g.period = period, g.l = l;
   g.layers = std::max(2, opt.shadow_layers);
   g.res = std::max(4, opt.shadow_resolution);
   if (periodic) g.res = ground_res;
-  float maxr = 0.0f;
-  for (float r : f.rad) maxr = std::max(maxr, r);
   if (!periodic) {
     orthonormal_basis(l, g.a, g.b);
     float a0 = 1e30f, a1 = -1e30f, b0 = 1e30f, b1 = -1e30f;
@@ -126,30 +120,41 @@ void shadow_light(const Flat& f, float period, const StrandLight& light, const S
     g.dmin = std::min(g.dmin, d), g.dmax = std::max(g.dmax, d);
   }
   g.dmin -= maxr + 1e-4f, g.dmax += maxr + 1e-4f;
+  return g;
+}
+
+// Adds `w` to the density grid (layout [layer][y][x]) at grid position (x, y, layer fl),
+// trilinearly.
+void deposit(const ShadowGrid& g, std::vector<float>& dens, float x, float y, float fl, float w) {
+  const int R = g.res, S = g.layers;
+  x -= 0.5f, y -= 0.5f;
+  const float xf = std::floor(x), yf = std::floor(y), ff = std::floor(fl);
+  const float tx = x - xf, ty = y - yf, tf = fl - ff;
+  const int x0 = g.wrap(int(xf)), x1 = g.wrap(int(xf) + 1), y0 = g.wrap(int(yf)), y1 = g.wrap(int(yf) + 1);
+  const int k0 = std::clamp(int(ff), 0, S - 1), k1 = std::clamp(int(ff) + 1, 0, S - 1);
+  const float wk[2] = {1.0f - tf, tf};
+  const int kk[2] = {k0, k1};
+  for (int q = 0; q < 2; ++q) {
+    float* L = dens.data() + size_t(kk[q]) * R * R;
+    const float ww = w * wk[q];
+    L[size_t(y0) * R + x0] += ww * (1 - tx) * (1 - ty);
+    L[size_t(y0) * R + x1] += ww * tx * (1 - ty);
+    L[size_t(y1) * R + x0] += ww * (1 - tx) * ty;
+    L[size_t(y1) * R + x1] += ww * tx * ty;
+  }
+}
+
+// The fibres' optical depth from the light: every segment's projected area (times the fibre
+// opacity) deposited along it, then summed over the layers, so that layer k holds layers 0..k.
+std::vector<float> optical_depth_grid(const Flat& f, const ShadowGrid& g, const StrandRenderOptions& opt) {
   const int R = g.res, S = g.layers;
   std::vector<float> dens(size_t(R) * R * S, 0.0f);  // [layer][y][x]
-  const float cell_area = periodic ? (period / float(R)) * (period / float(R)) * l.z : g.cell * g.cell;
-  auto deposit = [&](float x, float y, float fl, float w) {
-    x -= 0.5f, y -= 0.5f;
-    const float xf = std::floor(x), yf = std::floor(y), ff = std::floor(fl);
-    const float tx = x - xf, ty = y - yf, tf = fl - ff;
-    const int x0 = g.wrap(int(xf)), x1 = g.wrap(int(xf) + 1), y0 = g.wrap(int(yf)), y1 = g.wrap(int(yf) + 1);
-    const int k0 = std::clamp(int(ff), 0, S - 1), k1 = std::clamp(int(ff) + 1, 0, S - 1);
-    const float wk[2] = {1.0f - tf, tf};
-    const int kk[2] = {k0, k1};
-    for (int q = 0; q < 2; ++q) {
-      float* L = dens.data() + size_t(kk[q]) * R * R;
-      const float ww = w * wk[q];
-      L[size_t(y0) * R + x0] += ww * (1 - tx) * (1 - ty);
-      L[size_t(y0) * R + x1] += ww * tx * (1 - ty);
-      L[size_t(y1) * R + x0] += ww * (1 - tx) * ty;
-      L[size_t(y1) * R + x1] += ww * tx * ty;
-    }
-  };
+  const float cell_area =
+      g.periodic ? (g.period / float(R)) * (g.period / float(R)) * g.l.z : g.cell * g.cell;
   for (size_t k = 0; k < f.seg.size(); ++k) {
     const uint32_t i0 = f.seg[k];
     const Vec3 p0 = f.pos[i0], p1 = f.pos[i0 + 1];
-    const float area = (f.rad[i0] + f.rad[i0 + 1]) * glm::length(glm::cross(p1 - p0, l));
+    const float area = (f.rad[i0] + f.rad[i0 + 1]) * glm::length(glm::cross(p1 - p0, g.l));
     const float rho = opt.fiber_opacity * area / cell_area;
     if (!(rho > 0.0f)) continue;
     float x0, y0, f0, x1, y1, f1;
@@ -159,42 +164,65 @@ void shadow_light(const Flat& f, float period, const StrandLight& light, const S
     const int n = 1 + std::min(4096, int(std::ceil(2.0f * span)));
     for (int j = 0; j < n; ++j) {
       const float t = (float(j) + 0.5f) / float(n);
-      deposit(x0 + t * (x1 - x0), y0 + t * (y1 - y0), f0 + t * (f1 - f0), rho / float(n));
+      deposit(g, dens, x0 + t * (x1 - x0), y0 + t * (y1 - y0), f0 + t * (f1 - f0), rho / float(n));
     }
   }
-  // Cumulative optical depth from the light: layer k holds the sum of layers 0..k.
   for (int k = 1; k < S; ++k) {
     float* cur = dens.data() + size_t(k) * R * R;
     const float* prev = cur - size_t(R) * R;
     for (size_t i = 0; i < size_t(R) * R; ++i) cur[i] += prev[i];
   }
-  constexpr float kBias = 2.0f;  // layers: a fibre does not shadow itself
-  for (size_t i = 0; i < np; ++i) {
-    float x, y, fl;
-    g.map(f.pos[i], x, y, fl);
-    fl -= kBias;
-    float tau = 0.0f;
-    if (fl > -1.0f) {
-      x -= 0.5f, y -= 0.5f;
-      const float xf = std::floor(x), yf = std::floor(y);
-      const float tx = x - xf, ty = y - yf;
-      const int x0 = g.wrap(int(xf)), x1 = g.wrap(int(xf) + 1), y0 = g.wrap(int(yf)),
-                y1 = g.wrap(int(yf) + 1);
-      auto at = [&](int k) {
-        if (k < 0) return 0.0f;
-        const float* L = dens.data() + size_t(std::min(k, S - 1)) * R * R;
-        return (L[size_t(y0) * R + x0] * (1 - tx) + L[size_t(y0) * R + x1] * tx) * (1 - ty) +
-               (L[size_t(y1) * R + x0] * (1 - tx) + L[size_t(y1) * R + x1] * tx) * ty;
-      };
-      const float ff = std::floor(fl);
-      const int k = int(ff);
-      const float tf = fl - ff;
-      tau = at(k) * (1.0f - tf) + at(k + 1) * tf;
-    }
-    point_t[i * stride] = std::exp(-tau);
+  return dens;
+}
+
+// The optical depth between point p and the light, read from the cumulative grid a little
+// nearer the light than p (kBias layers), so a fibre does not shadow itself.
+float point_optical_depth(const ShadowGrid& g, const std::vector<float>& dens, const Vec3& p) {
+  constexpr float kBias = 2.0f;
+  const int R = g.res, S = g.layers;
+  float x, y, fl;
+  g.map(p, x, y, fl);
+  fl -= kBias;
+  if (!(fl > -1.0f)) return 0.0f;
+  x -= 0.5f, y -= 0.5f;
+  const float xf = std::floor(x), yf = std::floor(y);
+  const float tx = x - xf, ty = y - yf;
+  const int x0 = g.wrap(int(xf)), x1 = g.wrap(int(xf) + 1), y0 = g.wrap(int(yf)), y1 = g.wrap(int(yf) + 1);
+  auto at = [&](int k) {
+    if (k < 0) return 0.0f;
+    const float* L = dens.data() + size_t(std::min(k, S - 1)) * R * R;
+    return (L[size_t(y0) * R + x0] * (1 - tx) + L[size_t(y0) * R + x1] * tx) * (1 - ty) +
+           (L[size_t(y1) * R + x0] * (1 - tx) + L[size_t(y1) * R + x1] * tx) * ty;
+  };
+  const float ff = std::floor(fl);
+  const int k = int(ff);
+  const float tf = fl - ff;
+  return at(k) * (1.0f - tf) + at(k + 1) * tf;
+}
+
+// Fills transmittance (stride `stride`) of every point, and of the ground cells for periodic
+// patches, for one light.
+void shadow_light(const Flat& f, float period, const StrandLight& light, const StrandRenderOptions& opt,
+                  float* point_t, float* ground_t, int ground_res, size_t stride) {
+  const size_t np = f.pos.size();
+  const Vec3 l = glm::normalize(light.direction);
+  const bool periodic = period > 0.0f;
+  if (periodic && l.z <= 0.02f) {  // at or below the horizon: nothing is lit
+    fill_transmittance(np, point_t, ground_t, ground_res, stride, 0.0f);
+    return;
   }
+  if (!opt.self_shadowing) {
+    fill_transmittance(np, point_t, ground_t, ground_res, stride, 1.0f);
+    return;
+  }
+  float maxr = 0.0f;
+  for (float r : f.rad) maxr = std::max(maxr, r);
+  const ShadowGrid g = make_shadow_grid(f, period, l, opt, ground_res, maxr);
+  const std::vector<float> dens = optical_depth_grid(f, g, opt);
+  for (size_t i = 0; i < np; ++i) point_t[i * stride] = std::exp(-point_optical_depth(g, dens, f.pos[i]));
   if (periodic) {
-    const float* last = dens.data() + size_t(S - 1) * R * R;
+    const int R = g.res;
+    const float* last = dens.data() + size_t(g.layers - 1) * R * R;
     for (int i = 0; i < R * R; ++i) ground_t[size_t(i) * stride] = std::exp(-last[i]);
   }
 }
@@ -244,15 +272,7 @@ struct Record {
   float s;
 };
 
-std::vector<StrandImage> render_impl(const StrandPatch& patch, const StrandCamera& cam,
-                                     const StrandLighting& lighting, const StrandRenderOptions& opt,
-                                     bool sum_lights) {
-  const Flat f = flatten(patch);
-  PELT_CHECK(lighting.point_transmittance.size() == f.pos.size() * lighting.lights.size())
-      << "lighting computed for another patch";
-  PELT_CHECK(cam.width > 0 && cam.height > 0 && cam.width <= 16384 && cam.height <= 16384)
-      << cam.width << "x" << cam.height;
-  const int ss = std::clamp(opt.supersampling, 1, 16);
+Projector make_projector(const StrandPatch& patch, const StrandCamera& cam, int ss) {
   Projector pr;
   pr.tile = cam.framing == StrandCamera::Framing::Tile;
   pr.W = cam.width * ss, pr.H = cam.height * ss;
@@ -271,188 +291,205 @@ std::vector<StrandImage> render_impl(const StrandPatch& patch, const StrandCamer
     pr.center = cam.center;
     pr.ps = cam.extent / float(pr.H);
   }
-  const int W = pr.W, H = pr.H;
-  const size_t npix = size_t(W) * size_t(H);
-  const size_t NL = lighting.lights.size();
-  const size_t nout = sum_lights ? 1 : NL;
-  check_allocation(checked_mul(checked_mul(npix, nout + 1), 4 * sizeof(float)), "strand images");
+  return pr;
+}
 
+// The fragments of every pixel: fragments[start[p] .. start[p + 1]) cover pixel p.
+struct Fragments {
+  std::vector<uint32_t> start;
+  std::vector<Frag> frags;
+};
+
+// The fragments one segment makes (its analytic coverage of each pixel it touches), appended.
+void rasterise_segment(const Flat& f, const Projector& pr, const std::vector<Vec2>& xy,
+                       const std::vector<float>& dep, size_t k, std::vector<Frag>& out) {
+  const int W = pr.W, H = pr.H;
+  const uint32_t i0 = f.seg[k];
+  const Vec2 a = xy[i0], d = xy[i0 + 1] - a;
+  const float scale = pr.width_scale(normalize_or(f.pos[i0 + 1] - f.pos[i0], pr.v));
+  const float h0 = f.rad[i0] * scale, h1 = f.rad[i0 + 1] * scale;
+  const float hm = std::max(h0, h1) + 1.0f;
+  int x0 = int(std::floor(std::min(a.x, a.x + d.x) - hm)),
+      x1 = int(std::floor(std::max(a.x, a.x + d.x) + hm));
+  int y0 = int(std::floor(std::min(a.y, a.y + d.y) - hm)),
+      y1 = int(std::floor(std::max(a.y, a.y + d.y) + hm));
+  if (!pr.tile) {
+    x0 = std::max(x0, 0), y0 = std::max(y0, 0), x1 = std::min(x1, W - 1), y1 = std::min(y1, H - 1);
+  } else {
+    x1 = std::min(x1, x0 + W - 1), y1 = std::min(y1, y0 + H - 1);  // a segment longer than the tile: clip
+  }
+  const float len2 = glm::dot(d, d);
+  for (int iy = y0; iy <= y1; ++iy) {
+    for (int ix = x0; ix <= x1; ++ix) {
+      const Vec2 c(float(ix) + 0.5f, float(iy) + 0.5f);
+      const float s = len2 > 0.0f ? std::clamp(glm::dot(c - a, d) / len2, 0.0f, 1.0f) : 0.0f;
+      const float dist = glm::length(c - (a + s * d));
+      const float hw = h0 + s * (h1 - h0);
+      const float cov = std::min(dist + hw, 0.5f) - std::max(dist - hw, -0.5f);
+      if (!(cov > 1.0f / 512.0f)) continue;
+      int px = ix, py = iy;
+      int16_t kx = 0, ky = 0;
+      if (pr.tile) {
+        const int qx = int(std::floor(float(ix) / float(W))), qy = int(std::floor(float(iy) / float(H)));
+        px = ix - qx * W, py = iy - qy * H;
+        kx = int16_t(qx), ky = int16_t(qy);
+      }
+      out.push_back({uint32_t(size_t(py) * W + px), dep[i0] + s * (dep[i0 + 1] - dep[i0]),
+                     std::min(cov, 1.0f), uint32_t(k), s, kx, ky});
+    }
+  }
+}
+
+// All fragments, segment chunk by chunk (deterministic order), counting-sorted by pixel.
+Fragments rasterise(const Flat& f, const Projector& pr) {
+  const size_t npix = size_t(pr.W) * size_t(pr.H);
   std::vector<Vec2> xy(f.pos.size());
   std::vector<float> dep(f.pos.size());
   for (size_t i = 0; i < f.pos.size(); ++i) xy[i] = pr.project(f.pos[i]), dep[i] = pr.depth(f.pos[i]);
-
-  // Fragments, segment chunk by chunk (deterministic order), then counting-sorted by pixel.
   const size_t grain = 512;
   const size_t nchunks = (f.seg.size() + grain - 1) / grain;
   std::vector<std::vector<Frag>> chunks(nchunks);
   parallel_for(f.seg.size(), grain, [&](size_t b, size_t e) {
     std::vector<Frag>& out = chunks[b / grain];
-    for (size_t k = b; k < e; ++k) {
-      const uint32_t i0 = f.seg[k];
-      const Vec2 a = xy[i0], d = xy[i0 + 1] - a;
-      const float scale = pr.width_scale(normalize_or(f.pos[i0 + 1] - f.pos[i0], pr.v));
-      const float h0 = f.rad[i0] * scale, h1 = f.rad[i0 + 1] * scale;
-      const float hm = std::max(h0, h1) + 1.0f;
-      int x0 = int(std::floor(std::min(a.x, a.x + d.x) - hm)),
-          x1 = int(std::floor(std::max(a.x, a.x + d.x) + hm));
-      int y0 = int(std::floor(std::min(a.y, a.y + d.y) - hm)),
-          y1 = int(std::floor(std::max(a.y, a.y + d.y) + hm));
-      if (!pr.tile) {
-        x0 = std::max(x0, 0), y0 = std::max(y0, 0), x1 = std::min(x1, W - 1), y1 = std::min(y1, H - 1);
-      } else {
-        x1 = std::min(x1, x0 + W - 1), y1 = std::min(y1, y0 + H - 1);  // a segment longer than the tile: clip
-      }
-      const float len2 = glm::dot(d, d);
-      for (int iy = y0; iy <= y1; ++iy) {
-        for (int ix = x0; ix <= x1; ++ix) {
-          const Vec2 c(float(ix) + 0.5f, float(iy) + 0.5f);
-          const float s = len2 > 0.0f ? std::clamp(glm::dot(c - a, d) / len2, 0.0f, 1.0f) : 0.0f;
-          const float dist = glm::length(c - (a + s * d));
-          const float hw = h0 + s * (h1 - h0);
-          const float cov = std::min(dist + hw, 0.5f) - std::max(dist - hw, -0.5f);
-          if (!(cov > 1.0f / 512.0f)) continue;
-          int px = ix, py = iy;
-          int16_t kx = 0, ky = 0;
-          if (pr.tile) {
-            const int qx = int(std::floor(float(ix) / float(W))), qy = int(std::floor(float(iy) / float(H)));
-            px = ix - qx * W, py = iy - qy * H;
-            kx = int16_t(qx), ky = int16_t(qy);
-          }
-          out.push_back({uint32_t(size_t(py) * W + px), dep[i0] + s * (dep[i0 + 1] - dep[i0]),
-                         std::min(cov, 1.0f), uint32_t(k), s, kx, ky});
-        }
-      }
-    }
+    for (size_t k = b; k < e; ++k) rasterise_segment(f, pr, xy, dep, k, out);
   });
   size_t total = 0;
   for (const auto& c : chunks) total += c.size();
   check_allocation(checked_mul(total, 2 * sizeof(Frag)), "strand fragments");
-  std::vector<uint32_t> start(npix + 1, 0);
+  Fragments fr;
+  fr.start.assign(npix + 1, 0);
   for (const auto& c : chunks)
-    for (const Frag& fr : c) ++start[fr.pixel + 1];
-  for (size_t i = 0; i < npix; ++i) start[i + 1] += start[i];
-  std::vector<Frag> frags(total);
-  {
-    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-    for (auto& c : chunks) {
-      for (const Frag& fr : c) frags[fill[fr.pixel]++] = fr;
-      std::vector<Frag>().swap(c);
-    }
+    for (const Frag& q : c) ++fr.start[q.pixel + 1];
+  for (size_t i = 0; i < npix; ++i) fr.start[i + 1] += fr.start[i];
+  fr.frags.resize(total);
+  std::vector<uint32_t> fill(fr.start.begin(), fr.start.end() - 1);
+  for (auto& c : chunks) {
+    for (const Frag& q : c) fr.frags[fill[q.pixel]++] = q;
+    std::vector<Frag>().swap(c);
   }
+  return fr;
+}
 
-  // Per light: direction, half vector, colour.
-  std::vector<Vec3> Ld(NL), Hv(NL), Lc(NL);
-  for (size_t l = 0; l < NL; ++l) {
-    Ld[l] = glm::normalize(lighting.lights[l].direction);
-    Hv[l] = normalize_or(Ld[l] + pr.v, pr.v);
-    Lc[l] = lighting.lights[l].color;
-  }
-  const StrandShading sh = patch.shading;
-  const bool ground = pr.tile && opt.ground;
-  const float* PT = lighting.point_transmittance.data();
-  const int GR = lighting.ground_resolution;
-
-  // Premultiplied colour per output image, and alpha.
-  std::vector<float> color(npix * nout * 3, 0.0f), alpha(npix, 0.0f);
-  parallel_for(size_t(H), 4, [&](size_t yb, size_t ye) {
-    std::vector<Frag> tmp;
-    std::vector<Record> rec;
-    std::vector<float> acc(nout * 3);
-    for (size_t y = yb; y < ye; ++y) {
-      for (size_t x = 0; x < size_t(W); ++x) {
-        const size_t p = y * W + x;
-        tmp.assign(frags.begin() + start[p], frags.begin() + start[p + 1]);
-        // Merge the fragments of one fibre (adjacent segments of one strand copy): keep the
-        // largest coverage, so a fibre's joints are not counted twice.
-        std::sort(tmp.begin(), tmp.end(), [&](const Frag& a, const Frag& b) {
-          const uint32_t sa = f.seg_strand[a.seg], sb = f.seg_strand[b.seg];
-          if (sa != sb) return sa < sb;
-          if (a.kx != b.kx) return a.kx < b.kx;
-          if (a.ky != b.ky) return a.ky < b.ky;
-          return a.seg < b.seg;
-        });
-        size_t m = 0;
-        uint32_t run_end = 0;  // the last segment of the current run
-        for (size_t i = 0; i < tmp.size(); ++i) {
-          const Frag cur = tmp[i];
-          if (m > 0) {
-            Frag& last = tmp[m - 1];
-            if (f.seg_strand[last.seg] == f.seg_strand[cur.seg] && last.kx == cur.kx && last.ky == cur.ky &&
-                cur.seg <= run_end + 1) {
-              if (cur.cov > last.cov) last = cur;
-              run_end = cur.seg;
-              continue;
-            }
-          }
-          tmp[m++] = cur;
-          run_end = cur.seg;
-        }
-        tmp.resize(m);
-        std::sort(tmp.begin(), tmp.end(), [](const Frag& a, const Frag& b) {
-          return a.depth != b.depth ? a.depth > b.depth : a.seg < b.seg;
-        });
-        rec.clear();
-        float trans = 1.0f;
-        for (const Frag& fr : tmp) {
-          rec.push_back({fr.cov * trans, fr.seg, fr.s});
-          trans *= 1.0f - fr.cov;
-          if (trans < 1e-4f) break;
-        }
-        if (ground && trans > 0.0f) {
-          rec.push_back({trans, UINT32_MAX, 0.0f});
-          trans = 0.0f;
-        }
-        alpha[p] = 1.0f - trans;
-        if (rec.empty()) continue;
-        std::fill(acc.begin(), acc.end(), 0.0f);
-        for (const Record& r : rec) {
-          if (r.seg == UINT32_MAX) {
-            // The base plane: Lambertian, shadowed by the column of fibres above it.
-            const float gx = (float(x) + 0.5f) / float(W) * float(GR) - 0.5f;
-            const float gy = (1.0f - (float(y) + 0.5f) / float(H)) * float(GR) - 0.5f;
-            const float fx = std::floor(gx), fy = std::floor(gy), tx = gx - fx, ty = gy - fy;
-            auto wrap = [&](int i) { return ((i % GR) + GR) % GR; };
-            const size_t c00 = size_t(wrap(int(fy)) * GR + wrap(int(fx))),
-                         c10 = size_t(wrap(int(fy)) * GR + wrap(int(fx) + 1));
-            const size_t c01 = size_t(wrap(int(fy) + 1) * GR + wrap(int(fx))),
-                         c11 = size_t(wrap(int(fy) + 1) * GR + wrap(int(fx) + 1));
-            const float* G = lighting.ground_transmittance.data();
-            for (size_t l = 0; l < NL; ++l) {
-              const float tr = (G[c00 * NL + l] * (1 - tx) + G[c10 * NL + l] * tx) * (1 - ty) +
-                               (G[c01 * NL + l] * (1 - tx) + G[c11 * NL + l] * tx) * ty;
-              const Vec3 rad = Lc[l] * opt.ground_albedo * (std::max(0.0f, Ld[l].z) * tr + opt.ambient);
-              float* a = acc.data() + (sum_lights ? 0 : l * 3);
-              a[0] += r.w * rad.x, a[1] += r.w * rad.y, a[2] += r.w * rad.z;
-            }
-            continue;
-          }
-          const uint32_t v0 = f.seg[r.seg], v1 = v0 + 1;
-          const Vec3 T = normalize_or(f.tan[v0] + r.s * (f.tan[v1] - f.tan[v0]), f.tan[v0]);
-          const Vec3 alb = f.albedo[f.seg_strand[r.seg]];
-          const float* t0 = PT + size_t(v0) * NL;
-          const float* t1 = PT + size_t(v1) * NL;
-          for (size_t l = 0; l < NL; ++l) {
-            const float TL = glm::dot(T, Ld[l]);
-            const float sin_tl = std::sqrt(std::max(0.0f, 1.0f - TL * TL));
-            const float TH = glm::dot(T, Hv[l]);
-            const float spec =
-                sh.specular > 0.0f ? std::pow(std::max(0.0f, 1.0f - TH * TH), 0.5f * sh.shininess) : 0.0f;
-            const float tr = t0[l] + r.s * (t1[l] - t0[l]);
-            const Vec3 rad =
-                Lc[l] * (tr * (alb * (sh.diffuse * sin_tl) + Vec3(sh.specular * spec)) + alb * opt.ambient);
-            float* a = acc.data() + (sum_lights ? 0 : l * 3);
-            a[0] += r.w * rad.x, a[1] += r.w * rad.y, a[2] += r.w * rad.z;
-          }
-        }
-        for (size_t o = 0; o < nout; ++o)
-          for (int c = 0; c < 3; ++c) color[(o * npix + p) * 3 + c] = acc[o * 3 + c];
+// Merges the fragments of one fibre (adjacent segments of one strand copy), keeping the largest
+// coverage, so a fibre's joints are not counted twice.
+void merge_fibre_fragments(const Flat& f, std::vector<Frag>& tmp) {
+  std::sort(tmp.begin(), tmp.end(), [&](const Frag& a, const Frag& b) {
+    const uint32_t sa = f.seg_strand[a.seg], sb = f.seg_strand[b.seg];
+    if (sa != sb) return sa < sb;
+    if (a.kx != b.kx) return a.kx < b.kx;
+    if (a.ky != b.ky) return a.ky < b.ky;
+    return a.seg < b.seg;
+  });
+  size_t m = 0;
+  uint32_t run_end = 0;  // the last segment of the current run
+  for (size_t i = 0; i < tmp.size(); ++i) {
+    const Frag cur = tmp[i];
+    if (m > 0) {
+      Frag& last = tmp[m - 1];
+      if (f.seg_strand[last.seg] == f.seg_strand[cur.seg] && last.kx == cur.kx && last.ky == cur.ky &&
+          cur.seg <= run_end + 1) {
+        if (cur.cov > last.cov) last = cur;
+        run_end = cur.seg;
+        continue;
       }
     }
-  });
+    tmp[m++] = cur;
+    run_end = cur.seg;
+  }
+  tmp.resize(m);
+}
 
-  // Box-filter the subpixels and divide by alpha.
+// Front-to-back compositing of a pixel's merged fragments: the visible weight of each (and of
+// the ground behind them); returns the pixel's alpha.
+float composite(std::vector<Frag>& tmp, bool ground, std::vector<Record>& rec) {
+  std::sort(tmp.begin(), tmp.end(), [](const Frag& a, const Frag& b) {
+    return a.depth != b.depth ? a.depth > b.depth : a.seg < b.seg;
+  });
+  rec.clear();
+  float trans = 1.0f;
+  for (const Frag& fr : tmp) {
+    rec.push_back({fr.cov * trans, fr.seg, fr.s});
+    trans *= 1.0f - fr.cov;
+    if (trans < 1e-4f) break;
+  }
+  if (ground && trans > 0.0f) {
+    rec.push_back({trans, UINT32_MAX, 0.0f});
+    trans = 0.0f;
+  }
+  return 1.0f - trans;
+}
+
+// Shading of the composited records of a pixel, per light, into premultiplied colour.
+struct Shader {
+  const Flat& f;
+  const StrandLighting& lighting;
+  const StrandRenderOptions& opt;
+  StrandShading sh;
+  bool sum_lights = true;
+  int W = 0, H = 0;
+  std::vector<Vec3> Ld, Hv, Lc;  // per light: direction, half vector, colour
+
+  Shader(const Flat& flat, const StrandLighting& lit, const StrandRenderOptions& o, const StrandShading& s,
+         const Projector& pr, bool sum)
+      : f(flat), lighting(lit), opt(o), sh(s), sum_lights(sum), W(pr.W), H(pr.H) {
+    const size_t NL = lighting.lights.size();
+    Ld.resize(NL), Hv.resize(NL), Lc.resize(NL);
+    for (size_t l = 0; l < NL; ++l) {
+      Ld[l] = glm::normalize(lighting.lights[l].direction);
+      Hv[l] = normalize_or(Ld[l] + pr.v, pr.v);
+      Lc[l] = lighting.lights[l].color;
+    }
+  }
+  void add(float* acc, size_t l, float w, const Vec3& rad) const {
+    float* a = acc + (sum_lights ? 0 : l * 3);
+    a[0] += w * rad.x, a[1] += w * rad.y, a[2] += w * rad.z;
+  }
+  // The base plane at pixel (x, y): Lambertian, shadowed by the column of fibres above it.
+  void ground(size_t x, size_t y, float w, float* acc) const {
+    const int GR = lighting.ground_resolution;
+    const size_t NL = Ld.size();
+    const float gx = (float(x) + 0.5f) / float(W) * float(GR) - 0.5f;
+    const float gy = (1.0f - (float(y) + 0.5f) / float(H)) * float(GR) - 0.5f;
+    const float fx = std::floor(gx), fy = std::floor(gy), tx = gx - fx, ty = gy - fy;
+    auto wrap = [&](int i) { return ((i % GR) + GR) % GR; };
+    const size_t c00 = size_t(wrap(int(fy)) * GR + wrap(int(fx))),
+                 c10 = size_t(wrap(int(fy)) * GR + wrap(int(fx) + 1));
+    const size_t c01 = size_t(wrap(int(fy) + 1) * GR + wrap(int(fx))),
+                 c11 = size_t(wrap(int(fy) + 1) * GR + wrap(int(fx) + 1));
+    const float* G = lighting.ground_transmittance.data();
+    for (size_t l = 0; l < NL; ++l) {
+      const float tr = (G[c00 * NL + l] * (1 - tx) + G[c10 * NL + l] * tx) * (1 - ty) +
+                       (G[c01 * NL + l] * (1 - tx) + G[c11 * NL + l] * tx) * ty;
+      add(acc, l, w, Lc[l] * opt.ground_albedo * (std::max(0.0f, Ld[l].z) * tr + opt.ambient));
+    }
+  }
+  // A fibre fragment (Kajiya–Kay).
+  void fibre(const Record& r, float* acc) const {
+    const size_t NL = Ld.size();
+    const uint32_t v0 = f.seg[r.seg], v1 = v0 + 1;
+    const Vec3 T = normalize_or(f.tan[v0] + r.s * (f.tan[v1] - f.tan[v0]), f.tan[v0]);
+    const Vec3 alb = f.albedo[f.seg_strand[r.seg]];
+    const float* t0 = lighting.point_transmittance.data() + size_t(v0) * NL;
+    const float* t1 = lighting.point_transmittance.data() + size_t(v1) * NL;
+    for (size_t l = 0; l < NL; ++l) {
+      const float TL = glm::dot(T, Ld[l]);
+      const float sin_tl = std::sqrt(std::max(0.0f, 1.0f - TL * TL));
+      const float TH = glm::dot(T, Hv[l]);
+      const float spec =
+          sh.specular > 0.0f ? std::pow(std::max(0.0f, 1.0f - TH * TH), 0.5f * sh.shininess) : 0.0f;
+      const float tr = t0[l] + r.s * (t1[l] - t0[l]);
+      add(acc, l, r.w,
+          Lc[l] * (tr * (alb * (sh.diffuse * sin_tl) + Vec3(sh.specular * spec)) + alb * opt.ambient));
+    }
+  }
+};
+
+// Box-filters the subpixels of each output image and divides by alpha.
+std::vector<StrandImage> downsample(const std::vector<float>& color, const std::vector<float>& alpha,
+                                    const StrandCamera& cam, int ss, size_t nout) {
   std::vector<StrandImage> out(nout);
-  const int w = cam.width, h = cam.height;
+  const int w = cam.width, h = cam.height, W = cam.width * ss;
+  const size_t npix = size_t(W) * size_t(cam.height * ss);
   const float inv = 1.0f / float(ss * ss);
   for (size_t o = 0; o < nout; ++o) {
     Image img(w, h, 4);
@@ -475,6 +512,51 @@ std::vector<StrandImage> render_impl(const StrandPatch& patch, const StrandCamer
     out[o].rgba = std::move(img);
   }
   return out;
+}
+
+std::vector<StrandImage> render_impl(const StrandPatch& patch, const StrandCamera& cam,
+                                     const StrandLighting& lighting, const StrandRenderOptions& opt,
+                                     bool sum_lights) {
+  const Flat f = flatten(patch);
+  PELT_CHECK(lighting.point_transmittance.size() == f.pos.size() * lighting.lights.size())
+      << "lighting computed for another patch";
+  PELT_CHECK(cam.width > 0 && cam.height > 0 && cam.width <= 16384 && cam.height <= 16384)
+      << cam.width << "x" << cam.height;
+  const int ss = std::clamp(opt.supersampling, 1, 16);
+  const Projector pr = make_projector(patch, cam, ss);
+  const size_t npix = size_t(pr.W) * size_t(pr.H);
+  const size_t nout = sum_lights ? 1 : lighting.lights.size();
+  check_allocation(checked_mul(checked_mul(npix, nout + 1), 4 * sizeof(float)), "strand images");
+  const Fragments fr = rasterise(f, pr);
+  const Shader shader(f, lighting, opt, patch.shading, pr, sum_lights);
+  const bool ground = pr.tile && opt.ground;
+
+  // Premultiplied colour per output image, and alpha.
+  std::vector<float> color(npix * nout * 3, 0.0f), alpha(npix, 0.0f);
+  parallel_for(size_t(pr.H), 4, [&](size_t yb, size_t ye) {
+    std::vector<Frag> tmp;
+    std::vector<Record> rec;
+    std::vector<float> acc(nout * 3);
+    for (size_t y = yb; y < ye; ++y) {
+      for (size_t x = 0; x < size_t(pr.W); ++x) {
+        const size_t p = y * pr.W + x;
+        tmp.assign(fr.frags.begin() + fr.start[p], fr.frags.begin() + fr.start[p + 1]);
+        merge_fibre_fragments(f, tmp);
+        alpha[p] = composite(tmp, ground, rec);
+        if (rec.empty()) continue;
+        std::fill(acc.begin(), acc.end(), 0.0f);
+        for (const Record& r : rec) {
+          if (r.seg == UINT32_MAX)
+            shader.ground(x, y, r.w, acc.data());
+          else
+            shader.fibre(r, acc.data());
+        }
+        for (size_t o = 0; o < nout; ++o)
+          for (int c = 0; c < 3; ++c) color[(o * npix + p) * 3 + c] = acc[o * 3 + c];
+      }
+    }
+  });
+  return downsample(color, alpha, cam, ss, nout);
 }
 
 }  // namespace
