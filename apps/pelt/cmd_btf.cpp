@@ -142,7 +142,7 @@ void register_btf_import(CLI::App& btf) {
 // ---- btf synth
 
 struct BtfSynthCliOptions {
-  std::string preset = "fur", out, precision = "half";
+  std::string preset = "fur", out, precision = "half", fibre = "lambert";
   int k = 1, size = 64;
   uint64_t seed = 1;
 };
@@ -156,6 +156,7 @@ void run(const BtfSynthCliOptions& o) {
   opt.k = o.k;
   opt.size = o.size;
   opt.seed = o.seed;
+  opt.fibre = parse_fibre_model(o.fibre);
   BtfSynthReport r;
   const LowPassBtf b = synthesize_btf(opt, &r);
   write_pbtf(o.out, b, parse_precision(o.precision));
@@ -175,6 +176,9 @@ void register_btf_synth(CLI::App& btf) {
   sub->add_option("--size", o.size, "Pixels a side of each rendered (view, light) image before filtering")
       ->check(CLI::Range(8, 1024));
   sub->add_option("--seed", o.seed, "Seed of the procedural patch");
+  sub->add_option(
+      "--fibre", o.fibre,
+      "Fibre model: lambert (energy-conserving, with multiple scattering) or kajiya-kay (the old one)");
   add_precision_option(*sub, o.precision);
   add_common_options(*sub);
   add_force_option(*sub);

@@ -65,7 +65,7 @@ void register_unit_info(CLI::App& unit) {
 // ---- unit synth
 
 struct UnitSynthCliOptions {
-  std::string preset = "fur", out;
+  std::string preset = "fur", out, fibre = "lambert";
   UnitSynthOptions synth;  // --size, --seed, --supersampling and --name land here directly
   std::vector<float> angles{160, 130, 90, 40, 10}, phis;
 };
@@ -76,6 +76,7 @@ void run(const UnitSynthCliOptions& o) {
   opt.preset = parse_strand_preset(o.preset);
   opt.thetas_deg = o.angles;
   opt.phis_deg = o.phis;
+  opt.fibre = parse_fibre_model(o.fibre);
   const auto t0 = std::chrono::steady_clock::now();
   const MaterialUnit u = synth_unit(opt);
   save_unit(u, o.out);
@@ -96,6 +97,9 @@ void register_unit_synth(CLI::App& unit) {
   sub->add_option("--seed", o.synth.seed, "Random seed of the strand model");
   sub->add_option("--supersampling", o.synth.supersampling, "Subpixels per pixel side");
   sub->add_option("--name", o.synth.name, "The unit's name (empty: the preset's)");
+  sub->add_option(
+      "--fibre", o.fibre,
+      "Fibre model: lambert (energy-conserving, with multiple scattering) or kajiya-kay (the old one)");
   sub->add_option("-o,--output", o.out, "Output unit folder (an existing unit is replaced only with --force)")
       ->required();
   add_common_options(*sub);

@@ -19,6 +19,7 @@ LowPassBtf synthesize_btf(const BtfSynthOptions& o, BtfSynthReport* report) {
 
   StrandRenderOptions ro;
   ro.self_shadowing = o.self_shadowing;
+  ro.fibre = o.fibre;
   ro.ground = true;  // a measured sample has its backing: the base shows between the fibres
   std::vector<StrandLight> lights;
   for (const HemiDirection& d : dirs) lights.push_back({d.vector(), Vec3(1.0f)});
@@ -45,11 +46,12 @@ LowPassBtf synthesize_btf(const BtfSynthOptions& o, BtfSynthReport* report) {
   }
   progress.finish();
   char desc[256];
-  std::snprintf(desc, sizeof desc,
-                "synthesized: preset %s, seed %llu, tile %g strand units, %d x %d pixels per image, %s, "
-                "low-pass K = %d",
-                o.preset.c_str(), static_cast<unsigned long long>(o.seed), double(o.tile_size), o.size,
-                o.size, o.self_shadowing ? "self-shadowing" : "no shadowing", o.k);
+  std::snprintf(
+      desc, sizeof desc,
+      "synthesized: preset %s, seed %llu, tile %g strand units, %d x %d pixels per image, %s fibres, %s, "
+      "low-pass K = %d",
+      o.preset.c_str(), static_cast<unsigned long long>(o.seed), double(o.tile_size), o.size, o.size,
+      fibre_model_name(o.fibre), o.self_shadowing ? "self-shadowing" : "no shadowing", o.k);
   btf.description = desc;
   if (report) {
     report->images = dirs.size() * dirs.size();

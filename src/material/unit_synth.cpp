@@ -129,6 +129,7 @@ MaterialUnit synth_unit(const UnitSynthOptions& opt) {
   ro.ambient = 0.25f;
   ro.shadow_resolution = 128;
   ro.shadow_layers = 48;
+  ro.fibre = opt.fibre;
   const Vec3 key = glm::normalize(Vec3(0.75f, 0.25f, 0.6f));  // from the normal side, towards the tips
   Progress progress(std::string("unit synth ").append(unit.name), dirs.size());
   for (size_t i = 0; i < dirs.size(); ++i) {
@@ -154,7 +155,9 @@ MaterialUnit synth_unit(const UnitSynthOptions& opt) {
   normalise_gray(unit);
   std::ostringstream os;
   os << "synthetic " << strand_preset_name(opt.preset) << " (pelt unit synth --preset "
-     << strand_preset_name(opt.preset) << " --seed " << opt.seed << ")";
+     << strand_preset_name(opt.preset) << " --seed " << opt.seed;
+  if (opt.fibre != FibreModel::Lambert) os << " --fibre " << fibre_model_name(opt.fibre);
+  os << ")";
   unit.description = os.str();
   unit.finalize("unit synth");
   return unit;

@@ -1,5 +1,6 @@
 // The offline strand renderer of strands.h: opacity shadow maps per light, analytic-coverage
-// fibre fragments, front-to-back compositing per pixel, Kajiya–Kay shading for many lights.
+// fibre fragments, front-to-back compositing per pixel, fibre shading for many lights (an
+// energy-conserving Lambertian-cylinder model with multiple scattering, or Kajiya–Kay).
 #include <pelt/strands/strands.h>
 
 #include <pelt/core/error.h>
@@ -11,6 +12,125 @@
 #include <cstring>
 
 namespace pelt {
+
+// ---- the fibre models ----
+//
+// FibreModel::Lambert, derived here (units: a light of colour c gives a white Lambertian plane
+// facing it the radiance c, so its irradiance is π c).
+//
+// Single scattering. A fibre is a cylinder of radius r with a Lambertian surface of albedo a.
+// Let the light make the angle θ_L with the tangent T, and ψ be the azimuth between the light's
+// and the eye's projections onto the plane normal to T. The surface normal at azimuth φ sees
+// the irradiance π c sinθ_L max(0, cos(φ − φ_L)); its radiance is a c sinθ_L max(0, cos(φ − φ_L)).
+// Averaged over the fibre's projected width (the width element at φ is r cos(φ − φ_E) dφ out of
+// 2r, over the visible half), the fibre's radiance is
+//   a c sinθ_L · ∫ max(0, cos(φ − ψ)) max(0, cos φ) dφ / 2 = a c sinθ_L ((π − ψ) cos ψ + sin ψ) / 4,
+// about a third of Kajiya–Kay's a c sinθ_L on average over ψ (its mean over ψ is a c sinθ_L / π).
+// Energy: the fibre intercepts 2r π c sinθ_L per unit length; integrating the radiance times the
+// projected width 2r sinθ_E over all eye directions gives back exactly a times that.
+// The fibre's surface also reflects specularly (the R lobe): the Kajiya–Kay lobe
+// (1 − (T·H)²)^(n/2) keeps its shape but is normalised, per θ_L, to carry the share F_R of the
+// intercepted light, F_R = 0.075 the Fresnel reflectance of a dielectric fibre of index 1.55
+// averaged across its width (the IOR the references give Principled Hair); the Lambertian part
+// carries (1 − F_R) a. Shadowed light passes a fibre with the share 1 − fiber_opacity (forward
+// scattering, as transmittance in the shadow maps), so a fibre's scattering is weighted by
+// fiber_opacity: of the light reaching it, a fibre of albedo 1 sends on (1 − o) forwards, o F_R
+// specularly and o (1 − F_R) diffusely — never more than it receives.
+//
+// The fibre's albedo a is the strand's albedo. (Reading it instead as the colour of a thick
+// layer of fibres, as Cycles' Principled Hair reads its "Color", and inverting Hapke's diffuse
+// reflectance A = (1 − γ) / (1 + γ), γ = √(1 − a), doubles a for dark fur; checked against a
+// Cycles acquisition of the same patch (docs/btf.md) that made the BTF three times too bright,
+// while a = albedo lands within 15 % of its total.)
+//
+// Multiple scattering (order two and higher). The patch is read as a layer of isotropically
+// scattering medium of single-scattering albedo a over its base. For a thick layer, lit by c from
+// μ0 = cos θ_light and seen from μ = cos θ_view against the base's normal, Chandrasekhar's
+// reflection function gives the radiance (a c / 4) μ0 / (μ0 + μ) H(μ0) H(μ), of which
+// (a c / 4) μ0 / (μ0 + μ) is single scattering; with Hapke's closed form of the H function,
+// H(μ) = (1 + 2μ) / (1 + 2γμ), the multiply scattered part is
+//   M = (a c / 4) μ0 / (μ0 + μ) (H(μ0) H(μ) − 1).
+// A layer of finite density scatters only the share 1 − T of the light, T = the transmittance of
+// the light down to the base through the patch's fibres spread evenly (exp(−their projected
+// area along the light × fiber_opacity / the period's area across the beam)), so M (1 − T) is added to every
+// fibre fragment of the patch (shadowed or not: it is diffuse light). M → 0 as a → 0 (it is of order a²) and
+// grows with density through 1 − T. A lone tuft (no base plane, Ortho framing) gets no multiple scattering:
+// its fibres are few.
+
+namespace {
+
+constexpr float kFresnelR = FibreScattering::kFresnel;
+constexpr int kLobeNodes = 33;  // R-lobe normalisation nodes over θ_L = acos |T·L| in [0, π/2]
+
+float r_lobe(float TH, float shininess) {
+  return std::pow(std::max(0.0f, 1.0f - TH * TH), 0.5f * shininess);
+}
+
+}  // namespace
+
+FibreScattering::FibreScattering(float shininess) : shininess_(shininess) {
+  // norm_[k] = π sinθ_L / ∫ lobe sin²θ_E dθ_E dφ_E at θ_L = (π/2) k / (kLobeNodes − 1), T = z.
+  constexpr int NT = 96, NP = 48;
+  norm_.resize(kLobeNodes);
+  for (int k = 0; k < kLobeNodes; ++k) {
+    const float theta = std::max(float(k), 0.1f) / float(kLobeNodes - 1) * 0.5f * kPi;
+    const float c = std::cos(theta), s = std::sin(theta);
+    const Vec3 L(s, 0.0f, c);
+    double sum = 0.0;
+    for (int i = 0; i < NT; ++i) {
+      const float te = (float(i) + 0.5f) * kPi / float(NT), ste = std::sin(te);
+      for (int j = 0; j < NP; ++j) {  // φ in [0, π], doubled by symmetry
+        const float pe = (float(j) + 0.5f) * kPi / float(NP);
+        const Vec3 E(ste * std::cos(pe), ste * std::sin(pe), std::cos(te));
+        const Vec3 H = normalize_or(L + E, E);
+        sum += double(r_lobe(H.z, shininess)) * ste * ste;
+      }
+    }
+    const double integral = sum * (kPi / NT) * (kPi / NP) * 2.0;
+    norm_[size_t(k)] = integral > 0.0 ? float(kPi * s / integral) : 0.0f;
+  }
+}
+
+float FibreScattering::lambert_cylinder(const Vec3& T, const Vec3& L, const Vec3& E) {
+  const Vec3 lp = L - glm::dot(T, L) * T, ep = E - glm::dot(T, E) * T;
+  const float sl = glm::length(lp), se = glm::length(ep);
+  if (!(sl > 1e-6f)) return 0.0f;
+  if (!(se > 1e-6f)) return sl / kPi;  // seen along the fibre: the mean over ψ
+  const float c = std::clamp(glm::dot(lp, ep) / (sl * se), -1.0f, 1.0f);
+  const float psi = std::acos(c);
+  return sl * ((kPi - psi) * c + std::sqrt(std::max(0.0f, 1.0f - c * c))) * 0.25f;
+}
+
+float FibreScattering::specular(const Vec3& T, const Vec3& L, const Vec3& E) const {
+  const float x = std::acos(std::min(std::abs(glm::dot(T, L)), 1.0f)) / (0.5f * kPi) * float(kLobeNodes - 1);
+  const int k = std::min(int(x), kLobeNodes - 2);
+  const float t = x - float(k);
+  const float norm = norm_[size_t(k)] * (1.0f - t) + norm_[size_t(k) + 1] * t;
+  return kFresnelR * norm * r_lobe(glm::dot(T, normalize_or(L + E, E)), shininess_);
+}
+
+float FibreScattering::single(const Vec3& T, const Vec3& L, const Vec3& E, float a) const {
+  return (1.0f - kFresnelR) * a * lambert_cylinder(T, L, E) + specular(T, L, E);
+}
+
+float FibreScattering::multiple(float a, float mu0, float mu, float layer_opacity) {
+  if (!(mu0 > 0.0f && mu > 0.0f && a > 0.0f)) return 0.0f;
+  const float g = std::sqrt(std::max(0.0f, 1.0f - std::min(a, 1.0f)));
+  const float h0 = (1.0f + 2.0f * mu0) / (1.0f + 2.0f * g * mu0),
+              h = (1.0f + 2.0f * mu) / (1.0f + 2.0f * g * mu);
+  return 0.25f * a * mu0 / (mu0 + mu) * (h0 * h - 1.0f) * std::clamp(layer_opacity, 0.0f, 1.0f);
+}
+
+const char* fibre_model_name(FibreModel model) {
+  return model == FibreModel::KajiyaKay ? "kajiya-kay" : "lambert";
+}
+
+FibreModel parse_fibre_model(const std::string& name) {
+  if (name == "lambert") return FibreModel::Lambert;
+  if (name == "kajiya-kay") return FibreModel::KajiyaKay;
+  throw UsageError("unknown fibre model '" + name + "' (choose lambert or kajiya-kay)");
+}
+
 namespace {
 
 // The strands as flat arrays: points numbered strand after strand, segment k joins points
@@ -419,6 +539,21 @@ float composite(std::vector<Frag>& tmp, bool ground, std::vector<Record>& rec) {
   return 1.0f - trans;
 }
 
+// The share of the light from direction l (unit, l.z > 0) that the fibres of a periodic patch stop
+// on the way down to the base, were they spread evenly over the period: 1 − exp(−τ), τ = the
+// fibres' projected area along l times `fiber_opacity` over the period's area across the beam.
+// (Clumped fibres stop less: this is an upper bound of the shadow maps' mean.)
+float layer_opacity(const Flat& f, float period, const Vec3& l, float fiber_opacity) {
+  if (!(l.z > 0.02f) || !(period > 0.0f)) return 0.0f;
+  double area = 0.0;
+  for (const uint32_t i0 : f.seg) {
+    const Vec3 p0 = f.pos[i0], p1 = f.pos[i0 + 1];
+    area += double((f.rad[i0] + f.rad[i0 + 1]) * glm::length(glm::cross(p1 - p0, l)));
+  }
+  const double tau = double(fiber_opacity) * area / (double(period) * double(period) * double(l.z));
+  return float(1.0 - std::exp(-tau));
+}
+
 // Shading of the composited records of a pixel, per light, into premultiplied colour.
 struct Shader {
   const Flat& f;
@@ -427,17 +562,44 @@ struct Shader {
   StrandShading sh;
   bool sum_lights = true;
   int W = 0, H = 0;
+  Vec3 V;                        // towards the eye
   std::vector<Vec3> Ld, Hv, Lc;  // per light: direction, half vector, colour
+  // FibreModel::Lambert: the fibre scattering, and the multiple scattering of each strand under
+  // each light ([strand * lights + light]).
+  FibreScattering fs;
+  std::vector<Vec3> multiple;
 
   Shader(const Flat& flat, const StrandLighting& lit, const StrandRenderOptions& o, const StrandShading& s,
          const Projector& pr, bool sum)
-      : f(flat), lighting(lit), opt(o), sh(s), sum_lights(sum), W(pr.W), H(pr.H) {
+      : f(flat),
+        lighting(lit),
+        opt(o),
+        sh(s),
+        sum_lights(sum),
+        W(pr.W),
+        H(pr.H),
+        V(pr.v),
+        fs(o.fibre == FibreModel::Lambert ? s.shininess : 0.0f) {
     const size_t NL = lighting.lights.size();
     Ld.resize(NL), Hv.resize(NL), Lc.resize(NL);
     for (size_t l = 0; l < NL; ++l) {
       Ld[l] = glm::normalize(lighting.lights[l].direction);
       Hv[l] = normalize_or(Ld[l] + pr.v, pr.v);
       Lc[l] = lighting.lights[l].color;
+    }
+    if (opt.fibre == FibreModel::Lambert) prepare_lambert(pr);
+  }
+  // In Tile framing, the multiple scattering; the layer's opacity towards each light is that of
+  // the fibres spread evenly over the period (layer_opacity).
+  void prepare_lambert(const Projector& pr) {
+    const size_t NL = Ld.size(), NS = f.albedo.size();
+    multiple.assign(NS * NL, Vec3(0.0f));
+    if (!pr.tile) return;
+    for (size_t l = 0; l < NL; ++l) {
+      const float opacity = layer_opacity(f, pr.period, Ld[l], opt.fiber_opacity);
+      for (size_t i = 0; i < NS; ++i)
+        for (int c = 0; c < 3; ++c)
+          multiple[i * NL + l][c] = FibreScattering::multiple(f.albedo[i][c], Ld[l].z, V.z, opacity);
     }
   }
   void add(float* acc, size_t l, float w, const Vec3& rad) const {
@@ -463,8 +625,30 @@ struct Shader {
       add(acc, l, w, Lc[l] * opt.ground_albedo * (std::max(0.0f, Ld[l].z) * tr + opt.ambient));
     }
   }
-  // A fibre fragment (Kajiya–Kay).
+  // A fibre fragment, FibreModel::Lambert: single scattering shadowed and weighted by the fibre's
+  // opacity, multiple scattering not shadowed.
+  void fibre_lambert(const Record& r, float* acc) const {
+    const size_t NL = Ld.size();
+    const uint32_t v0 = f.seg[r.seg], v1 = v0 + 1, si = f.seg_strand[r.seg];
+    const Vec3 T = normalize_or(f.tan[v0] + r.s * (f.tan[v1] - f.tan[v0]), f.tan[v0]);
+    const Vec3 a = f.albedo[si];
+    const float* t0 = lighting.point_transmittance.data() + size_t(v0) * NL;
+    const float* t1 = lighting.point_transmittance.data() + size_t(v1) * NL;
+    for (size_t l = 0; l < NL; ++l) {
+      const float diffuse =
+          (1.0f - FibreScattering::kFresnel) * FibreScattering::lambert_cylinder(T, Ld[l], V);
+      const float spec = fs.specular(T, Ld[l], V);
+      const float tr = (t0[l] + r.s * (t1[l] - t0[l])) * opt.fiber_opacity;
+      add(acc, l, r.w,
+          Lc[l] * (tr * (a * diffuse + Vec3(spec)) + multiple[size_t(si) * NL + l] + a * opt.ambient));
+    }
+  }
+  // A fibre fragment, FibreModel::KajiyaKay.
   void fibre(const Record& r, float* acc) const {
+    if (opt.fibre == FibreModel::Lambert) {
+      fibre_lambert(r, acc);
+      return;
+    }
     const size_t NL = Ld.size();
     const uint32_t v0 = f.seg[r.seg], v1 = v0 + 1;
     const Vec3 T = normalize_or(f.tan[v0] + r.s * (f.tan[v1] - f.tan[v0]), f.tan[v0]);

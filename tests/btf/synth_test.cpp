@@ -91,6 +91,29 @@ TEST(Synth, CommandLineMatchesTheLibraryOnAnyThreadCount) {
   }
 }
 
+TEST(Synth, FibreOptionReachesTheRendererAndChangesTheBtf) {
+  testing::TempDir tmp;
+  const std::string kk = (tmp / "kk.pbtf").string(), lambert = (tmp / "lambert.pbtf").string();
+  auto r = testing::run_pelt("btf synth --preset fur --size 8 --fibre kajiya-kay -q -o '" + kk + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = testing::run_pelt("btf synth --preset fur --size 8 -q -o '" + lambert + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const LowPassBtf a = read_pbtf(kk), b = read_pbtf(lambert);
+  EXPECT_NE(a.description.find("kajiya-kay fibres"), std::string::npos) << a.description;
+  EXPECT_NE(b.description.find("lambert fibres"), std::string::npos) << b.description;
+  // The energy-conserving fibre is darker on average (about a third of Kajiya–Kay's diffuse
+  // term, part of it given back by multiple scattering) and falls off as the light moves
+  // behind the fibres.
+  EXPECT_LT(mean(b), 0.8 * mean(a)) << mean(b) << " vs " << mean(a);
+  EXPECT_GT(mean(b), 0.2 * mean(a)) << mean(b) << " vs " << mean(a);
+  r = testing::run_pelt("btf synth --preset fur --size 8 --fibre marschner -o '" + (tmp / "x.pbtf").string() +
+                        "'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("unknown fibre model 'marschner' (choose lambert or kajiya-kay)"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(tmp / "x.pbtf"));
+}
+
 TEST(Synth, UnknownPresetIsAUsageError) {
   BtfSynthOptions o;
   o.preset = "velvet";

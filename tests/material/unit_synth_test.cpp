@@ -137,6 +137,23 @@ TEST(UnitCli, SynthInfoSheet) {
   EXPECT_GT(sheet.width(), 3 * 16);
   EXPECT_GT(sheet.height(), 2 * 32);
 
+  // --fibre reaches the renderer: the old model gives other pictures.
+  r = run_pelt(
+      "unit synth --preset towel --size 24 --supersampling 1 --angles 150,90,30 --fibre kajiya-kay -q -o " +
+      (tmp / "towel_kk").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  {
+    const Image a = read_image(tmp / "towel" / "view01_t090.png"),
+                b = read_image(tmp / "towel_kk" / "view01_t090.png");
+    ASSERT_EQ(a.data().size(), b.data().size());
+    double diff = 0.0;
+    for (size_t i = 0; i < a.data().size(); ++i) diff += std::abs(a.data()[i] - b.data()[i]);
+    EXPECT_GT(diff / double(a.data().size()), 0.005);
+  }
+  r = run_pelt("unit synth --fibre marschner -o " + (tmp / "x").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("unknown fibre model 'marschner'"), std::string::npos) << r.err;
+
   // Errors: exit 2 with a message.
   r = run_pelt("unit synth --preset velvet -o " + (tmp / "x").string());
   EXPECT_EQ(r.status, 2);

@@ -1,4 +1,5 @@
 // The procedural strand model and its renderer (strands.h).
+#include <pelt/core/error.h>
 #include <pelt/core/parallel.h>
 #include <pelt/strands/strands.h>
 
@@ -181,6 +182,128 @@ TEST(StrandRender, SameImageOnAnyThreadCount) {
   const std::vector<StrandImage> two = render_strands_multi(patch, cam, lights);
   set_thread_count(0);
   for (size_t i = 0; i < lights.size(); ++i) EXPECT_EQ(one[i].rgba.data(), two[i].rgba.data());
+}
+
+}  // namespace pelt
+
+namespace pelt {
+namespace {
+
+// ∫ radiance(E) · sinθ_E dω over all eye directions E (θ_E from T = z), over π sinθ_L: the
+// share of the light a fibre intercepts that it sends back out (units of strands.h: a light of
+// colour 1 has irradiance π).
+template <class Radiance>
+double scattered_share(float theta_l_deg, Radiance radiance) {
+  const float tl = radians(theta_l_deg);
+  const Vec3 T(0, 0, 1), L(std::sin(tl), 0.0f, std::cos(tl));
+  constexpr int NT = 360, NP = 360;
+  double sum = 0.0;
+  for (int i = 0; i < NT; ++i) {
+    const float te = (float(i) + 0.5f) * kPi / NT, st = std::sin(te);
+    for (int j = 0; j < NP; ++j) {
+      const float pe = (float(j) + 0.5f) * 2.0f * kPi / NP;
+      const Vec3 E(st * std::cos(pe), st * std::sin(pe), std::cos(te));
+      sum += double(radiance(T, L, E)) * st * st;
+    }
+  }
+  return sum * (kPi / NT) * (2.0 * kPi / NP) / (kPi * std::sin(tl));
+}
+
+}  // namespace
+
+TEST(FibreModel, WhiteFurnaceAFibreOfAlbedoOneScattersWhatItReceives) {
+  for (float shininess : {12.0f, 60.0f}) {
+    const FibreScattering fs(shininess);
+    for (float tl : {90.0f, 60.0f, 30.0f, 10.0f}) {
+      const double diffuse = scattered_share(tl, FibreScattering::lambert_cylinder);
+      EXPECT_NEAR(diffuse, 1.0, 0.01) << "θ_L " << tl;  // a Lambertian cylinder of albedo 1: all of it
+      const double spec = scattered_share(
+          tl, [&](const Vec3& T, const Vec3& L, const Vec3& E) { return fs.specular(T, L, E); });
+      EXPECT_NEAR(spec, FibreScattering::kFresnel, 0.1 * FibreScattering::kFresnel) << "θ_L " << tl;
+      const double all = scattered_share(
+          tl, [&](const Vec3& T, const Vec3& L, const Vec3& E) { return fs.single(T, L, E, 1.0f); });
+      EXPECT_LE(all, 1.01) << "shininess " << shininess << ", θ_L " << tl;
+      EXPECT_GT(all, 0.97) << "shininess " << shininess << ", θ_L " << tl;
+      // Albedo 0.5 scatters (1 − F_R) / 2 diffusely.
+      const double half = scattered_share(tl, [&](const Vec3& T, const Vec3& L, const Vec3& E) {
+        return fs.single(T, L, E, 0.5f) - fs.specular(T, L, E);
+      });
+      EXPECT_NEAR(half, 0.5 * (1.0 - FibreScattering::kFresnel), 0.01);
+    }
+  }
+  // The furnace catches a model that creates light: Kajiya–Kay's diffuse term a sin(T, L)
+  // sends out π times what the fibre receives.
+  const double kk = scattered_share(90.0f, [](const Vec3& T, const Vec3& L, const Vec3&) {
+    return std::sqrt(std::max(0.0f, 1.0f - glm::dot(T, L) * glm::dot(T, L)));
+  });
+  EXPECT_NEAR(kk, double(kPi), 0.02);
+}
+
+TEST(FibreModel, LambertCylinderFallsOffAsTheLightMovesBehindTheFibre) {
+  const Vec3 T(0, 0, 1), E(1, 0, 0);
+  // ψ = 0: π/4; ψ = 90°: 1/4; ψ = 180°: 0 (sin θ_L = 1).
+  EXPECT_NEAR(FibreScattering::lambert_cylinder(T, Vec3(1, 0, 0), E), kPi / 4, 1e-5);
+  EXPECT_NEAR(FibreScattering::lambert_cylinder(T, Vec3(0, 1, 0), E), 0.25, 1e-5);
+  EXPECT_NEAR(FibreScattering::lambert_cylinder(T, Vec3(-1, 0, 0), E), 0.0, 1e-5);
+  EXPECT_NEAR(FibreScattering::lambert_cylinder(T, glm::normalize(Vec3(1, 0, 1)), E),
+              kPi / 4 * std::sqrt(0.5f), 1e-5);
+  EXPECT_EQ(FibreScattering::lambert_cylinder(T, T, E), 0.0f);  // light along the fibre
+}
+
+TEST(FibreModel, MultipleScatteringVanishesWithAlbedoAndGrowsWithDensity) {
+  EXPECT_EQ(FibreScattering::multiple(0.0f, 1.0f, 1.0f, 1.0f), 0.0f);
+  float last = 0.0f;
+  for (float a : {0.01f, 0.1f, 0.3f, 0.6f, 0.9f, 1.0f}) {
+    const float m = FibreScattering::multiple(a, 0.8f, 0.7f, 1.0f);
+    EXPECT_GT(m, last) << a;
+    last = m;
+  }
+  // Of order a² as a → 0 (a single scattering event is not part of it).
+  EXPECT_LT(FibreScattering::multiple(0.01f, 0.8f, 0.7f, 1.0f),
+            0.01f * FibreScattering::multiple(0.1f, 0.8f, 0.7f, 1.0f) * 2.0f);
+  // Hapke's closed form: a = 1, μ0 = μ = 1: (1/4)(1/2)(3² − 1) = 1.
+  EXPECT_NEAR(FibreScattering::multiple(1.0f, 1.0f, 1.0f, 1.0f), 1.0f, 1e-5f);
+  EXPECT_EQ(FibreScattering::multiple(0.5f, 0.0f, 1.0f, 1.0f), 0.0f);  // no light from the horizon
+  EXPECT_EQ(FibreScattering::multiple(0.5f, 1.0f, 1.0f, 0.0f), 0.0f);  // no fibres
+
+  // In a rendered patch (no shadows, a black base: radiance = a · diffuse + specular + M(a), M of
+  // order a²), the second difference in the albedo leaves M's curvature; the same strands over a
+  // smaller period (a denser patch) have more of it.
+  auto multiple_share = [](float period) {
+    StrandPatch patch = make_patch(StrandPreset::Towel, 3, 1.0f);
+    patch.period = period;
+    StrandRenderOptions o;
+    o.self_shadowing = false;
+    o.ground = true;
+    o.ground_albedo = Vec3(0.0f);
+    const StrandCamera cam = tile_camera(20, 0, 24);
+    const std::vector<StrandLight> light{{glm::normalize(Vec3(0.2f, 0.1f, 1.0f)), Vec3(1.0f)}};
+    auto radiance = [&](float a) {
+      for (Strand& s : patch.strands) s.albedo = Vec3(a);
+      return mean_channel(render_strands(patch, cam, light, o).rgba, 0);
+    };
+    return radiance(0.9f) - 2.0 * radiance(0.45f) + radiance(0.0f);
+  };
+  const double sparse = multiple_share(2.0f), dense = multiple_share(1.0f);
+  EXPECT_GT(sparse, 0.01);
+  EXPECT_GT(dense, 1.1 * sparse) << dense << " vs " << sparse;
+}
+
+TEST(FibreModel, BothModelsRenderAndDiffer) {
+  EXPECT_EQ(parse_fibre_model("lambert"), FibreModel::Lambert);
+  EXPECT_EQ(parse_fibre_model("kajiya-kay"), FibreModel::KajiyaKay);
+  EXPECT_STREQ(fibre_model_name(FibreModel::KajiyaKay), "kajiya-kay");
+  EXPECT_THROW(parse_fibre_model("marschner"), UsageError);
+  const StrandPatch patch = make_patch(StrandPreset::Fur, 1, 1.0f);
+  const StrandCamera cam = tile_camera(30, 0, 24);
+  StrandRenderOptions o;
+  o.ground = true;
+  const std::vector<StrandLight> light{{glm::normalize(Vec3(-0.5f, 0.1f, 1.0f)), Vec3(1.0f)}};
+  const double lambert = mean_channel(render_strands(patch, cam, light, o).rgba, 1);
+  o.fibre = FibreModel::KajiyaKay;
+  const double kk = mean_channel(render_strands(patch, cam, light, o).rgba, 1);
+  EXPECT_GT(lambert, 0.01);
+  EXPECT_GT(std::abs(lambert - kk), 0.1 * kk) << lambert << " vs " << kk;
 }
 
 }  // namespace pelt

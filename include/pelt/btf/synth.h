@@ -13,6 +13,7 @@
 // (lowpass.h), image by image, so only one view's images are held at a time.
 
 #include <pelt/btf/btf.h>
+#include <pelt/strands/strands.h>
 
 #include <cstdint>
 #include <string>
@@ -26,6 +27,7 @@ struct BtfSynthOptions {
   uint64_t seed = 1;           // of the procedural patch
   float tile_size = 1.0f;      // patch period in strand units (about one strand length)
   bool self_shadowing = true;
+  FibreModel fibre = FibreModel::Lambert;  // how a fibre scatters (strands.h)
 };
 
 struct BtfSynthReport {

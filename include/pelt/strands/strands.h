@@ -32,11 +32,22 @@
 //    with the periodic copies drawn, so the image tiles seamlessly. Requires W == H.
 //
 // Lights are directional: `direction` is the unit vector towards the light in the same frame,
-// `color` its linear RGB radiance. Shading (Kajiya & Kay 1989) per fibre with unit tangent T,
-// light L, eye E and half vector H = N(L + E):
-//   albedo · diffuse · sin(T, L) + specular · (1 − (T·H)²)^(shininess / 2),
-// times the light's colour and its transmittance through the other fibres (self-shadowing), plus
-// `ambient` · albedo · colour unshadowed. Self-shadowing uses an opacity shadow map per light
+// `color` its linear RGB radiance (a white Lambertian plane facing the light has radiance
+// `color`). Shading per fibre with unit tangent T, light L, eye E and half vector H = N(L + E),
+// by the fibre model (StrandRenderOptions::fibre):
+//  - FibreModel::Lambert (the default; derived in strand_render.cpp, docs/btf.md): a fibre is a
+//    cylinder with a Lambertian surface, single-scattering albedo a, whose width-averaged
+//    radiance is (1 − F_R) a sin(T, L) ((π − ψ) cos ψ + sin ψ) / 4 (ψ the azimuth between L and E
+//    about T), plus the Kajiya–Kay lobe (1 − (T·H)²)^(shininess / 2) normalised to reflect the
+//    Fresnel share F_R = 0.075, both times fiber_opacity and the transmittance; a is the strand's
+//    albedo. In Tile framing a
+//    multiple-scattering term (Chandrasekhar–Hapke, from a, the light's and the eye's elevation
+//    and the layer's opacity towards the light) is added to every fibre. `specular` is unused.
+//  - FibreModel::KajiyaKay (Kajiya & Kay 1989, single scattering only, not energy-conserving):
+//      albedo · diffuse · sin(T, L) + specular · (1 − (T·H)²)^(shininess / 2).
+// Either times the light's colour and its transmittance through the other fibres
+// (self-shadowing), plus `ambient` · albedo (a for Lambert) · colour unshadowed. Self-shadowing
+// uses an opacity shadow map per light
 // (Kim & Neumann 2001): the fibres' projected area is deposited into a grid of `shadow_layers`
 // depth slices, and a fibre point's transmittance is exp(−the optical depth between it and the
 // light); in Tile framing the map is sheared along the light and wraps with the patch.
@@ -55,6 +66,14 @@ namespace pelt {
 
 enum class StrandPreset { Fur, Carpet, Towel };
 
+// How a fibre scatters light (see above).
+enum class FibreModel { Lambert, KajiyaKay };
+
+// "lambert", "kajiya-kay".
+const char* fibre_model_name(FibreModel model);
+// Parses a fibre model name; throws UsageError listing the choices.
+FibreModel parse_fibre_model(const std::string& name);
+
 // "fur", "carpet", "towel".
 const char* strand_preset_name(StrandPreset preset);
 // Parses a preset name; throws UsageError listing the choices.
@@ -66,7 +85,7 @@ struct Strand {
   Vec3 albedo{0.5f};          // linear RGB diffuse reflectance
 };
 
-// Fibre reflectance shared by a patch's strands (see the shading formula above).
+// Fibre reflectance shared by a patch's strands (see the shading formulas above).
 struct StrandShading {
   float diffuse = 1.0f;
   float specular = 0.25f;
@@ -112,6 +131,32 @@ struct StrandRenderOptions {
   float ambient = 0.0f;        // unshadowed share of each light, times albedo
   bool ground = false;         // Tile framing: an opaque Lambertian base plane z = 0 under the fibres
   Vec3 ground_albedo{0.15f};
+  FibreModel fibre = FibreModel::Lambert;
+};
+
+// The scattering of one fibre under FibreModel::Lambert, per unit light colour (the derivation
+// is in strand_render.cpp). T, L, E are unit vectors: the tangent, towards the light, towards
+// the eye.
+class FibreScattering {
+ public:
+  explicit FibreScattering(float shininess);  // tabulates the R lobe's normalisation
+  // Width-averaged radiance of an unshadowed fibre of single-scattering albedo a (opacity 1):
+  // (1 − F_R) a lambert_cylinder + specular.
+  float single(const Vec3& T, const Vec3& L, const Vec3& E, float a) const;
+  // The R lobe: (1 − (T·H)²)^(shininess / 2), scaled so that it reflects F_R of the light the
+  // fibre intercepts, for every angle between T and L.
+  float specular(const Vec3& T, const Vec3& L, const Vec3& E) const;
+  // A Lambertian cylinder of albedo 1: sin(T, L) ((π − ψ) cos ψ + sin ψ) / 4.
+  static float lambert_cylinder(const Vec3& T, const Vec3& L, const Vec3& E);
+  // Radiance scattered two or more times out of a layer of fibres of single-scattering albedo a
+  // lit from elevation cosine mu0, seen from mu, that stops the share `layer_opacity` of the
+  // light: (a / 4) mu0 / (mu0 + mu) (H(mu0) H(mu) − 1) layer_opacity.
+  static float multiple(float a, float mu0, float mu, float layer_opacity);
+  static constexpr float kFresnel = 0.075f;  // F_R: a dielectric fibre of IOR 1.55, width-averaged
+
+ private:
+  float shininess_;
+  std::vector<float> norm_;
 };
 
 // Linear RGB and alpha (coverage), 4 channels, straight (not premultiplied) alpha. With a ground
