@@ -413,6 +413,8 @@ GlScene gl_scene(const Scene& sc) {
   s.normals = pts.normal;
   s.tilts = pts.tilt;
   if (pts.has_uv) s.uvs = pts.uv;
+  s.scales = pts.scale;
+  s.tints = pts.tint;
   s.unit = sc.unit();
   s.btf = sc.btf();
   const SceneDesc& d = sc.desc();
@@ -521,13 +523,19 @@ void GlRenderer::points_changed() {
       << "points: inconsistent attribute counts";
   PELT_CHECK(scene_.uvs.empty() || scene_.uvs.size() == n)
       << "points: " << scene_.uvs.size() << " uvs for " << n;
-  check_allocation(n * 48, "GL point buffer");
+  PELT_CHECK((scene_.scales.empty() || scene_.scales.size() == n) &&
+             (scene_.tints.empty() || scene_.tints.size() == n))
+      << "points: inconsistent scale or tint counts";
+  check_allocation(n * 64, "GL point buffer");
   std::vector<float> data;
-  data.reserve(n * 12);
+  data.reserve(n * 16);
   for (size_t i = 0; i < n; ++i) {
     const Vec3 p = scene_.positions[i], nn = scene_.normals[i], t = scene_.tilts[i];
     const Vec2 uv = scene_.uvs.empty() ? Vec2(0) : scene_.uvs[i];
-    data.insert(data.end(), {p.x, p.y, p.z, uv.x, nn.x, nn.y, nn.z, uv.y, t.x, t.y, t.z, 0.0f});
+    const float s = scene_.scales.empty() ? 1.0f : scene_.scales[i];
+    const Vec3 c = scene_.tints.empty() ? Vec3(1) : scene_.tints[i];
+    data.insert(data.end(),
+                {p.x, p.y, p.z, uv.x, nn.x, nn.y, nn.z, uv.y, t.x, t.y, t.z, s, c.x, c.y, c.z, 0.0f});
   }
   buffer_data(m.points, data);
   buffer_data(m.micros, n * 112, nullptr);  // sizeof(Micro) in std430

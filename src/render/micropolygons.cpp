@@ -62,7 +62,7 @@ MicropolygonFrame micropolygon_frame(const Vec3& n, const Vec3& t, const Vec3& v
 
 void build_micropolygons(const Vec3* positions, const Vec3* normals, const Vec3* tilts, size_t count,
                          const Camera& cam, const MicropolygonParams& prm, const ViewSelector& selector,
-                         std::vector<Micropolygon>& out) {
+                         std::vector<Micropolygon>& out, const float* scales) {
   // Two parallel passes over the same fixed chunks: the first marks the kept (front-facing)
   // points and counts them per chunk, the second builds each chunk's micropolygons straight into
   // their final slots (chunk offset = the kept counts of the chunks before it), so the output order
@@ -97,8 +97,9 @@ void build_micropolygons(const Vec3* positions, const Vec3* normals, const Vec3*
       if (!keep[i]) continue;
       const Vec3 p = positions[i], n = normals[i], t = tilts[i];
       const Vec3 v = cam.view_vector(p);
+      const float s = scales ? scales[i] : 1.0f, height = prm.height * s;
       const MicropolygonFrame f =
-          micropolygon_frame(n, t, v, prm.height, prm.width, prm.switch_rad, prm.blend_rad, cam.right);
+          micropolygon_frame(n, t, v, height, prm.width * s, prm.switch_rad, prm.blend_rad, cam.right);
       Micropolygon& m = out[w++];
       m.images = selector.select(n, t, v);
       // Centre anchor: the quad's centre on the point (the paper); base: the root on the point,
@@ -118,7 +119,7 @@ void build_micropolygons(const Vec3* positions, const Vec3* normals, const Vec3*
       m.second_rule = f.rule1_weight < 1;
       const float depth = cam.orthographic() ? 1.0f : std::max(1e-6f, glm::dot(p - cam.eye, cam.forward));
       const float px = pixel_size.at(depth);
-      const float h_px = prm.height / px, w_px = glm::length(f.ph) / px;
+      const float h_px = height / px, w_px = glm::length(f.ph) / px;
       const float footprint = std::max(
           0.0f, std::max(std::log2(img_h / std::max(h_px, 1e-3f)), std::log2(img_w / std::max(w_px, 1e-3f))));
       m.lod = micropolygon_lod(footprint, prm.strand_texels);

@@ -23,6 +23,15 @@ class NoSelector final : public ViewSelector {
   ImageChoice select(const Vec3&, const Vec3&, const Vec3&) const override { return {}; }
 };
 
+// Per-point tints (a colour map): per image they multiply each micropolygon's tint; per pixel they
+// become its tint, so the pattern layer is RGB (the unit's gray times the tint) and the surface
+// multiplies it as it multiplies the gray.
+void apply_point_tints(const std::vector<Micropolygon>& mps, const std::vector<Vec3>& point_tints,
+                       bool per_image, std::vector<Vec3>& tints) {
+  if (!per_image) tints.assign(mps.size(), Vec3(1));
+  for (size_t k = 0; k < mps.size(); ++k) tints[k] *= point_tints[mps[k].id];
+}
+
 }  // namespace
 
 CpuRenderer::CpuRenderer(const Scene& scene) : scene_(scene) {
@@ -87,15 +96,19 @@ void CpuRenderer::render(const Camera& cam, Frame& f) {
     const auto t0 = Clock::now();
     const SurfacePoints& pts = sc.points();
     build_micropolygons(pts.position.data(), pts.normal.data(), pts.tilt.data(), pts.size(), cam,
-                        sc.micropolygons(), *selector_, mps_);
+                        sc.micropolygons(), *selector_, mps_, pts.scale.empty() ? nullptr : pts.scale.data());
     f.micropolygons = mps_.size();
     f.timings.build_ms = ms_since(t0);
   };
   std::vector<Vec3> tints;
+  const bool point_tints = has_unit && !sc.points().tint.empty();
   auto run_pattern = [&] {
     const auto t0 = Clock::now();
-    unit_pattern_pass(cam, mps_, sc.unit()->texture, supports_, per_image ? tints.data() : nullptr, prepass,
-                      sc.pattern(), pattern_scratch_, f.pattern, &layer.color);
+    if (point_tints) apply_point_tints(mps_, sc.points().tint, per_image, tints);
+    // The body between strands is tinted by the surface layer per image only.
+    unit_pattern_pass(cam, mps_, sc.unit()->texture, supports_,
+                      per_image || point_tints ? tints.data() : nullptr, prepass, sc.pattern(),
+                      pattern_scratch_, f.pattern, per_image ? &layer.color : nullptr);
     f.timings.pattern_ms = ms_since(t0);
   };
   if (has_unit && !per_image && prepass != &layer.depth) {

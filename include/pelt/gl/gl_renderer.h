@@ -59,6 +59,9 @@ struct GlScene {
   // The sampled points (sampling/surface_points.h); uvs empty when the mesh has none.
   std::vector<Vec3> positions, normals, tilts;
   std::vector<Vec2> uvs;
+  // Per point, optional (empty: 1 / white): the size scale and the tint (SurfacePoints).
+  std::vector<float> scales;
+  std::vector<Vec3> tints;
   const MaterialUnit* unit = nullptr;  // null: no pattern pass
   UnitSelect select = UnitSelect::Nearest;
   const LowPassBtf* btf = nullptr;  // null: white (with a unit) or Lambert shading

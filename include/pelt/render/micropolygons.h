@@ -134,9 +134,10 @@ inline float micropolygon_lod(float footprint_lod, float strand_texels) {
 }
 
 // Builds the micropolygons of all points for `camera` (parallel; deterministic output order =
-// point order, culled points skipped).
+// point order, culled points skipped). `scales`, when given, holds a size factor per point: that
+// point's quad is params.height x params.width times it (a groom's strand length, a length map).
 void build_micropolygons(const Vec3* positions, const Vec3* normals, const Vec3* tilts, size_t count,
                          const Camera& camera, const MicropolygonParams& params, const ViewSelector& selector,
-                         std::vector<Micropolygon>& out);
+                         std::vector<Micropolygon>& out, const float* scales = nullptr);
 
 }  // namespace pelt

@@ -56,6 +56,10 @@ struct SurfacePoints {
   std::vector<Vec2> uv;           // empty unless has_uv
   std::vector<uint32_t> triangle;
   bool has_uv = false;
+  // Optional per-point attributes of grooms and maps (scene/object_desc.h), each either empty
+  // (every point 1 / white) or size() entries; resize() leaves them alone.
+  std::vector<float> scale;  // micropolygon size as a multiple of micropolygons.size
+  std::vector<Vec3> tint;    // linear RGB multiplying the unit's gray
 
   size_t size() const { return position.size(); }
   bool empty() const { return position.empty(); }

@@ -243,7 +243,8 @@ void main() {
   }
   vec3 pv, ph;
   float w1;
-  micropolygon_frame(n, t, v, u_height, u_width, pv, ph, w1);
+  float height = u_height * P.t.w;
+  micropolygon_frame(n, t, v, height, u_width * P.t.w, pv, ph, w1);
   float theta, phi;
   view_angles(t, n, v, theta, phi);
   ivec3 img;
@@ -260,7 +261,7 @@ void main() {
   m.c[3] = vec4(base + pv, 1.0);
   float depth = u_ortho != 0 ? 1.0 : max(1e-6, dot(p - u_eye, u_forward));
   float px = u_ortho != 0 ? u_ortho_height / float(u_size.y) : 2.0 * depth * u_tan_half_fov / float(u_size.y);
-  float h_px = u_height / px, w_px = length(ph) / px;
+  float h_px = height / px, w_px = length(ph) / px;
   float lod = max(0.0, max(log2(u_image_size.y / max(h_px, 1e-3)), log2(u_image_size.x / max(w_px, 1e-3))));
   // micropolygon_lod: the strand rule (u_strand_texels > 0) or the footprint's level.
   if (u_strand_texels > 0.0) {
@@ -268,7 +269,8 @@ void main() {
     lod = min(lod, max(strand_level, lod - u_max_sharpen));
   }
   m.wl = vec4(w, lod);
-  if (u_per_image != 0) m.tint = vec4(tint_at(p, n, t, vec2(P.p_u.w, P.n_v.w)), 1.0);
+  m.tint = vec4(P.c.rgb, 1.0);
+  if (u_per_image != 0) m.tint.rgb *= tint_at(p, n, t, vec2(P.p_u.w, P.n_v.w));
   atomicCounterIncrement(c_kept);
   micros[i] = m;
 }

@@ -49,7 +49,8 @@ vec3 tangent_axis(vec3 t, vec3 n) {
 struct Point {
   vec4 p_u;
   vec4 n_v;
-  vec4 t;
+  vec4 t;  // w: the size scale (SurfacePoints::scale)
+  vec4 c;  // rgb: the point's tint (SurfacePoints::tint)
 };
 layout(std430, binding = 0) readonly buffer Points { Point points[]; };
 
