@@ -9,6 +9,7 @@
 #include <pelt/material/unit_storage.h>
 #include <pelt/sampling/tilt.h>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -31,11 +32,12 @@ Scene::Scene(SceneDesc desc, bool show_progress) : desc_(std::move(desc)) {
     if (show_progress) p.emplace(label, 0, Progress::Lines::End);
     work();
   };
-  stage("loading the mesh " + desc_.mesh.path.filename().string(),
-        [&] { mesh_ = load_mesh(desc_.mesh.path, MeshOptions{desc_.mesh.crease_deg}); });
-  bounds_ = mesh_.bounds();
-  offset_dirs_ = offset_directions(mesh_);
-  check_tilt_desc(mesh_, desc_.tilt, desc_.mesh.path.string());
+  stage("loading the mesh " + desc_.mesh.path.filename().string() +
+            (desc_.objects.size() > 1 ? " and " + std::to_string(desc_.objects.size() - 1) + " more" : ""),
+        [&] { objects_ = load_objects(desc_); });
+  bounds_ = objects_.mesh.bounds();
+  offset_dirs_ = offset_directions(objects_.mesh);
+  check_tilt_desc(objects_.mesh, desc_.tilt, desc_.mesh.path.string());
   if (!desc_.unit.path.empty()) {
     stage("loading the unit " + desc_.unit.path.filename().string(),
           [&] { unit_ = load_unit(desc_.unit.path); });
@@ -94,7 +96,7 @@ void Scene::derive() {
   surface_geom_ = frames_;
   body_geom_ = frames_;
   // Vertices at one position (a uv seam, a crease) move alike, so neither surface tears open.
-  for (size_t i = 0; i < mesh_.positions.size(); ++i) {
+  for (size_t i = 0; i < objects_.mesh.positions.size(); ++i) {
     surface_geom_.positions[i] += offset * offset_dirs_[i];
     body_geom_.positions[i] -= inset * offset_dirs_[i];
   }
@@ -104,11 +106,11 @@ void Scene::derive() {
 void Scene::build_frames() {
   // Per-vertex BTF frame axis: the tilt field at each vertex projected onto the tangent plane.
   SurfacePoints verts;
-  verts.resize(mesh_.positions.size());
-  std::vector<uint8_t> seen(mesh_.positions.size(), 0);
-  for (size_t f = 0; f < mesh_.triangles.size(); ++f) {
+  verts.resize(objects_.mesh.positions.size());
+  std::vector<uint8_t> seen(objects_.mesh.positions.size(), 0);
+  for (size_t f = 0; f < objects_.mesh.triangles.size(); ++f) {
     for (int k = 0; k < 3; ++k) {
-      const uint32_t vi = mesh_.triangles[f][k];
+      const uint32_t vi = objects_.mesh.triangles[f][k];
       if (seen[vi]) continue;
       seen[vi] = 1;
       verts.triangle[vi] = uint32_t(f);
@@ -116,18 +118,18 @@ void Scene::build_frames() {
     }
   }
   for (size_t i = 0; i < verts.size(); ++i) {
-    verts.position[i] = mesh_.positions[i];
-    verts.normal[i] = mesh_.normals[i];
-    verts.face_normal[i] = mesh_.normals[i];
+    verts.position[i] = objects_.mesh.positions[i];
+    verts.normal[i] = objects_.mesh.normals[i];
+    verts.face_normal[i] = objects_.mesh.normals[i];
   }
-  const TiltField field(mesh_, desc_.tilt);
-  frames_.positions = mesh_.positions;
-  frames_.normals = mesh_.normals;
-  frames_.uvs = mesh_.uvs;
-  frames_.triangles = mesh_.triangles;
+  const TiltField field(objects_.mesh, desc_.tilt);
+  frames_.positions = objects_.mesh.positions;
+  frames_.normals = objects_.mesh.normals;
+  frames_.uvs = objects_.mesh.uvs;
+  frames_.triangles = objects_.mesh.triangles;
   frames_.x_axes.resize(verts.size());
   for (size_t i = 0; i < verts.size(); ++i) {
-    const Vec3 n = mesh_.normals[i];
+    const Vec3 n = objects_.mesh.normals[i];
     frames_.x_axes[i] = tangent_axis(tilt_from_field(field.at(verts, i), n, 0.0f), n);
   }
 }
@@ -146,7 +148,7 @@ void Scene::build_point_shading() {
 }
 
 void Scene::resample(const SamplingDesc& sampling, const TiltDesc& tilt, ProgressRange progress) {
-  check_tilt_desc(mesh_, tilt, desc_.mesh.path.string());
+  check_tilt_desc(objects_.mesh, tilt, desc_.mesh.path.string());
   // What a frame keeps per point: the point, its shading, its micropolygon (and its keep flag),
   // its screen box and at least one tile entry. Refused up front, before sampling starts, with
   // the scene and the key to blame (sample_surface checks its own, smaller, share too).
@@ -161,8 +163,12 @@ void Scene::resample(const SamplingDesc& sampling, const TiltDesc& tilt, Progres
   const bool built = revisions_.points > 0;  // not the constructor's first sampling
   desc_.sampling = sampling;
   desc_.tilt = tilt;
-  points_ = sample_surface(mesh_, sampling, desc_.file.string(), progress.part(0, 0.8));
-  compute_tilts(mesh_, tilt, points_);
+  // Samples shaped by the maps, and the grooms' roots (scene_objects.cpp); a groom's size scale
+  // is its strand length over the nominal micropolygon height.
+  points_ = make_points(objects_, sampling, tilt, desc_.micropolygons.size * bounds_.length(),
+                        desc_.file.string(), progress.part(0, 0.8));
+  max_scale_ = 1;
+  for (float s : points_.scale) max_scale_ = std::max(max_scale_, s);
   progress.at(0.9);
   build_point_shading();
   progress.at(1.0);

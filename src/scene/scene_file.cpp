@@ -1,5 +1,7 @@
 #include <pelt/scene/scene_desc.h>
 
+#include "object_file.h"
+
 #include <pelt/core/error.h>
 #include <pelt/io/atomic_file.h>
 #include <pelt/io/json_reader.h>
@@ -19,13 +21,6 @@ constexpr int64_t kMaxI = std::numeric_limits<int64_t>::max();
 
 // Largest micropolygon count accepted by the parser; the memory ceiling refuses what won't fit.
 constexpr int64_t kMaxCount = int64_t(1) << 40;
-
-void read_mesh(JsonReader r, MeshDesc& d) {
-  d.path = r.file_path("path");
-  if (d.path.empty()) r.fail("path", "a mesh file path");
-  d.crease_deg = float(r.number("crease_deg", d.crease_deg, 0.0, 180.0));
-  r.finish();
-}
 
 void read_sampling(JsonReader r, SamplingDesc& d) {
   d.count = r.integer("count", d.count, 1, kMaxCount);
@@ -174,13 +169,7 @@ SceneDesc build(const Json& doc, const std::string& file, const fs::path& base_d
   SceneDesc s;
   s.file = file;
   JsonReader r(doc, file, "", base_dir, overridden);
-  if (r.has("mesh") && doc["mesh"].is_string()) {
-    // Shorthand: "mesh": "path/to.obj"
-    s.mesh.path = r.file_path("mesh");
-  } else {
-    if (!r.has("mesh")) r.fail("mesh", "a mesh (\"mesh\": {\"path\": ...})");
-    read_mesh(r.object("mesh"), s.mesh);
-  }
+  read_objects(r, s);  // mesh, or objects (object_file.cpp)
   read_sampling(r.object("sampling"), s.sampling);
   read_tilt(r.object("tilt"), s.tilt);
   read_micropolygons(r.object("micropolygons"), s.micropolygons);

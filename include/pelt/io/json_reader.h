@@ -40,6 +40,7 @@ class JsonReader {
 
   bool has(const std::string& key) const;
   bool is_string(const std::string& key) const { return has(key) && value_.at(key).is_string(); }
+  bool is_number(const std::string& key) const { return has(key) && value_.at(key).is_number(); }
   const std::string& path() const { return path_; }
   const std::string& file() const { return file_; }
   // The full dotted key path of `key` inside this object.

@@ -25,6 +25,7 @@
 #include <pelt/render/surface_pass.h>
 #include <pelt/sampling/surface_points.h>
 #include <pelt/scene/scene_desc.h>
+#include <pelt/scene/scene_objects.h>
 
 #include <cstdint>
 #include <map>
@@ -42,7 +43,8 @@ class Scene {
   explicit Scene(SceneDesc desc, bool show_progress = false);
 
   const SceneDesc& desc() const { return desc_; }
-  const Mesh& mesh() const { return mesh_; }
+  // All objects' meshes, transformed and concatenated (scene/scene_objects.h).
+  const Mesh& mesh() const { return objects_.mesh; }
   const Bounds& bounds() const { return bounds_; }
   const SurfacePoints& points() const { return points_; }
   const MaterialUnit* unit() const { return unit_ ? &*unit_ : nullptr; }
@@ -66,8 +68,9 @@ class Scene {
   // this distance of its own: a fraction of the micropolygon height, plus the offset, if any.
   float tint_depth_tolerance() const { return tint_depth_tolerance_; }
   // The near/far margin cameras keep around the mesh: the micropolygon size (a fraction of the
-  // model's length), so quads standing off the surface are not clipped.
-  float camera_margin() const { return desc_.micropolygons.size; }
+  // model's length) times the largest per-point scale, so quads standing off the surface are not
+  // clipped.
+  float camera_margin() const { return desc_.micropolygons.size * max_scale_; }
 
   // The scene's camera at the scene's resolution, or at another one; the scene's camera moved
   // to `azimuth_deg` around its target; or another camera description around this mesh.
@@ -100,7 +103,8 @@ class Scene {
   void build_environment();  // from desc_.lights; reads (and keeps) the images the entries name
 
   SceneDesc desc_;
-  Mesh mesh_;
+  SceneObjects objects_;
+  float max_scale_ = 1;  // the largest of points_.scale
   Bounds bounds_;
   std::vector<Vec3> offset_dirs_;  // per vertex: the offset surface's and the inset body's push
   SurfacePoints points_;

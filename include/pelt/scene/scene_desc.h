@@ -18,20 +18,13 @@
 #include <pelt/render/pattern_pass.h>
 #include <pelt/sampling/surface_points.h>
 #include <pelt/sampling/tilt.h>
+#include <pelt/scene/object_desc.h>
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
 namespace pelt {
-
-// The scene file's "mesh" section.
-struct MeshDesc {
-  std::filesystem::path path;  // OBJ, PLY, OFF or glTF
-  // Computed normals are joined across seams (vertices at one position) where the faces meet at
-  // less than this angle (geometry/mesh.h).
-  float crease_deg = MeshOptions{}.crease_deg;
-};
 
 // The scene file's "image" section.
 struct ImageDesc {
@@ -41,7 +34,10 @@ struct ImageDesc {
 
 struct SceneDesc {
   std::filesystem::path file;  // the scene file, for messages
-  MeshDesc mesh;
+  MeshDesc mesh;               // objects[0]'s mesh (the first object's, for messages)
+  // The objects (scene/object_desc.h): the `objects` array, or one object from the top-level
+  // `mesh`, `transform`, `maps` and `groom`. Never empty after parsing.
+  std::vector<ObjectDesc> objects;
   SamplingDesc sampling;
   TiltDesc tilt;
   MicropolygonDesc micropolygons;
