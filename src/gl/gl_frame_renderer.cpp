@@ -37,6 +37,7 @@ void GlFrameRenderer::sync() {
     s.positions = p.position, s.normals = p.normal, s.tilts = p.tilt;
     s.uvs.clear();
     if (p.has_uv) s.uvs = p.uv;
+    s.scales = p.scale, s.tints = p.tint;
     gpu_->points_changed();
   }
   if (now.geometry != seen_.geometry) {

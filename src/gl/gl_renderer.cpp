@@ -597,7 +597,7 @@ Frame GlRenderer::render(const Camera& cam) {
   f.surface = read_texture(m.surface_color.id(), cam.width, cam.height, 4);
   if (scene_.unit && m.point_count > 0)
     f.pattern = read_texture(m.pattern.id(), cam.width, cam.height,
-                             scene_.composite == CompositeMode::PerImage ? 4 : 2);
+                             scene_.composite == CompositeMode::PerImage || !scene_.tints.empty() ? 4 : 2);
   f.final = read_texture(m.final_color.id(), cam.width, cam.height, 4);
   f.micropolygons = last_kept_;
   f.tints_computed_at_point = last_tints_at_point_;
