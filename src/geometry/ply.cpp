@@ -80,26 +80,16 @@ const char* type_name(Type t) {
 }
 
 void integer_range(Type t, int64_t& lo, int64_t& hi) {
-  switch (t) {
-    case Type::i8:
-      lo = -128, hi = 127;
-      return;
-    case Type::u8:
-      lo = 0, hi = 255;
-      return;
-    case Type::i16:
-      lo = -32768, hi = 32767;
-      return;
-    case Type::u16:
-      lo = 0, hi = 65535;
-      return;
-    case Type::i32:
-      lo = std::numeric_limits<int32_t>::min(), hi = std::numeric_limits<int32_t>::max();
-      return;
-    default:
-      lo = 0, hi = std::numeric_limits<uint32_t>::max();
-      return;
-  }
+  // By Type: i8, u8, i16, u16, i32, then u32 (asked of no other type).
+  static constexpr int64_t kRange[6][2] = {
+      {-128, 127},
+      {0, 255},
+      {-32768, 32767},
+      {0, 65535},
+      {std::numeric_limits<int32_t>::min(), std::numeric_limits<int32_t>::max()},
+      {0, std::numeric_limits<uint32_t>::max()}};
+  const size_t i = std::min<size_t>(size_t(t), 5);
+  lo = kRange[i][0], hi = kRange[i][1];
 }
 
 // Vertex attributes a property can fill.
@@ -142,91 +132,129 @@ std::vector<std::string_view> split_words(std::string_view line) {
   return words;
 }
 
-Header parse_header(const std::string& bytes, const std::string& file) {
-  Header h;
-  size_t pos = 0;
-  bool have_format = false;
-  auto fail = [&](const std::string& what) {
-    throw InputError(file, "line " + std::to_string(h.lines) + ": " + what);
-  };
-  for (;;) {
-    const size_t nl = bytes.find('\n', pos);
+// Reads the header line by line; each keyword's line has its own stage. Messages name the line.
+class HeaderParser {
+ public:
+  HeaderParser(const std::string& bytes, const std::string& file) : bytes_(bytes), file_(file) {}
+
+  Header parse() {
+    while (const std::optional<std::string_view> line = next_line()) {
+      if (h_.lines == 1) {
+        if (*line != "ply") fail("not a PLY file (the first line is " + show(*line) + ", expected 'ply')");
+        continue;
+      }
+      if (!keyword_line(*line)) break;
+    }
+    if (!have_format_) throw InputError(file_, "the PLY header has no format line");
+    h_.data_begin = pos_;
+    return std::move(h_);
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const {
+    throw InputError(file_, "line " + std::to_string(h_.lines) + ": " + what);
+  }
+
+  // The next line without its line end; refuses a header that ends before end_header.
+  std::optional<std::string_view> next_line() {
+    const size_t nl = bytes_.find('\n', pos_);
     if (nl == std::string::npos) {
-      if (h.lines == 0) throw InputError(file, "not a PLY file (no header)");
-      throw InputError(file, "the PLY header has no end_header line");
+      if (h_.lines == 0) throw InputError(file_, "not a PLY file (no header)");
+      throw InputError(file_, "the PLY header has no end_header line");
     }
-    std::string_view line(bytes.data() + pos, nl - pos);
+    std::string_view line(bytes_.data() + pos_, nl - pos_);
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    pos = nl + 1;
-    ++h.lines;
-    if (h.lines == 1) {
-      if (line != "ply") fail("not a PLY file (the first line is " + show(line) + ", expected 'ply')");
-      continue;
-    }
+    pos_ = nl + 1;
+    ++h_.lines;
+    return line;
+  }
+
+  // One line after the first; false at end_header.
+  bool keyword_line(std::string_view line) {
     const std::vector<std::string_view> w = split_words(line);
-    if (w.empty()) continue;
+    if (w.empty()) return true;
     const std::string_view kw = w[0];
-    if (kw == "comment" || kw == "obj_info") continue;
+    if (kw == "comment" || kw == "obj_info") return true;
     if (kw == "end_header") {
       if (w.size() != 1) fail("unexpected text after end_header");
-      break;
+      return false;
     }
     if (kw == "format") {
-      if (have_format) fail("a second format line");
-      if (w.size() != 3) fail("expected 'format <ascii|binary_little_endian|binary_big_endian> 1.0'");
-      if (w[1] == "ascii") {
-        h.format = Format::ascii;
-      } else if (w[1] == "binary_little_endian") {
-        h.format = Format::little;
-      } else if (w[1] == "binary_big_endian") {
-        h.format = Format::big;
-      } else {
-        fail("unknown format " + show(w[1]) + " (expected ascii, binary_little_endian or binary_big_endian)");
-      }
-      have_format = true;
+      format_line(w);
     } else if (kw == "element") {
-      if (w.size() != 3) fail("expected 'element <name> <count>'");
-      Element e;
-      e.name = std::string(w[1]);
-      const auto [p, ec] = std::from_chars(w[2].data(), w[2].data() + w[2].size(), e.count);
-      if (ec != std::errc() || p != w[2].data() + w[2].size()) {
-        fail("expected the count of element " + e.name + ", got " + show(w[2]));
-      }
-      if (e.name == "vertex" || e.name == "face") {
-        for (const Element& o : h.elements) {
-          if (o.name == e.name) fail("a second element " + e.name);
-        }
-      }
-      h.elements.push_back(std::move(e));
+      element_line(w);
     } else if (kw == "property") {
-      if (h.elements.empty()) fail("a property before any element");
-      Element& e = h.elements.back();
-      Property p;
-      if (w.size() >= 2 && w[1] == "list") {
-        if (w.size() != 5) fail("expected 'property list <count type> <item type> <name>'");
-        const auto ct = parse_type(w[2]), it = parse_type(w[3]);
-        if (!ct) fail("unknown property type " + show(w[2]));
-        if (!it) fail("unknown property type " + show(w[3]));
-        if (!is_integer(*ct))
-          fail("the count type of list " + std::string(w[4]) + " must be an integer type, got " + show(w[2]));
-        p.list = true, p.count_type = *ct, p.type = *it, p.name = std::string(w[4]);
-      } else {
-        if (w.size() != 3) fail("expected 'property <type> <name>'");
-        const auto t = parse_type(w[1]);
-        if (!t) fail("unknown property type " + show(w[1]));
-        p.type = *t, p.name = std::string(w[2]);
-      }
-      for (const Property& o : e.props) {
-        if (o.name == p.name) fail("element " + e.name + " has two properties named " + show(p.name));
-      }
-      e.props.push_back(std::move(p));
+      property_line(w);
     } else {
       fail("unknown header line " + show(line));
     }
+    return true;
   }
-  if (!have_format) throw InputError(file, "the PLY header has no format line");
-  h.data_begin = pos;
-  return h;
+
+  void format_line(const std::vector<std::string_view>& w) {
+    if (have_format_) fail("a second format line");
+    if (w.size() != 3) fail("expected 'format <ascii|binary_little_endian|binary_big_endian> 1.0'");
+    if (w[1] == "ascii") {
+      h_.format = Format::ascii;
+    } else if (w[1] == "binary_little_endian") {
+      h_.format = Format::little;
+    } else if (w[1] == "binary_big_endian") {
+      h_.format = Format::big;
+    } else {
+      fail("unknown format " + show(w[1]) + " (expected ascii, binary_little_endian or binary_big_endian)");
+    }
+    have_format_ = true;
+  }
+
+  void element_line(const std::vector<std::string_view>& w) {
+    if (w.size() != 3) fail("expected 'element <name> <count>'");
+    Element e;
+    e.name = std::string(w[1]);
+    const auto [p, ec] = std::from_chars(w[2].data(), w[2].data() + w[2].size(), e.count);
+    if (ec != std::errc() || p != w[2].data() + w[2].size()) {
+      fail("expected the count of element " + e.name + ", got " + show(w[2]));
+    }
+    if (e.name == "vertex" || e.name == "face") {
+      for (const Element& o : h_.elements) {
+        if (o.name == e.name) fail("a second element " + e.name);
+      }
+    }
+    h_.elements.push_back(std::move(e));
+  }
+
+  void property_line(const std::vector<std::string_view>& w) {
+    if (h_.elements.empty()) fail("a property before any element");
+    Element& e = h_.elements.back();
+    Property p;
+    if (w.size() >= 2 && w[1] == "list") {
+      if (w.size() != 5) fail("expected 'property list <count type> <item type> <name>'");
+      const auto ct = parse_type(w[2]), it = parse_type(w[3]);
+      if (!ct) fail("unknown property type " + show(w[2]));
+      if (!it) fail("unknown property type " + show(w[3]));
+      if (!is_integer(*ct))
+        fail("the count type of list " + std::string(w[4]) + " must be an integer type, got " + show(w[2]));
+      p.list = true, p.count_type = *ct, p.type = *it, p.name = std::string(w[4]);
+    } else {
+      if (w.size() != 3) fail("expected 'property <type> <name>'");
+      const auto t = parse_type(w[1]);
+      if (!t) fail("unknown property type " + show(w[1]));
+      p.type = *t, p.name = std::string(w[2]);
+    }
+    for (const Property& o : e.props) {
+      if (o.name == p.name) fail("element " + e.name + " has two properties named " + show(p.name));
+    }
+    e.props.push_back(std::move(p));
+  }
+
+  const std::string& bytes_;
+  const std::string& file_;
+  Header h_;
+  size_t pos_ = 0;
+  bool have_format_ = false;
+};
+
+Header parse_header(const std::string& bytes, const std::string& file) {
+  return HeaderParser(bytes, file).parse();
 }
 
 float to_float(double d) {
@@ -466,48 +494,52 @@ void assign_slots(Element& v, const std::string& file, bool& normals, bool& uvs,
   tilts = group(kTx, 3, "tilts need tx, ty and tz");
 }
 
-}  // namespace
+// The elements parse_ply reads: vertex (slots assigned) and face with its index list.
+struct Layout {
+  const Element* vertex = nullptr;
+  const Element* face = nullptr;
+  const Property* indices = nullptr;  // face's vertex_indices, when there is a face element
+  bool normals = false, uvs = false, tilts = false;
+};
 
-Mesh parse_ply(const std::string& bytes, const std::string& file, const MeshOptions& options) {
-  Header h = parse_header(bytes, file);
-
+Layout find_layout(Header& h, const std::string& file) {
+  Layout l;
   Element* vertex = nullptr;
-  Element* face = nullptr;
   for (Element& e : h.elements) {
     if (e.name == "vertex") vertex = &e;
-    if (e.name == "face") face = &e;
+    if (e.name == "face") l.face = &e;
   }
   if (!vertex) throw InputError(file, "the PLY header has no element vertex");
-  bool has_normals = false, has_uvs = false, has_tilts = false;
-  assign_slots(*vertex, file, has_normals, has_uvs, has_tilts);
+  assign_slots(*vertex, file, l.normals, l.uvs, l.tilts);
+  l.vertex = vertex;
   if (vertex->count > std::numeric_limits<uint32_t>::max()) {
     throw InputError(
         file, "element vertex: " + std::to_string(vertex->count) + " vertices are more than pelt can index");
   }
-  const Property* indices = nullptr;
-  if (face) {
-    for (const Property& p : face->props) {
-      if (p.name == "vertex_indices" || p.name == "vertex_index") {
-        indices = &p;
-        break;
-      }
-    }
-    if (face->count > 0) {
-      if (!indices) throw InputError(file, "element face has no property vertex_indices");
-      if (!indices->list)
-        throw InputError(file, "element face: property " + indices->name + " is not a list");
-      if (!is_integer(indices->type)) {
-        throw InputError(file, "element face: list " + indices->name + " must have an integer type, got " +
-                                   type_name(indices->type));
-      }
+  if (!l.face) return l;
+  for (const Property& p : l.face->props) {
+    if (p.name == "vertex_indices" || p.name == "vertex_index") {
+      l.indices = &p;
+      break;
     }
   }
+  if (l.face->count > 0) {
+    if (!l.indices) throw InputError(file, "element face has no property vertex_indices");
+    if (!l.indices->list)
+      throw InputError(file, "element face: property " + l.indices->name + " is not a list");
+    if (!is_integer(l.indices->type)) {
+      throw InputError(file, "element face: list " + l.indices->name + " must have an integer type, got " +
+                                 type_name(l.indices->type));
+    }
+  }
+  return l;
+}
 
-  // Refuse counts the data cannot hold before allocating anything: in binary each entry takes at
-  // least its scalars' and list lengths' bytes, in ascii at least two characters per value. While
-  // all elements so far have a fixed size, the place where a short file ends is known exactly.
+// Refuse counts the data cannot hold before allocating anything: in binary each entry takes at
+// least its scalars' and list lengths' bytes, in ascii at least two characters per value. While
+// all elements so far have a fixed size, the place where a short file ends is known exactly.
+void check_counts_fit(const Header& h, size_t data_size, const std::string& file) {
   const bool ascii = h.format == Format::ascii;
-  const size_t data_size = bytes.size() - h.data_begin;
   size_t before = 0;  // least bytes the elements before this one take
   bool exact = !ascii;
   for (const Element& e : h.elements) {
@@ -538,72 +570,96 @@ Mesh parse_ply(const std::string& bytes, const std::string& file, const MeshOpti
     before += need;
     exact &= fixed;
   }
+}
 
-  const size_t nv = size_t(vertex->count);
-  const size_t nf = face ? size_t(face->count) : 0;
+void read_vertices(DataReader& r, const Layout& l, RawMesh& raw) {
+  const Element& e = *l.vertex;
+  double val[kSlots] = {};
+  for (uint64_t i = 0; i < e.count; ++i) {
+    r.at(e, i);
+    for (const Property& p : e.props) {
+      if (p.slot >= 0) {
+        val[p.slot] = r.number(p, p.type);
+      } else {
+        r.skip(p);
+      }
+    }
+    raw.positions.emplace_back(to_float(val[kX]), to_float(val[kY]), to_float(val[kZ]));
+    if (l.normals) raw.normals.emplace_back(to_float(val[kNx]), to_float(val[kNy]), to_float(val[kNz]));
+    if (l.uvs) raw.uvs.emplace_back(to_float(val[kU]), to_float(val[kV]));
+    if (l.tilts) raw.tilts.emplace_back(to_float(val[kTx]), to_float(val[kTy]), to_float(val[kTz]));
+  }
+}
+
+void read_faces(DataReader& r, const Layout& l, RawMesh& raw) {
+  const Element& e = *l.face;
+  const size_t nv = size_t(l.vertex->count);
+  for (uint64_t i = 0; i < e.count; ++i) {
+    r.at(e, i);
+    std::vector<uint32_t> poly;
+    for (const Property& p : e.props) {
+      if (&p != l.indices) {
+        r.skip(p);
+        continue;
+      }
+      const uint64_t n = r.list_length(p);
+      poly.resize(size_t(n));
+      for (uint64_t k = 0; k < n; ++k) {
+        const int64_t idx = r.integer(p, p.type);
+        if (idx < 0 || uint64_t(idx) >= nv) {
+          r.fail("vertex index " + std::to_string(idx) + " is out of range (" + std::to_string(nv) +
+                     " vertices, indices start at 0)",
+                 nullptr);
+        }
+        poly[size_t(k)] = uint32_t(idx);
+      }
+    }
+    raw.polygons.push_back(std::move(poly));
+  }
+}
+
+// An element pelt does not read: skipped whole in binary when all its properties are scalars.
+void skip_element(DataReader& r, const Element& e) {
+  bool scalars = r.binary();
+  size_t size = 0;
+  for (const Property& p : e.props) scalars &= !p.list, size += size_of(p.type);
+  if (scalars) {
+    r.skip_entries(e, e.count, size);
+    return;
+  }
+  for (uint64_t i = 0; i < e.count; ++i) {
+    r.at(e, i);
+    for (const Property& p : e.props) r.skip(p);
+  }
+}
+
+}  // namespace
+
+Mesh parse_ply(const std::string& bytes, const std::string& file, const MeshOptions& options) {
+  Header h = parse_header(bytes, file);
+  const Layout l = find_layout(h, file);
+  check_counts_fit(h, bytes.size() - h.data_begin, file);
+
+  const size_t nv = size_t(l.vertex->count);
+  const size_t nf = l.face ? size_t(l.face->count) : 0;
   check_allocation(checked_mul(nv, 4 * sizeof(Vec3) + sizeof(Vec2)), "the mesh's vertices");
   check_allocation(checked_mul(nf, sizeof(std::vector<uint32_t>)), "the mesh's faces");
   RawMesh raw;
   raw.positions.reserve(nv);
-  if (has_normals) raw.normals.reserve(nv);
-  if (has_uvs) raw.uvs.reserve(nv);
-  if (has_tilts) raw.tilts.reserve(nv);
+  if (l.normals) raw.normals.reserve(nv);
+  if (l.uvs) raw.uvs.reserve(nv);
+  if (l.tilts) raw.tilts.reserve(nv);
   raw.polygons.reserve(nf);
 
   DataReader r(bytes, h, file);
   for (const Element& e : h.elements) {
     if (e.props.empty()) continue;  // takes no bytes, whatever its count
-    if (&e == vertex) {
-      double val[kSlots] = {};
-      for (uint64_t i = 0; i < e.count; ++i) {
-        r.at(e, i);
-        for (const Property& p : e.props) {
-          if (p.slot >= 0) {
-            val[p.slot] = r.number(p, p.type);
-          } else {
-            r.skip(p);
-          }
-        }
-        raw.positions.emplace_back(to_float(val[kX]), to_float(val[kY]), to_float(val[kZ]));
-        if (has_normals) raw.normals.emplace_back(to_float(val[kNx]), to_float(val[kNy]), to_float(val[kNz]));
-        if (has_uvs) raw.uvs.emplace_back(to_float(val[kU]), to_float(val[kV]));
-        if (has_tilts) raw.tilts.emplace_back(to_float(val[kTx]), to_float(val[kTy]), to_float(val[kTz]));
-      }
-    } else if (&e == face) {
-      for (uint64_t i = 0; i < e.count; ++i) {
-        r.at(e, i);
-        std::vector<uint32_t> poly;
-        for (const Property& p : e.props) {
-          if (&p != indices) {
-            r.skip(p);
-            continue;
-          }
-          const uint64_t n = r.list_length(p);
-          poly.resize(size_t(n));
-          for (uint64_t k = 0; k < n; ++k) {
-            const int64_t idx = r.integer(p, p.type);
-            if (idx < 0 || uint64_t(idx) >= nv) {
-              r.fail("vertex index " + std::to_string(idx) + " is out of range (" + std::to_string(nv) +
-                         " vertices, indices start at 0)",
-                     nullptr);
-            }
-            poly[size_t(k)] = uint32_t(idx);
-          }
-        }
-        raw.polygons.push_back(std::move(poly));
-      }
+    if (&e == l.vertex) {
+      read_vertices(r, l, raw);
+    } else if (&e == l.face) {
+      read_faces(r, l, raw);
     } else {
-      bool scalars = r.binary();
-      size_t size = 0;
-      for (const Property& p : e.props) scalars &= !p.list, size += size_of(p.type);
-      if (scalars) {
-        r.skip_entries(e, e.count, size);
-        continue;
-      }
-      for (uint64_t i = 0; i < e.count; ++i) {
-        r.at(e, i);
-        for (const Property& p : e.props) r.skip(p);
-      }
+      skip_element(r, e);
     }
   }
   r.finish();
