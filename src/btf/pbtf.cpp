@@ -139,113 +139,154 @@ std::string encode_pbtf(const LowPassBtf& btf, PbtfPrecision precision, const st
   return s;
 }
 
-LowPassBtf decode_pbtf(const std::string& s, const std::string& name, PbtfInfo* info) {
-  auto fail = [&](const std::string& what) -> InputError { return InputError(name, what); };
+namespace {
+
+// The header's fields once its magic, version, checksum, sizes and counts are checked.
+struct DecodedHeader {
+  uint32_t version = 0, nv = 0, nl = 0, k = 0, desc_bytes = 0;
+  bool f32 = false;
+  size_t values = 0;       // K * K * views * lights * 3
+  size_t expect_data = 0;  // the table's bytes
+};
+
+// Magic, version and the header's checksum, before any field is trusted.
+uint32_t check_header_frame(const std::string& s, const std::string& name) {
   if (s.size() < 8 || std::memcmp(s.data(), kMagic, 8) != 0) {
-    throw fail("not a .pbtf file (wrong magic bytes" + std::string(s.size() < 8 ? ", file too short" : "") +
-               ")");
+    throw InputError(name, "not a .pbtf file (wrong magic bytes" +
+                               std::string(s.size() < 8 ? ", file too short" : "") + ")");
   }
   if (s.size() < kPbtfHeaderBytes) {
-    throw fail("truncated: " + std::to_string(s.size()) + " bytes, shorter than the " +
-               std::to_string(kPbtfHeaderBytes) + "-byte header");
+    throw InputError(name, "truncated: " + std::to_string(s.size()) + " bytes, shorter than the " +
+                               std::to_string(kPbtfHeaderBytes) + "-byte header");
   }
   const uint32_t version = le_u32(s, 8);
   if (version != kPbtfVersion) {
-    throw fail("unsupported .pbtf version " + std::to_string(version) + " (this pelt reads version " +
-               std::to_string(kPbtfVersion) + ")");
+    throw InputError(name, "unsupported .pbtf version " + std::to_string(version) +
+                               " (this pelt reads version " + std::to_string(kPbtfVersion) + ")");
   }
   const uint32_t header_crc = le_u32(s, 60), header_crc_now = crc32_of(s.data(), 60);
   if (header_crc != header_crc_now) {
-    throw fail("header checksum mismatch (stored " + hex(header_crc) + ", computed " + hex(header_crc_now) +
-               "): the file is damaged");
+    throw InputError(name, "header checksum mismatch (stored " + hex(header_crc) + ", computed " +
+                               hex(header_crc_now) + "): the file is damaged");
   }
+  return version;
+}
+
+DecodedHeader read_header(const std::string& s, const std::string& name) {
+  DecodedHeader h;
+  h.version = check_header_frame(s, name);
   const uint32_t header_bytes = le_u32(s, 12), flags = le_u32(s, 16);
-  const uint32_t nv = le_u32(s, 20), nl = le_u32(s, 24), k = le_u32(s, 28), channels = le_u32(s, 32);
-  const uint32_t desc_bytes = le_u32(s, 36);
+  h.nv = le_u32(s, 20), h.nl = le_u32(s, 24), h.k = le_u32(s, 28);
+  const uint32_t channels = le_u32(s, 32);
+  h.desc_bytes = le_u32(s, 36);
   const uint64_t data_bytes = le_u64(s, 40);
   if (header_bytes != kPbtfHeaderBytes)
-    throw fail("header size " + std::to_string(header_bytes) + " is not 64");
-  if (flags & ~kFlagFloat32) throw fail("unknown flags " + hex(flags));
-  if (le_u32(s, 52) != 0 || le_u32(s, 56) != 0) throw fail("reserved header fields are not zero");
-  if (channels != 3) throw fail(std::to_string(channels) + " channels (expected 3, RGB)");
+    throw InputError(name, "header size " + std::to_string(header_bytes) + " is not 64");
+  if (flags & ~kFlagFloat32) throw InputError(name, "unknown flags " + hex(flags));
+  if (le_u32(s, 52) != 0 || le_u32(s, 56) != 0) throw InputError(name, "reserved header fields are not zero");
+  if (channels != 3) throw InputError(name, std::to_string(channels) + " channels (expected 3, RGB)");
   auto count = [&](uint32_t v, uint32_t max, const char* what) {
     if (v < 1 || v > max) {
-      throw fail(std::string("absurd ") + what + " " + std::to_string(v) + " (expected 1 to " +
-                 std::to_string(max) + ")");
+      throw InputError(name, std::string("absurd ") + what + " " + std::to_string(v) + " (expected 1 to " +
+                                 std::to_string(max) + ")");
     }
   };
-  count(nv, kPbtfMaxDirections, "view count");
-  count(nl, kPbtfMaxDirections, "light count");
-  count(k, kPbtfMaxK, "texel grid size K");
-  if (desc_bytes > kPbtfMaxDescription) throw fail("absurd description length " + std::to_string(desc_bytes));
-  const bool f32 = (flags & kFlagFloat32) != 0;
-  const size_t values = checked_mul(checked_mul(checked_mul(size_t(k), size_t(k)), checked_mul(nv, nl)), 3);
-  const size_t expect_data = checked_mul(values, f32 ? 4 : 2);
-  if (data_bytes != expect_data) {
-    throw fail("data size " + std::to_string(data_bytes) + " does not match " + std::to_string(nv) +
-               " views x " + std::to_string(nl) + " lights x " + std::to_string(k) + "^2 texels x RGB (" +
-               std::to_string(expect_data) + " bytes)");
+  count(h.nv, kPbtfMaxDirections, "view count");
+  count(h.nl, kPbtfMaxDirections, "light count");
+  count(h.k, kPbtfMaxK, "texel grid size K");
+  if (h.desc_bytes > kPbtfMaxDescription)
+    throw InputError(name, "absurd description length " + std::to_string(h.desc_bytes));
+  h.f32 = (flags & kFlagFloat32) != 0;
+  h.values = checked_mul(checked_mul(checked_mul(size_t(h.k), size_t(h.k)), checked_mul(h.nv, h.nl)), 3);
+  h.expect_data = checked_mul(h.values, h.f32 ? 4 : 2);
+  if (data_bytes != h.expect_data) {
+    throw InputError(name, "data size " + std::to_string(data_bytes) + " does not match " +
+                               std::to_string(h.nv) + " views x " + std::to_string(h.nl) + " lights x " +
+                               std::to_string(h.k) + "^2 texels x RGB (" + std::to_string(h.expect_data) +
+                               " bytes)");
   }
-  const size_t tables = 8 * size_t(nv + nl);
-  const size_t total = kPbtfHeaderBytes + tables + desc_bytes + expect_data;
+  return h;
+}
+
+// The file's length against the header, the table's allocation and the payload's checksum.
+void check_payload(const std::string& s, const DecodedHeader& h, const std::string& name) {
+  const size_t tables = 8 * size_t(h.nv + h.nl);
+  const size_t total = kPbtfHeaderBytes + tables + h.desc_bytes + h.expect_data;
   if (s.size() < total) {
-    throw fail("truncated: " + std::to_string(s.size()) + " bytes, the header promises " +
-               std::to_string(total));
+    throw InputError(name, "truncated: " + std::to_string(s.size()) + " bytes, the header promises " +
+                               std::to_string(total));
   }
-  if (s.size() > total) throw fail(std::to_string(s.size() - total) + " unexpected bytes after the data");
+  if (s.size() > total)
+    throw InputError(name, std::to_string(s.size() - total) + " unexpected bytes after the data");
   try {
-    check_allocation(checked_mul(values, sizeof(float)), "the BTF table");
+    check_allocation(checked_mul(h.values, sizeof(float)), "the BTF table");
   } catch (const MemoryLimitError& e) {
-    throw fail(e.what());
+    throw InputError(name, e.what());
   }
   const uint32_t crc = le_u32(s, 48),
                  crc_now = crc32_of(s.data() + kPbtfHeaderBytes, s.size() - kPbtfHeaderBytes);
   if (crc != crc_now) {
-    throw fail("data checksum mismatch (stored " + hex(crc) + ", computed " + hex(crc_now) +
-               "): the file is damaged");
+    throw InputError(name, "data checksum mismatch (stored " + hex(crc) + ", computed " + hex(crc_now) +
+                               "): the file is damaged");
   }
-  size_t at = kPbtfHeaderBytes;
-  auto read_dirs = [&](uint32_t n, const char* what) {
-    std::vector<HemiDirection> d(n);
-    for (uint32_t i = 0; i < n; ++i, at += 8) {
-      d[i].theta_deg = le_f32(s, at), d[i].phi_deg = le_f32(s, at + 4);
-      if (!(d[i].theta_deg >= 0 && d[i].theta_deg <= 90) || !(d[i].phi_deg >= 0 && d[i].phi_deg < 360)) {
-        throw fail(std::string(what) + " direction " + std::to_string(i) + " (theta " +
-                   compact_number(d[i].theta_deg) + ", phi " + compact_number(d[i].phi_deg) +
-                   ") is outside theta in [0, 90], phi in [0, 360)");
+}
+
+// `n` directions from byte `at` on (advanced past them): each in range, no two the same.
+std::vector<HemiDirection> read_directions(const std::string& s, size_t& at, uint32_t n, const char* what,
+                                           const std::string& name) {
+  std::vector<HemiDirection> d(n);
+  for (uint32_t i = 0; i < n; ++i, at += 8) {
+    d[i].theta_deg = le_f32(s, at), d[i].phi_deg = le_f32(s, at + 4);
+    if (!(d[i].theta_deg >= 0 && d[i].theta_deg <= 90) || !(d[i].phi_deg >= 0 && d[i].phi_deg < 360)) {
+      throw InputError(name, std::string(what) + " direction " + std::to_string(i) + " (theta " +
+                                 compact_number(d[i].theta_deg) + ", phi " + compact_number(d[i].phi_deg) +
+                                 ") is outside theta in [0, 90], phi in [0, 360)");
+    }
+  }
+  for (uint32_t i = 0; i < n; ++i) {
+    for (uint32_t j = i + 1; j < n; ++j) {
+      if (angle_between(d[i].vector(), d[j].vector()) < 1e-4f) {
+        throw InputError(name, std::string(what) + " directions " + std::to_string(i) + " and " +
+                                   std::to_string(j) + " are the same direction");
       }
     }
-    for (uint32_t i = 0; i < n; ++i) {
-      for (uint32_t j = i + 1; j < n; ++j) {
-        if (angle_between(d[i].vector(), d[j].vector()) < 1e-4f) {
-          throw fail(std::string(what) + " directions " + std::to_string(i) + " and " + std::to_string(j) +
-                     " are the same direction");
-        }
-      }
-    }
-    return d;
-  };
-  std::vector<HemiDirection> views = read_dirs(nv, "view");
-  std::vector<HemiDirection> lights = read_dirs(nl, "light");
-  LowPassBtf btf(std::move(views), std::move(lights), int(k));
-  btf.description = s.substr(at, desc_bytes);
-  at += desc_bytes;
-  float* out = btf.data().data();
-  for (size_t i = 0; i < values; ++i) {
+  }
+  return d;
+}
+
+// The table's values from byte `at` on, float16 or float32, each finite.
+void read_values(const std::string& s, size_t at, const DecodedHeader& h, float* out,
+                 const std::string& name) {
+  for (size_t i = 0; i < h.values; ++i) {
     float v;
-    if (f32) {
+    if (h.f32) {
       v = le_f32(s, at), at += 4;
     } else {
       v = half_to_float(uint16_t(uint8_t(s[at]) | (uint16_t(uint8_t(s[at + 1])) << 8))), at += 2;
     }
-    if (!std::isfinite(v)) throw fail("value " + std::to_string(i) + " of the table is not finite");
+    if (!std::isfinite(v))
+      throw InputError(name, "value " + std::to_string(i) + " of the table is not finite");
     out[i] = v;
   }
+}
+
+}  // namespace
+
+LowPassBtf decode_pbtf(const std::string& s, const std::string& name, PbtfInfo* info) {
+  const DecodedHeader h = read_header(s, name);
+  check_payload(s, h, name);
+  size_t at = kPbtfHeaderBytes;
+  std::vector<HemiDirection> views = read_directions(s, at, h.nv, "view", name);
+  std::vector<HemiDirection> lights = read_directions(s, at, h.nl, "light", name);
+  LowPassBtf btf(std::move(views), std::move(lights), int(h.k));
+  btf.description = s.substr(at, h.desc_bytes);
+  at += h.desc_bytes;
+  read_values(s, at, h, btf.data().data(), name);
   if (info) {
-    info->version = version;
-    info->precision = f32 ? PbtfPrecision::Float : PbtfPrecision::Half;
+    info->version = h.version;
+    info->precision = h.f32 ? PbtfPrecision::Float : PbtfPrecision::Half;
     info->file_bytes = s.size();
-    info->data_bytes = expect_data;
+    info->data_bytes = h.expect_data;
   }
   return btf;
 }
