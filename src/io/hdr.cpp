@@ -53,15 +53,15 @@ std::string shown(const std::string& s) {
   return "'" + q + (s.size() > 60 ? "...'" : "'");
 }
 
-}  // namespace
-
-bool is_hdr_bytes(const std::string& bytes) {
-  return bytes.size() >= 2 && bytes[0] == '#' && bytes[1] == '?';
+[[noreturn]] void truncated(const Reader& r, long long y, long long h) {
+  r.fail("HDR pixel data ends in scanline " + std::to_string(y) + " of " + std::to_string(h) +
+         " (truncated)");
 }
 
-Image parse_hdr(const std::string& bytes, const std::string& name) {
-  Reader r{bytes, name};
-  if (bytes.empty()) r.fail("file is empty");
+// The header up to and including the resolution line; returns the size after the checks that
+// come before any allocation (the memory ceiling, and at least 4 bytes a scanline left).
+std::pair<long long, long long> read_hdr_header(Reader& r) {
+  if (r.b.empty()) r.fail("file is empty");
   std::string line;
   r.line(line);
   if (line.rfind("#?RADIANCE", 0) != 0 && line.rfind("#?RGBE", 0) != 0)
@@ -90,20 +90,79 @@ Image parse_hdr(const std::string& bytes, const std::string& name) {
   }
   // Every scanline takes at least 4 bytes (a flat or repeat pixel, or the run-length header), so
   // a claim far beyond the data is refused before allocating for it.
-  const size_t left = bytes.size() - r.at;
+  const size_t left = r.b.size() - r.at;
   if (left / 4 < size_t(h))
     r.fail("HDR pixel data ends before scanline " + std::to_string(left / 4) + " of " + std::to_string(h) +
            " (truncated)");
+  return {w, h};
+}
+
+// A run-length scanline (its 4-byte header already checked): each channel in runs.
+void read_rle_scanline(Reader& r, long long y, long long w, long long h, std::vector<uint8_t>& scan) {
+  const uint8_t* p = reinterpret_cast<const uint8_t*>(r.b.data());
+  const size_t n = r.b.size();
+  r.at += 4;
+  for (int c = 0; c < 4; ++c) {
+    long long x = 0;
+    while (x < w) {
+      if (r.at >= n) truncated(r, y, h);
+      int count = p[r.at++];
+      if (count > 128) {
+        count -= 128;
+        if (x + count > w) r.fail("HDR scanline " + std::to_string(y) + ": a run overruns the line");
+        if (r.at >= n) truncated(r, y, h);
+        const uint8_t v = p[r.at++];
+        for (int k = 0; k < count; ++k) scan[size_t(x++) * 4 + size_t(c)] = v;
+      } else {
+        if (count == 0) r.fail("HDR scanline " + std::to_string(y) + ": a run of length 0");
+        if (x + count > w) r.fail("HDR scanline " + std::to_string(y) + ": a run overruns the line");
+        if (r.at + size_t(count) > n) truncated(r, y, h);
+        for (int k = 0; k < count; ++k) scan[size_t(x++) * 4 + size_t(c)] = p[r.at++];
+      }
+    }
+  }
+}
+
+// Flat pixels; (1, 1, 1, k) repeats the previous pixel k << shift times (old RLE).
+void read_flat_scanline(Reader& r, long long y, long long w, long long h, std::vector<uint8_t>& scan) {
+  const uint8_t* p = reinterpret_cast<const uint8_t*>(r.b.data());
+  const size_t n = r.b.size();
+  long long x = 0;
+  int shift = 0;
+  while (x < w) {
+    if (r.at + 4 > n) truncated(r, y, h);
+    const uint8_t* px = p + r.at;
+    r.at += 4;
+    if (px[0] == 1 && px[1] == 1 && px[2] == 1) {
+      if (x == 0) r.fail("HDR scanline " + std::to_string(y) + ": a repeat code with no pixel before it");
+      if (shift > 24) r.fail("HDR scanline " + std::to_string(y) + ": a run overruns the line");
+      const long long count = (long long)(px[3]) << shift;
+      if (x + count > w) r.fail("HDR scanline " + std::to_string(y) + ": a run overruns the line");
+      for (long long k = 0; k < count; ++k, ++x)
+        std::copy_n(&scan[size_t(x - 1) * 4], 4, &scan[size_t(x) * 4]);
+      shift += 8;
+    } else {
+      std::copy_n(px, 4, &scan[size_t(x) * 4]);
+      ++x;
+      shift = 0;
+    }
+  }
+}
+
+}  // namespace
+
+bool is_hdr_bytes(const std::string& bytes) {
+  return bytes.size() >= 2 && bytes[0] == '#' && bytes[1] == '?';
+}
+
+Image parse_hdr(const std::string& bytes, const std::string& name) {
+  Reader r{bytes, name};
+  const auto [w, h] = read_hdr_header(r);
   Image img(int(w), int(h), 3);
   std::vector<uint8_t> scan(size_t(w) * 4);
   const uint8_t* p = reinterpret_cast<const uint8_t*>(bytes.data());
-  const size_t n = bytes.size();
   for (long long y = 0; y < h; ++y) {
-    auto truncated = [&] {
-      r.fail("HDR pixel data ends in scanline " + std::to_string(y) + " of " + std::to_string(h) +
-             " (truncated)");
-    };
-    if (r.at + 4 > n) truncated();
+    if (r.at + 4 > bytes.size()) truncated(r, y, h);
     const uint8_t* q = p + r.at;
     const bool rle = w >= 8 && w < 32768 && q[0] == 2 && q[1] == 2 && (q[2] & 0x80) == 0;
     if (rle) {
@@ -111,48 +170,9 @@ Image parse_hdr(const std::string& bytes, const std::string& name) {
       if (sw != w)
         r.fail("HDR scanline " + std::to_string(y) + " says it is " + std::to_string(sw) +
                " pixels wide, the image is " + std::to_string(w));
-      r.at += 4;
-      for (int c = 0; c < 4; ++c) {
-        long long x = 0;
-        while (x < w) {
-          if (r.at >= n) truncated();
-          int count = p[r.at++];
-          if (count > 128) {
-            count -= 128;
-            if (x + count > w) r.fail("HDR scanline " + std::to_string(y) + ": a run overruns the line");
-            if (r.at >= n) truncated();
-            const uint8_t v = p[r.at++];
-            for (int k = 0; k < count; ++k) scan[size_t(x++) * 4 + size_t(c)] = v;
-          } else {
-            if (count == 0) r.fail("HDR scanline " + std::to_string(y) + ": a run of length 0");
-            if (x + count > w) r.fail("HDR scanline " + std::to_string(y) + ": a run overruns the line");
-            if (r.at + size_t(count) > n) truncated();
-            for (int k = 0; k < count; ++k) scan[size_t(x++) * 4 + size_t(c)] = p[r.at++];
-          }
-        }
-      }
+      read_rle_scanline(r, y, w, h, scan);
     } else {
-      // Flat pixels; (1, 1, 1, k) repeats the previous pixel k << shift times (old RLE).
-      long long x = 0;
-      int shift = 0;
-      while (x < w) {
-        if (r.at + 4 > n) truncated();
-        const uint8_t* px = p + r.at;
-        r.at += 4;
-        if (px[0] == 1 && px[1] == 1 && px[2] == 1) {
-          if (x == 0) r.fail("HDR scanline " + std::to_string(y) + ": a repeat code with no pixel before it");
-          if (shift > 24) r.fail("HDR scanline " + std::to_string(y) + ": a run overruns the line");
-          const long long count = (long long)(px[3]) << shift;
-          if (x + count > w) r.fail("HDR scanline " + std::to_string(y) + ": a run overruns the line");
-          for (long long k = 0; k < count; ++k, ++x)
-            std::copy_n(&scan[size_t(x - 1) * 4], 4, &scan[size_t(x) * 4]);
-          shift += 8;
-        } else {
-          std::copy_n(px, 4, &scan[size_t(x) * 4]);
-          ++x;
-          shift = 0;
-        }
-      }
+      read_flat_scanline(r, y, w, h, scan);
     }
     for (long long x = 0; x < w; ++x) decode_pixel(&scan[size_t(x) * 4], img.pixel(int(x), int(y)));
   }
