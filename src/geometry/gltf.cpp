@@ -491,105 +491,132 @@ class Gltf {
     const Json* prims = member(mesh, "primitives");
     if (!prims) fail(mw, "the required key 'primitives' is missing");
     if (!prims->is_array()) fail(mw + ".primitives", "expected an array, got " + describe(*prims));
-
-    const glm::dmat3 m3(world);
-    const double det = glm::determinant(m3);
-    // The cofactor matrix maps normals like the inverse transpose, up to a positive factor once
-    // multiplied by the determinant's sign (normals are normalised later).
-    glm::dmat3 normal_matrix(glm::cross(m3[1], m3[2]), glm::cross(m3[2], m3[0]), glm::cross(m3[0], m3[1]));
-    if (det < 0) normal_matrix = -normal_matrix;
-
+    const Placement place(world);
     for (size_t pi = 0; pi < prims->size(); ++pi) {
-      const std::string pw = mw + ".primitives[" + std::to_string(pi) + "]";
-      const Json& prim = (*prims)[pi];
-      if (!prim.is_object()) fail(pw, "expected an object, got " + describe(prim));
-      const uint64_t mode = uint(prim, pw, "mode", 4);
-      if (mode > 6) fail(pw + ".mode", "expected 0 to 6, got " + std::to_string(mode));
-      const Json* attrs = member(prim, "attributes");
-      if (!attrs) fail(pw, "the required key 'attributes' is missing");
-      if (!attrs->is_object()) fail(pw + ".attributes", "expected an object, got " + describe(*attrs));
-      if (mode < 4 || !member(*attrs, "POSITION")) {
-        ++other_primitives_;
-        continue;
-      }
-      ++triangle_primitives_;
-      const std::string aw = pw + ".attributes";
-      const Accessor pos =
-          accessor(index(*attrs, aw, "POSITION", "accessors"), "VEC3", kAny, "POSITION of " + pw);
-      const size_t n = pos.count;
-      std::optional<Accessor> nor, uv;
-      if (member(*attrs, "NORMAL")) {
-        nor = accessor(index(*attrs, aw, "NORMAL", "accessors"), "VEC3", kAny, "NORMAL of " + pw);
-        if (nor->count != n) {
-          fail(aw + ".NORMAL",
-               "has " + std::to_string(nor->count) + " entries but POSITION has " + std::to_string(n));
-        }
-      }
-      if (member(*attrs, "TEXCOORD_0")) {
-        uv = accessor(index(*attrs, aw, "TEXCOORD_0", "accessors"), "VEC2", kAny, "TEXCOORD_0 of " + pw);
-        if (uv->count != n) {
-          fail(aw + ".TEXCOORD_0",
-               "has " + std::to_string(uv->count) + " entries but POSITION has " + std::to_string(n));
-        }
-      }
-      const size_t base = raw_.positions.size();
-      if (n > std::numeric_limits<uint32_t>::max() - base)
-        fail(pw, "the file has more vertices than pelt can index");
+      add_primitive((*prims)[pi], mw + ".primitives[" + std::to_string(pi) + "]", place);
+    }
+  }
 
-      // Corner list: the indices, or consecutive vertices.
-      std::vector<uint32_t> corners;
-      if (member(prim, "indices")) {
-        const Accessor ia =
-            accessor(index(prim, pw, "indices", "accessors"), "SCALAR", kIndexTypes, "indices of " + pw);
-        corners.resize(ia.count);
-        for (size_t k = 0; k < ia.count; ++k) {
-          corners[k] = ia.index(k);
-          if (corners[k] >= n) {
-            fail(pw + ".indices", "entry " + std::to_string(k) + " is " + std::to_string(corners[k]) +
-                                      ", out of range for the " + std::to_string(n) +
-                                      " vertices of its POSITION");
-          }
+  // A mesh's world transform, with what maps its normals and whether it mirrors.
+  struct Placement {
+    glm::dmat4 world;
+    double det;
+    glm::dmat3 normal_matrix;
+    explicit Placement(const glm::dmat4& w) : world(w) {
+      const glm::dmat3 m3(world);
+      det = glm::determinant(m3);
+      // The cofactor matrix maps normals like the inverse transpose, up to a positive factor once
+      // multiplied by the determinant's sign (normals are normalised later).
+      normal_matrix =
+          glm::dmat3(glm::cross(m3[1], m3[2]), glm::cross(m3[2], m3[0]), glm::cross(m3[0], m3[1]));
+      if (det < 0) normal_matrix = -normal_matrix;
+    }
+  };
+
+  // A primitive's triangles (modes 4 to 6 with a POSITION); other primitives are counted only.
+  void add_primitive(const Json& prim, const std::string& pw, const Placement& place) {
+    if (!prim.is_object()) fail(pw, "expected an object, got " + describe(prim));
+    const uint64_t mode = uint(prim, pw, "mode", 4);
+    if (mode > 6) fail(pw + ".mode", "expected 0 to 6, got " + std::to_string(mode));
+    const Json* attrs = member(prim, "attributes");
+    if (!attrs) fail(pw, "the required key 'attributes' is missing");
+    if (!attrs->is_object()) fail(pw + ".attributes", "expected an object, got " + describe(*attrs));
+    if (mode < 4 || !member(*attrs, "POSITION")) {
+      ++other_primitives_;
+      return;
+    }
+    ++triangle_primitives_;
+    const std::string aw = pw + ".attributes";
+    const Accessor pos =
+        accessor(index(*attrs, aw, "POSITION", "accessors"), "VEC3", kAny, "POSITION of " + pw);
+    const size_t n = pos.count;
+    const std::optional<Accessor> nor = vertex_attribute(*attrs, pw, "NORMAL", "VEC3", n);
+    const std::optional<Accessor> uv = vertex_attribute(*attrs, pw, "TEXCOORD_0", "VEC2", n);
+    const size_t base = raw_.positions.size();
+    if (n > std::numeric_limits<uint32_t>::max() - base)
+      fail(pw, "the file has more vertices than pelt can index");
+
+    const std::vector<uint32_t> corners = corner_list(prim, pw, n);
+    const size_t nc = corners.size();
+    if (mode == 4 && nc % 3 != 0) {
+      fail(pw, std::to_string(nc) + " corners (TRIANGLES) is not a multiple of 3");
+    }
+    const size_t ntri = mode == 4 ? nc / 3 : (nc >= 3 ? nc - 2 : 0);
+    // Instancing can multiply the data: check the totals against the memory ceiling.
+    check_allocation(checked_mul(base + n, 2 * sizeof(Vec3) + sizeof(Vec2)), "the mesh's vertices");
+    check_allocation(checked_mul(raw_.polygons.size() + ntri, sizeof(std::vector<uint32_t>) + 32),
+                     "the mesh's triangles");
+    add_vertices(place, pos, nor, uv);
+    add_triangles(corners, mode, ntri, base, place.det < 0);
+  }
+
+  // An optional per-vertex attribute, which must have as many entries as POSITION.
+  std::optional<Accessor> vertex_attribute(const Json& attrs, const std::string& pw, const char* key,
+                                           const char* type, size_t n) {
+    if (!member(attrs, key)) return std::nullopt;
+    const std::string aw = pw + ".attributes";
+    Accessor a = accessor(index(attrs, aw, key, "accessors"), type, kAny, std::string(key) + " of " + pw);
+    if (a.count != n) {
+      fail(aw + "." + key,
+           "has " + std::to_string(a.count) + " entries but POSITION has " + std::to_string(n));
+    }
+    return a;
+  }
+
+  // Corner list: the indices (each below n), or consecutive vertices.
+  std::vector<uint32_t> corner_list(const Json& prim, const std::string& pw, size_t n) {
+    std::vector<uint32_t> corners;
+    if (member(prim, "indices")) {
+      const Accessor ia =
+          accessor(index(prim, pw, "indices", "accessors"), "SCALAR", kIndexTypes, "indices of " + pw);
+      corners.resize(ia.count);
+      for (size_t k = 0; k < ia.count; ++k) {
+        corners[k] = ia.index(k);
+        if (corners[k] >= n) {
+          fail(pw + ".indices", "entry " + std::to_string(k) + " is " + std::to_string(corners[k]) +
+                                    ", out of range for the " + std::to_string(n) +
+                                    " vertices of its POSITION");
         }
+      }
+    } else {
+      corners.resize(n);
+      for (size_t k = 0; k < n; ++k) corners[k] = uint32_t(k);
+    }
+    return corners;
+  }
+
+  void add_vertices(const Placement& place, const Accessor& pos, const std::optional<Accessor>& nor,
+                    const std::optional<Accessor>& uv) {
+    for (size_t k = 0; k < pos.count; ++k) {
+      const glm::dvec4 p = place.world * glm::dvec4(pos.get(k, 0), pos.get(k, 1), pos.get(k, 2), 1.0);
+      raw_.positions.emplace_back(to_float(p.x), to_float(p.y), to_float(p.z));
+      if (nor) {
+        const glm::dvec3 q = place.normal_matrix * glm::dvec3(nor->get(k, 0), nor->get(k, 1), nor->get(k, 2));
+        raw_.normals.emplace_back(to_float(q.x), to_float(q.y), to_float(q.z));
       } else {
-        corners.resize(n);
-        for (size_t k = 0; k < n; ++k) corners[k] = uint32_t(k);
+        raw_.normals.emplace_back(0.0f);  // falls back to the computed normal
       }
-      const size_t nc = corners.size();
-      if (mode == 4 && nc % 3 != 0) {
-        fail(pw, std::to_string(nc) + " corners (TRIANGLES) is not a multiple of 3");
-      }
-      const size_t ntri = mode == 4 ? nc / 3 : (nc >= 3 ? nc - 2 : 0);
-      // Instancing can multiply the data: check the totals against the memory ceiling.
-      check_allocation(checked_mul(base + n, 2 * sizeof(Vec3) + sizeof(Vec2)), "the mesh's vertices");
-      check_allocation(checked_mul(raw_.polygons.size() + ntri, sizeof(std::vector<uint32_t>) + 32),
-                       "the mesh's triangles");
+      raw_.uvs.push_back(uv ? Vec2(uv->get(k, 0), 1.0f - uv->get(k, 1)) : Vec2(0.0f));
+    }
+    any_normals_ |= nor.has_value();
+    any_uvs_ |= uv.has_value();
+  }
 
-      for (size_t k = 0; k < n; ++k) {
-        const glm::dvec4 p = world * glm::dvec4(pos.get(k, 0), pos.get(k, 1), pos.get(k, 2), 1.0);
-        raw_.positions.emplace_back(to_float(p.x), to_float(p.y), to_float(p.z));
-        if (nor) {
-          const glm::dvec3 q = normal_matrix * glm::dvec3(nor->get(k, 0), nor->get(k, 1), nor->get(k, 2));
-          raw_.normals.emplace_back(to_float(q.x), to_float(q.y), to_float(q.z));
-        } else {
-          raw_.normals.emplace_back(0.0f);  // falls back to the computed normal
-        }
-        raw_.uvs.push_back(uv ? Vec2(uv->get(k, 0), 1.0f - uv->get(k, 1)) : Vec2(0.0f));
+  // Triangles (mode 4), a strip (5) or a fan (6) of corners, offset by `base`.
+  void add_triangles(const std::vector<uint32_t>& corners, uint64_t mode, size_t ntri, size_t base,
+                     bool mirrored) {
+    for (size_t t = 0; t < ntri; ++t) {
+      uint32_t a, b, c;
+      if (mode == 4) {
+        a = corners[3 * t], b = corners[3 * t + 1], c = corners[3 * t + 2];
+      } else if (mode == 5) {  // strip: every other triangle's winding is reversed
+        a = corners[t], b = corners[t + 1], c = corners[t + 2];
+        if (t % 2 == 1) std::swap(a, b);
+      } else {  // fan
+        a = corners[0], b = corners[t + 1], c = corners[t + 2];
       }
-      any_normals_ |= nor.has_value();
-      any_uvs_ |= uv.has_value();
-      for (size_t t = 0; t < ntri; ++t) {
-        uint32_t a, b, c;
-        if (mode == 4) {
-          a = corners[3 * t], b = corners[3 * t + 1], c = corners[3 * t + 2];
-        } else if (mode == 5) {  // strip: every other triangle's winding is reversed
-          a = corners[t], b = corners[t + 1], c = corners[t + 2];
-          if (t % 2 == 1) std::swap(a, b);
-        } else {  // fan
-          a = corners[0], b = corners[t + 1], c = corners[t + 2];
-        }
-        if (det < 0) std::swap(b, c);  // a mirroring transform turns the winding around
-        raw_.polygons.push_back({uint32_t(base + a), uint32_t(base + b), uint32_t(base + c)});
-      }
+      if (mirrored) std::swap(b, c);  // a mirroring transform turns the winding around
+      raw_.polygons.push_back({uint32_t(base + a), uint32_t(base + b), uint32_t(base + c)});
     }
   }
 
