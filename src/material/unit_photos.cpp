@@ -194,6 +194,31 @@ struct ColorModel {
   }
 };
 
+// Clean up: specks away from the material go, small enclosed holes are filled.
+void clean_matte(Image& alpha) {
+  const int w = alpha.width(), h = alpha.height();
+  std::vector<uint8_t> mask(alpha.pixel_count());
+  for (size_t p = 0; p < mask.size(); ++p) {
+    float& a = alpha.data()[p];
+    a = a > 0.05f ? a : 0.0f;  // the faint tail of the soft edge would only spread the crop
+    mask[p] = a > 0.0f;
+  }
+  std::vector<size_t> sizes;
+  std::vector<uint8_t> border;
+  std::vector<int> label = components(mask, w, h, sizes, border);
+  size_t biggest = 0;
+  for (size_t s : sizes) biggest = std::max(biggest, s);
+  for (size_t p = 0; p < mask.size(); ++p)
+    if (label[p] >= 0 && sizes[size_t(label[p])] * 20 < biggest) alpha.data()[p] = 0.0f, mask[p] = 0;
+  for (uint8_t& m : mask) m = !m;
+  label = components(mask, w, h, sizes, border);
+  const size_t small_hole = std::max<size_t>(16, alpha.pixel_count() / 500);
+  for (size_t p = 0; p < mask.size(); ++p) {
+    const int l = label[p];
+    if (l >= 0 && !border[size_t(l)] && sizes[size_t(l)] <= small_hole) alpha.data()[p] = 1.0f;
+  }
+}
+
 }  // namespace
 
 BorderKey key_border(const Image& rgb) {
@@ -254,27 +279,7 @@ BorderKey key_border(const Image& rgb) {
       out.alpha.data()[p] = std::max(out.alpha.data()[p], a);
     }
   }
-  // Clean up: specks away from the material go, small enclosed holes are filled.
-  std::vector<uint8_t> mask(rgb.pixel_count());
-  for (size_t p = 0; p < mask.size(); ++p) {
-    float& a = out.alpha.data()[p];
-    a = a > 0.05f ? a : 0.0f;  // the faint tail of the soft edge would only spread the crop
-    mask[p] = a > 0.0f;
-  }
-  std::vector<size_t> sizes;
-  std::vector<uint8_t> border;
-  std::vector<int> label = components(mask, w, h, sizes, border);
-  size_t biggest = 0;
-  for (size_t s : sizes) biggest = std::max(biggest, s);
-  for (size_t p = 0; p < mask.size(); ++p)
-    if (label[p] >= 0 && sizes[size_t(label[p])] * 20 < biggest) out.alpha.data()[p] = 0.0f, mask[p] = 0;
-  for (uint8_t& m : mask) m = !m;
-  label = components(mask, w, h, sizes, border);
-  const size_t small_hole = std::max<size_t>(16, rgb.pixel_count() / 500);
-  for (size_t p = 0; p < mask.size(); ++p) {
-    const int l = label[p];
-    if (l >= 0 && !border[size_t(l)] && sizes[size_t(l)] <= small_hole) out.alpha.data()[p] = 1.0f;
-  }
+  clean_matte(out.alpha);
   return out;
 }
 
@@ -313,119 +318,165 @@ double alpha_iou(const Image& a, const Image& b, float threshold) {
   return uni ? double(inter) / double(uni) : 1.0;
 }
 
+namespace {
+
+// How --key separates the material from its background.
+struct PhotoKey {
+  bool automatic = false;         // "auto": the border's colour
+  bool alpha = false;             // "alpha": the picture's own alpha channel
+  Vec3 srgb{0.0f}, linear{0.0f};  // a colour key
+};
+
+PhotoKey photo_key(const std::string& key) {
+  PhotoKey k;
+  k.automatic = key == "auto", k.alpha = key == "alpha";
+  if (!k.automatic && !k.alpha) k.srgb = parse_hex_color(key);
+  k.linear = Vec3(srgb_to_linear(k.srgb.x), srgb_to_linear(k.srgb.y), srgb_to_linear(k.srgb.z));
+  return k;
+}
+
+// A photograph's alpha: its matte file, its alpha channel or a key; `rgb` is unmixed from the
+// keyed background. Clamped to [0, 1].
+Image photo_alpha(const PhotoView& ph, const PhotoKey& key, const Image& src, Image& rgb) {
+  const bool has_alpha = src.channels() == 2 || src.channels() == 4;
+  const int w = rgb.width(), h = rgb.height();
+  Image alpha(w, h, 1);
+  if (!ph.matte.empty()) {
+    const Image m = read_image_data(ph.matte);
+    if (m.width() != w || m.height() != h) {
+      throw InputError(ph.matte.string(), "the matte is " + std::to_string(m.width()) + "x" +
+                                              std::to_string(m.height()) + " pixels but its picture " +
+                                              ph.image.string() + " is " + std::to_string(w) + "x" +
+                                              std::to_string(h));
+    }
+    alpha = m.converted(1);
+  } else if (key.alpha) {
+    if (!has_alpha) throw InputError(ph.image.string(), "has no alpha channel to use (--key alpha)");
+    for (size_t p = 0; p < src.pixel_count(); ++p)
+      alpha.data()[p] = src.data()[p * size_t(src.channels()) + size_t(src.channels() - 1)];
+  } else if (key.automatic) {
+    BorderKey k = key_border(rgb);
+    rgb = unmix_background(rgb, k.alpha, k.background);
+    alpha = std::move(k.alpha);
+  } else {
+    alpha = key_color(rgb, key.srgb);
+    Image bg(w, h, 3);
+    for (size_t p = 0; p < bg.pixel_count(); ++p)
+      for (int c = 0; c < 3; ++c) bg.data()[3 * p + size_t(c)] = key.linear[c];
+    rgb = unmix_background(rgb, alpha, bg);
+  }
+  for (float& a : alpha.data()) a = std::clamp(a, 0.0f, 1.0f);
+  return alpha;
+}
+
+struct Prepared {
+  Image ga;  // gray + alpha at the photo's resolution
+  CropRect bounds;
+  Vec2 root;  // pixels, x right, y down (continuous: pixel centres at i + 0.5)
+};
+
+// The root: --root as a fraction of the picture, else the bottom of the material at the
+// alpha-weighted centre of its lowest rows.
+Vec2 photo_root(const Image& alpha, const CropRect& bounds, const std::optional<Vec2>& root) {
+  if (root) return Vec2(root->x * float(alpha.width()), root->y * float(alpha.height()));
+  const int rows = std::max(1, bounds.h / 20), yb = bounds.y + bounds.h;
+  double sx = 0, sa = 0;
+  for (int y = yb - rows; y < yb; ++y)
+    for (int x = bounds.x; x < bounds.x + bounds.w; ++x) {
+      const float a = alpha.at(x, y, 0);
+      sx += a * (x + 0.5), sa += a;
+    }
+  return Vec2(float(sa > 0 ? sx / sa : bounds.x + 0.5 * bounds.w), float(yb));
+}
+
+Prepared prepare_photo(const PhotoView& ph, const PhotoKey& key, const std::optional<Vec2>& root) {
+  const Image src = read_image(ph.image);
+  Image rgb = src.converted(3);
+  const Image alpha = photo_alpha(ph, key, src, rgb);
+  Prepared pr;
+  pr.bounds = alpha_bounds(alpha);
+  if (pr.bounds.w == 0) {
+    throw InputError((ph.matte.empty() ? ph.image : ph.matte).string(),
+                     "no material found: every pixel is transparent (alpha <= 2/255)");
+  }
+  pr.ga = Image(rgb.width(), rgb.height(), 2);
+  for (size_t p = 0; p < rgb.pixel_count(); ++p) {
+    const float* c = rgb.data().data() + 3 * p;
+    pr.ga.data()[2 * p] = gray_from_rgb(c[0], c[1], c[2]);
+    pr.ga.data()[2 * p + 1] = alpha.data()[p];
+  }
+  pr.root = photo_root(alpha, pr.bounds, root);
+  return pr;
+}
+
+// One crop size for all views: the largest root-centred box around the material, with a margin;
+// per view the top and bottom of its box.
+struct CommonCrop {
+  int cw = 1, ch = 1;
+  std::vector<float> top, bottom;
+};
+
+CommonCrop common_crop(const std::vector<Prepared>& prep) {
+  CommonCrop c;
+  c.top.resize(prep.size()), c.bottom.resize(prep.size());
+  for (size_t i = 0; i < prep.size(); ++i) {
+    const Prepared& p = prep[i];
+    const CropRect& b = p.bounds;
+    const float margin = 2.0f + 0.03f * float(std::max(b.w, b.h));
+    const float half = std::max(p.root.x - float(b.x), float(b.x + b.w) - p.root.x) + margin;
+    c.top[i] = std::min(float(b.y), p.root.y) - margin;
+    c.bottom[i] = std::max(float(b.y + b.h), p.root.y) + margin;
+    c.cw = std::max(c.cw, int(std::ceil(2.0f * half)));
+    c.ch = std::max(c.ch, int(std::ceil(c.bottom[i] - c.top[i])));
+  }
+  return c;
+}
+
+// View i: its photo cut to the common box around its root and resized to out_w x out_h.
+UnitView cut_view(const PhotoUnitOptions& opt, const Prepared& p, const CommonCrop& c, size_t i, int out_w,
+                  int out_h) {
+  const int cw = c.cw, ch = c.ch;
+  CropRect rect;
+  rect.w = cw, rect.h = ch;
+  rect.x = int(std::lround(p.root.x - 0.5f * float(cw)));
+  rect.y = int(std::lround(0.5f * (c.top[i] + c.bottom[i]) - 0.5f * float(ch)));
+  UnitView v;
+  v.theta = radians(opt.photos[i].theta_deg);
+  v.phi = opt.anisotropic ? radians(opt.photos[i].phi_deg) : 0.0f;
+  v.image = resize_image(crop_image(p.ga, rect), out_w, out_h);
+  v.root = Vec2(std::clamp((p.root.x - float(rect.x)) / float(cw), 0.0f, 1.0f),
+                std::clamp(1.0f - (p.root.y - float(rect.y)) / float(ch), 0.0f, 1.0f));
+  v.aspect = float(cw) / float(ch);
+  v.source = opt.photos[i].image.filename().string();
+  v.crop = rect;
+  return v;
+}
+
+}  // namespace
+
 MaterialUnit unit_from_photos(const PhotoUnitOptions& opt) {
   if (opt.photos.empty()) throw UsageError("IMAGE: no photographs given");
   if (opt.size < 8 || opt.size > 4096)
     throw UsageError("--size: expected a height in [8, 4096] pixels, got " + std::to_string(opt.size));
   if (opt.root && !(opt.root->x >= 0 && opt.root->x <= 1 && opt.root->y >= 0 && opt.root->y <= 1))
     throw UsageError("--root: expected X,Y as fractions of the picture in [0, 1]");
-  const bool key_auto = opt.key == "auto", key_alpha = opt.key == "alpha";
-  Vec3 key_srgb(0.0f);
-  if (!key_auto && !key_alpha) key_srgb = parse_hex_color(opt.key);
-  const Vec3 key_linear(srgb_to_linear(key_srgb.x), srgb_to_linear(key_srgb.y), srgb_to_linear(key_srgb.z));
+  const PhotoKey key = photo_key(opt.key);
 
-  struct Prepared {
-    Image ga;  // gray + alpha at the photo's resolution
-    CropRect bounds;
-    Vec2 root;  // pixels, x right, y down (continuous: pixel centres at i + 0.5)
-  };
   std::vector<Prepared> prep;
   Progress progress("unit from-photos", opt.photos.size());
   for (const PhotoView& ph : opt.photos) {
-    const Image src = read_image(ph.image);
-    const bool has_alpha = src.channels() == 2 || src.channels() == 4;
-    Image rgb = src.converted(3);
-    const int w = rgb.width(), h = rgb.height();
-    Image alpha(w, h, 1);
-    if (!ph.matte.empty()) {
-      const Image m = read_image_data(ph.matte);
-      if (m.width() != w || m.height() != h) {
-        throw InputError(ph.matte.string(), "the matte is " + std::to_string(m.width()) + "x" +
-                                                std::to_string(m.height()) + " pixels but its picture " +
-                                                ph.image.string() + " is " + std::to_string(w) + "x" +
-                                                std::to_string(h));
-      }
-      alpha = m.converted(1);
-    } else if (key_alpha) {
-      if (!has_alpha) throw InputError(ph.image.string(), "has no alpha channel to use (--key alpha)");
-      for (size_t p = 0; p < src.pixel_count(); ++p)
-        alpha.data()[p] = src.data()[p * size_t(src.channels()) + size_t(src.channels() - 1)];
-    } else if (key_auto) {
-      BorderKey k = key_border(rgb);
-      rgb = unmix_background(rgb, k.alpha, k.background);
-      alpha = std::move(k.alpha);
-    } else {
-      alpha = key_color(rgb, key_srgb);
-      Image bg(w, h, 3);
-      for (size_t p = 0; p < bg.pixel_count(); ++p)
-        for (int c = 0; c < 3; ++c) bg.data()[3 * p + size_t(c)] = key_linear[c];
-      rgb = unmix_background(rgb, alpha, bg);
-    }
-    for (float& a : alpha.data()) a = std::clamp(a, 0.0f, 1.0f);
-    Prepared pr;
-    pr.bounds = alpha_bounds(alpha);
-    if (pr.bounds.w == 0) {
-      throw InputError((ph.matte.empty() ? ph.image : ph.matte).string(),
-                       "no material found: every pixel is transparent (alpha <= 2/255)");
-    }
-    pr.ga = Image(w, h, 2);
-    for (size_t p = 0; p < rgb.pixel_count(); ++p) {
-      const float* c = rgb.data().data() + 3 * p;
-      pr.ga.data()[2 * p] = gray_from_rgb(c[0], c[1], c[2]);
-      pr.ga.data()[2 * p + 1] = alpha.data()[p];
-    }
-    if (opt.root) {
-      pr.root = Vec2(opt.root->x * float(w), opt.root->y * float(h));
-    } else {
-      // The bottom of the material, at the alpha-weighted centre of its lowest rows.
-      const int rows = std::max(1, pr.bounds.h / 20), yb = pr.bounds.y + pr.bounds.h;
-      double sx = 0, sa = 0;
-      for (int y = yb - rows; y < yb; ++y)
-        for (int x = pr.bounds.x; x < pr.bounds.x + pr.bounds.w; ++x) {
-          const float a = alpha.at(x, y, 0);
-          sx += a * (x + 0.5), sa += a;
-        }
-      pr.root = Vec2(float(sa > 0 ? sx / sa : pr.bounds.x + 0.5 * pr.bounds.w), float(yb));
-    }
-    prep.push_back(std::move(pr));
+    prep.push_back(prepare_photo(ph, key, opt.root));
     progress.advance();
   }
   progress.finish();
 
-  // One crop size for all views: the largest root-centred box around the material, with a margin.
-  int cw = 1, ch = 1;
-  std::vector<float> top(prep.size()), bottom(prep.size());
-  for (size_t i = 0; i < prep.size(); ++i) {
-    const Prepared& p = prep[i];
-    const CropRect& b = p.bounds;
-    const float margin = 2.0f + 0.03f * float(std::max(b.w, b.h));
-    const float half = std::max(p.root.x - float(b.x), float(b.x + b.w) - p.root.x) + margin;
-    top[i] = std::min(float(b.y), p.root.y) - margin;
-    bottom[i] = std::max(float(b.y + b.h), p.root.y) + margin;
-    cw = std::max(cw, int(std::ceil(2.0f * half)));
-    ch = std::max(ch, int(std::ceil(bottom[i] - top[i])));
-  }
-  const int out_h = opt.size, out_w = std::max(1, int(std::lround(double(opt.size) * cw / ch)));
+  const CommonCrop crop = common_crop(prep);
+  const int out_h = opt.size, out_w = std::max(1, int(std::lround(double(opt.size) * crop.cw / crop.ch)));
   MaterialUnit unit;
   unit.name = opt.name;
   unit.kind = opt.anisotropic ? UnitKind::Anisotropic : UnitKind::Isotropic;
-  for (size_t i = 0; i < prep.size(); ++i) {
-    const Prepared& p = prep[i];
-    CropRect rect;
-    rect.w = cw, rect.h = ch;
-    rect.x = int(std::lround(p.root.x - 0.5f * float(cw)));
-    rect.y = int(std::lround(0.5f * (top[i] + bottom[i]) - 0.5f * float(ch)));
-    UnitView v;
-    v.theta = radians(opt.photos[i].theta_deg);
-    v.phi = opt.anisotropic ? radians(opt.photos[i].phi_deg) : 0.0f;
-    v.image = resize_image(crop_image(p.ga, rect), out_w, out_h);
-    v.root = Vec2(std::clamp((p.root.x - float(rect.x)) / float(cw), 0.0f, 1.0f),
-                  std::clamp(1.0f - (p.root.y - float(rect.y)) / float(ch), 0.0f, 1.0f));
-    v.aspect = float(cw) / float(ch);
-    v.source = opt.photos[i].image.filename().string();
-    v.crop = rect;
-    unit.views.push_back(std::move(v));
-  }
+  for (size_t i = 0; i < prep.size(); ++i)
+    unit.views.push_back(cut_view(opt, prep[i], crop, i, out_w, out_h));
   std::string about = "from " + std::to_string(prep.size()) + " photograph" + (prep.size() == 1 ? "" : "s");
   about += opt.photos[0].matte.empty() ? " (key " + opt.key + ")" : " (mattes given)";
   unit.description = about;
