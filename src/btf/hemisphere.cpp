@@ -28,22 +28,19 @@ constexpr double kCircleEps = 1e-12;
 
 using Tri3 = std::array<int, 3>;
 
-// Sweep triangulation of the convex hull of `p` (points sorted lexicographically), then Lawson
-// flips to the Delaunay triangulation. Returns false (and the sorted order in `hull`) when all
-// points are collinear.
-bool triangulate(const std::vector<D2>& p, std::vector<Tri3>& tris, std::vector<int>& hull) {
-  const int n = int(p.size());
-  std::vector<int> s(static_cast<size_t>(n));
+// The points' indices sorted lexicographically (x, then y).
+std::vector<int> sorted_order(const std::vector<D2>& p) {
+  std::vector<int> s(p.size());
   std::iota(s.begin(), s.end(), 0);
   std::sort(s.begin(), s.end(),
             [&](int a, int b) { return p[a].x < p[b].x || (p[a].x == p[b].x && p[a].y < p[b].y); });
-  int k = 2;
-  while (k < n && std::abs(orient(p[s[0]], p[s[1]], p[s[k]])) <= kOrientEps) ++k;
-  if (n < 3 || k == n) {
-    hull = s;
-    return false;
-  }
-  // The collinear chain s[0..k-1] plus the first point off its line.
+  return s;
+}
+
+// The first triangles: the collinear chain s[0..k-1] fanned to s[k], the first point off its
+// line; `hull` becomes their boundary, counter-clockwise.
+void start_sweep(const std::vector<D2>& p, const std::vector<int>& s, int k, std::vector<Tri3>& tris,
+                 std::vector<int>& hull) {
   const bool left = orient(p[s[0]], p[s[k - 1]], p[s[k]]) > 0;
   for (int i = 0; i + 1 < k; ++i) {
     if (left)
@@ -60,36 +57,40 @@ bool triangulate(const std::vector<D2>& p, std::vector<Tri3>& tris, std::vector<
     hull.push_back(s[k]);
     for (int i = k - 1; i >= 1; --i) hull.push_back(s[i]);
   }
-  for (int j = k + 1; j < n; ++j) {
-    const int q = s[j];
-    const int h = int(hull.size());
-    std::vector<char> vis(static_cast<size_t>(h));
-    bool any = false;
-    for (int i = 0; i < h; ++i) {
-      vis[i] = orient(p[hull[i]], p[hull[(i + 1) % h]], p[q]) < -kOrientEps;
-      any = any || vis[i];
-    }
-    PELT_CHECK(any) << "no hull edge visible from direction " << q;
-    // The visible edges form one run; find its first edge (visible, previous one not).
-    int first = 0;
-    while (first < h && !(vis[first] && !vis[(first + h - 1) % h])) ++first;
-    PELT_CHECK(first < h) << "every hull edge visible from direction " << q;
-    int last = first;
-    while (vis[(last + 1) % h]) last = (last + 1) % h;
-    for (int i = first;; i = (i + 1) % h) {
-      tris.push_back({hull[(i + 1) % h], hull[i], q});
-      if (i == last) break;
-    }
-    // New hull: ... hull[first], q, hull[last + 1], ...
-    std::vector<int> nh;
-    for (int i = (last + 1) % h;; i = (i + 1) % h) {
-      nh.push_back(hull[i]);
-      if (i == first) break;
-    }
-    nh.push_back(q);
-    hull = std::move(nh);
+}
+
+// Adds point q (right of every point so far) by joining it to the hull edges it sees.
+void sweep_point(const std::vector<D2>& p, int q, std::vector<Tri3>& tris, std::vector<int>& hull) {
+  const int h = int(hull.size());
+  std::vector<char> vis(static_cast<size_t>(h));
+  bool any = false;
+  for (int i = 0; i < h; ++i) {
+    vis[i] = orient(p[hull[i]], p[hull[(i + 1) % h]], p[q]) < -kOrientEps;
+    any = any || vis[i];
   }
-  // Lawson flips until every interior edge is locally Delaunay.
+  PELT_CHECK(any) << "no hull edge visible from direction " << q;
+  // The visible edges form one run; find its first edge (visible, previous one not).
+  int first = 0;
+  while (first < h && !(vis[first] && !vis[(first + h - 1) % h])) ++first;
+  PELT_CHECK(first < h) << "every hull edge visible from direction " << q;
+  int last = first;
+  while (vis[(last + 1) % h]) last = (last + 1) % h;
+  for (int i = first;; i = (i + 1) % h) {
+    tris.push_back({hull[(i + 1) % h], hull[i], q});
+    if (i == last) break;
+  }
+  // New hull: ... hull[first], q, hull[last + 1], ...
+  std::vector<int> nh;
+  for (int i = (last + 1) % h;; i = (i + 1) % h) {
+    nh.push_back(hull[i]);
+    if (i == first) break;
+  }
+  nh.push_back(q);
+  hull = std::move(nh);
+}
+
+// Lawson flips until every interior edge is locally Delaunay.
+void delaunay_flips(const std::vector<D2>& p, std::vector<Tri3>& tris) {
   for (int pass = 0;; ++pass) {
     PELT_CHECK(pass < 100000) << "Delaunay flips did not converge";
     std::map<std::pair<int, int>, int> edge;  // directed edge (a, b) -> triangle holding it
@@ -118,6 +119,23 @@ bool triangulate(const std::vector<D2>& p, std::vector<Tri3>& tris, std::vector<
     }
     if (flips == 0) break;
   }
+}
+
+// Sweep triangulation of the convex hull of `p` (points sorted lexicographically), then Lawson
+// flips to the Delaunay triangulation. Returns false (and the sorted order in `hull`) when all
+// points are collinear.
+bool triangulate(const std::vector<D2>& p, std::vector<Tri3>& tris, std::vector<int>& hull) {
+  const int n = int(p.size());
+  const std::vector<int> s = sorted_order(p);
+  int k = 2;
+  while (k < n && std::abs(orient(p[s[0]], p[s[1]], p[s[k]])) <= kOrientEps) ++k;
+  if (n < 3 || k == n) {
+    hull = s;
+    return false;
+  }
+  start_sweep(p, s, k, tris, hull);
+  for (int j = k + 1; j < n; ++j) sweep_point(p, s[j], tris, hull);
+  delaunay_flips(p, tris);
   return true;
 }
 
@@ -198,48 +216,76 @@ Vec2 disc_point(const Vec3& d) {
   return Vec2(d.x * s, d.y * s);
 }
 
-HemisphereInterpolator::HemisphereInterpolator(const std::vector<HemiDirection>& dirs) {
+namespace {
+
+// The lookup grid's cells: G x G over [-half, half]^2.
+struct CellGrid {
+  static constexpr int G = HemisphereInterpolator::kGrid;
+  double half, cell_size;
+  explicit CellGrid(float grid_half) : half(grid_half), cell_size(2.0 * half / G) {}
+  D2 cell_lo(int x, int y) const { return D2(-half + x * cell_size, -half + y * cell_size); }
+  int cell(double v) const { return std::clamp(int(std::floor((v + half) / (2.0 * half) * G)), 0, G - 1); }
+};
+
+// Per-cell lists as one array of items and G * G + 1 starts.
+void flatten(const std::vector<std::vector<uint16_t>>& lists, std::vector<uint32_t>& starts,
+             std::vector<uint16_t>& items) {
+  starts.assign(1, 0);
+  for (const auto& c : lists) {
+    items.insert(items.end(), c.begin(), c.end());
+    starts.push_back(uint32_t(items.size()));
+  }
+}
+
+// The directions' disc points, projected in double from the angles so samples land exactly
+// where their names say; checks they are in range and distinct.
+std::vector<D2> disc_points(const std::vector<HemiDirection>& dirs) {
   PELT_CHECK(!dirs.empty() && dirs.size() < 65536) << dirs.size() << " directions";
   std::vector<D2> p;
   for (const HemiDirection& d : dirs) {
     PELT_CHECK(d.theta_deg >= 0 && d.theta_deg <= 90) << "theta " << d.theta_deg;
-    // Project in double from the angles, so samples land exactly where their names say.
     const double r = double(d.theta_deg) / 90.0, f = double(d.phi_deg) * std::numbers::pi / 180.0;
     p.emplace_back(r * std::cos(f), r * std::sin(f));
-    points_.emplace_back(Vec2(p.back()));
   }
   for (size_t i = 0; i < p.size(); ++i) {
     for (size_t j = i + 1; j < p.size(); ++j) {
       PELT_CHECK(glm::length(p[i] - p[j]) > 1e-6) << "directions " << i << " and " << j << " coincide";
     }
   }
+  return p;
+}
+
+}  // namespace
+
+HemisphereInterpolator::HemisphereInterpolator(const std::vector<HemiDirection>& dirs) {
+  const std::vector<D2> p = disc_points(dirs);
+  for (const D2& q : p) points_.emplace_back(Vec2(q));
   double extent = 1.0;
   for (const D2& q : p) extent = std::max({extent, std::abs(q.x), std::abs(q.y)});
   grid_half_ = float(extent * 1.001);
   cell_scale_ = float(kGrid) / (2.0f * grid_half_);
-  const int G = kGrid;
-  const double half = grid_half_, cell_size = 2.0 * half / G;
-  auto cell_lo = [&](int x, int y) { return D2(-half + x * cell_size, -half + y * cell_size); };
-  auto cell = [&](double v) { return std::clamp(int(std::floor((v + half) / (2.0 * half) * G)), 0, G - 1); };
-  std::vector<std::vector<uint16_t>> cells(size_t(G) * G), cell_edges(size_t(G) * G);
-  auto flatten = [](const std::vector<std::vector<uint16_t>>& lists, std::vector<uint32_t>& starts,
-                    std::vector<uint16_t>& items) {
-    starts.assign(1, 0);
-    for (const auto& c : lists) {
-      items.insert(items.end(), c.begin(), c.end());
-      starts.push_back(uint32_t(items.size()));
-    }
-  };
+  const size_t cells = size_t(kGrid) * kGrid;
   if (p.size() == 1) {
     hull_ = {0};
-    flatten(cells, cell_start_, cell_tris_);
-    flatten(cell_edges, cell_edge_start_, cell_edges_);
+    flatten(std::vector<std::vector<uint16_t>>(cells), cell_start_, cell_tris_);
+    flatten(std::vector<std::vector<uint16_t>>(cells), cell_edge_start_, cell_edges_);
     return;
   }
-  std::vector<Tri3> tris;
+  std::vector<std::array<int, 3>> tris;
   std::vector<int> hull;
   hull_closed_ = triangulate(p, tris, hull);
   for (int h : hull) hull_.push_back(uint16_t(h));
+  flatten(file_triangles(p, tris), cell_start_, cell_tris_);
+  flatten(file_boundary(p), cell_edge_start_, cell_edges_);
+}
+
+// Keeps the triangles that are not slivers (tris_, tri_data_) and lists per cell the ones that
+// overlap it, the triangle holding the cell's centre first: most lookups then test one triangle.
+std::vector<std::vector<uint16_t>> HemisphereInterpolator::file_triangles(
+    const std::vector<glm::dvec2>& p, const std::vector<std::array<int, 3>>& tris) {
+  const CellGrid grid(grid_half_);
+  const int G = kGrid;
+  std::vector<std::vector<uint16_t>> cells(size_t(G) * G);
   std::vector<std::array<double, 4>> bary;  // double barycentric matrices, for the cell centres
   for (const Tri3& t : tris) {
     const D2 a = p[t[0]], b = p[t[1]], c = p[t[2]];
@@ -253,13 +299,13 @@ HemisphereInterpolator::HemisphereInterpolator(const std::vector<HemiDirection>&
     bary.push_back({e2.y / det, -e2.x / det, -e1.y / det, e1.x / det});
     const double lo_x = std::min({a.x, b.x, c.x}), hi_x = std::max({a.x, b.x, c.x});
     const double lo_y = std::min({a.y, b.y, c.y}), hi_y = std::max({a.y, b.y, c.y});
-    for (int y = cell(lo_y - 1e-4); y <= cell(hi_y + 1e-4); ++y)
-      for (int x = cell(lo_x - 1e-4); x <= cell(hi_x + 1e-4); ++x) cells[size_t(y) * G + x].push_back(ti);
+    for (int y = grid.cell(lo_y - 1e-4); y <= grid.cell(hi_y + 1e-4); ++y)
+      for (int x = grid.cell(lo_x - 1e-4); x <= grid.cell(hi_x + 1e-4); ++x)
+        cells[size_t(y) * G + x].push_back(ti);
   }
-  // The triangle holding the cell's centre first: most lookups then test one triangle.
   for (int y = 0; y < G; ++y)
     for (int x = 0; x < G; ++x) {
-      const D2 c = cell_lo(x, y) + 0.5 * cell_size;
+      const D2 c = grid.cell_lo(x, y) + 0.5 * grid.cell_size;
       auto& list = cells[size_t(y) * G + x];
       std::stable_partition(list.begin(), list.end(), [&](uint16_t t) {
         const D2 q = c - D2(tri_data_[t].origin);
@@ -267,7 +313,15 @@ HemisphereInterpolator::HemisphereInterpolator(const std::vector<HemiDirection>&
         return b1 >= 0 && b2 >= 0 && b1 + b2 <= 1;
       });
     }
-  // Boundary edges in hull order, and per cell the ones that can be nearest to a point of it.
+  return cells;
+}
+
+// Boundary edges in hull order (edges_, edge_data_), and per cell the ones that can be nearest
+// to a point of it.
+std::vector<std::vector<uint16_t>> HemisphereInterpolator::file_boundary(const std::vector<glm::dvec2>& p) {
+  const CellGrid grid(grid_half_);
+  const int G = kGrid;
+  std::vector<std::vector<uint16_t>> cell_edges(size_t(G) * G);
   const int h = int(hull_.size());
   for (int e = 0; e < (hull_closed_ ? h : h - 1); ++e) edges_.push_back({hull_[e], hull_[(e + 1) % h]});
   for (const auto& e : edges_) {
@@ -276,15 +330,14 @@ HemisphereInterpolator::HemisphereInterpolator(const std::vector<HemiDirection>&
   }
   for (int y = 0; y < G; ++y)
     for (int x = 0; x < G; ++x) {
-      const D2 lo = cell_lo(x, y), hi = lo + cell_size;
+      const D2 lo = grid.cell_lo(x, y), hi = lo + grid.cell_size;
       double bound = 1e300;
       for (const auto& e : edges_) bound = std::min(bound, max_distance(p[e[0]], p[e[1]], lo, hi));
       for (size_t e = 0; e < edges_.size(); ++e)
         if (min_distance(p[edges_[e][0]], p[edges_[e][1]], lo, hi) <= bound + 1e-6)
           cell_edges[size_t(y) * G + x].push_back(uint16_t(e));
     }
-  flatten(cells, cell_start_, cell_tris_);
-  flatten(cell_edges, cell_edge_start_, cell_edges_);
+  return cell_edges;
 }
 
 int HemisphereInterpolator::cell_of(Vec2 p) const {

@@ -92,6 +92,12 @@ class HemisphereInterpolator {
   const std::vector<uint16_t>& cell_edges() const { return cell_edges_; }
 
  private:
+  // Construction stages: they fill tris_, tri_data_ (and edges_, edge_data_) and return the
+  // per-cell lists (see the .cpp).
+  std::vector<std::vector<uint16_t>> file_triangles(const std::vector<glm::dvec2>& p,
+                                                    const std::vector<std::array<int, 3>>& tris);
+  std::vector<std::vector<uint16_t>> file_boundary(const std::vector<glm::dvec2>& p);
+
   DirWeights hull_clamp(Vec2 p, int c) const;  // c: cell_of(p)
   bool in_tri(int t, Vec2 p, DirWeights& w) const;
   bool inside_hull(Vec2 p, int c) const;  // c: cell_of(p), >= 0
