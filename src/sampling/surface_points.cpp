@@ -185,34 +185,30 @@ size_t bytes_per_point(const Mesh& mesh) {
   return 6 * sizeof(Vec3) + sizeof(uint32_t) + (mesh.has_uvs() ? sizeof(Vec2) : 0) + sizeof(uint32_t);
 }
 
-// Sample elimination (Yuksel 2015). Each candidate i has weight W_i = sum over neighbours j
-// within 2 r_max of w(d_ij) = (1 - max(d_ij, d_min) / (2 r_max))^8, with d_min = 2 r_max (1 -
-// (N/M)^1.5) 0.65 (the paper's weight limiting, which stops near-coincident pairs from dominating).
-// The candidate of largest weight is removed and its neighbours' weights lowered, until `keep`
-// remain (the largest to within 1/65536 of the largest weight: see the bucket queue below). Distances are
-// Euclidean (fine for radii small against the curvature); pairs whose smooth normals point apart (n_i . n_j
-// <= 0) do not interact, so the two sides of a thin part (an ear) do not thin each other out.
-std::vector<uint32_t> eliminate(const std::vector<Vec3>& pos, const std::vector<Vec3>& nrm, double area,
-                                size_t keep, ProgressRange progress) {
-  const size_t m = pos.size();
-  const float d_max = float(2.0 * poisson_radius(area, keep));
-  const float d_min = d_max * float((1.0 - std::pow(double(keep) / double(m), 1.5)) * 0.65);
-  const float d_max2 = d_max * d_max;
-  const PointGrid grid(pos, d_max);
-  const std::vector<Vec3>& p = grid.sorted();  // everything below works on grid slots
-  std::vector<Vec3> n(m);
-  for (size_t s = 0; s < m; ++s) n[s] = nrm[grid.order()[s]];
-
-  auto weight = [&](uint32_t a, uint32_t b) -> float {
+// w(d) of the elimination below, between grid slots a and b.
+struct EliminationWeight {
+  const std::vector<Vec3>& p;  // positions by grid slot
+  float d_min, d_max;
+  float operator()(uint32_t a, uint32_t b) const {
     const Vec3 d = p[a] - p[b];
     const float x = 1.0f - std::max(std::sqrt(glm::dot(d, d)), d_min) / d_max;
     const float x2 = x * x, x4 = x2 * x2;
     return x4 * x4;
-  };
+  }
+};
 
-  // Neighbour lists (slots within d_max whose normals agree), built once in slot order: slots
-  // sharing a cell are consecutive, so the 27 cell look-ups are done once a cell, and the
-  // elimination below never touches the grid's hash table.
+// Per grid slot, its neighbours (neighbours[first[s]] to neighbours[first[s + 1]]).
+struct NeighbourLists {
+  std::vector<size_t> first;
+  std::vector<uint32_t> neighbours;
+};
+
+// Neighbour lists (slots within d_max whose normals agree), built once in slot order: slots
+// sharing a cell are consecutive, so the 27 cell look-ups are done once a cell, and the
+// elimination below never touches the grid's hash table.
+NeighbourLists neighbour_lists(const PointGrid& grid, const std::vector<Vec3>& n, float d_max2) {
+  const std::vector<Vec3>& p = grid.sorted();
+  const size_t m = p.size();
   constexpr size_t kListChunk = 1 << 14;
   const size_t chunks = (m + kListChunk - 1) / kListChunk;
   std::vector<std::vector<uint32_t>> chunk_lists(chunks);
@@ -235,37 +231,35 @@ std::vector<uint32_t> eliminate(const std::vector<Vec3>& pos, const std::vector<
       counts[s] = uint32_t(list.size() - before);
     }
   });
-  std::vector<size_t> first(m + 1, 0);
-  for (size_t s = 0; s < m; ++s) first[s + 1] = first[s] + counts[s];
+  NeighbourLists out;
+  out.first.assign(m + 1, 0);
+  for (size_t s = 0; s < m; ++s) out.first[s + 1] = out.first[s] + counts[s];
   counts = {};
-  check_allocation(checked_mul(first[m], sizeof(uint32_t)), "blue-noise neighbour lists");
-  std::vector<uint32_t> neighbours(first[m]);
+  check_allocation(checked_mul(out.first[m], sizeof(uint32_t)), "blue-noise neighbour lists");
+  out.neighbours.resize(out.first[m]);
   parallel_for(chunks, 1, [&](size_t b, size_t e) {
     for (size_t c = b; c < e; ++c) {
       std::copy(chunk_lists[c].begin(), chunk_lists[c].end(),
-                neighbours.begin() + ptrdiff_t(first[c * kListChunk]));
+                out.neighbours.begin() + ptrdiff_t(out.first[c * kListChunk]));
       chunk_lists[c] = {};
     }
   });
+  return out;
+}
 
-  progress.at(0.45);
-  std::vector<float> w(m, 0.0f);
-  parallel_for(m, 1 << 12, [&](size_t b, size_t e) {
-    for (size_t s = b; s < e; ++s) {
-      float sum = 0;
-      for (size_t k = first[s]; k < first[s + 1]; ++k) sum += weight(uint32_t(s), neighbours[k]);
-      w[s] = sum;
-    }
-  });
-
-  // The most crowded candidate is found with a bucket queue: weights are filed in kLevels equal
-  // steps of [0, max weight], each level a stack. Weights only decrease, so a candidate is not
-  // re-filed when its weight drops; when it comes off the top level's stack with a weight that
-  // now belongs lower, it is pushed there instead of removed. The removed candidate is thus
-  // always within max/kLevels of the heaviest. An exact (lazily updated 4-ary) heap took twice
-  // the time on the full bunny at 10^5 points (0.92 s against 0.47 s of CPU) for the same
-  // spacing to three digits (min / 2 r_max 0.692, cv 0.076). The order is fixed by the
-  // candidates alone, never by threads.
+// Removes the heaviest candidates until `keep` remain; returns which slots were removed.
+//
+// The most crowded candidate is found with a bucket queue: weights are filed in kLevels equal
+// steps of [0, max weight], each level a stack. Weights only decrease, so a candidate is not
+// re-filed when its weight drops; when it comes off the top level's stack with a weight that
+// now belongs lower, it is pushed there instead of removed. The removed candidate is thus
+// always within max/kLevels of the heaviest. An exact (lazily updated 4-ary) heap took twice
+// the time on the full bunny at 10^5 points (0.92 s against 0.47 s of CPU) for the same
+// spacing to three digits (min / 2 r_max 0.692, cv 0.076). The order is fixed by the
+// candidates alone, never by threads.
+std::vector<uint8_t> remove_heaviest(std::vector<float>& w, const NeighbourLists& lists,
+                                     const EliminationWeight& weight, size_t keep, ProgressRange progress) {
+  const size_t m = w.size();
   constexpr size_t kLevels = 1 << 16;
   float w_top = 0;
   for (float v : w) w_top = std::max(w_top, v);
@@ -295,11 +289,45 @@ std::vector<uint32_t> eliminate(const std::vector<Vec3>& pos, const std::vector<
     removed[s] = 1;
     // Removed neighbours are lowered too: they are filed nowhere any more, so it is harmless and
     // saves a random read a neighbour.
-    for (size_t k = first[s]; k < first[s + 1]; ++k) w[neighbours[k]] -= weight(s, neighbours[k]);
+    for (size_t k = lists.first[s]; k < lists.first[s + 1]; ++k)
+      w[lists.neighbours[k]] -= weight(s, lists.neighbours[k]);
     ++r;
     if (r % step == 0) removing.at(double(r) / double(removals));
   }
   progress.at(1.0);
+  return removed;
+}
+
+// Sample elimination (Yuksel 2015). Each candidate i has weight W_i = sum over neighbours j
+// within 2 r_max of w(d_ij) = (1 - max(d_ij, d_min) / (2 r_max))^8, with d_min = 2 r_max (1 -
+// (N/M)^1.5) 0.65 (the paper's weight limiting, which stops near-coincident pairs from dominating).
+// The candidate of largest weight is removed and its neighbours' weights lowered, until `keep`
+// remain (the largest to within 1/65536 of the largest weight: see the bucket queue above). Distances are
+// Euclidean (fine for radii small against the curvature); pairs whose smooth normals point apart (n_i . n_j
+// <= 0) do not interact, so the two sides of a thin part (an ear) do not thin each other out.
+std::vector<uint32_t> eliminate(const std::vector<Vec3>& pos, const std::vector<Vec3>& nrm, double area,
+                                size_t keep, ProgressRange progress) {
+  const size_t m = pos.size();
+  const float d_max = float(2.0 * poisson_radius(area, keep));
+  const float d_min = d_max * float((1.0 - std::pow(double(keep) / double(m), 1.5)) * 0.65);
+  const PointGrid grid(pos, d_max);
+  const std::vector<Vec3>& p = grid.sorted();  // everything below works on grid slots
+  std::vector<Vec3> n(m);
+  for (size_t s = 0; s < m; ++s) n[s] = nrm[grid.order()[s]];
+  const EliminationWeight weight{p, d_min, d_max};
+  const NeighbourLists lists = neighbour_lists(grid, n, d_max * d_max);
+
+  progress.at(0.45);
+  std::vector<float> w(m, 0.0f);
+  parallel_for(m, 1 << 12, [&](size_t b, size_t e) {
+    for (size_t s = b; s < e; ++s) {
+      float sum = 0;
+      for (size_t k = lists.first[s]; k < lists.first[s + 1]; ++k)
+        sum += weight(uint32_t(s), lists.neighbours[k]);
+      w[s] = sum;
+    }
+  });
+  const std::vector<uint8_t> removed = remove_heaviest(w, lists, weight, keep, progress);
 
   std::vector<uint32_t> kept;
   kept.reserve(keep);
