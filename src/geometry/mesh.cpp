@@ -113,28 +113,18 @@ std::vector<uint32_t> weld_positions(const std::vector<Vec3>& pos) {
   return rep;
 }
 
-SeamNormals seam_normals(const std::vector<Vec3>& pos, const std::vector<glm::uvec3>& tris,
-                         float crease_deg) {
-  const std::vector<DVec3> acc = angle_weighted_sums(pos, tris);
-  const size_t nv = pos.size();
-  SeamNormals out;
-  out.normals.resize(nv);
-  const std::vector<uint32_t> rep = weld_positions(pos);
-  std::vector<uint32_t> copies(nv, 0);  // per representative: how many vertices hold its position
-  for (size_t i = 0; i < nv; ++i) ++copies[rep[i]];
-  bool any_shared = false;
-  for (size_t i = 0; i < nv && !any_shared; ++i) any_shared = copies[i] > 1;
-  if (!any_shared) {  // every position its own vertex: the plain normals, bit for bit
-    for (size_t i = 0; i < nv; ++i) out.normals[i] = unit_or_z(acc[i]);
-    return out;
-  }
+namespace {
 
-  // Edges by welded endpoints, for those with an endpoint at a shared position (only they can
-  // join faces that use different vertices): sorted so each edge's faces are adjacent.
-  struct EdgeUse {
-    uint64_t key;          // (smaller rep, larger rep)
-    uint32_t tri, va, vb;  // the face, its vertices at the smaller and the larger rep
-  };
+// One face's use of an edge, by welded endpoints.
+struct EdgeUse {
+  uint64_t key;          // (smaller rep, larger rep)
+  uint32_t tri, va, vb;  // the face, its vertices at the smaller and the larger rep
+};
+
+// Edges by welded endpoints, for those with an endpoint at a shared position (only they can
+// join faces that use different vertices): sorted so each edge's faces are adjacent.
+std::vector<EdgeUse> shared_edge_uses(const std::vector<glm::uvec3>& tris, const std::vector<uint32_t>& rep,
+                                      const std::vector<uint32_t>& copies) {
   size_t shared_uses = 0;
   for (const auto& t : tris)
     for (int k = 0; k < 3; ++k) shared_uses += copies[rep[t[k]]] > 1 || copies[rep[t[(k + 1) % 3]]] > 1;
@@ -153,13 +143,18 @@ SeamNormals seam_normals(const std::vector<Vec3>& pos, const std::vector<glm::uv
   std::sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
     return x.key != y.key ? x.key < y.key : x.tri < y.tri;
   });
+  return uses;
+}
+
+// Joins the vertices across each edge whose faces' normals differ by less than crease_deg (0:
+// never; 180: unless folded).
+void join_smooth_edges(const std::vector<EdgeUse>& uses, const std::vector<Vec3>& pos,
+                       const std::vector<glm::uvec3>& tris, float crease_deg, Sets& sets) {
   auto face_normal = [&](uint32_t f) {
     const glm::uvec3 t = tris[f];
     return glm::normalize(glm::cross(DVec3(pos[t.y]) - DVec3(pos[t.x]), DVec3(pos[t.z]) - DVec3(pos[t.x])));
   };
-  // Joined when the faces' normals differ by less than crease_deg (0: never; 180: unless folded).
   const double min_cos = std::cos(double(std::clamp(crease_deg, 0.0f, 180.0f)) * (std::numbers::pi / 180.0));
-  Sets sets(nv);
   for (size_t i = 0; i + 1 < uses.size(); ++i) {
     // Each face of an edge against the next one (a manifold edge has two; a fin of k faces is
     // joined in its sorted order, linear in k).
@@ -170,16 +165,13 @@ SeamNormals seam_normals(const std::vector<Vec3>& pos, const std::vector<glm::uv
       sets.join(x.vb, y.vb);
     }
   }
-  // Each set's normal from its members' sums, in vertex order (the root is the smallest member).
-  std::vector<DVec3> sum(nv);
-  std::vector<uint32_t> size(nv, 0);
-  for (size_t i = 0; i < nv; ++i) {
-    const uint32_t r = sets.find(uint32_t(i));
-    sum[r] = size[r]++ == 0 ? acc[i] : sum[r] + acc[i];
-  }
-  for (size_t i = 0; i < nv; ++i) out.normals[i] = unit_or_z(sum[sets.find(uint32_t(i))]);
-  // Counts per shared position: joined where a set holds two of its vertices, a crease where its
-  // vertices fall in more than one set.
+}
+
+// Counts per shared position: joined where a set holds two of its vertices, a crease where its
+// vertices fall in more than one set. `size` is each root's member count.
+void count_seams(const std::vector<uint32_t>& rep, const std::vector<uint32_t>& copies, Sets& sets,
+                 const std::vector<uint32_t>& size, SeamNormals& out) {
+  const size_t nv = rep.size();
   std::vector<uint32_t> first_root(nv, ~0u);
   std::vector<uint8_t> joined(nv, 0), crease(nv, 0);
   for (size_t i = 0; i < nv; ++i) {
@@ -193,6 +185,36 @@ SeamNormals seam_normals(const std::vector<Vec3>& pos, const std::vector<glm::uv
       crease[p] = 1;
   }
   for (size_t i = 0; i < nv; ++i) out.joined += joined[i], out.creases += crease[i];
+}
+
+}  // namespace
+
+SeamNormals seam_normals(const std::vector<Vec3>& pos, const std::vector<glm::uvec3>& tris,
+                         float crease_deg) {
+  const std::vector<DVec3> acc = angle_weighted_sums(pos, tris);
+  const size_t nv = pos.size();
+  SeamNormals out;
+  out.normals.resize(nv);
+  const std::vector<uint32_t> rep = weld_positions(pos);
+  std::vector<uint32_t> copies(nv, 0);  // per representative: how many vertices hold its position
+  for (size_t i = 0; i < nv; ++i) ++copies[rep[i]];
+  bool any_shared = false;
+  for (size_t i = 0; i < nv && !any_shared; ++i) any_shared = copies[i] > 1;
+  if (!any_shared) {  // every position its own vertex: the plain normals, bit for bit
+    for (size_t i = 0; i < nv; ++i) out.normals[i] = unit_or_z(acc[i]);
+    return out;
+  }
+  Sets sets(nv);
+  join_smooth_edges(shared_edge_uses(tris, rep, copies), pos, tris, crease_deg, sets);
+  // Each set's normal from its members' sums, in vertex order (the root is the smallest member).
+  std::vector<DVec3> sum(nv);
+  std::vector<uint32_t> size(nv, 0);
+  for (size_t i = 0; i < nv; ++i) {
+    const uint32_t r = sets.find(uint32_t(i));
+    sum[r] = size[r]++ == 0 ? acc[i] : sum[r] + acc[i];
+  }
+  for (size_t i = 0; i < nv; ++i) out.normals[i] = unit_or_z(sum[sets.find(uint32_t(i))]);
+  count_seams(rep, copies, sets, size, out);
   return out;
 }
 
