@@ -48,34 +48,43 @@ void print_stats(const char* label, const SurfacePoints& pts, double area) {
       label, s.min, s.mean, s.max, s.cv, s.relative_min);
 }
 
-void run_sample(const SampleOptions& o) {
-  const std::filesystem::path scene_path =
-      o.scene.empty() ? default_scene_path() : std::filesystem::path(o.scene);
-  const SceneDesc scene = parse_scene(scene_path, o.sets);
-  const std::string file = scene_path.string();
-  // Both outputs are checked before the mesh is read and again after (when it is known as an
-  // input): extension, inputs, folders, missing folders; nothing is made.
-  auto check_outputs = [&] {
-    check_output_file(o.output, {".ply"}, Replace::Yes);
-    if (!o.preview.empty()) check_output_file(o.preview, {".png"}, Replace::Yes);
-  };
-  note_inputs({scene.mesh.path});
-  check_outputs();
-  if (!o.preview.empty() &&
-      std::filesystem::weakly_canonical(o.preview) == std::filesystem::weakly_canonical(o.output))
-    throw UsageError("--preview: names the same file as --output");
-  const Mesh mesh = load_mesh(scene.mesh.path, MeshOptions{scene.mesh.crease_deg});
-  check_tilt_desc(mesh, scene.tilt, scene.mesh.path.string());
+// Both outputs are checked before the mesh is read and again after (when it is known as an
+// input): extension, inputs, folders, missing folders; nothing is made.
+void check_outputs(const SampleOptions& o) {
+  check_output_file(o.output, {".ply"}, Replace::Yes);
+  if (!o.preview.empty()) check_output_file(o.preview, {".png"}, Replace::Yes);
+}
 
-  // One bar for the whole run: sampling, tilts, the file (and the comparison and preview).
-  const bool extra = o.compare || !o.preview.empty();
-  Progress progress("sampling " + std::to_string(scene.sampling.count) + " points (" +
-                        method_name(scene.sampling.method) + ")",
-                    1000);
-  const ProgressRange whole{&progress};
-  const ProgressRange run = extra ? whole.part(0, 0.6) : whole;
+// --preview: the points on the mesh (random | blue noise with --compare); removes the point file
+// when the picture cannot be written (all or nothing).
+void write_preview(const SampleOptions& o, const SceneDesc& scene, const Mesh& mesh, const SurfacePoints& pts,
+                   const SurfacePoints& other) {
+  PointPreviewDesc pd;
+  pd.width = pd.height = o.size;
+  pd.azimuth_deg = scene.camera.azimuth_deg;
+  pd.elevation_deg = scene.camera.elevation_deg;
+  pd.zoom = o.zoom;
+  pd.tilt_length = o.tilt_length;
+  Image img = render_point_preview(mesh, pts, pd);
+  if (o.compare) {
+    const Image b = render_point_preview(mesh, other, pd);
+    // Random on the left, blue noise on the right, whichever the scene chose.
+    img = scene.sampling.method == SamplingMethod::Random ? side_by_side(img, b) : side_by_side(b, img);
+  }
+  try {
+    write_png(o.preview, img);
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(o.output, ec);  // all or nothing
+    throw;
+  }
+}
+
+// The scene's points and tilts, written as PLY and said on stdout.
+SurfacePoints sample_and_write(const SampleOptions& o, const std::filesystem::path& scene_path,
+                               const SceneDesc& scene, const Mesh& mesh, const ProgressRange& run) {
   const auto t1 = std::chrono::steady_clock::now();
-  SurfacePoints pts = sample_surface(mesh, scene.sampling, file, run.part(0, 0.85));
+  SurfacePoints pts = sample_surface(mesh, scene.sampling, scene_path.string(), run.part(0, 0.85));
   compute_tilts(mesh, scene.tilt, pts);
   run.at(0.9);
   const auto t2 = std::chrono::steady_clock::now();
@@ -93,12 +102,34 @@ void run_sample(const SampleOptions& o) {
       scene.mesh.path.filename().string().c_str(), mesh.triangles.size(), ms,
       mode_name(scene.tilt.mode).c_str(), double(scene.tilt.elevation_deg), double(scene.tilt.jitter_deg),
       o.output.c_str());
+  return pts;
+}
+
+void run_sample(const SampleOptions& o) {
+  const std::filesystem::path scene_path =
+      o.scene.empty() ? default_scene_path() : std::filesystem::path(o.scene);
+  const SceneDesc scene = parse_scene(scene_path, o.sets);
+  note_inputs({scene.mesh.path});
+  check_outputs(o);
+  if (!o.preview.empty() &&
+      std::filesystem::weakly_canonical(o.preview) == std::filesystem::weakly_canonical(o.output))
+    throw UsageError("--preview: names the same file as --output");
+  const Mesh mesh = load_mesh(scene.mesh.path, MeshOptions{scene.mesh.crease_deg});
+  check_tilt_desc(mesh, scene.tilt, scene.mesh.path.string());
+
+  // One bar for the whole run: sampling, tilts, the file (and the comparison and preview).
+  const bool extra = o.compare || !o.preview.empty();
+  Progress progress("sampling " + std::to_string(scene.sampling.count) + " points (" +
+                        method_name(scene.sampling.method) + ")",
+                    1000);
+  const ProgressRange whole{&progress};
+  const SurfacePoints pts = sample_and_write(o, scene_path, scene, mesh, extra ? whole.part(0, 0.6) : whole);
 
   SurfacePoints other;
   if (o.compare) {
     SamplingDesc d = scene.sampling;
     d.method = other_method(d.method);
-    other = sample_surface(mesh, d, file, whole.part(0.6, o.preview.empty() ? 1.0 : 0.85));
+    other = sample_surface(mesh, d, scene_path.string(), whole.part(0.6, o.preview.empty() ? 1.0 : 0.85));
     compute_tilts(mesh, scene.tilt, other);
   }
   whole.at(0.85);
@@ -107,27 +138,7 @@ void run_sample(const SampleOptions& o) {
     print_stats(method_name(scene.sampling.method).c_str(), pts, area);
     if (o.compare) print_stats(method_name(other_method(scene.sampling.method)).c_str(), other, area);
   }
-  if (!o.preview.empty()) {
-    PointPreviewDesc pd;
-    pd.width = pd.height = o.size;
-    pd.azimuth_deg = scene.camera.azimuth_deg;
-    pd.elevation_deg = scene.camera.elevation_deg;
-    pd.zoom = o.zoom;
-    pd.tilt_length = o.tilt_length;
-    Image img = render_point_preview(mesh, pts, pd);
-    if (o.compare) {
-      const Image b = render_point_preview(mesh, other, pd);
-      // Random on the left, blue noise on the right, whichever the scene chose.
-      img = scene.sampling.method == SamplingMethod::Random ? side_by_side(img, b) : side_by_side(b, img);
-    }
-    try {
-      write_png(o.preview, img);
-    } catch (...) {
-      std::error_code ec;
-      std::filesystem::remove(o.output, ec);  // all or nothing
-      throw;
-    }
-  }
+  if (!o.preview.empty()) write_preview(o, scene, mesh, pts, other);
   whole.at(1.0);
   progress.finish();
 }

@@ -136,6 +136,96 @@ std::string version_text() {
 
 }  // namespace pelt::cli
 
+namespace pelt::cli {
+namespace {
+
+// The deepest subcommand the command line chose (for usage and suggestions).
+const CLI::App* chosen_command(const CLI::App& app) {
+  const CLI::App* at = &app;
+  while (!at->get_subcommands().empty()) at = at->get_subcommands().front();
+  return at;
+}
+
+// A command that needs a subcommand: a misspelt one is the likely cause. Rewrites `message` to
+// say so when an argument is near one of its subcommands' names.
+std::string subcommand_hint(const CLI::App* at, int argc, char** argv, std::string& message) {
+  std::string hint;
+  if (at->get_subcommands({}).empty() || !at->get_subcommands().empty()) return hint;
+  std::vector<std::string> subs;
+  for (const CLI::App* sub : at->get_subcommands({})) subs.push_back(sub->get_name());
+  for (int i = 1; i < argc && hint.empty(); ++i) {
+    const std::string a = argv[i];
+    if (a.empty() || a[0] == '-' || std::find(subs.begin(), subs.end(), a) != subs.end()) continue;
+    hint = did_you_mean(a, subs);
+    if (!hint.empty()) message = quote_bytes(a) + ": not a command of " + command_path(*at);
+  }
+  return hint;
+}
+
+// An unknown option or subcommand: the nearest name the chosen command knows.
+std::string extras_hint(const CLI::App* at, const CLI::ParseError& e) {
+  std::string hint;
+  const std::vector<std::string> names = known_names(*at);
+  // CLI11 lists them after the message's last ": ", separated by spaces.
+  const std::string msg = e.what();
+  const size_t colon = msg.rfind(": ");
+  std::string rest = colon == std::string::npos ? std::string() : msg.substr(colon + 2);
+  for (size_t b = 0; b < rest.size() && hint.empty();) {
+    size_t end = rest.find(' ', b);
+    if (end == std::string::npos) end = rest.size();
+    const std::string word = rest.substr(b, end - b);
+    hint = did_you_mean(word.substr(0, word.find('=')), names);
+    b = end + 1;
+  }
+  return hint;
+}
+
+// The message, a suggestion, and the usage of the subcommand that failed, named from the top
+// ("pelt unit sheet").
+int report_parse_error(const CLI::App& app, const CLI::ParseError& e, int argc, char** argv) {
+  std::string message = e.what();
+  std::string hint = subcommand_hint(chosen_command(app), argc, argv, message);
+  if (dynamic_cast<const CLI::ExtrasError*>(&e) && hint.empty()) hint = extras_hint(chosen_command(app), e);
+  std::fprintf(stderr, "pelt: error: %s%s\n", message.c_str(), hint.c_str());
+  std::fprintf(stderr, "%s", app.help("", CLI::AppFormatMode::Normal).c_str());
+  return 2;
+}
+
+void check_memory_env() {
+  if (const char* env = std::getenv("PELT_MEMORY_LIMIT")) {
+    size_t b = 0;
+    if (!parse_byte_size(env, b))
+      throw UsageError("PELT_MEMORY_LIMIT: expected a byte count such as 4G, 512M or 1000000, got " +
+                       quote_bytes(env));
+  }
+}
+
+// -v: every file read and the time taken.
+void note_done(std::chrono::steady_clock::time_point t0) {
+  if (!common().verbose) return;
+  for (const auto& p : noted_inputs()) verbose_note("read " + p.string());
+  verbose_note(
+      "done in " +
+      compact_number(
+          std::round(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() * 100) /
+          100) +
+      " s");
+}
+
+void configure(CLI::App& app) {
+  app.set_version_flag("--version", version_text());
+  app.require_subcommand(1);
+  app.fallthrough(false);
+  app.option_defaults()->always_capture_default();  // every option's default in --help
+  register_all(app);
+  add_global_options(app);
+  // Runs once parsing is done, before the subcommand's callback.
+  app.parse_complete_callback([] { apply_common_options(); });
+}
+
+}  // namespace
+}  // namespace pelt::cli
+
 int main(int argc, char** argv) {
   using namespace pelt;
   // Frames allocate and free the same large image and tile buffers every time. By default glibc
@@ -148,38 +238,12 @@ int main(int argc, char** argv) {
       "pelt: renders fur, carpet and towel on arbitrary meshes with view-dependent micropolygons "
       "and a low-pass-filtered BTF",
       "pelt"};
-  app.set_version_flag("--version", cli::version_text());
-  app.require_subcommand(1);
-  app.fallthrough(false);
-  app.option_defaults()->always_capture_default();  // every option's default in --help
-  cli::register_all(app);
-  cli::add_global_options(app);
-  // Runs once parsing is done, before the subcommand's callback.
-  app.parse_complete_callback([] { cli::apply_common_options(); });
+  cli::configure(app);
   const auto t0 = std::chrono::steady_clock::now();
-  // The deepest subcommand the command line chose (for usage and suggestions).
-  auto chosen = [&app]() -> const CLI::App* {
-    const CLI::App* at = &app;
-    while (!at->get_subcommands().empty()) at = at->get_subcommands().front();
-    return at;
-  };
   try {
-    if (const char* env = std::getenv("PELT_MEMORY_LIMIT")) {
-      size_t b = 0;
-      if (!parse_byte_size(env, b))
-        throw UsageError("PELT_MEMORY_LIMIT: expected a byte count such as 4G, 512M or 1000000, got " +
-                         quote_bytes(env));
-    }
+    cli::check_memory_env();
     app.parse(argc, argv);
-    if (cli::common().verbose) {
-      for (const auto& p : noted_inputs()) cli::verbose_note("read " + p.string());
-      cli::verbose_note(
-          "done in " +
-          compact_number(
-              std::round(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() * 100) /
-              100) +
-          " s");
-    }
+    cli::note_done(t0);
     return 0;
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
@@ -188,38 +252,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::string message = e.what(), hint;
-    const CLI::App* at = chosen();
-    if (!at->get_subcommands({}).empty() && at->get_subcommands().empty()) {
-      // A command that needs a subcommand: a misspelt one is the likely cause.
-      std::vector<std::string> subs;
-      for (const CLI::App* sub : at->get_subcommands({})) subs.push_back(sub->get_name());
-      for (int i = 1; i < argc && hint.empty(); ++i) {
-        const std::string a = argv[i];
-        if (a.empty() || a[0] == '-' || std::find(subs.begin(), subs.end(), a) != subs.end()) continue;
-        hint = did_you_mean(a, subs);
-        if (!hint.empty()) message = quote_bytes(a) + ": not a command of " + cli::command_path(*at);
-      }
-    }
-    if (dynamic_cast<const CLI::ExtrasError*>(&e)) {
-      // An unknown option or subcommand: the nearest the chosen command knows.
-      const std::vector<std::string> names = cli::known_names(*chosen());
-      // CLI11 lists them after the message's last ": ", separated by spaces.
-      const std::string msg = e.what();
-      const size_t colon = msg.rfind(": ");
-      std::string rest = colon == std::string::npos ? std::string() : msg.substr(colon + 2);
-      for (size_t b = 0; b < rest.size() && hint.empty();) {
-        size_t end = rest.find(' ', b);
-        if (end == std::string::npos) end = rest.size();
-        const std::string word = rest.substr(b, end - b);
-        hint = did_you_mean(word.substr(0, word.find('=')), names);
-        b = end + 1;
-      }
-    }
-    std::fprintf(stderr, "pelt: error: %s%s\n", message.c_str(), hint.c_str());
-    // The usage of the subcommand that failed, named from the top ("pelt unit sheet").
-    std::fprintf(stderr, "%s", app.help("", CLI::AppFormatMode::Normal).c_str());
-    return 2;
+    return cli::report_parse_error(app, e, argc, argv);
   } catch (const UsageError& e) {
     std::fprintf(stderr, "pelt: error: %s\n", e.what());
     return 2;
@@ -229,7 +262,7 @@ int main(int argc, char** argv) {
   } catch (const MemoryLimitError& e) {
     // Input errors wrap their own with the file and key; what is left came from the command's
     // options, so the message names the command.
-    const std::string path = cli::command_path(*chosen());
+    const std::string path = cli::command_path(*cli::chosen_command(app));
     std::fprintf(stderr, "pelt: error: %s: %s\n", path.substr(path.find(' ') + 1).c_str(), e.what());
     return 2;
   } catch (const std::exception& e) {
