@@ -1,50 +1,27 @@
 // The GLSL port of the BTF lookup (shading.glsl) against LowPassBtf on the CPU.
-#include "gl_testing.h"
+#include "port_testing.h"
 
 #ifdef PELT_HAVE_GL
 #include <pelt/btf/btf.h>
-#include <pelt/core/rng.h>
-#include <pelt/gl/objects.h>
-#include <pelt/gl/tables.h>
-
-#include "../../src/gl/glsl.h"
-#include "../../src/gl/programs.h"
 
 namespace pelt::gl {
 namespace {
 
-const char* kEvalComp = R"(
-layout(local_size_x = 64) in;
-struct Query { vec4 uv_pad; vec4 view; vec4 light; };
-layout(std430, binding = 7) readonly buffer Queries { Query queries[]; };
-layout(std430, binding = 8) writeonly buffer Results { vec4 results[]; };
-uniform uint u_n;
-void main() {
-  uint i = gl_GlobalInvocationID.x;
-  if (i >= u_n) return;
-  Query q = queries[i];
-  results[i] = vec4(btf_eval(q.uv_pad.xy, view_weights(q.view.xyz), light_weights(q.light.xyz)), 0.0);
-}
-)";
+using port::random_dir;
 
 // Evaluates the BTF at the queries on the GPU.
 std::vector<Vec3> gpu_eval(const LowPassBtf& btf, const std::vector<Vec2>& uv, const std::vector<Vec3>& view,
                            const std::vector<Vec3>& light) {
-  Program p = Program::compute("btf eval",
-                               {{"common.glsl", glsl("common.glsl")},
-                                {"shading.glsl", glsl("shading.glsl")},
-                                {"eval.comp", kEvalComp}},
-                               {"SHADE_BTF"});
+  std::string text;
+  Program p = port::lookup_program("btf eval", "light", 7, 8,
+                                   "  results[i] = vec4(btf_eval(q.uv_pad.xy, view_weights(q.view.xyz), "
+                                   "light_weights(q.light.xyz)), 0.0);\n",
+                                   &text);
   const BtfTables tables = btf_tables(btf);
-  std::vector<float> q;
-  for (size_t i = 0; i < uv.size(); ++i) {
-    q.insert(q.end(), {uv[i].x, uv[i].y, 0, 0, view[i].x, view[i].y, view[i].z, 0, light[i].x, light[i].y,
-                       light[i].z, 0});
-  }
   Buffer bt = make_buffer(), bh = make_buffer(), bq = make_buffer(), br = make_buffer();
   buffer_data(bt, btf.data());
   buffer_data(bh, tables.words);
-  buffer_data(bq, q);
+  buffer_data(bq, port::pack_queries(uv, view, light));
   buffer_data(br, uv.size() * 16, nullptr);
   p.use();
   glUniform1ui(p.uniform("u_n"), GLuint(uv.size()));
@@ -53,11 +30,7 @@ std::vector<Vec3> gpu_eval(const LowPassBtf& btf, const std::vector<Vec2>& uv, c
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, bh.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 7, bq.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 8, br.id());
-  glDispatchCompute(GLuint((uv.size() + 63) / 64), 1, 1);
-  glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
-  std::vector<float> r(uv.size() * 4);
-  glGetNamedBufferSubData(br.id(), 0, GLsizeiptr(r.size() * sizeof(float)), r.data());
-  check_gl("btf eval");
+  const std::vector<float> r = port::dispatch_and_read(br, uv.size(), uv.size() * 4, "btf eval");
   std::vector<Vec3> out;
   for (size_t i = 0; i < uv.size(); ++i) out.emplace_back(r[4 * i], r[4 * i + 1], r[4 * i + 2]);
   return out;
@@ -70,14 +43,6 @@ LowPassBtf random_btf(std::vector<HemiDirection> views, std::vector<HemiDirectio
   Rng rng(seed);
   for (float& v : b.data()) v = rng.uniform();
   return b;
-}
-
-Vec3 random_dir(Rng& rng, float zmin) {
-  for (;;) {
-    const Vec3 d(rng.uniform() * 2 - 1, rng.uniform() * 2 - 1, rng.uniform() * 2 - 1);
-    const float l = glm::length(d);
-    if (l > 0.05f && l <= 1 && d.z / l >= zmin) return d / l;
-  }
 }
 
 void compare(const LowPassBtf& btf, uint64_t seed, float tol) {

@@ -2,48 +2,26 @@
 // Environment::irradiance and BtfEnvResponse::eval on the CPU. The response is the same sums
 // (relative 1e-4); the irradiance goes through atan and acos, which llvmpipe rounds a little
 // differently (relative 1e-3).
-#include "gl_testing.h"
+#include "port_testing.h"
 
 #ifdef PELT_HAVE_GL
 #include <pelt/btf/env_response.h>
-#include <pelt/core/rng.h>
-#include <pelt/gl/objects.h>
-#include <pelt/gl/tables.h>
 #include <pelt/render/environment.h>
-
-#include "../../src/gl/glsl.h"
-#include "../../src/gl/programs.h"
 
 #include <cstdio>
 
 namespace pelt::gl {
 namespace {
 
-const char* kEnvComp = R"(
-layout(local_size_x = 64) in;
-struct Query { vec4 uv_pad; vec4 view; vec4 n; };
-layout(std430, binding = 2) readonly buffer Queries { Query queries[]; };
-layout(std430, binding = 3) writeonly buffer Results { vec4 results[]; };
-uniform uint u_n;
-void main() {
-  uint i = gl_GlobalInvocationID.x;
-  if (i >= u_n) return;
-  Query q = queries[i];
-  vec3 a, d;
+using port::random_dir;
+
+// The response (a, d) and the irradiance at q.n, as three vec4s a query.
+const char* kEnvBody = R"(  vec3 a, d;
   env_response(q.uv_pad.xy, view_weights(q.view.xyz), a, d);
   results[3u * i] = vec4(a, 0.0);
   results[3u * i + 1u] = vec4(d, 0.0);
   results[3u * i + 2u] = vec4(env_irradiance(q.n.xyz), 0.0);
-}
 )";
-
-Vec3 random_dir(Rng& rng) {
-  for (;;) {
-    const Vec3 d(rng.uniform() * 2 - 1, rng.uniform() * 2 - 1, rng.uniform() * 2 - 1);
-    const float l = glm::length(d);
-    if (l > 0.05f && l <= 1) return d / l;
-  }
-}
 
 }  // namespace
 
@@ -70,19 +48,13 @@ TEST(GlEnvPort, MatchesTheCpuResponseAndIrradiance) {
   }
   normal[0] = env.up(), normal[1] = -env.up(), normal[2] = -env.forward();  // poles and the seam
 
-  Program p = Program::compute(
-      "env eval",
-      {{"common.glsl", glsl("common.glsl")}, {"shading.glsl", glsl("shading.glsl")}, {"env.comp", kEnvComp}},
-      {"SHADE_BTF"});
+  std::string text;
+  Program p = port::lookup_program("env eval", "n", 2, 3, kEnvBody, &text);
   const BtfTables tables = btf_tables(btf);
-  std::vector<float> q;
-  for (size_t i = 0; i < uv.size(); ++i)
-    q.insert(q.end(), {uv[i].x, uv[i].y, 0, 0, view[i].x, view[i].y, view[i].z, 0, normal[i].x, normal[i].y,
-                       normal[i].z, 0});
   Buffer bh = make_buffer(), br = make_buffer(), bq = make_buffer(), bo = make_buffer();
   buffer_data(bh, tables.words);
   buffer_data(br, resp.data());
-  buffer_data(bq, q);
+  buffer_data(bq, port::pack_queries(uv, view, normal));
   buffer_data(bo, uv.size() * 48, nullptr);
   Texture map = make_texture(GL_TEXTURE_2D);
   glTextureStorage2D(map.id(), 1, GL_RGBA32F, Environment::kMapWidth, Environment::kMapHeight);
@@ -102,11 +74,7 @@ TEST(GlEnvPort, MatchesTheCpuResponseAndIrradiance) {
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 7, br.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, bq.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, bo.id());
-  glDispatchCompute(GLuint((uv.size() + 63) / 64), 1, 1);
-  glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
-  std::vector<float> r(uv.size() * 12);
-  glGetNamedBufferSubData(bo.id(), 0, GLsizeiptr(r.size() * sizeof(float)), r.data());
-  check_gl("env eval");
+  const std::vector<float> r = port::dispatch_and_read(bo, uv.size(), uv.size() * 12, "env eval");
 
   float worst_a = 0, worst_e = 0;
   for (size_t i = 0; i < uv.size(); ++i) {
