@@ -13,6 +13,14 @@
 
 #include <sys/wait.h>
 
+// Skips the test where there is no virtual X server to run pelt view in.
+#define PELT_REQUIRE_XVFB()                                                                       \
+  do {                                                                                            \
+    PELT_REQUIRE_GL();                                                                            \
+    if (!have_xvfb())                                                                             \
+      GTEST_SKIP() << "xvfb-run / Xvfb not installed (scripts/setup.sh installs xvfb and xauth)"; \
+  } while (0)
+
 namespace fs = std::filesystem;
 
 namespace pelt::gl {
@@ -20,6 +28,13 @@ namespace {
 
 bool have_xvfb() {
   return std::system("command -v xvfb-run >/dev/null 2>&1 && command -v Xvfb >/dev/null 2>&1") == 0;
+}
+
+// The bundled bunny scene at w x h with `count` points, as pelt view and pelt render take it.
+std::string bunny_args(int w, int h, int count) {
+  const std::string scene = (fs::path(PELT_SOURCE_DIR) / "examples/bunny_fur.json").string();
+  return testing::shell_quote(scene) + " --width " + std::to_string(w) + " --height " + std::to_string(h) +
+         " --set sampling.count=" + std::to_string(count);
 }
 
 // Runs `pelt view ARGS` in a virtual X server; returns the exit status, stderr in *err.
@@ -34,13 +49,9 @@ int run_view(const std::string& args, const fs::path& log, std::string* err) {
 }  // namespace
 
 TEST(GlViewer, ScreenshotUnderXvfbShowsTheScene) {
-  PELT_REQUIRE_GL();
-  if (!have_xvfb())
-    GTEST_SKIP() << "xvfb-run / Xvfb not installed (scripts/setup.sh installs xvfb and xauth)";
+  PELT_REQUIRE_XVFB();
   pelt::testing::TempDir tmp;
-  const std::string scene = (fs::path(PELT_SOURCE_DIR) / "examples/bunny_fur.json").string();
-  const std::string common =
-      testing::shell_quote(scene) + " --width 400 --height 300 --set sampling.count=4000";
+  const std::string common = bunny_args(400, 300, 4000);
   std::string err;
   ASSERT_EQ(run_view(common + " --frames 3 --no-panel --screenshot '" + (tmp / "scene.png").string() + "'",
                      tmp / "log1", &err),
@@ -76,13 +87,9 @@ TEST(GlViewer, ScreenshotUnderXvfbShowsTheScene) {
 // --orbit-step turns the camera each frame: after 3 frames of 30° the window shows the scene from
 // azimuth 90°, as the headless render with that camera does.
 TEST(GlViewer, OrbitStepTurnsTheCamera) {
-  PELT_REQUIRE_GL();
-  if (!have_xvfb())
-    GTEST_SKIP() << "xvfb-run / Xvfb not installed (scripts/setup.sh installs xvfb and xauth)";
+  PELT_REQUIRE_XVFB();
   pelt::testing::TempDir tmp;
-  const std::string scene = (fs::path(PELT_SOURCE_DIR) / "examples/bunny_fur.json").string();
-  const std::string common =
-      testing::shell_quote(scene) + " --width 200 --height 160 --set sampling.count=3000";
+  const std::string common = bunny_args(200, 160, 3000);
   std::string err;
   ASSERT_EQ(run_view(common + " --frames 3 --orbit-step 30 --no-panel --screenshot '" +
                          (tmp / "turned.png").string() + "'",

@@ -8,6 +8,7 @@
 #include <limits>
 #include <numeric>
 
+#include "ortho_camera.h"
 #include "pattern_raster.h"
 
 namespace pelt {
@@ -78,13 +79,7 @@ Image render(const Camera& cam, const std::vector<Micropolygon>& mps, PatternPar
 TEST(Pattern, OneQuadFillsExactlyTheExpectedPixels) {
   // Orthographic camera whose pixels are 0.1 world units; a fully opaque quad 0.4 x 0.3 aligned
   // to pixel edges covers exactly 4 x 3 pixels, in every layer.
-  CameraDesc d;
-  d.projection = Projection::Orthographic;
-  d.eye = Vec3(0, 0, 5), d.target = Vec3(0);
-  d.ortho_height = 1.6f;  // 16 pixels of 0.1
-  Bounds b;
-  b.extend(Vec3(-1)), b.extend(Vec3(1));
-  const Camera cam = make_camera(d, b, 16, 16);
+  const Camera cam = testing::ortho_camera(5.0f, 1.6f, 16);  // 16 pixels of 0.1
   Micropolygon m;
   const Vec3 o(-0.4f, -0.1f, 0);  // pixel edges: x = -0.8 + 0.1 i, y = 0.8 - 0.1 j
   m.corner[0] = o, m.corner[1] = o + Vec3(0.4f, 0, 0), m.corner[2] = o + Vec3(0.4f, 0.3f, 0),
@@ -322,13 +317,7 @@ static_assert(!BatchFetcher<OpaqueSampler::Fetcher> && !LaneFetcher<OpaqueSample
 // A 16 x 16 orthographic view whose pixels are 0.1 world units, and the quad covering pixels
 // [4, 8) x [6, 9) (see OneQuadFillsExactlyTheExpectedPixels).
 Camera pixel_camera() {
-  CameraDesc d;
-  d.projection = Projection::Orthographic;
-  d.eye = Vec3(0, 0, 5), d.target = Vec3(0);
-  d.ortho_height = 1.6f;
-  Bounds b;
-  b.extend(Vec3(-1)), b.extend(Vec3(1));
-  return make_camera(d, b, 16, 16);
+  return testing::ortho_camera(5.0f, 1.6f, 16);
 }
 Micropolygon pixel_quad() {
   Micropolygon m;

@@ -6,6 +6,7 @@
 
 #include <atomic>
 
+#include "ortho_camera.h"
 #include "surface_tile.h"
 
 namespace pelt {
@@ -22,13 +23,7 @@ SurfaceGeometry square() {
 }
 
 Camera ortho(int n) {
-  CameraDesc d;
-  d.projection = Projection::Orthographic;
-  d.eye = Vec3(0, 0, 3), d.target = Vec3(0);
-  d.ortho_height = 2.0f;
-  Bounds b;
-  b.extend(Vec3(-1)), b.extend(Vec3(1));
-  return make_camera(d, b, n, n);
+  return testing::ortho_camera(3.0f, 2.0f, n);
 }
 
 // A shader affine in the position, which bilinear interpolation on a plane reproduces, counting
