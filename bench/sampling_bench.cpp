@@ -16,9 +16,10 @@ const pelt::Mesh& bunny() {
   return m;
 }
 
-void BM_SampleRandom(benchmark::State& state) {
+// Samples range(0) points with range(1) threads (0 = all cores).
+void sample_bunny(benchmark::State& state, pelt::SamplingMethod method) {
   pelt::SamplingDesc d;
-  d.method = pelt::SamplingMethod::Random;
+  d.method = method;
   d.count = state.range(0);
   pelt::set_thread_count(int(state.range(1)));
   const pelt::Mesh& mesh = bunny();  // loaded outside the timing
@@ -28,6 +29,10 @@ void BM_SampleRandom(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
+
+void BM_SampleRandom(benchmark::State& state) {
+  sample_bunny(state, pelt::SamplingMethod::Random);
+}
 BENCHMARK(BM_SampleRandom)
     ->ArgsProduct({{10230, 1000000}, {1, 0}})
     ->ArgNames({"n", "threads"})
@@ -35,16 +40,7 @@ BENCHMARK(BM_SampleRandom)
     ->UseRealTime();
 
 void BM_SampleBlueNoise(benchmark::State& state) {
-  pelt::SamplingDesc d;
-  d.method = pelt::SamplingMethod::BlueNoise;
-  d.count = state.range(0);
-  pelt::set_thread_count(int(state.range(1)));
-  const pelt::Mesh& mesh = bunny();  // loaded outside the timing
-  for (auto _ : state) {
-    pelt::SurfacePoints p = pelt::sample_surface(mesh, d);
-    benchmark::DoNotOptimize(p.position.data());
-  }
-  state.SetItemsProcessed(state.iterations() * state.range(0));
+  sample_bunny(state, pelt::SamplingMethod::BlueNoise);
 }
 BENCHMARK(BM_SampleBlueNoise)
     ->Args({10230, 1})

@@ -32,6 +32,16 @@ float interp(const DirWeights& w, const std::vector<float>& values) {
   return s;
 }
 
+// The UBO2003 directions, their interpolator and a random value at each (drawn from r).
+struct UboField {
+  std::vector<HemiDirection> dirs = ubo2003_directions();
+  HemisphereInterpolator interp{dirs};
+  std::vector<float> values;
+  explicit UboField(Rng& r) : values(dirs.size()) {
+    for (float& v : values) v = r.uniform();
+  }
+};
+
 // A BTF with values that differ in every texel, view, light and channel.
 LowPassBtf make_btf(int k, std::vector<HemiDirection> views = ubo2003_directions(),
                     std::vector<HemiDirection> lights = ubo2003_directions()) {
@@ -65,36 +75,30 @@ TEST(Hemisphere, ExactAtSamples) {
 }
 
 TEST(Hemisphere, WeightsAreConvexAndBounded) {
-  const auto d = ubo2003_directions();
-  const HemisphereInterpolator h(d);
   Rng r(3);
-  std::vector<float> values(d.size());
-  for (float& v : values) v = r.uniform();
-  const float lo = *std::min_element(values.begin(), values.end()),
-              hi = *std::max_element(values.begin(), values.end());
+  const UboField f(r);
+  const float lo = *std::min_element(f.values.begin(), f.values.end()),
+              hi = *std::max_element(f.values.begin(), f.values.end());
   for (int i = 0; i < 20000; ++i) {
-    const DirWeights w = h.weights(random_hemi(r));
+    const DirWeights w = f.interp.weights(random_hemi(r));
     ASSERT_GE(w.count, 1);
     ASSERT_LE(w.count, 3);
     float sum = 0;
     for (int c = 0; c < w.count; ++c) {
       ASSERT_GE(w.weight[c], 0.0f);
-      ASSERT_LT(w.index[c], d.size());
+      ASSERT_LT(w.index[c], f.dirs.size());
       sum += w.weight[c];
     }
     ASSERT_NEAR(sum, 1.0f, 1e-5f);
-    const float v = interp(w, values);
+    const float v = interp(w, f.values);
     ASSERT_GE(v, lo - 1e-6f);
     ASSERT_LE(v, hi + 1e-6f);
   }
 }
 
 TEST(Hemisphere, ContinuousIncludingTheBandAboveTheLastRing) {
-  const auto d = ubo2003_directions();
-  const HemisphereInterpolator h(d);
   Rng r(11);
-  std::vector<float> values(d.size());
-  for (float& v : values) v = r.uniform();
+  const UboField f(r);
   // Piecewise linear on triangles no narrower than a few degrees: a step of 1e-4 rad moves the
   // value by far less than 0.01 (a jump between triangles would be of order 0.1 to 1).
   float worst = 0;
@@ -104,13 +108,14 @@ TEST(Hemisphere, ContinuousIncludingTheBandAboveTheLastRing) {
     orthonormal_basis(a, t, b);
     const float ang = 2 * kPi * r.uniform();
     const Vec3 a2 = glm::normalize(a + 1e-4f * (std::cos(ang) * t + std::sin(ang) * b));
-    worst = std::max(worst, std::abs(interp(h.weights(a), values) - interp(h.weights(a2), values)));
+    worst = std::max(
+        worst, std::abs(interp(f.interp.weights(a), f.values) - interp(f.interp.weights(a2), f.values)));
   }
   EXPECT_LT(worst, 0.01f);
   // Along a meridian through the hull clamp band (75..90 degrees) to the horizon.
-  float prev = interp(h.weights(direction_from_angles(70, 7)), values);
+  float prev = interp(f.interp.weights(direction_from_angles(70, 7)), f.values);
   for (float t = 70.01f; t <= 90.0f; t += 0.01f) {
-    const float v = interp(h.weights(direction_from_angles(t, 7)), values);
+    const float v = interp(f.interp.weights(direction_from_angles(t, 7)), f.values);
     EXPECT_LT(std::abs(v - prev), 0.01f) << "theta " << t;
     prev = v;
   }

@@ -13,6 +13,7 @@
 #include <stb/stb_image_write.h>
 #include <zlib.h>
 
+#include "input_error.h"
 #include "testing.h"
 
 #include <cstdio>
@@ -158,12 +159,7 @@ void expect_set(const LowPassBtf& b, float tol) {
 }
 
 std::string import_error(const fs::path& src, int k = 1) {
-  try {
-    import_btf(src, BtfImportOptions{k});
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "accepted";
+  return testing::input_error([&] { import_btf(src, BtfImportOptions{k}); }, "accepted");
 }
 
 TEST(ParseName, UboAndUtiaNames) {

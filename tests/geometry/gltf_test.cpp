@@ -8,6 +8,7 @@
 
 #include <cstring>
 
+#include "input_error.h"
 #include "testing.h"
 
 namespace pelt {
@@ -88,21 +89,11 @@ std::string glb(const std::string& json, const std::string& bin, uint32_t versio
 }
 
 std::string gltf_error(const Json& doc) {
-  try {
-    parse_gltf(doc.dump(), "m.gltf", ".");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
+  return testing::input_error([&] { parse_gltf(doc.dump(), "m.gltf", "."); });
 }
 
 std::string gltf_error(const std::string& bytes, const char* name = "m.gltf") {
-  try {
-    parse_gltf(bytes, name, ".");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
+  return testing::input_error([&] { parse_gltf(bytes, name, "."); });
 }
 
 void expect_quad(const Mesh& m) {
@@ -241,7 +232,8 @@ TEST(Gltf, Errors) {
       gltf_error(std::string("{\"asset\": ")),
       "m.gltf: invalid JSON: parse error at line 1, column 11: syntax error while parsing value - unexpected "
       "end of input; expected '[', '{', or a literal");
-  EXPECT_EQ(gltf_error(std::string("{\"asset\": 1e999}")), "m.gltf: invalid JSON: number overflow parsing '1e999'");
+  EXPECT_EQ(gltf_error(std::string("{\"asset\": 1e999}")),
+            "m.gltf: invalid JSON: number overflow parsing '1e999'");
   EXPECT_EQ(gltf_error(Json{{"meshes", Json::array()}}), "m.gltf: no asset object (is this a glTF file?)");
   EXPECT_EQ(gltf_error(Json{{"asset", {{"version", "1.0"}}}}),
             "m.gltf: asset.version: glTF \"1.0\" is not supported (expected 2.x)");

@@ -3,27 +3,18 @@
 
 #include <gtest/gtest.h>
 
+#include "input_error.h"
 #include "testing.h"
 
 namespace pelt {
 namespace {
 
 std::string obj_error(const std::string& text) {
-  try {
-    parse_obj(text, "m.obj");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
+  return testing::input_error([&] { parse_obj(text, "m.obj"); });
 }
 
 std::string off_error(const std::string& text) {
-  try {
-    parse_off(text, "m.off");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
+  return testing::input_error([&] { parse_off(text, "m.off"); });
 }
 
 // A unit square in the z = 0 plane as two triangles, with uvs, plus a degenerate face.

@@ -8,18 +8,14 @@
 #include <bit>
 #include <cstring>
 
+#include "input_error.h"
 #include "testing.h"
 
 namespace pelt {
 namespace {
 
 std::string ply_error(const std::string& bytes) {
-  try {
-    parse_ply(bytes, "m.ply");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
+  return testing::input_error([&] { parse_ply(bytes, "m.ply"); });
 }
 
 // The header shared by the three encodings of the same mesh: a unit square as a quad plus one

@@ -6,18 +6,14 @@
 
 #include <cmath>
 
+#include "input_error.h"
 #include "testing.h"
 
 namespace pelt {
 namespace {
 
 std::string error_of(const std::string& bytes) {
-  try {
-    parse_hdr(bytes, "e.hdr");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
+  return testing::input_error([&] { parse_hdr(bytes, "e.hdr"); });
 }
 
 // An HDR-range image: values over 16 stops, runs of equal pixels and noise-like rows.

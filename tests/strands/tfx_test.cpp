@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "input_error.h"
 #include "testing.h"
 
 #include <algorithm>
@@ -44,12 +45,7 @@ std::string make_tfx(uint32_t strands, uint32_t per, float version = 3.0f) {
 }
 
 std::string message(const std::string& bytes) {
-  try {
-    parse_tfx(bytes, "t.tfx");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return pt::input_error([&] { parse_tfx(bytes, "t.tfx"); }, "(no error)");
 }
 
 }  // namespace
