@@ -2,11 +2,14 @@
 # Remakes the bundled BTFs data/btf/{fur,carpet,towel}.pbtf with `pelt btf synth` (K = 1,
 # 64 x 64 pixels per image, seed 1) and the pictures of docs/btf.md. Run from the repository
 # root after building (cmake --build build --target pelt).
+# The bundled BTFs keep the Kajiya-Kay fibre (--fibre kajiya-kay): the energy-conserving default
+# (--fibre lambert) matches a Cycles patch better but darkens the reference scenes to about half
+# their luminance (docs/fidelity.md), so the bundled data stays until the patch matches the grooms.
 set -euo pipefail
 pelt=${PELT:-build/pelt}
 mkdir -p data/btf docs/images
 for preset in fur carpet towel; do
-  "$pelt" btf synth --preset "$preset" --lowpass 1 --size 64 --seed 1 --force -o "data/btf/$preset.pbtf"
+  "$pelt" btf synth --preset "$preset" --fibre kajiya-kay --lowpass 1 --size 64 --seed 1 --force -o "data/btf/$preset.pbtf"
 done
 "$pelt" btf table data/btf/fur.pbtf --cell 6 -o docs/images/btf_fur_table.png
 tmp=$(mktemp -d)
