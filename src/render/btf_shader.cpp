@@ -1,8 +1,10 @@
 #include <pelt/render/btf_shader.h>
 
+#include <pelt/render/shadow_map.h>
+
 namespace pelt {
 
-Vec3 BtfShader::shade(const ShadePoint& sp, const Vec3& v) const {
+Vec3 BtfShader::shade_tracked(const ShadePoint& sp, const Vec3& v, uint32_t& shadow_state) const {
   const Vec3 z = sp.n, x = sp.x_axis, y = glm::cross(z, x);
   // The view and texel weights only once a light reaches the point (or for the environment):
   // about a third of the points face away from every light, and the view lookup costs as much as
@@ -11,12 +13,20 @@ Vec3 BtfShader::shade(const ShadePoint& sp, const Vec3& v) const {
   TexelWeights tw;
   bool looked_up = false;
   Vec3 sum(0);
-  for (const Light& light : lights_) {
+  shadow_state = 0;
+  for (size_t i = 0; i < lights_.size(); ++i) {
+    const Light& light = lights_[i];
     Vec3 l, radiance;
     light.at(sp.p, l, radiance);
     const Vec3 ll(glm::dot(l, x), glm::dot(l, y), glm::dot(l, z));
     const DirWeights lw = btf_.light_weights(ll);
     if (lw.count == 0) continue;
+    if (light.shadow) {
+      const float vis = light.shadow->visibility(sp.p, sp.n, l);
+      shadow_state |= shadow_state_bits(int(i), vis);
+      if (vis <= 0) continue;
+      radiance *= vis;
+    }
     if (!looked_up) {
       const Vec3 vl(glm::dot(v, x), glm::dot(v, y), glm::dot(v, z));
       vw = btf_.view_weights(vl);

@@ -1,5 +1,7 @@
 #include <pelt/render/shaders.h>
 
+#include <pelt/render/shadow_map.h>
+
 namespace pelt {
 
 std::vector<Light> make_lights(const std::vector<LightDesc>& descs) {
@@ -16,12 +18,21 @@ std::vector<Light> make_lights(const std::vector<LightDesc>& descs) {
   return out;
 }
 
-Vec3 LambertShader::shade(const ShadePoint& sp, const Vec3&) const {
+Vec3 LambertShader::shade_tracked(const ShadePoint& sp, const Vec3&, uint32_t& shadow_state) const {
   Vec3 c = env_ ? albedo_ * env_->irradiance(sp.n) : Vec3(ambient_ * albedo_);
-  for (const Light& light : lights_) {
+  shadow_state = 0;
+  for (size_t i = 0; i < lights_.size(); ++i) {
+    const Light& light = lights_[i];
     Vec3 l, radiance;
     light.at(sp.p, l, radiance);
-    c += albedo_ * std::max(0.0f, glm::dot(sp.n, l)) * radiance;
+    const float cos_l = glm::dot(sp.n, l);
+    if (!(cos_l > 0)) continue;
+    if (light.shadow) {
+      const float vis = light.shadow->visibility(sp.p, sp.n, l);
+      shadow_state |= shadow_state_bits(int(i), vis);
+      radiance *= vis;
+    }
+    c += albedo_ * cos_l * radiance;
   }
   return c;
 }

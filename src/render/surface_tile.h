@@ -217,7 +217,9 @@ class SurfaceTileShading {
     const Corner* c[4] = {&corner(i, j), &corner(i + d, j), &corner(i, j + d), &corner(i + d, j + d)};
     ShadePoint sp[4];
     for (int k = 0; k < 4; ++k) {
-      if (c[k]->state != 1) return false;
+      // A shadow's edge (a penumbra at a corner, or corners lit by different lights) is not
+      // interpolated across.
+      if (c[k]->state != 1 || c[k]->shadow != c[0]->shadow || (c[k]->shadow >> 16) != 0) return false;
       sp[k] = c[k]->sp;
     }
     ShadePoint m;
@@ -253,6 +255,7 @@ class SurfaceTileShading {
     uint32_t face = ~0u;
     ShadePoint sp;
     Vec3 col;
+    uint32_t shadow = 0;  // SurfaceShader::shade_tracked's state
   };
 
   // A hit's mesh face (~0u where nothing was drawn), and its face and barycentrics.
@@ -346,7 +349,7 @@ class SurfaceTileShading {
         const Resolved o = resolve(h);
         Vec3 v;
         c.sp = point_at(o.face, o.b1, o.b2, v);
-        c.col = shader_.shade(c.sp, v);
+        c.col = shader_.shade_tracked(c.sp, v, c.shadow);
         c.face = o.face;
         c.state = 1;
       }

@@ -42,7 +42,12 @@ class BtfShader final : public SurfaceShader {
         exposure_(exposure),
         env_(environment && response ? environment : nullptr),
         response_(response) {}
-  Vec3 shade(const ShadePoint& sp, const Vec3& v) const override;
+  Vec3 shade(const ShadePoint& sp, const Vec3& v) const override {
+    uint32_t s;
+    return shade_tracked(sp, v, s);
+  }
+  // Each light's contribution scaled by its shadow map's visibility at sp (render/shadow_map.h).
+  Vec3 shade_tracked(const ShadePoint& sp, const Vec3& v, uint32_t& shadow_state) const override;
 
  private:
   const LowPassBtf& btf_;

@@ -11,6 +11,8 @@
 
 namespace pelt {
 
+class ShadowMap;  // render/shadow_map.h
+
 enum class LightType { Directional, Point, Environment };
 inline constexpr auto kLightTypeNames = name_table<LightType>({{LightType::Directional, "directional"},
                                                                {LightType::Point, "point"},
@@ -30,6 +32,7 @@ struct LightDesc {
   std::filesystem::path image;                              // equirectangular .hdr or .exr
   float rotation_deg = 0;                                   // about up, counter-clockwise from above
   float intensity = 1;                                      // scales the whole entry
+  bool shadow = true;  // directional and point: the body casts shadows (scene "shadows" section)
 };
 
 struct Light {
@@ -37,6 +40,8 @@ struct Light {
   Vec3 direction{0, 0, 1};  // toward the light, unit (directional)
   Vec3 position{0};         // point
   Vec3 color{1};
+  // The light's shadow map (borrowed from the Scene that made it; null: no shadow).
+  const ShadowMap* shadow = nullptr;
 
   // Unit direction from p toward the light and the radiance arriving at p.
   void at(const Vec3& p, Vec3& l, Vec3& radiance) const {

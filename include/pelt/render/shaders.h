@@ -17,7 +17,11 @@ class LambertShader final : public SurfaceShader {
   explicit LambertShader(std::vector<Light> lights, float albedo = 0.8f, float ambient = 0.08f,
                          const Environment* environment = nullptr)
       : lights_(std::move(lights)), albedo_(albedo), ambient_(ambient), env_(environment) {}
-  Vec3 shade(const ShadePoint& sp, const Vec3& v) const override;
+  Vec3 shade(const ShadePoint& sp, const Vec3& v) const override {
+    uint32_t s;
+    return shade_tracked(sp, v, s);
+  }
+  Vec3 shade_tracked(const ShadePoint& sp, const Vec3& v, uint32_t& shadow_state) const override;
 
  private:
   std::vector<Light> lights_;

@@ -8,6 +8,7 @@
 #include <pelt/raster/camera.h>
 #include <pelt/raster/mesh_raster.h>
 
+#include <cstdint>
 #include <vector>
 
 namespace pelt {
@@ -24,7 +25,20 @@ class SurfaceShader {
  public:
   virtual ~SurfaceShader() = default;
   virtual Vec3 shade(const ShadePoint& sp, const Vec3& v) const = 0;
+  // shade() that also tells how the lights' shadow maps see sp: bit i set when light i's map
+  // lights it fully, bit 16 + i when only partly (in a penumbra); 0 for a shader without shadows.
+  // The lattice shading interpolates only across cells whose corners agree and are not partial.
+  virtual Vec3 shade_tracked(const ShadePoint& sp, const Vec3& v, uint32_t& shadow_state) const {
+    shadow_state = 0;
+    return shade(sp, v);
+  }
 };
+
+// The shadow_state bits of one light's visibility (SurfaceShader::shade_tracked).
+inline uint32_t shadow_state_bits(int light, float visibility) {
+  if (light >= 16) return 0;
+  return visibility >= 1.0f ? 1u << light : visibility > 0.0f ? 1u << (16 + light) : 0u;
+}
 
 // A mesh prepared for the surface pass: per-vertex attributes in the layout the pass reads.
 struct SurfaceGeometry {
