@@ -9,6 +9,8 @@
 #include <pelt/material/unit_storage.h>
 #include <pelt/sampling/tilt.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <optional>
 
@@ -50,6 +52,7 @@ Scene::Scene(SceneDesc desc, bool show_progress) : desc_(std::move(desc)) {
       btf_->set_light_below_horizon_deg(desc_.btf.below_horizon_deg);
     });
   lights_ = make_lights(desc_.lights);
+  build_shadows();
   build_environment();
   if (unit_) {
     std::optional<Progress> p;
@@ -196,8 +199,47 @@ void Scene::set_composite(CompositeMode mode) {
 void Scene::set_lights(const std::vector<LightDesc>& lights) {
   desc_.lights = lights;
   lights_ = make_lights(lights);
+  build_shadows();
   build_environment();
   ++revisions_.lights;
+}
+
+void Scene::set_shadows_enabled(bool enabled) {
+  if (enabled == desc_.shadows.enabled) return;
+  desc_.shadows.enabled = enabled;
+  build_shadows();
+  ++revisions_.lights;
+}
+
+void Scene::build_shadows() {
+  const ShadowDesc& sd = desc_.shadows;
+  const ShadowParams params{sd.filter_texels, sd.bias, sd.normal_offset};
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::unique_ptr<ShadowMap>> kept;
+  size_t light = 0;
+  bool built = false;
+  for (const LightDesc& d : desc_.lights) {
+    if (d.type == LightType::Environment) continue;
+    Light& l = lights_[light++];
+    l.shadow = nullptr;
+    if (!sd.enabled || !d.shadow) continue;
+    auto same = std::find_if(shadow_maps_.begin(), shadow_maps_.end(),
+                             [&](const std::unique_ptr<ShadowMap>& m) { return m && m->made_for(l); });
+    if (same != shadow_maps_.end()) {
+      kept.push_back(std::move(*same));
+    } else {
+      kept.push_back(
+          std::make_unique<ShadowMap>(l, mesh_.positions, mesh_.triangles, bounds_, sd.map_size, params));
+      built = true;
+    }
+    if (!kept.back()->empty()) l.shadow = kept.back().get();
+  }
+  // Maps of lights that are gone (or off) are kept for the viewer to switch back cheaply.
+  for (auto& m : shadow_maps_)
+    if (m && kept.size() < 4) kept.push_back(std::move(m));
+  shadow_maps_ = std::move(kept);
+  shadow_build_ms_ =
+      built ? std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() : 0.0;
 }
 
 void Scene::build_environment() {

@@ -134,8 +134,19 @@ LightDesc read_light(JsonReader r) {
     d.direction = glm::normalize(d.direction);
   if (auto p = r.vec3("position")) d.position = *p;
   if (auto c = read_color(r, "color")) d.color = *c;
+  d.shadow = r.boolean("shadow", d.shadow);
   r.finish();
   return d;
+}
+
+// The scene-level "shadows" section (render/shadow_map.h).
+void read_shadows(JsonReader r, ShadowDesc& d) {
+  d.enabled = r.boolean("enabled", d.enabled);
+  d.map_size = int(r.integer("map_size", d.map_size, 16, 8192));
+  d.filter_texels = float(r.number("filter_texels", d.filter_texels, 0.0, 8.0));
+  d.bias = float(r.number("bias", d.bias, 0.0, 100.0));
+  d.normal_offset = float(r.number("normal_offset", d.normal_offset, 0.0, 100.0));
+  r.finish();
 }
 
 void read_camera(JsonReader r, CameraDesc& d) {
@@ -191,6 +202,7 @@ SceneDesc build(const Json& doc, const std::string& file, const fs::path& base_d
     s.lights.clear();
     for (auto& l : r.object_array("lights")) s.lights.push_back(read_light(l));
   }
+  read_shadows(r.object("shadows"), s.shadows);
   read_camera(r.object("camera"), s.camera);
   read_image(r.object("image"), s.image);
   s.composite = r.enumeration("composite", s.composite, kCompositeModeNames);
@@ -221,19 +233,33 @@ SceneDesc parse_scene(const fs::path& file, const std::vector<std::string>& over
   return parse_scene_text(text, file.string(), dir, overrides);
 }
 
-fs::path default_scene_path() {
+namespace {
+// A bundled file (a path inside the source tree), beside the executable's install prefix or in the
+// source tree; empty when neither has it.
+fs::path find_bundled(const fs::path& relative) {
   std::vector<fs::path> candidates;
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
-    candidates.push_back(exe.parent_path() / "../share/pelt/examples/bunny_fur.json");
-    candidates.push_back(exe.parent_path() / "../examples/bunny_fur.json");
+    candidates.push_back(exe.parent_path() / "../share/pelt" / relative);
+    candidates.push_back(exe.parent_path() / ".." / relative);
   }
-  candidates.push_back(fs::path(PELT_SOURCE_DIR) / "examples/bunny_fur.json");
+  candidates.push_back(fs::path(PELT_SOURCE_DIR) / relative);
   for (const auto& c : candidates) {
     if (fs::is_regular_file(c, ec)) return c.lexically_normal();
   }
-  throw InputError("examples/bunny_fur.json", "the bundled default scene was not found");
+  return {};
+}
+}  // namespace
+
+fs::path default_scene_path() {
+  fs::path p = find_bundled("examples/bunny_fur.json");
+  if (p.empty()) throw InputError("examples/bunny_fur.json", "the bundled default scene was not found");
+  return p;
+}
+
+fs::path bundled_environment_path() {
+  return find_bundled("data/environments/sky_glow.hdr");
 }
 
 }  // namespace pelt

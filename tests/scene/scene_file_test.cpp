@@ -217,7 +217,7 @@ TEST(Scene, EnvironmentEntries) {
   EXPECT_EQ(error_of(head + R"("position": [0, 1, 0]}]})"),
             "scene.json: lights.0.position: unknown key (known keys: color, intensity, rotation_deg, type)");
   EXPECT_EQ(error_of(R"({"mesh": "m.obj", "lights": [{"type": "directional", "zenith": [1, 1, 1]}]})"),
-            "scene.json: lights.0.zenith: unknown key (known keys: color, direction, position, type)");
+            "scene.json: lights.0.zenith: unknown key (known keys: color, direction, position, shadow, type)");
 }
 
 }  // namespace pelt

@@ -22,6 +22,7 @@
 #include <pelt/render/lights.h>
 #include <pelt/render/micropolygons.h>
 #include <pelt/render/pattern_pass.h>
+#include <pelt/render/shadow_map.h>
 #include <pelt/render/surface_pass.h>
 #include <pelt/sampling/surface_points.h>
 #include <pelt/scene/scene_desc.h>
@@ -47,7 +48,10 @@ class Scene {
   const SurfacePoints& points() const { return points_; }
   const MaterialUnit* unit() const { return unit_ ? &*unit_ : nullptr; }
   const LowPassBtf* btf() const { return btf_ ? &*btf_ : nullptr; }
+  // The directional and point lights, each with its shadow map (null when it casts none).
   const std::vector<Light>& lights() const { return lights_; }
+  // Time the last set of shadow maps took to build (0 when all were reused or none is made).
+  double shadow_build_ms() const { return shadow_build_ms_; }
   // The environment entries of the lights, summed (null when there are none), and the BTF's
   // response to environment light (null without a BTF or without an environment).
   const Environment* environment() const { return environment_.get(); }
@@ -82,6 +86,8 @@ class Scene {
   void set_thresholds(const std::vector<float>& thresholds);
   void set_composite(CompositeMode mode);
   void set_lights(const std::vector<LightDesc>& lights);
+  // Shadows on or off (the scene's "shadows.enabled"); the maps are kept while off.
+  void set_shadows_enabled(bool enabled);
   // Resamples the points (count, method, seed) and recomputes tilts and the BTF frames.
   void resample(const SamplingDesc& sampling, const TiltDesc& tilt, ProgressRange progress = {});
 
@@ -98,6 +104,7 @@ class Scene {
   void build_frames();
   void build_point_shading();
   void build_environment();  // from desc_.lights; reads (and keeps) the images the entries name
+  void build_shadows();      // a map per shadowing light of lights_, reusing those still right
 
   SceneDesc desc_;
   Mesh mesh_;
@@ -107,6 +114,8 @@ class Scene {
   std::optional<MaterialUnit> unit_;
   std::optional<LowPassBtf> btf_;
   std::vector<Light> lights_;
+  std::vector<std::unique_ptr<ShadowMap>> shadow_maps_;
+  double shadow_build_ms_ = 0;
   std::map<std::filesystem::path, Image> env_images_;
   std::unique_ptr<Environment> environment_;
   std::optional<BtfEnvResponse> env_response_;

@@ -2,7 +2,7 @@
 // Scene description: what parse_scene() reads from a JSON scene file, gathered. Each section's
 // type (and its defaults, written once) lives in the module that uses it: SamplingDesc and
 // TiltDesc in sampling/, CameraDesc in raster/, UnitDesc in material/, MicropolygonDesc,
-// PatternDesc, BtfDesc and LightDesc in render/; the enums' names, which the parser and the
+// PatternDesc, BtfDesc, LightDesc and ShadowDesc in render/; the enums' names, which the parser and the
 // command line share, are tables beside the enums (core/names.h). Nothing here knows how to
 // render: scene/scene.h builds a Scene from a SceneDesc. The schema is documented key by key in
 // docs/scene.md.
@@ -16,6 +16,7 @@
 #include <pelt/render/lights.h>
 #include <pelt/render/micropolygons.h>
 #include <pelt/render/pattern_pass.h>
+#include <pelt/render/shadow_map.h>
 #include <pelt/sampling/surface_points.h>
 #include <pelt/sampling/tilt.h>
 
@@ -49,6 +50,7 @@ struct SceneDesc {
   PatternDesc pattern;
   BtfDesc btf;
   std::vector<LightDesc> lights{LightDesc{}};
+  ShadowDesc shadows;
   CameraDesc camera;
   ImageDesc image;
   CompositeMode composite = CompositeMode::PerPixel;
@@ -67,5 +69,8 @@ SceneDesc parse_scene_text(const std::string& text, const std::string& file,
 // The bundled default scene (examples/bunny_fur.json), found beside the executable's install
 // prefix or in the source tree. Throws InputError when it cannot be found.
 std::filesystem::path default_scene_path();
+// The bundled environment image (data/environments/sky_glow.hdr), found the same way; empty when
+// it cannot be found.
+std::filesystem::path bundled_environment_path();
 
 }  // namespace pelt
