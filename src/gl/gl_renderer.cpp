@@ -3,10 +3,12 @@
 #include <pelt/core/error.h>
 #include <pelt/core/memory.h>
 #include <pelt/gl/tables.h>
+#include <pelt/render/shadow_map.h>
 
 #include "programs.h"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -31,6 +33,7 @@ enum SsboBinding : GLuint {
   kLights = 6,
   kEnvResponse = 7,
   kRoots = 8,
+  kShadowDepth = 9,
 };
 
 constexpr int kMaxLayers = int(kMaxThresholds);  // one layer per threshold
@@ -144,8 +147,10 @@ struct GlRenderer::Impl {
   Programs prog;
   GpuMesh surface, body;
   VertexArray empty_vao;
-  Buffer points, micros, views, by_theta, roots, btf, hemi, lights, counters, env_response;
+  Buffer points, micros, views, by_theta, roots, btf, hemi, lights, counters, env_response, shadow_depth;
   const BtfEnvResponse* env_response_uploaded = nullptr;
+  std::vector<const ShadowMap*> shadows_uploaded;  // the maps in shadow_depth, in light order
+  void upload_lights(const GlScene& s);
   Texture env_map;  // the environment's prefiltered map (texture unit 3)
   size_t point_count = 0;
   BtfTables tables;
@@ -221,16 +226,46 @@ constexpr float kClearColor[4] = {0, 0, 0, 0};
 constexpr float kClearDepth = 1.0f;
 }  // namespace
 
-// The lights (a few, uploaded every frame: the viewer moves them), the storage buffers bound,
-// the fixed state every stage starts from.
-void GlRenderer::Impl::bind_frame(const GlScene& s, const Camera& cam) {
+// The lights (a few, uploaded every frame: the viewer moves them) in shading.glsl's Light
+// layout, and their shadow maps' depths (uploaded when the maps change: they are the Scene's,
+// rebuilt only when a light moves).
+void GlRenderer::Impl::upload_lights(const GlScene& s) {
+  std::vector<const ShadowMap*> maps;
+  for (const Light& l : s.lights) maps.push_back(l.shadow);
   std::vector<float> data;
+  int base = 0;
   for (const Light& l : s.lights) {
     data.insert(data.end(),
                 {l.direction.x, l.direction.y, l.direction.z, l.type == LightType::Point ? 1.0f : 0.0f,
                  l.position.x, l.position.y, l.position.z, 1.0f, l.color.x, l.color.y, l.color.z, 0.0f});
+    const ShadowMap* m = l.shadow;
+    const int32_t ints[4] = {m ? base : -1, m ? m->depth().width() : 0, 0, 0};
+    for (const int32_t i : ints) data.push_back(std::bit_cast<float>(i));
+    const Camera& c = m ? m->camera() : Camera{};
+    const float* vp = &c.view_proj[0][0];
+    data.insert(data.end(), vp, vp + 16);
+    const ShadowParams sp = m ? m->params() : ShadowParams{};
+    data.insert(data.end(), {c.eye.x, c.eye.y, c.eye.z, c.orthographic() ? 1.0f : 0.0f, c.forward.x,
+                             c.forward.y, c.forward.z, m ? m->texel_scale() : 0.0f, sp.filter_texels, sp.bias,
+                             sp.normal_offset, 0.0f});
+    if (m) base += m->depth().width() * m->depth().height();
   }
   buffer_data(lights, data);
+  if (maps != shadows_uploaded) {
+    std::vector<float> depths;
+    depths.reserve(size_t(base));
+    for (const ShadowMap* m : maps)
+      if (m) depths.insert(depths.end(), m->depth().data().begin(), m->depth().data().end());
+    if (depths.empty()) depths.push_back(0.0f);  // a buffer with storage, bound but unread
+    buffer_data(shadow_depth, depths);
+    shadows_uploaded = maps;
+  }
+}
+
+// The storage buffers bound,
+// the fixed state every stage starts from.
+void GlRenderer::Impl::bind_frame(const GlScene& s, const Camera& cam) {
+  upload_lights(s);
   // The environment's map (small: uploaded every frame, as the lights) and the BTF's response to
   // it (once per response).
   if (s.environment) {
@@ -255,6 +290,7 @@ void GlRenderer::Impl::bind_frame(const GlScene& s, const Camera& cam) {
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kHemi, hemi.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kLights, lights.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kEnvResponse, env_response.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kShadowDepth, shadow_depth.id());
   glBindBufferBase(GL_ATOMIC_COUNTER_BUFFER, 0, counters.id());
   glDisable(GL_CULL_FACE);
   glDisable(GL_BLEND);
@@ -441,6 +477,7 @@ GlRenderer::GlRenderer(GlScene scene) : scene_(std::move(scene)), impl_(std::mak
   m.points = make_buffer(), m.micros = make_buffer(), m.views = make_buffer(), m.by_theta = make_buffer();
   m.roots = make_buffer();
   m.btf = make_buffer(), m.hemi = make_buffer(), m.lights = make_buffer(), m.counters = make_buffer();
+  m.shadow_depth = make_buffer();
   buffer_data(m.counters, 16, nullptr);
   m.env_response = make_buffer();
   buffer_data(m.env_response, 16, nullptr);

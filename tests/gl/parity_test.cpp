@@ -191,6 +191,61 @@ TEST(GlParity, VariantsOfTheCreationAndSelection) {
   compare(d, "the paper's anchoring and culling");
 }
 
+// Shadow maps on both backends (the GPU reads the scene's maps): a side light whose body shadow
+// falls on the visible side, through Lambert, the BTF surface with a point light, and fur per
+// pixel and per image (the tints at hidden points, build.comp). The GL image must change with
+// shadows, as much as the CPU's does.
+TEST(GlParity, Shadowed) {
+  PELT_REQUIRE_GL();
+  pelt::testing::TempDir tmp;
+  const fs::path btf = write_test_btf(tmp.path(), 4);
+  LightDesc side;
+  side.direction = glm::normalize(Vec3(0.9f, 0.35f, -0.3f));
+  LightDesc point;
+  point.type = LightType::Point;
+  point.position = Vec3(-1.2f, 0.6f, 0.4f);
+  point.color = Vec3(2.0f);
+  SceneDesc d = fur_scene();
+  d.unit.path.clear();
+  d.lights = {side};
+  d.camera.azimuth_deg = 60;
+  compare(d, "bare mesh, Lambert, shadowed");
+  // The shadows reach the GL image: against the same scene unshadowed, both backends move alike.
+  {
+    SceneDesc off = d;
+    off.shadows.enabled = false;
+    off.btf.shading_rate = d.btf.shading_rate = 1;
+    const Scene on_scene(d), off_scene(off);
+    const Camera cam = on_scene.camera(256, 256);
+    const Frame g_on = GlRenderer(gl_scene(on_scene)).render(cam);
+    const Frame g_off = GlRenderer(gl_scene(off_scene)).render(cam);
+    const Frame c_on = CpuRenderer(on_scene).render(cam);
+    const Frame c_off = CpuRenderer(off_scene).render(cam);
+    // Pixels the shadows darken by more than 0.02 (linear red).
+    auto darkened = [](const Image& lit, const Image& unlit) {
+      size_t n = 0;
+      for (int y = 0; y < lit.height(); ++y)
+        for (int x = 0; x < lit.width(); ++x) n += lit.at(x, y, 0) < unlit.at(x, y, 0) - 0.02f;
+      return double(n);
+    };
+    const double gl_dark = darkened(g_on.final, g_off.final), cpu_dark = darkened(c_on.final, c_off.final);
+    std::printf("pixels shadowed: GL %.0f, CPU %.0f of %d\n", gl_dark, cpu_dark, 256 * 256);
+    EXPECT_GT(cpu_dark, 0.01 * 256 * 256);
+    EXPECT_NEAR(gl_dark, cpu_dark, 0.02 * cpu_dark);
+  }
+  d = fur_scene(btf);
+  d.unit.path.clear();
+  d.lights = {side, point};
+  compare(d, "BTF surface, side + point light, shadowed");
+  d = fur_scene(btf);
+  d.lights = {side};
+  d.camera.azimuth_deg = 60;
+  compare(d, "fur + BTF, shadowed, per pixel");
+  d.composite = CompositeMode::PerImage;
+  d.btf.offset = 0.02f;
+  compare(d, "fur + BTF, shadowed, per image");
+}
+
 TEST(GlParity, LambertMesh) {
   PELT_REQUIRE_GL();
   SceneDesc d = fur_scene();

@@ -7,10 +7,64 @@ struct Light {
   vec4 dir_type;  // direction toward the light (unit); w: 0 directional, 1 point
   vec4 pos;
   vec4 color;
+  // The shadow map (render/shadow_map.h), where shadow.x >= 0: its first texel in shadow_depth[],
+  // shadow.y its size; the light camera's view-projection, eye (w: 1 orthographic), forward (w:
+  // the texel scale) and the lookup's filter_texels, bias and normal_offset.
+  ivec4 shadow;
+  mat4 shadow_view_proj;
+  vec4 shadow_eye;
+  vec4 shadow_forward;
+  vec4 shadow_params;
 };
 layout(std430, binding = 6) readonly buffer Lights { Light lights[]; };
 uniform int u_light_count;
 uniform float u_exposure;
+
+// The shadow maps' depths (distance along the light camera's forward; +inf where empty).
+layout(std430, binding = 9) readonly buffer ShadowDepth { float shadow_depth[]; };
+
+float shadow_lit(Light L, int x, int y, float limit) {
+  int size = L.shadow.y;
+  if (x < 0 || y < 0 || x >= size || y >= size) return 1.0;
+  return shadow_depth[L.shadow.x + y * size + x] >= limit ? 1.0 : 0.0;
+}
+
+// ShadowMap::visibility: normal offset, slope-scaled bias, box-filtered comparisons.
+float shadow_visibility(int i, vec3 p, vec3 n, vec3 l) {
+  Light L = lights[i];
+  if (L.shadow.x < 0) return 1.0;
+  vec3 eye = L.shadow_eye.xyz, fwd = L.shadow_forward.xyz;
+  float depth_p = dot(p - eye, fwd);
+  float texel = L.shadow_eye.w > 0.5 ? L.shadow_forward.w : L.shadow_forward.w * max(depth_p, 0.0);
+  vec3 q = p + n * (L.shadow_params.z * texel);
+  vec4 clip = L.shadow_view_proj * vec4(q, 1.0);
+  if (!(clip.w > 0.0)) return 1.0;
+  float size = float(L.shadow.y);
+  vec2 s = vec2((clip.x / clip.w * 0.5 + 0.5) * size, (0.5 - clip.y / clip.w * 0.5) * size);
+  float depth_q = dot(q - eye, fwd);
+  float c = abs(dot(n, l));
+  float tan_t = c > 0.124 ? sqrt(max(0.0, 1.0 - c * c)) / c : 8.0;
+  float R = L.shadow_params.x;
+  float limit = depth_q - texel * L.shadow_params.y * (1.0 + R * tan_t);
+  if (R <= 0.0) return shadow_lit(L, int(floor(s.x)), int(floor(s.y)), limit);
+  vec2 lo = s - R, hi = s + R;
+  ivec2 t0 = ivec2(floor(lo)), t1 = ivec2(ceil(hi)) - 1;
+  float sum = 0.0;
+  int lit_taps = 0, taps = 0;
+  for (int ty = t0.y; ty <= t1.y; ++ty) {
+    float wy = min(float(ty + 1), hi.y) - max(float(ty), lo.y);
+    for (int tx = t0.x; tx <= t1.x; ++tx) {
+      float wx = min(float(tx + 1), hi.x) - max(float(tx), lo.x);
+      float t = shadow_lit(L, tx, ty, limit);
+      sum += wx * wy * t;
+      lit_taps += t > 0.0 ? 1 : 0;
+      ++taps;
+    }
+  }
+  if (lit_taps == taps) return 1.0;
+  if (lit_taps == 0) return 0.0;
+  return clamp(sum / (4.0 * R * R), 0.0, 1.0);
+}
 
 void light_at(int i, vec3 p, out vec3 l, out vec3 radiance) {
   Light L = lights[i];
@@ -270,7 +324,9 @@ vec3 shade(vec3 p, vec3 n, vec3 x_axis, vec2 uv, vec3 v) {
     light_at(i, p, l, rad);
     DirW lw = light_weights(vec3(dot(l, x), dot(l, y), dot(l, z)));
     if (lw.count == 0) continue;
-    sum += rad * btf_eval(uv * u_uv_scale, vw, lw);
+    float vis = shadow_visibility(i, p, z, l);
+    if (vis <= 0.0) continue;
+    sum += (rad * vis) * btf_eval(uv * u_uv_scale, vw, lw);
   }
   if (u_env != 0) {
     vec3 a, d;
@@ -289,7 +345,9 @@ vec3 shade(vec3 p, vec3 n, vec3 x_axis, vec2 uv, vec3 v) {
   for (int i = 0; i < u_light_count; ++i) {
     vec3 l, rad;
     light_at(i, p, l, rad);
-    c += kAlbedo * max(0.0, dot(n, l)) * rad;
+    float cos_l = dot(n, l);
+    if (!(cos_l > 0.0)) continue;
+    c += kAlbedo * cos_l * (rad * shadow_visibility(i, p, n, l));
   }
   return c;
 }
