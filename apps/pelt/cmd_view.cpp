@@ -17,6 +17,7 @@ struct ViewOptions {
   std::string screenshot;
   bool hide_panel = false;
   float orbit_step = 0;
+  std::string environment;
 };
 
 void run(const ViewOptions& o) {
@@ -30,6 +31,7 @@ void run(const ViewOptions& o) {
   v.screenshot = o.screenshot;
   v.hide_panel = o.hide_panel;
   v.orbit_step_deg = o.orbit_step;
+  v.environment = o.environment;
   run_viewer(v);  // the viewer linked in (scene/viewer.h), or an error saying there is none
 }
 
@@ -47,6 +49,9 @@ void register_view(CLI::App& app) {
   sub->add_option("--screenshot", o.screenshot, "With --frames: save the last frame to this PNG");
   sub->add_flag("--no-panel", o.hide_panel, "Start with the settings panel hidden (H toggles it)");
   sub->add_option("--orbit-step", o.orbit_step, "Turn the camera by this many degrees per frame");
+  sub->add_option("--env", o.environment,
+                  "An environment image (.hdr, .exr) the panel offers beside none, constant, sky and the "
+                  "bundled HDR");
   add_common_options(*sub);
   sub->callback([] { run(o); });
 }

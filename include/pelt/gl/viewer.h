@@ -7,8 +7,10 @@
 //   Q, Escape               quit
 //
 // The panel changes the micropolygon count (resamples the surface), their size, the tilt's
-// elevation and jitter (recomputes the tilts), the alpha thresholds, the composite mode and the
-// first light's direction, and shows the frame rate and the GPU's time per frame.
+// elevation and jitter (recomputes the tilts), the alpha thresholds, the composite mode, the
+// first light's direction, the environment (viewer/light_panel.h: the scene's, none, constant,
+// sky, the bundled HDR or `environment`'s image, with rotation and intensity) and shadows on or
+// off, and shows the frame rate and the GPU's time per frame.
 //
 // For automation (tests, docs) `frames` > 0 closes the window after that many frames and writes
 // `screenshot` first; `orbit_step_deg` turns the camera by that much each frame.

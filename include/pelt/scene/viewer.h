@@ -22,6 +22,7 @@ struct ViewerOptions {
   bool hide_panel = false;                     // no panel (the scene alone)
   float orbit_step_deg = 0;                    // camera azimuth step per frame
   std::filesystem::path screenshot_dir = ".";  // where S saves pelt-view-NNN.png
+  std::filesystem::path environment;           // an .hdr / .exr image the panel offers as an environment
 };
 
 // Runs the registered viewer until its window closes (or `frames` have been drawn). Throws
