@@ -1,5 +1,6 @@
 // pelt bench [SCENE] [--frames N] [--width W --height H] [--threads N] [--json]: frames of a
-// camera orbit, timed per stage, loading excluded.
+// camera orbit, timed per stage, loading excluded; with shadow maps, the orbit again with shadows
+// off.
 #include <pelt/core/parallel.h>
 #include <pelt/scene/frame_renderer.h>
 #include <pelt/scene/scene.h>
@@ -35,59 +36,104 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-void run(const BenchOptions& o) {
-  const fs::path scene_path = o.scene.empty() ? default_scene_path() : fs::path(o.scene);
-  const SceneDesc desc = parse_scene(scene_path, o.sets);
-  const Scene scene(desc);
-  // One Frame reused for every frame of the orbit, as an interactive loop would.
-  const auto renderer = make_frame_renderer(*kBackendNames.find(o.backend), scene);
-  const std::string device = renderer->device();
+// The medians of one orbit's frames.
+struct Orbit {
+  double total = 0, build = 0, surface = 0, pattern = 0, composite = 0;
+  size_t micropolygons = 0;
+  double fps() const { return total > 0 ? 1000.0 / total : 0; }
+};
+
+Orbit run_orbit(const BenchOptions& o, const Scene& scene, FrameRenderer& renderer) {
   std::vector<double> total, build, surface, pattern, composite;
   size_t mps = 0;
-  const float az0 = desc.camera.azimuth_deg;
-  Frame f;
+  const float az0 = scene.desc().camera.azimuth_deg;
+  Frame f;  // one Frame reused for every frame of the orbit, as an interactive loop would
   for (int i = -1; i < o.frames; ++i) {  // frame -1 warms caches and buffers, not counted
     const float az = az0 + 360.0f * float(std::max(i, 0)) / float(std::max(o.frames, 1));
     const Camera cam = scene.orbit(az, o.width, o.height);
-    renderer->render(cam, f);
+    renderer.render(cam, f);
     if (i < 0) continue;
     total.push_back(f.timings.total_ms), build.push_back(f.timings.build_ms),
         surface.push_back(f.timings.surface_ms);
     pattern.push_back(f.timings.pattern_ms), composite.push_back(f.timings.composite_ms);
     mps = std::max(mps, f.micropolygons);
   }
-  const double ms = median(total), fps = ms > 0 ? 1000.0 / ms : 0;
-  const size_t K = desc.pattern.thresholds.size();
-  if (o.json) {
-    std::printf(
-        "{\"scene\": \"%s\", \"backend\": \"%s\", \"device\": \"%s\", \"frames\": %d, \"width\": %d, "
-        "\"height\": %d, "
-        "\"threads\": %d, "
-        "\"points\": %zu, \"micropolygons\": %zu, \"thresholds\": %zu, \"composite\": \"%s\", "
-        "\"ms_per_frame\": %.3f, \"fps\": %.2f, \"stages\": {\"build\": %.3f, \"surface\": %.3f, "
-        "\"pattern\": %.3f, \"composite\": %.3f}}\n",
-        scene_path.string().c_str(), o.backend.c_str(), device.c_str(), o.frames, o.width, o.height,
-        thread_count(), scene.points().size(), mps, K,
-        std::string(kCompositeModeNames.name(desc.composite)).c_str(), ms, fps, median(build),
-        median(surface), median(pattern), median(composite));
-    return;
-  }
+  return {median(total), median(build), median(surface), median(pattern), median(composite), mps};
+}
+
+// The shadow maps' part: how many the scene has, what building them took, and the orbit again
+// with shadows off (the maps kept, so turning them back on costs nothing).
+struct ShadowCost {
+  int maps = 0;
+  double build_ms = 0;
+  Orbit off;
+};
+
+int shadow_maps(const Scene& scene) {
+  int n = 0;
+  for (const Light& l : scene.lights()) n += l.shadow != nullptr;
+  return n;
+}
+
+void print_json(const BenchOptions& o, const fs::path& scene_path, const Scene& scene,
+                const std::string& device, const Orbit& r, const ShadowCost& sh) {
+  std::printf(
+      "{\"scene\": \"%s\", \"backend\": \"%s\", \"device\": \"%s\", \"frames\": %d, \"width\": %d, "
+      "\"height\": %d, \"threads\": %d, "
+      "\"points\": %zu, \"micropolygons\": %zu, \"thresholds\": %zu, \"composite\": \"%s\", "
+      "\"ms_per_frame\": %.3f, \"fps\": %.2f, \"stages\": {\"build\": %.3f, \"surface\": %.3f, "
+      "\"pattern\": %.3f, \"composite\": %.3f}, \"shadows\": {\"maps\": %d, \"map_build_ms\": %.3f, "
+      "\"ms_per_frame_off\": %.3f, \"fps_off\": %.2f, \"surface_off\": %.3f}}\n",
+      scene_path.string().c_str(), o.backend.c_str(), device.c_str(), o.frames, o.width, o.height,
+      thread_count(), scene.points().size(), r.micropolygons, scene.desc().pattern.thresholds.size(),
+      std::string(kCompositeModeNames.name(scene.desc().composite)).c_str(), r.total, r.fps(), r.build,
+      r.surface, r.pattern, r.composite, sh.maps, sh.build_ms, sh.off.total, sh.off.fps(), sh.off.surface);
+}
+
+void print_table(const BenchOptions& o, const fs::path& scene_path, const Scene& scene,
+                 const std::string& device, const Orbit& r, const ShadowCost& sh) {
   std::printf("pelt bench: %s (backend %s: %s)\n", scene_path.string().c_str(), o.backend.c_str(),
               device.c_str());
   std::printf(
       "  %dx%d, %d frames of an orbit, %d threads, %zu points, up to %zu micropolygons, %zu thresholds, %s\n",
-      o.width, o.height, o.frames, thread_count(), scene.points().size(), mps, K,
-      composite_label(desc.composite).c_str());
+      o.width, o.height, o.frames, thread_count(), scene.points().size(), r.micropolygons,
+      scene.desc().pattern.thresholds.size(), composite_label(scene.desc().composite).c_str());
   std::printf("  %-22s %10s\n", "stage", "median ms");
-  std::printf("  %-22s %10.2f\n", "micropolygon build", median(build));
-  std::printf("  %-22s %10.2f\n", "BTF (surface) pass", median(surface));
-  std::printf("  %-22s %10.2f\n", "pattern pass", median(pattern));
-  std::printf("  %-22s %10.2f\n", "composite", median(composite));
-  std::printf("  %-22s %10.2f   (%.1f fps)\n", "total", ms, fps);
+  std::printf("  %-22s %10.2f\n", "micropolygon build", r.build);
+  std::printf("  %-22s %10.2f\n", "BTF (surface) pass", r.surface);
+  std::printf("  %-22s %10.2f\n", "pattern pass", r.pattern);
+  std::printf("  %-22s %10.2f\n", "composite", r.composite);
+  std::printf("  %-22s %10.2f   (%.1f fps)\n", "total", r.total, r.fps());
+  if (sh.maps > 0)
+    std::printf("  %-22s %10.2f   (%.1f fps; %d shadow map%s, built once in %.1f ms)\n", "total, shadows off",
+                sh.off.total, sh.off.fps(), sh.maps, sh.maps == 1 ? "" : "s", sh.build_ms);
   if (o.backend == "cpu")
     std::printf(
         "  (stages overlap: the surface pass runs alongside the prepass, the build and, per pixel, the\n"
         "   pattern pass; each stage's time is its own span, so they add up to more than the total)\n");
+}
+
+void run(const BenchOptions& o) {
+  const fs::path scene_path = o.scene.empty() ? default_scene_path() : fs::path(o.scene);
+  const SceneDesc desc = parse_scene(scene_path, o.sets);
+  Scene scene(desc);
+  const auto renderer = make_frame_renderer(*kBackendNames.find(o.backend), scene);
+  const std::string device = renderer->device();
+  ShadowCost sh;
+  sh.maps = shadow_maps(scene);
+  sh.build_ms = scene.shadow_build_ms();
+  const Orbit r = run_orbit(o, scene, *renderer);
+  if (sh.maps > 0) {
+    scene.set_shadows_enabled(false);
+    sh.off = run_orbit(o, scene, *renderer);
+    scene.set_shadows_enabled(true);
+  } else {
+    sh.off = r;
+  }
+  if (o.json)
+    print_json(o, scene_path, scene, device, r, sh);
+  else
+    print_table(o, scene_path, scene, device, r, sh);
 }
 
 void register_bench(CLI::App& app) {
