@@ -216,8 +216,9 @@ TEST(Scene, EnvironmentEntries) {
             "scene.json: lights.0.intensity: expected a number in [0, 1e+06], got -1");
   EXPECT_EQ(error_of(head + R"("position": [0, 1, 0]}]})"),
             "scene.json: lights.0.position: unknown key (known keys: color, intensity, rotation_deg, type)");
-  EXPECT_EQ(error_of(R"({"mesh": "m.obj", "lights": [{"type": "directional", "zenith": [1, 1, 1]}]})"),
-            "scene.json: lights.0.zenith: unknown key (known keys: color, direction, position, shadow, type)");
+  EXPECT_EQ(
+      error_of(R"({"mesh": "m.obj", "lights": [{"type": "directional", "zenith": [1, 1, 1]}]})"),
+      "scene.json: lights.0.zenith: unknown key (known keys: color, direction, position, shadow, type)");
 }
 
 }  // namespace pelt
