@@ -11,6 +11,8 @@
 
 namespace pelt {
 
+class ShadowMap;  // render/shadow_map.h
+
 enum class LightType { Directional, Point, Environment };
 inline constexpr auto kLightTypeNames = name_table<LightType>({{LightType::Directional, "directional"},
                                                                {LightType::Point, "point"},
@@ -33,6 +35,7 @@ struct LightDesc {
   // Directional and point lights: carried with the camera along an animation's camera path
   // (scene/animation.h); as given for the still camera.
   bool follow_camera = false;
+  bool shadow = true;  // directional and point: the body casts shadows (scene "shadows" section)
 };
 
 struct Light {
@@ -40,6 +43,8 @@ struct Light {
   Vec3 direction{0, 0, 1};  // toward the light, unit (directional)
   Vec3 position{0};         // point
   Vec3 color{1};
+  // The light's shadow map (borrowed from the Scene that made it; null: no shadow).
+  const ShadowMap* shadow = nullptr;
 
   // Unit direction from p toward the light and the radiance arriving at p.
   void at(const Vec3& p, Vec3& l, Vec3& radiance) const {
