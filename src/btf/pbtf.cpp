@@ -7,6 +7,7 @@
 #include <pelt/core/text.h>
 #include <pelt/io/atomic_file.h>
 
+#include <Imath/half.h>
 #include <zlib.h>
 
 #include <cmath>
@@ -54,40 +55,14 @@ uint32_t crc32_of(const void* data, size_t size, uint32_t crc) {
 }
 
 uint16_t float_to_half(float f) {
-  uint32_t x;
-  std::memcpy(&x, &f, 4);
-  const uint16_t sign = uint16_t((x >> 16) & 0x8000u);
-  const uint32_t mag = x & 0x7fffffffu;
-  if (mag >= 0x7f800000u) return uint16_t(sign | 0x7c00u | (mag > 0x7f800000u ? 0x200u : 0u));  // inf / nan
-  if (mag >= 0x477ff000u) return uint16_t(sign | 0x7c00u);  // rounds past 65504: infinity
-  if (mag < 0x38800000u) {
-    // Subnormal half (or zero): value / 2^-24, rounded to nearest even.
-    float a;
-    std::memcpy(&a, &mag, 4);
-    return uint16_t(sign | uint16_t(std::nearbyint(a * 16777216.0f)));
-  }
-  uint32_t h = ((mag >> 23) - 112u) << 10 | ((mag >> 13) & 0x3ffu);
-  const uint32_t rest = mag & 0x1fffu;
-  if (rest > 0x1000u || (rest == 0x1000u && (h & 1u))) ++h;  // carries into the exponent correctly
-  return uint16_t(sign | h);
+  // Imath rounds to nearest even and keeps a NaN a NaN (its payload's top bits, not one fixed NaN).
+  return Imath::half(f).bits();
 }
 
 float half_to_float(uint16_t h) {
-  const uint32_t sign = uint32_t(h & 0x8000u) << 16;
-  const uint32_t e = (h >> 10) & 0x1fu, m = h & 0x3ffu;
-  uint32_t x;
-  if (e == 0) {
-    const float v = float(m) * (1.0f / 16777216.0f);
-    std::memcpy(&x, &v, 4);
-    x |= sign;
-  } else if (e == 31) {
-    x = sign | 0x7f800000u | (m << 13);
-  } else {
-    x = sign | ((e + 112u) << 23) | (m << 13);
-  }
-  float f;
-  std::memcpy(&f, &x, 4);
-  return f;
+  Imath::half v;
+  v.setBits(h);
+  return float(v);
 }
 
 std::string encode_pbtf(const LowPassBtf& btf, PbtfPrecision precision, const std::string& name) {

@@ -1,10 +1,12 @@
 #pragma once
-// A small read-only zip reader for BTF sets published as archives: the central directory (zip64
-// too), stored and deflate entries, CRC-32 checked. Entries are read on demand with pread, so an
-// archive of thousands of images is never held in memory, and reading is thread-safe.
+// A read-only zip reader for BTF sets published as archives, on libzip: the central directory
+// (zip64 too), stored and deflate entries, CRC-32 checked. Entries are read on demand, so an archive
+// of thousands of images is never held in memory, and reading is thread-safe (each thread borrows
+// its own libzip handle from a small pool).
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -13,17 +15,17 @@ namespace pelt {
 struct ZipEntry {
   std::string name;  // path inside the archive, '/'-separated
   uint64_t compressed_size = 0, size = 0;
-  uint64_t local_header_offset = 0;
+  uint64_t index = 0;  // position in the central directory
   uint32_t crc32 = 0;
   uint16_t method = 0;  // 0 stored, 8 deflate
-  uint16_t flags = 0;
+  bool encrypted = false;
   bool is_directory() const { return !name.empty() && name.back() == '/'; }
 };
 
 class ZipReader {
  public:
   // Opens the archive and reads its central directory; throws InputError naming the file when it
-  // is not a zip, damaged, split over several disks, or absurdly large.
+  // is not a zip, damaged, or split over several disks.
   explicit ZipReader(const std::filesystem::path& path);
   // An archive already in memory (a fuzzer's input); `name` appears in messages.
   ZipReader(std::string bytes, const std::string& name);
@@ -38,12 +40,12 @@ class ZipReader {
   std::string read(const ZipEntry& entry) const;
 
  private:
+  struct Handles;  // the pool of libzip handles (zip.cpp)
   void read_directory();
-  void pread_exact(void* buf, size_t n, uint64_t offset, const std::string& what) const;
   std::filesystem::path path_;
-  int fd_ = -1;
-  std::string memory_;  // the archive's bytes when it was given in memory (fd_ < 0)
-  uint64_t size_ = 0;
+  std::string memory_;  // the archive's bytes when it was given in memory
+  bool in_memory_ = false;
+  std::unique_ptr<Handles> handles_;
   std::vector<ZipEntry> entries_;
 };
 
