@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config ccache
   libglm-dev libstb-dev libopenexr-dev libimath-dev libzip-dev nlohmann-json3-dev libcli11-dev libtbb-dev
-  zlib1g-dev
+  zlib1g-dev libassimp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libegl-dev libopengl-dev libepoxy-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev libimgui-dev xvfb xauth
   clang libclang-rt-14-dev

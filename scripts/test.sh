@@ -59,7 +59,8 @@ stage "Release build and tests"
 # Every option is given, not inherited: render.sh (or anything else) may have left build/ with the
 # tests, benchmarks or GL backend switched off.
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DPELT_BUILD_TESTS=ON -DPELT_BUILD_BENCH=ON \
-  -DPELT_BUILD_GL=ON -DPELT_REQUIRE_GL=ON -DPELT_WERROR=ON -DPELT_SANITIZE=OFF -DPELT_FUZZ=OFF
+  -DPELT_BUILD_GL=ON -DPELT_REQUIRE_GL=ON -DPELT_REQUIRE_ASSIMP=ON -DPELT_WERROR=ON -DPELT_SANITIZE=OFF \
+  -DPELT_FUZZ=OFF
 cmake --build build -j"$jobs"
 run_ctest release build
 

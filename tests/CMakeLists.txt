@@ -38,3 +38,21 @@ set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/fidelity/fidelity_test.cpp APPEN
              ${PROJECT_SOURCE_DIR}/tests/fidelity/baseline.tsv)
 set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/robust/bad_inputs_test.cpp APPEND PROPERTY OBJECT_DEPENDS
              ${PROJECT_SOURCE_DIR}/tests/bad_inputs/cases.json)
+
+# The mesh readers' differential test against assimp (tests/differential): a test-only
+# dependency, built when pkg-config finds it; PELT_REQUIRE_ASSIMP=ON (scripts/test.sh) makes a
+# missing assimp an error, so CI always runs it.
+option(PELT_REQUIRE_ASSIMP "Fail the configure when assimp (the mesh readers' reference) is missing" OFF)
+pkg_check_modules(ASSIMP QUIET IMPORTED_TARGET assimp)
+if(ASSIMP_FOUND)
+  add_executable(pelt_differential_tests ${CMAKE_CURRENT_SOURCE_DIR}/differential/assimp_meshes.cpp)
+  target_link_libraries(pelt_differential_tests PRIVATE pelt_testing GTest::gtest_main pelt_warnings
+                                                        PkgConfig::ASSIMP)
+  add_dependencies(pelt_differential_tests pelt)
+  gtest_discover_tests(pelt_differential_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 600)
+elseif(PELT_REQUIRE_ASSIMP)
+  message(FATAL_ERROR "PELT_REQUIRE_ASSIMP is on but pkg-config finds no assimp (scripts/setup.sh installs libassimp-dev)")
+else()
+  message(STATUS "assimp not found: the mesh readers' differential test is not built")
+endif()
