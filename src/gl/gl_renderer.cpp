@@ -247,7 +247,7 @@ void GlRenderer::Impl::upload_lights(const GlScene& s) {
     const ShadowParams sp = m ? m->params() : ShadowParams{};
     data.insert(data.end(), {c.eye.x, c.eye.y, c.eye.z, c.orthographic() ? 1.0f : 0.0f, c.forward.x,
                              c.forward.y, c.forward.z, m ? m->texel_scale() : 0.0f, sp.filter_texels, sp.bias,
-                             sp.normal_offset, 0.0f});
+                             sp.normal_offset, sp.lift});
     if (m) base += m->depth().width() * m->depth().height();
   }
   buffer_data(lights, data);

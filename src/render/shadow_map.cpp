@@ -86,7 +86,7 @@ float ShadowMap::visibility(const Vec3& p, const Vec3& n, const Vec3& l) const {
   if (empty()) return 1.0f;
   const float depth_p = glm::dot(p - cam_.eye, cam_.forward);
   const float texel = cam_.orthographic() ? texel_scale_ : texel_scale_ * std::max(depth_p, 0.0f);
-  const Vec3 q = p + n * (params_.normal_offset * texel);
+  const Vec3 q = p + n * (params_.lift + params_.normal_offset * texel);
   const Vec4 clip = cam_.to_clip(q);
   if (!(clip.w > 0)) return 1.0f;
   const Vec3 s = cam_.clip_to_screen(clip);

@@ -70,6 +70,7 @@ void Scene::derive() {
   const MicropolygonDesc& md = desc_.micropolygons;
   MicropolygonParams& p = micropolygons_;
   p.height = md.size * bounds_.length();
+  update_shadow_lift();
   float aspect = md.aspect;
   if (unit_ && aspect <= 0) aspect = unit_->views.front().aspect;
   if (aspect <= 0) aspect = 0.5f;
@@ -249,8 +250,18 @@ void Scene::build_shadows() {
   for (auto& m : shadow_maps_)
     if (m && kept.size() < 4) kept.push_back(std::move(m));
   shadow_maps_ = std::move(kept);
+  update_shadow_lift();
   shadow_build_ms_ =
       built ? std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() : 0.0;
+}
+
+// Where fur grows (a unit), the lit receiver is the fur layer: the lookup is raised to the
+// middle of the strands, so a crease the skin cannot see the light from still lights the fur
+// standing out of it. Without a unit the receiver is the surface itself.
+void Scene::update_shadow_lift() {
+  const float lift = unit_ ? desc_.shadows.fur_lift * desc_.micropolygons.size * bounds_.length() : 0.0f;
+  for (auto& m : shadow_maps_)
+    if (m) m->set_lift(lift);
 }
 
 void Scene::build_environment() {

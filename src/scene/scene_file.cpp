@@ -145,6 +145,7 @@ void read_shadows(JsonReader r, ShadowDesc& d) {
   d.filter_texels = float(r.number("filter_texels", d.filter_texels, 0.0, 8.0));
   d.bias = float(r.number("bias", d.bias, 0.0, 100.0));
   d.normal_offset = float(r.number("normal_offset", d.normal_offset, 0.0, 100.0));
+  d.fur_lift = float(r.number("fur_lift", d.fur_lift, 0.0, 2.0));
   r.finish();
 }
 

@@ -87,6 +87,34 @@ TEST(Shadows, OffIsThePictureWithoutMapsAndOnOnlyDarkens) {
 
 // The maps live in the built scene: a camera move or a size change keeps them, the same light
 // keeps its map, a moved light gets a new one, and turning shadows off and on rebuilds nothing.
+// The fur's lift is a derived value: half the micropolygon height where a unit is drawn, and it
+// follows the size as the viewer's slider moves it; a bare body is its own receiver.
+TEST(Shadows, FurLiftFollowsTheMicropolygonSize) {
+  Scene scene(scene_desc());
+  auto lift = [&] {
+    for (const Light& l : scene.lights())
+      if (l.shadow) return l.shadow->params().lift;
+    return -1.0f;
+  };
+  const float length = scene.bounds().length();
+  EXPECT_FLOAT_EQ(lift(), 0.5f * scene.desc().micropolygons.size * length);
+  scene.set_micropolygon_size(2 * scene.desc().micropolygons.size);
+  EXPECT_FLOAT_EQ(lift(), 0.5f * scene.desc().micropolygons.size * length);
+  const Scene bare(
+      parse_scene(std::filesystem::path(PELT_SOURCE_DIR) / "tools/reference/scenes/bunny_fur_bare.json",
+                  {"image.width=64", "image.height=64"}));
+  for (const Light& l : bare.lights()) {
+    if (l.shadow) {
+      EXPECT_EQ(l.shadow->params().lift, 0.0f);
+    }
+  }
+  const SceneDesc d =
+      parse_scene_text(R"({"mesh": "m.obj", "shadows": {"fur_lift": 0.25}})", "scene.json", ".");
+  EXPECT_EQ(d.shadows.fur_lift, 0.25f);
+  EXPECT_EQ(error_of(R"({"mesh": "m.obj", "shadows": {"fur_lift": 3}})"),
+            "scene.json: shadows.fur_lift: expected a number in [0, 2], got 3");
+}
+
 TEST(Shadows, MapsAreBuiltOncePerLight) {
   Scene scene(scene_desc({"shadows.map_size=256"}));
   ASSERT_EQ(scene.lights().size(), 1u);

@@ -16,7 +16,7 @@
 //
 // Lookup at a point p with geometric normal n, light direction l:
 //   texel  = the world size of one map texel at p,
-//   q      = p + n · normal_offset · texel                     (normal offset),
+//   q      = p + n · (lift + normal_offset · texel)     (the fur's lift, the normal offset),
 //   bias   = texel · (slope_bias · (1 + filter_texels · tan θ)), θ = angle(n, l), tan θ ≤ 8,
 //   lit    = box filter of width 2 · filter_texels texels centred on q's map position over the
 //            per-texel tests depth(q) ≤ stored + bias, each texel weighted by its overlap with
@@ -40,11 +40,15 @@ struct ShadowDesc {
   float filter_texels = 1.5f;  // half-width of the box filter, texels
   float bias = 1.0f;           // slope-scaled depth bias, texels
   float normal_offset = 1.5f;  // receiver pushed along its normal, texels
+  // With fur (a unit), the receiver is the fur layer, not the skin: the lookup point is raised
+  // this fraction of the micropolygon height along the normal, to the middle of the strands.
+  float fur_lift = 0.5f;
 };
 
 // What a lookup reads, in the units of the map (derived from a ShadowDesc).
 struct ShadowParams {
   float filter_texels = 1.5f, bias = 1.0f, normal_offset = 1.5f;
+  float lift = 0.0f;  // world units along the normal, before the normal offset (ShadowDesc::fur_lift)
 };
 
 class ShadowMap {
@@ -63,6 +67,8 @@ class ShadowMap {
   const Camera& camera() const { return cam_; }
   const Image& depth() const { return depth_; }
   const ShadowParams& params() const { return params_; }
+  // The fur's lift follows the micropolygon size; the map itself does not depend on it.
+  void set_lift(float lift) { params_.lift = lift; }
   // World size of a texel per unit of distance along forward (perspective), or absolute (orthographic).
   float texel_scale() const { return texel_scale_; }
   // The light the map was rendered for (a map is reused while these stay the same).

@@ -114,7 +114,9 @@ class Scene {
   void build_frames();
   void build_point_shading();
   void build_environment();  // from desc_.lights; reads (and keeps) the images the entries name
-  void build_shadows();      // a map per shadowing light of lights_, reusing those still right
+  void build_shadows();
+  void update_shadow_lift();  // the maps' fur lift from the micropolygon size (derive())      // a map per
+                              // shadowing light of lights_, reusing those still right
   void apply_lights(
       const std::vector<LightDesc>& lights);  // set_lights without keeping them as the still lights
 

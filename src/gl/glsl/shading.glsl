@@ -9,7 +9,7 @@ struct Light {
   vec4 color;
   // The shadow map (render/shadow_map.h), where shadow.x >= 0: its first texel in shadow_depth[],
   // shadow.y its size; the light camera's view-projection, eye (w: 1 orthographic), forward (w:
-  // the texel scale) and the lookup's filter_texels, bias and normal_offset.
+  // the texel scale) and the lookup's filter_texels, bias, normal_offset and lift.
   ivec4 shadow;
   mat4 shadow_view_proj;
   vec4 shadow_eye;
@@ -36,7 +36,7 @@ float shadow_visibility(int i, vec3 p, vec3 n, vec3 l) {
   vec3 eye = L.shadow_eye.xyz, fwd = L.shadow_forward.xyz;
   float depth_p = dot(p - eye, fwd);
   float texel = L.shadow_eye.w > 0.5 ? L.shadow_forward.w : L.shadow_forward.w * max(depth_p, 0.0);
-  vec3 q = p + n * (L.shadow_params.z * texel);
+  vec3 q = p + n * (L.shadow_params.w + L.shadow_params.z * texel);
   vec4 clip = L.shadow_view_proj * vec4(q, 1.0);
   if (!(clip.w > 0.0)) return 1.0;
   float size = float(L.shadow.y);
