@@ -109,7 +109,7 @@ class PyScene {
   const std::string& file() const { return file_; }
 
   // The frame of the scene's camera at its resolution or (width, height). Call without the GIL.
-  Frame render(int width, int height, Backend backend) {
+  Frame render(int width, int height, Backend backend, bool all_layers) {
     std::lock_guard lock(mutex_);
     build();
     if (!renderer_ || renderer_backend_ != backend) {
@@ -121,6 +121,7 @@ class PyScene {
                                                                 height > 0 ? height : desc_.image.height)
                                                : scene_->camera();
     Frame f;
+    f.want_depth = f.want_normal = f.want_point_id = all_layers;
     renderer_->render(cam, f);
     return f;
   }
@@ -183,12 +184,13 @@ Backend backend_named(const std::string& name) {
 }
 
 // A frame rendered with the GIL released (other Python threads run meanwhile).
-Frame render_released(PyScene& s, int width, int height, const std::string& backend) {
+Frame render_released(PyScene& s, int width, int height, const std::string& backend,
+                      bool all_layers = false) {
   if (width < 0 || width > 16384 || height < 0 || height > 16384)
     throw UsageError("render: width and height must be in [0, 16384] (0 = the scene's)");
   const Backend b = backend_named(backend);
   py::gil_scoped_release release;
-  return s.render(width, height, b);
+  return s.render(width, height, b, all_layers);
 }
 
 py::dict frame_to_dict(const Frame& f) {
@@ -196,6 +198,9 @@ py::dict frame_to_dict(const Frame& f) {
   d["final"] = to_array(f.final);
   d["btf"] = to_array(f.surface);
   if (!f.pattern.empty()) d["pattern"] = to_array(f.pattern);
+  if (!f.depth.empty()) d["depth"] = to_array(f.depth);
+  if (!f.normal.empty()) d["normal"] = to_array(f.normal);
+  if (!f.point_id.empty()) d["point_id"] = to_array(f.point_id);
   d["micropolygons"] = f.micropolygons;
   py::dict t;
   t["surface_ms"] = f.timings.surface_ms, t["build_ms"] = f.timings.build_ms;
@@ -277,12 +282,13 @@ void bind_scene(py::module_& m) {
       .def(
           "render_layers",
           [](PyScene& s, int width, int height, const std::string& backend) {
-            return frame_to_dict(render_released(s, width, height, backend));
+            return frame_to_dict(render_released(s, width, height, backend, true));
           },
           py::arg("width") = 0, py::arg("height") = 0, py::arg("backend") = "cpu",
           "Renders a frame: a dict of float32 (height, width, channels) arrays, 'final' (RGBA), "
-          "'btf' (the surface layer, RGBA) and 'pattern' (without a unit: absent), with "
-          "'micropolygons' and 'timings'.")
+          "'btf' (the surface layer, RGBA) and 'pattern' (without a unit: absent), and on the CPU "
+          "backend 'depth' (distance along the view), 'normal' (world) and 'point_id' (the drawn "
+          "point's index, -1 where none; without a unit: absent), with 'micropolygons' and 'timings'.")
       .def(
           "render",
           [](PyScene& s, int width, int height, const std::string& backend) {

@@ -220,7 +220,7 @@ void run(const RenderOptions& o) {
   Frame f;
   std::string ext = plan.files[0].output.extension().string();
   for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
-  f.want_depth = ext == ".exr";
+  f.want_depth = f.want_normal = f.want_point_id = ext == ".exr";
   const double render_ms = render_frames(c, f, video ? &*video : nullptr);
   if (common().quiet) return;  // -q: nothing on either stream unless something goes wrong
   report(c, f, render_ms, std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());

@@ -55,6 +55,16 @@ Image downsample(const Image& in, int factor, bool nearest) {
   return out;
 }
 
+// One value per `factor` x `factor` block, its centre sample's (ids cannot be averaged).
+Image sample_centres(const Image& in, int factor) {
+  if (in.empty() || factor <= 1) return in;
+  Image out(in.width() / factor, in.height() / factor, in.channels());
+  for (int y = 0; y < out.height(); ++y)
+    for (int x = 0; x < out.width(); ++x)
+      std::copy_n(in.pixel(x * factor + factor / 2, y * factor + factor / 2), in.channels(), out.pixel(x, y));
+  return out;
+}
+
 std::string lower(std::string s) {
   for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
   return s;
@@ -80,6 +90,8 @@ void write_multilayer(const fs::path& path, const Frame& f, ExrPrecision precisi
     layers.push_back({&coverage, {"coverage.Y"}});
   }
   if (!f.depth.empty()) layers.push_back({&f.depth, {"depth.Z"}});
+  if (!f.normal.empty()) layers.push_back({&f.normal, {"N.X", "N.Y", "N.Z"}});
+  if (!f.point_id.empty()) layers.push_back({&f.point_id, {"pointid.id"}, true});
   write_exr_layers(path, layers, precision, meta);
 }
 
@@ -91,6 +103,8 @@ void downsample_frame(Frame& f, int factor) {
   f.surface = downsample(f.surface, factor, false);
   f.pattern = downsample(f.pattern, factor, false);
   f.depth = downsample(f.depth, factor, true);
+  f.normal = downsample(f.normal, factor, false);  // the mean normal, not renormalised
+  f.point_id = sample_centres(f.point_id, factor);
 }
 
 std::vector<fs::path> FrameFiles::all(bool has_pattern, bool has_depth) const {
@@ -106,7 +120,10 @@ std::vector<fs::path> FrameFiles::all(bool has_pattern, bool has_depth) const {
     add("coverage", ext);
   }
   add("btf", ext), add("final", ext);
-  if (ext == ".exr" && has_depth) add("depth", ext);
+  if (ext == ".exr" && has_depth) {
+    add("depth", ext), add("normal", ext);
+    if (has_pattern) add("pointid", ext);
+  }
   return v;
 }
 
@@ -138,6 +155,10 @@ void write_frame(const FrameFiles& files, const Frame& f, ExrPrecision precision
           write_png_data(p, c);
       } else if (layer == "depth") {
         write_exr_layers(p, {{&f.depth, {"Z"}}}, precision, meta);
+      } else if (layer == "normal") {
+        write_exr_layers(p, {{&f.normal, {"X", "Y", "Z"}}}, precision, meta);
+      } else if (layer == "pointid") {
+        write_exr_layers(p, {{&f.point_id, {"id"}}}, ExrPrecision::Float, meta);  // half holds ids to 2048
       } else if (layer == "pattern") {
         // The pattern's gray is a modulation around 1 (unit.normalize), above 1 on the bright
         // strands: the PNG shows it clamped, the EXR holds it exactly.

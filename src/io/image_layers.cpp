@@ -114,7 +114,6 @@ void write_exr_layers(const fs::path& path, const std::vector<ExrLayer>& layers,
     header.compression() = Imf::ZIP_COMPRESSION;
     for (const auto& [key, value] : metadata) header.insert(key, Imf::StringAttribute(value));
     Imf::FrameBuffer fb;
-    const bool half_out = precision == ExrPrecision::Half;
     // OpenEXR writes a slice only into a channel of its own type: half channels from half copies.
     std::vector<std::vector<Imath::half>> halves;
     for (const ExrLayer& l : layers) {
@@ -122,6 +121,7 @@ void write_exr_layers(const fs::path& path, const std::vector<ExrLayer>& layers,
                  int(l.channels.size()) == l.image->channels());
       const int n = l.image->channels();
       const float* px = l.image->data().data();
+      const bool half_out = precision == ExrPrecision::Half && !l.always_float;
       for (int c = 0; c < n; ++c) {
         const std::string& name = l.channels[size_t(c)];
         header.channels().insert(name, Imf::Channel(half_out ? Imf::HALF : Imf::FLOAT));

@@ -48,6 +48,68 @@ void apply_point_tints(const std::vector<Micropolygon>& mps, const std::vector<V
   for (size_t k = 0; k < mps.size(); ++k) tints[k] *= point_tints[mps[k].id];
 }
 
+// The shading normal as the colour: the normal layer (Frame::normal), exact per pixel.
+class NormalShader final : public SurfaceShader {
+ public:
+  Vec3 shade(const ShadePoint& sp, const Vec3&) const override { return sp.n; }
+};
+
+void normal_layer(const Camera& cam, const Scene& sc, Image& out) {
+  SurfaceLayer layer;
+  MeshRasterScratch scratch;
+  surface_pass(cam, sc.surface_geometry(), NormalShader{}, scratch, layer, 64, 1, false);
+  out.reshape(layer.color.width(), layer.color.height(), 3);
+  for (size_t i = 0; i < out.pixel_count(); ++i) {
+    const float* c = layer.color.data().data() + 4 * i;
+    for (int k = 0; k < 3; ++k) out.data()[3 * i + size_t(k)] = c[3] > 0 ? c[k] : 0.0f;
+  }
+}
+
+// The point id layer (Frame::point_id), from two pattern passes at the one threshold 0.5: one with
+// each micropolygon tinted by its point's index + 2, one untinted. The pass writes the drawn
+// texel's gray times its micropolygon's tint, so their ratio is the tint (rounded: the relative
+// error of a float product and quotient is a few ulp, far below 0.5 for any index below 2^22);
+// the body between strands (untinted) gives 1 and no micropolygon gives 0, both read as -1.
+void point_id_layer(const Camera& cam, const Scene& sc, const std::vector<Micropolygon>& mps,
+                    const DepthImage* prepass, Image& out) {
+  PatternParams params = sc.pattern();
+  params.thresholds = {0.5f};
+  params.threshold_jitter = 0;
+  std::vector<Vec3> ids(mps.size()), ones(mps.size(), Vec3(1));
+  for (size_t k = 0; k < mps.size(); ++k) ids[k] = Vec3(float(mps[k].id) + 2.0f);
+  UnitSupports supports;
+  PatternScratch scratch;
+  Image tinted, plain;
+  unit_pattern_pass(cam, mps, sc.unit()->texture, supports, ids.data(), prepass, params, scratch, tinted);
+  unit_pattern_pass(cam, mps, sc.unit()->texture, supports, ones.data(), prepass, params, scratch, plain);
+  out.reshape(plain.width(), plain.height(), 1);
+  const size_t n = size_t(plain.channels());
+  for (size_t i = 0; i < out.pixel_count(); ++i) {
+    const float a = tinted.data()[n * i], b = plain.data()[n * i];
+    const float id = b > 0 && plain.data()[n * i + n - 1] > 0 ? std::round(a / b) : 0.0f;
+    out.data()[i] = id >= 2 ? id - 2 : -1.0f;
+  }
+}
+
+// The last stage: the pattern over the surface layer (per pixel: their product; per image: the
+// tinted pattern alone), or the surface alone without a unit, over the background.
+void composite_frame(const Scene& sc, const Camera& cam, bool per_image, const Image& surface, Frame& f) {
+  const Vec4& background = sc.desc().image.background;
+  const auto t0 = Clock::now();
+  if (!sc.unit()) {
+    f.pattern = Image();
+    composite_over(surface, background, f.final);
+    f.timings.composite_ms = ms_since(t0);
+    return;
+  }
+  if (per_image)
+    composite_over(f.pattern, background, f.final);
+  else
+    composite_per_pixel(surface, f.pattern, background, f.final,
+                        fill_radius_for(cam, sc.bounds(), sc.micropolygons().height));
+  f.timings.composite_ms += ms_since(t0);
+}
+
 }  // namespace
 
 CpuRenderer::CpuRenderer(const Scene& scene) : scene_(scene) {
@@ -70,6 +132,18 @@ void CpuRenderer::make_shader() {
   else
     shader_ = std::make_unique<LambertShader>(scene_.lights(), 0.8f, 0.08f, scene_.environment());
   lights_revision_ = scene_.revisions().lights;
+}
+
+// The layers only production outputs ask for (Frame::want_normal, want_point_id).
+void CpuRenderer::render_extra_layers(const Camera& cam, const DepthImage* prepass, Frame& f) {
+  if (f.want_normal)
+    normal_layer(cam, scene_, f.normal);
+  else
+    f.normal = Image();
+  if (f.want_point_id && scene_.unit())
+    point_id_layer(cam, scene_, mps_, prepass, f.point_id);
+  else
+    f.point_id = Image();
 }
 
 void CpuRenderer::render(const Camera& cam, Frame& f) {
@@ -143,20 +217,8 @@ void CpuRenderer::render(const Camera& cam, Frame& f) {
     if (has_unit) run_pattern();
   }
   f.timings.surface_ms = std::max(surface_done_ms, prepass_done_ms);
-  if (has_unit) {
-    const auto t0 = Clock::now();
-    if (per_image)
-      composite_over(f.pattern, desc.image.background, f.final);
-    else
-      composite_per_pixel(layer.color, f.pattern, desc.image.background, f.final,
-                          fill_radius_for(cam, sc.bounds(), sc.micropolygons().height));
-    f.timings.composite_ms += ms_since(t0);
-  } else {
-    f.pattern = Image();
-    const auto t0 = Clock::now();
-    composite_over(layer.color, desc.image.background, f.final);
-    f.timings.composite_ms = ms_since(t0);
-  }
+  composite_frame(sc, cam, per_image, layer.color, f);
+  render_extra_layers(cam, prepass, f);
   f.surface = std::move(layer.color);
   if (f.want_depth) linear_depth(cam, layer.depth, f.depth);
   surface_depth_ = std::move(layer.depth);

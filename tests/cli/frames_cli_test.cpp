@@ -120,11 +120,13 @@ TEST(RenderOutputs, ExrHoldsEveryLayerWithMetadata) {
                                " --precision half --set exposure=1.5 --layers " + q(tmp / "layers"));
   ASSERT_EQ(ok.status, 0) << ok.err;
   const fs::path f = tmp / "f.exr";
-  const std::vector<std::string> want{"A",         "B",         "G",         "R",          "btf.A",
-                                      "btf.B",     "btf.G",     "btf.R",     "coverage.Y", "depth.Z",
-                                      "pattern.A", "pattern.B", "pattern.G", "pattern.R"};
+  const std::vector<std::string> want{"A",         "B",          "G",         "N.X",       "N.Y",
+                                      "N.Z",       "R",          "btf.A",     "btf.B",     "btf.G",
+                                      "btf.R",     "coverage.Y", "depth.Z",   "pattern.A", "pattern.B",
+                                      "pattern.G", "pattern.R",  "pointid.id"};
   EXPECT_EQ(read_exr_channel_names(f), want);
   EXPECT_TRUE(exr_channel_is_half(f, "R"));
+  EXPECT_FALSE(exr_channel_is_half(f, "pointid.id"));  // ids stay float: half holds integers only to 2048
   const Image z = read_exr_channel(f, "depth.Z"), cov = read_exr_channel(f, "coverage.Y");
   size_t finite = 0, empty = 0;
   for (float v : z.data()) {
@@ -143,7 +145,8 @@ TEST(RenderOutputs, ExrHoldsEveryLayerWithMetadata) {
   EXPECT_EQ(value_of(m, "Software").rfind("pelt ", 0), 0u);
   EXPECT_NE(value_of(m, "pelt.render_time"), "<none>");  // a still: timings too
   // --layers in -o's format: EXR, depth included.
-  for (const char* l : {"pattern.exr", "coverage.exr", "btf.exr", "final.exr", "depth.exr"})
+  for (const char* l :
+       {"pattern.exr", "coverage.exr", "btf.exr", "final.exr", "depth.exr", "normal.exr", "pointid.exr"})
     EXPECT_TRUE(fs::is_regular_file(tmp / "layers" / l)) << l;
   EXPECT_FALSE(fs::exists(tmp / "layers/final.png"));
   EXPECT_EQ(read_exr_channel_names(tmp / "layers/depth.exr"), std::vector<std::string>({"Z"}));

@@ -31,11 +31,12 @@ def small_scene(path=BUNNY):
 
 class SceneTest(unittest.TestCase):
     def test_render_is_the_cli_render(self):
-        # The same scene and the same --set assignments: byte-identical EXR files.
+        # The same scene and the same --set assignments: byte-identical PNG files (the command
+        # line's without its metadata chunks; an EXR -o is the multi-layer file, not the image).
         with tempfile.TemporaryDirectory() as tmp:
-            cli = os.path.join(tmp, "cli.exr")
+            cli = os.path.join(tmp, "cli.png")
             sets = SMALL + ["composite=per_image", "camera.azimuth_deg=40"]
-            args = [BINARY, "render", BUNNY, "-q", "-o", cli]
+            args = [BINARY, "render", BUNNY, "-q", "--metadata", "none", "-o", cli]
             for a in sets:
                 args += ["--set", a]
             subprocess.run(args, check=True)
@@ -45,7 +46,7 @@ class SceneTest(unittest.TestCase):
             img = s.render()
             self.assertEqual(img.shape, (64, 64, 4))
             self.assertEqual(img.dtype, np.float32)
-            mine = os.path.join(tmp, "py.exr")
+            mine = os.path.join(tmp, "py.png")
             pelt.write_image(mine, img)
             with open(cli, "rb") as a, open(mine, "rb") as b:
                 self.assertEqual(a.read(), b.read())
@@ -79,6 +80,13 @@ class SceneTest(unittest.TestCase):
         self.assertGreater(layers["timings"]["total_ms"], 0)
         cov = layers["pattern"][..., 1]
         self.assertTrue(0 < cov.mean() < 1)
+        self.assertEqual(layers["depth"].shape, (32, 48, 1))
+        self.assertEqual(layers["normal"].shape, (32, 48, 3))
+        ids = layers["point_id"][..., 0]
+        drawn = ids[ids >= 0]
+        self.assertGreater(drawn.size, 0)
+        self.assertTrue(np.all(drawn == np.round(drawn)))
+        self.assertLess(drawn.max(), s.sampling_count)
         # Without a unit there is no pattern layer.
         s.set("unit", None)
         self.assertNotIn("pattern", s.render_layers())

@@ -100,3 +100,55 @@ TEST(Renderer, CompositeKeepsTheBtfEnergyWhereTheFurIsOpaque) {
 }
 
 }  // namespace pelt
+
+namespace pelt {
+
+// The production layers (Frame::want_normal, want_point_id): asked for, they are filled; a
+// normal is unit length where the surface is seen and 0 elsewhere; a point id is a whole index
+// of a point whose micropolygon can reach the pixel (its root projects within a quad's height),
+// and the body between strands or the background is -1. Not asked for, they stay empty and the
+// picture is the same bit for bit.
+TEST(Renderer, NormalAndPointIdLayers) {
+  const Scene scene(small_scene());
+  CpuRenderer r(scene);
+  const Camera cam = scene.camera();
+  Frame plain = r.render(cam);
+  EXPECT_TRUE(plain.normal.empty());
+  EXPECT_TRUE(plain.point_id.empty());
+  Frame f;
+  f.want_normal = f.want_point_id = true;
+  r.render(cam, f);
+  EXPECT_EQ(f.final.data(), plain.final.data());
+  ASSERT_EQ(f.normal.channels(), 3);
+  ASSERT_EQ(f.point_id.channels(), 1);
+  size_t seen = 0, ids = 0, none = 0;
+  const float reach_px = 2.0f * scene.micropolygons().height /
+                         cam.pixel_size_at(glm::dot(scene.bounds().center() - cam.eye, cam.forward));
+  for (int y = 0; y < f.normal.height(); ++y)
+    for (int x = 0; x < f.normal.width(); ++x) {
+      const float* n = f.normal.pixel(x, y);
+      const float len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      if (plain.surface.pixel(x, y)[3] > 0) {
+        EXPECT_NEAR(len, 1.0f, 1e-3f);
+        ++seen;
+      } else {
+        EXPECT_EQ(len, 0.0f);
+      }
+      const float id = *f.point_id.pixel(x, y);
+      if (id < 0) {
+        EXPECT_EQ(id, -1.0f);
+        ++none;
+        continue;
+      }
+      ASSERT_EQ(id, std::round(id));
+      ASSERT_LT(size_t(id), scene.points().size());
+      const Vec3 s = cam.clip_to_screen(cam.to_clip(scene.points().position[size_t(id)]));
+      EXPECT_LT(std::hypot(s.x - float(x) - 0.5f, s.y - float(y) - 0.5f), reach_px) << x << "," << y;
+      ++ids;
+    }
+  EXPECT_GT(seen, 1000u);
+  EXPECT_GT(ids, 500u);
+  EXPECT_GT(none, 1000u);
+}
+
+}  // namespace pelt

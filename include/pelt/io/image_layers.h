@@ -26,6 +26,7 @@ inline constexpr auto kExrPrecisionNames =
 struct ExrLayer {
   const Image* image = nullptr;
   std::vector<std::string> channels;
+  bool always_float = false;  // float even when the file is half (ids: half holds integers only to 2048)
 };
 
 // Writes every layer into one scan-line EXR (ZIP compressed), atomically; all layers have one

@@ -36,6 +36,7 @@ class CpuRenderer final : public FrameRenderer {
 
  private:
   void make_shader();
+  void render_extra_layers(const Camera& cam, const DepthImage* prepass, Frame& f);
 
   const Scene& scene_;
   std::unique_ptr<SurfaceShader> shader_;

@@ -40,6 +40,13 @@ struct Frame {
   // (+inf where no surface is seen). Left empty otherwise, at no cost; the CPU backend fills it.
   bool want_depth = false;
   Image depth;
+  // Also asked for (the CPU backend fills them; GL leaves them empty): the surface layer's
+  // shading normal (3 channels, world space, 0 where no surface is seen), and the point whose
+  // micropolygon is drawn at each pixel at the middle threshold 0.5 (1 channel, the point's
+  // index in the scene's points as a float, -1 where none is: background, the body between
+  // strands, or a texel of gray 0). Each costs one more pass, made only when asked for.
+  bool want_normal = false, want_point_id = false;
+  Image normal, point_id;
   size_t micropolygons = 0;
   size_t tints_computed_at_point = 0;  // per image: points hidden in the surface layer
   FrameTimings timings;
