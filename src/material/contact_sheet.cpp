@@ -6,60 +6,75 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
+
+// stb_easy_font is a header of static functions; not every one of them is used here.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"
+#include <stb_easy_font.h>
+#pragma GCC diagnostic pop
 
 namespace pelt {
 
 namespace {
 
-// 5x7 glyphs, one string per glyph, row after row ('#' = ink).
-struct Glyph {
-  char c;
-  const char* rows;
+// Printable ASCII comes from stb_easy_font (it builds each glyph from 1-pixel-thick quads on an
+// integer grid); "°" (UTF-8 0xC2 0xB0), which that ASCII-only font lacks, is a 3 x 3 ring drawn
+// here; any other byte is drawn as '?'.
+struct Quad {
+  int x0, y0, x1, y1;  // font pixels, [x0, x1) x [y0, y1), from the text's top-left corner
 };
-constexpr Glyph kGlyphs[] = {
-    {'A', ".###.#...##...#######...##...##...#"}, {'B', "####.#...##...#####.#...##...#####."},
-    {'C', ".###.#...##....#....#....#...#.###."}, {'D', "####.#...##...##...##...##...#####."},
-    {'E', "######....#....####.#....#....#####"}, {'F', "######....#....####.#....#....#...."},
-    {'G', ".###.#...##....#.####...##...#.###."}, {'H', "#...##...##...#######...##...##...#"},
-    {'I', ".###...#....#....#....#....#...###."}, {'J', "..###...#....#....#....#.#..#..##.."},
-    {'K', "#...##..#.#.#..##...#.#..#..#.#...#"}, {'L', "#....#....#....#....#....#....#####"},
-    {'M', "#...###.###.#.##.#.##...##...##...#"}, {'N', "#...##...###..##.#.##..###...##...#"},
-    {'O', ".###.#...##...##...##...##...#.###."}, {'P', "####.#...##...#####.#....#....#...."},
-    {'Q', ".###.#...##...##...##.#.##..#..##.#"}, {'R', "####.#...##...#####.#.#..#..#.#...#"},
-    {'S', ".#####....#.....###.....#....#####."}, {'T', "#####..#....#....#....#....#....#.."},
-    {'U', "#...##...##...##...##...##...#.###."}, {'V', "#...##...##...##...##...#.#.#...#.."},
-    {'W', "#...##...##...##.#.##.#.##.#.#.#.#."}, {'X', "#...##...#.#.#...#...#.#.#...##...#"},
-    {'Y', "#...##...#.#.#...#....#....#....#.."}, {'Z', "#####....#...#...#...#...#....#####"},
-    {'0', ".###.#...##..###.#.###..##...#.###."}, {'1', "..#...##....#....#....#....#...###."},
-    {'2', ".###.#...#....#...#...#...#...#####"}, {'3', "####.....#....#.###.....#....#####."},
-    {'4', "...#...##..#.#.#..#.#####...#....#."}, {'5', "######....####.....#....##...#.###."},
-    {'6', "..##..#...#....####.#...##...#.###."}, {'7', "#####....#...#...#...#....#....#..."},
-    {'8', ".###.#...##...#.###.#...##...#.###."}, {'9', ".###.#...##...#.####....#...#..##.."},
-    {'.', "..........................##...##.."}, {'-', "...............#####..............."},
-    {'/', ".........#...#...#...#...#........."}, {':', "......##...##........##...##......."},
-    {'_', "..............................#####"}, {' ', "..................................."},
-};
-constexpr const char* kBox = "######...##...##...##...##...######";
-constexpr const char* kDegree = ".##..#..#..##......................";
 
-const char* glyph(unsigned char c) {
-  if (c >= 'a' && c <= 'z') c = char(c - 'a' + 'A');
-  for (const Glyph& g : kGlyphs)
-    if (g.c == char(c)) return g.rows;
-  return kBox;
+// The quads stb_easy_font emits for a run of printable ASCII starting at pen position x.
+void ascii_quads(std::string run, int x, std::vector<Quad>& out) {
+  int segments = 0;
+  for (char c : run) {
+    const int i = c - 32;
+    segments += stb_easy_font_charinfo[i + 1].h_seg - stb_easy_font_charinfo[i].h_seg +
+                stb_easy_font_charinfo[i + 1].v_seg - stb_easy_font_charinfo[i].v_seg;
+  }
+  struct Vertex {
+    float x, y, z;
+    unsigned char rgba[4];
+  };
+  static_assert(sizeof(Vertex) == 16, "stb_easy_font's vertex layout");
+  std::vector<Vertex> v(4 * size_t(segments) + 4);  // room for every segment: none is dropped
+  const int n =
+      stb_easy_font_print(float(x), 0.0f, run.data(), nullptr, v.data(), int(v.size() * sizeof(Vertex)));
+  for (int q = 0; q < n; ++q) {
+    const Vertex& a = v[size_t(4 * q)];  // corners in the order (x0,y0) (x1,y0) (x1,y1) (x0,y1)
+    const Vertex& c = v[size_t(4 * q + 2)];
+    out.push_back(
+        {int(std::lround(a.x)), int(std::lround(a.y)), int(std::lround(c.x)), int(std::lround(c.y))});
+  }
 }
 
-// Decodes UTF-8 "°" (0xC2 0xB0) as one glyph; other bytes one by one.
-template <class F>
-void for_each_glyph(const std::string& text, F&& fn) {
+// Lays `text` out: its quads and the pen position after the last glyph.
+std::vector<Quad> layout(const std::string& text, int* advance = nullptr) {
+  std::vector<Quad> quads;
+  std::string run;
+  int pen = 0;
+  auto flush = [&] {
+    if (run.empty()) return;
+    ascii_quads(run, pen, quads);
+    pen += stb_easy_font_width(run.data());
+    run.clear();
+  };
   for (size_t i = 0; i < text.size(); ++i) {
-    if (uint8_t(text[i]) == 0xC2 && i + 1 < text.size() && uint8_t(text[i + 1]) == 0xB0) {
-      fn(kDegree);
+    const auto c = uint8_t(text[i]);
+    if (c == 0xC2 && i + 1 < text.size() && uint8_t(text[i + 1]) == 0xB0) {
+      flush();
+      for (const Quad& q : {Quad{0, 0, 3, 1}, Quad{0, 2, 3, 3}, Quad{0, 1, 1, 2}, Quad{2, 1, 3, 2}})
+        quads.push_back({q.x0 + pen, q.y0, q.x1 + pen, q.y1});
+      pen += 4;
       ++i;
     } else {
-      fn(glyph(uint8_t(text[i])));
+      run.push_back(c >= 32 && c < 127 ? char(c) : '?');
     }
   }
+  flush();
+  if (advance) *advance = pen;
+  return quads;
 }
 
 void put(Image& img, int x, int y, const Vec3& c) {
@@ -83,21 +98,15 @@ std::string angle_label(float rad) {
 }  // namespace
 
 int text_width(const std::string& text, int scale) {
-  int n = 0;
-  for_each_glyph(text, [&](const char*) { ++n; });
-  return n > 0 ? (6 * n - 1) * scale : 0;
+  int right = 0;  // the ink's right edge (the pen's advance adds a gap after the last glyph)
+  for (const Quad& q : layout(text)) right = std::max(right, q.x1);
+  return right * scale;
 }
 
 void draw_text(Image& image, int x, int y, const std::string& text, const Vec3& color, int scale) {
-  int cx = x;
-  for_each_glyph(text, [&](const char* rows) {
-    for (int r = 0; r < 7; ++r)
-      for (int c = 0; c < 5; ++c)
-        if (rows[r * 5 + c] == '#')
-          for (int j = 0; j < scale; ++j)
-            for (int i = 0; i < scale; ++i) put(image, cx + c * scale + i, y + r * scale + j, color);
-    cx += 6 * scale;
-  });
+  for (const Quad& q : layout(text))
+    for (int j = q.y0 * scale; j < q.y1 * scale; ++j)
+      for (int i = q.x0 * scale; i < q.x1 * scale; ++i) put(image, x + i, y + j, color);
 }
 
 Image make_contact_sheet(const std::vector<const MaterialUnit*>& units, const ContactSheetOptions& opt) {

@@ -21,11 +21,12 @@ struct ContactSheetOptions {
 Image make_contact_sheet(const std::vector<const MaterialUnit*>& units,
                          const ContactSheetOptions& options = {});
 
-// Draws `text` (A–Z, 0–9, and . - / : _ ° and space; lower case drawn as upper case; other
-// characters as a box) with its top-left corner at (x, y), `scale` pixels per font pixel, in
-// `color` (RGB; for 1- or 2-channel images its first component). 5x7 glyphs on a 6-pixel pitch.
+// Draws `text` with its top-left corner at (x, y), `scale` pixels per font pixel, in `color` (RGB;
+// for 1- or 2-channel images its first component): printable ASCII in stb_easy_font's glyphs
+// (about 7 font pixels high, 12 with descenders and line gap; proportional), "°" as a small ring,
+// any other byte as '?'. Pixels outside the image are clipped.
 void draw_text(Image& image, int x, int y, const std::string& text, const Vec3& color, int scale = 1);
-// Width in pixels of `text` drawn at `scale`.
+// Width in pixels of the ink of `text` drawn at `scale` (0 for no ink).
 int text_width(const std::string& text, int scale = 1);
 
 }  // namespace pelt
