@@ -46,11 +46,12 @@ png_size() {
   od -An -tu1 -j16 -N8 "$1" | awk '{ print $1 * 16777216 + $2 * 65536 + $3 * 256 + $4, $5 * 16777216 + $6 * 65536 + $7 * 256 + $8 }'
 }
 
-for scene in examples/*.json; do
-  name=$(basename "$scene" .json)
-  "$pelt" render "$scene" -o "$out/$name.png" -q
+# (Not $scene: strip() below reads that as its scene, the default one when unset.)
+for example in examples/*.json; do
+  name=$(basename "$example" .json)
+  "$pelt" render "$example" -o "$out/$name.png" -q
   read -r w h < <(png_size "$out/$name.png")
-  record "$name.png" 0 0 "$w" "$h" "$scene"
+  record "$name.png" 0 0 "$w" "$h" "$example"
 done
 
 # label IN LABEL OUT: IN with LABEL on a dark band below it.
@@ -93,6 +94,8 @@ strip sampling "random points" "sampling.method=random" "blue-noise points (defa
 strip composite "per pixel" "composite=per_pixel" "per image" "composite=per_image btf.offset=0"
 scene=examples/fig6_btf.json strip shading "BTF per pixel" "btf.shading_rate=1" \
   "2x2 blocks" "btf.shading_rate=2" "8-pixel lattice (default)" "btf.shading_rate=8"
+strip shadows "no shadow maps" "shadows.enabled=false camera.azimuth_deg=-60" \
+  "shadows of the body (default)" "shadows.enabled=true camera.azimuth_deg=-60"
 strip elevation "elevation 10°" "tilt.elevation_deg=10" "30° (paper)" "tilt.elevation_deg=30" "60°" "tilt.elevation_deg=60"
 
 # fidelity_NAME.png: pelt | the Cycles reference | the difference (pelt compare --diff), for every
