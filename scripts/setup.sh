@@ -8,7 +8,7 @@ packages=(
   zlib1g-dev libassimp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libegl-dev libopengl-dev libepoxy-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev libimgui-dev xvfb xauth
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev universal-ctags
   pybind11-dev python3-dev python3-numpy
 )
 SUDO=""

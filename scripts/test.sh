@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # One command from a fresh Debian 12 machine to a tested build (the README's second command, and
 # exactly what .ci/run calls):
-#   1. installs the packages (scripts/setup.sh);
+#   1. installs the packages (scripts/setup.sh), and checks that no function outside the tests
+#      is over 80 lines (scripts/long_functions.sh, CONTRIBUTING.md);
 #   2. runs the README's first command, scripts/render.sh, and checks the picture it wrote: every
 #      run therefore proves that the two commands work one after the other on the same build/,
 #      whatever that left there (render.sh configures build/ without tests or benchmarks);
@@ -49,6 +50,9 @@ run_ctest() {
   [ "$ran" -ge "$min" ] || fail "$name suite ran $ran tests, fewer than the floor of $min in tests/test_floor.txt"
   echo "test.sh: $name suite ran $ran tests (floor $min)"
 }
+
+stage "function size (scripts/long_functions.sh: none over 80 lines, CONTRIBUTING.md)"
+bash scripts/long_functions.sh 80 || fail "functions over 80 lines (split them into named stages)"
 
 stage "README command 1 (scripts/render.sh) on the same build/"
 rm -f pelt.png
