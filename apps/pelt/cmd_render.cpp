@@ -205,9 +205,7 @@ void run(const RenderOptions& o) {
   // existing folder, not a folder itself, and not one of the inputs (the mesh and BTF files are
   // known now; checked again once the renderer has read the unit's images).
   const Plan plan = plan_outputs(o, !desc.unit.path.empty());
-  std::vector<fs::path> inputs{desc.mesh.path, scene_path};
-  if (!desc.btf.path.empty()) inputs.push_back(desc.btf.path);
-  note_inputs(inputs);
+  note_inputs(scene_inputs(desc, scene_path));
   check_outputs(o, plan);
   std::optional<VideoWriter> video;
   if (!o.video.empty()) video.emplace(o.video, o.fps);

@@ -11,6 +11,7 @@
 #include <pelt/sampling/surface_points.h>
 #include <pelt/sampling/tilt.h>
 #include <pelt/scene/scene_desc.h>
+#include <pelt/scene/scene_objects.h>
 
 #include "commands.h"
 
@@ -81,11 +82,20 @@ void write_preview(const SampleOptions& o, const SceneDesc& scene, const Mesh& m
 }
 
 // The scene's points and tilts, written as PLY and said on stdout.
+// The scene's points as a render makes them: every object (transformed), its maps and its groom
+// (scene/scene_objects.h).
+SurfacePoints scene_points(const SceneDesc& scene, const SceneObjects& objects, const SamplingDesc& sampling,
+                           const std::filesystem::path& scene_path, const ProgressRange& run) {
+  const float nominal = scene.micropolygons.size * objects.mesh.bounds().length();
+  return make_points(objects, sampling, scene.tilt, nominal, scene_path.string(), run);
+}
+
 SurfacePoints sample_and_write(const SampleOptions& o, const std::filesystem::path& scene_path,
-                               const SceneDesc& scene, const Mesh& mesh, const ProgressRange& run) {
+                               const SceneDesc& scene, const SceneObjects& objects,
+                               const ProgressRange& run) {
+  const Mesh& mesh = objects.mesh;
   const auto t1 = std::chrono::steady_clock::now();
-  SurfacePoints pts = sample_surface(mesh, scene.sampling, scene_path.string(), run.part(0, 0.85));
-  compute_tilts(mesh, scene.tilt, pts);
+  SurfacePoints pts = scene_points(scene, objects, scene.sampling, scene_path, run.part(0, 0.85));
   run.at(0.9);
   const auto t2 = std::chrono::steady_clock::now();
 
@@ -96,12 +106,13 @@ SurfacePoints sample_and_write(const SampleOptions& o, const std::filesystem::pa
   run.at(1.0);
   const double ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
   std::printf(
-      "sampled %zu points (%s, seed %llu) on %s (%zu triangles) in %.1f ms; tilt %s, elevation %g deg, "
+      "sampled %zu points (%s, seed %llu) on %s%s (%zu triangles) in %.1f ms; tilt %s, elevation %g deg, "
       "jitter %g deg -> %s\n",
       pts.size(), method_name(scene.sampling.method).c_str(), (unsigned long long)scene.sampling.seed,
-      scene.mesh.path.filename().string().c_str(), mesh.triangles.size(), ms,
-      mode_name(scene.tilt.mode).c_str(), double(scene.tilt.elevation_deg), double(scene.tilt.jitter_deg),
-      o.output.c_str());
+      scene.mesh.path.filename().string().c_str(),
+      scene.objects.size() > 1 ? (" and " + std::to_string(scene.objects.size() - 1) + " more").c_str() : "",
+      mesh.triangles.size(), ms, mode_name(scene.tilt.mode).c_str(), double(scene.tilt.elevation_deg),
+      double(scene.tilt.jitter_deg), o.output.c_str());
   return pts;
 }
 
@@ -109,12 +120,13 @@ void run_sample(const SampleOptions& o) {
   const std::filesystem::path scene_path =
       o.scene.empty() ? default_scene_path() : std::filesystem::path(o.scene);
   const SceneDesc scene = parse_scene(scene_path, o.sets);
-  note_inputs({scene.mesh.path});
+  note_inputs(scene_inputs(scene, scene_path));
   check_outputs(o);
   if (!o.preview.empty() &&
       std::filesystem::weakly_canonical(o.preview) == std::filesystem::weakly_canonical(o.output))
     throw UsageError("--preview: names the same file as --output");
-  const Mesh mesh = load_mesh(scene.mesh.path, MeshOptions{scene.mesh.crease_deg});
+  const SceneObjects objects = load_objects(scene);
+  const Mesh& mesh = objects.mesh;
   check_tilt_desc(mesh, scene.tilt, scene.mesh.path.string());
 
   // One bar for the whole run: sampling, tilts, the file (and the comparison and preview).
@@ -123,14 +135,14 @@ void run_sample(const SampleOptions& o) {
                         method_name(scene.sampling.method) + ")",
                     1000);
   const ProgressRange whole{&progress};
-  const SurfacePoints pts = sample_and_write(o, scene_path, scene, mesh, extra ? whole.part(0, 0.6) : whole);
+  const SurfacePoints pts =
+      sample_and_write(o, scene_path, scene, objects, extra ? whole.part(0, 0.6) : whole);
 
   SurfacePoints other;
   if (o.compare) {
     SamplingDesc d = scene.sampling;
     d.method = other_method(d.method);
-    other = sample_surface(mesh, d, scene_path.string(), whole.part(0.6, o.preview.empty() ? 1.0 : 0.85));
-    compute_tilts(mesh, scene.tilt, other);
+    other = scene_points(scene, objects, d, scene_path, whole.part(0.6, o.preview.empty() ? 1.0 : 0.85));
   }
   whole.at(0.85);
   if (o.stats) {

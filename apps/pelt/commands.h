@@ -4,6 +4,7 @@
 // results and chooses exit codes (main.cpp).
 
 #include <pelt/render/composite.h>
+#include <pelt/scene/scene_desc.h>
 
 #include <CLI/CLI.hpp>
 
@@ -57,6 +58,10 @@ void add_force_option(CLI::App& sub);
 // Records the run's inputs named on the command line as inputs (io/atomic_file.h note_input),
 // before they are read, so an output naming one of them is refused before any work.
 void note_inputs(const std::vector<std::filesystem::path>& inputs);
+// Every file a scene reads besides its unit folder: the scene file, each object's mesh, maps and
+// groom, the BTF and the environment images (so no output may replace one of them).
+std::vector<std::filesystem::path> scene_inputs(const SceneDesc& desc,
+                                                const std::filesystem::path& scene_file);
 
 // Whether an existing output file may be replaced: a render's image may (as every renderer's
 // may); data (a .pbtf) only with --force.

@@ -28,6 +28,20 @@ void note_inputs(const std::vector<fs::path>& inputs) {
   for (const fs::path& p : inputs) note_input(p);
 }
 
+std::vector<fs::path> scene_inputs(const SceneDesc& desc, const fs::path& scene_file) {
+  std::vector<fs::path> v{scene_file, desc.mesh.path};
+  auto add = [&](const fs::path& p) {
+    if (!p.empty()) v.push_back(p);
+  };
+  for (const ObjectDesc& o : desc.objects) {
+    add(o.mesh.path), add(o.maps.density), add(o.maps.length), add(o.maps.tilt), add(o.maps.color);
+    add(o.groom.strands);
+  }
+  add(desc.btf.path);
+  for (const LightDesc& l : desc.lights) add(l.image);
+  return v;
+}
+
 void check_output_file(const fs::path& path, std::initializer_list<const char*> extensions, Replace replace) {
   // An input first: `btf import set.zip -o set.zip` says what is really wrong.
   refuse_if_input(path);

@@ -110,6 +110,22 @@ TEST(RenderFrames, BadRangesAndKeyframesExitTwoNamingTheProblem) {
     EXPECT_NE(e.path().extension(), ".png") << e.path();
 }
 
+// Every file the scene reads is an input no output may replace: a second object's uv map too.
+TEST(RenderOutputs, NoOutputOverAMapTheSceneReads) {
+  pt::TempDir tmp;
+  fs::copy_file(fs::path(PELT_SOURCE_DIR) / "examples/grooms/color.png", tmp / "color.png");
+  const fs::path scene = tmp / "mapped.json";
+  pt::write_text(scene, "{\"objects\": [{\"mesh\": \"" + (pt::data_dir() / "meshes/bunny.obj").string() +
+                            "\"}, {\"mesh\": \"" + (pt::data_dir() / "meshes/spot_uv.obj").string() +
+                            "\", \"maps\": {\"color\": \"color.png\"}}], \"sampling\": {\"count\": 200}, "
+                            "\"image\": {\"width\": 32, \"height\": 32}}");
+  const std::string before = pt::read_text(tmp / "color.png");
+  const auto r = pt::run_pelt("render -q " + q(scene) + " -o " + q(tmp / "color.png"));
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("input"), std::string::npos) << r.err;
+  EXPECT_EQ(pt::read_text(tmp / "color.png"), before);
+}
+
 TEST(RenderOutputs, ExrHoldsEveryLayerWithMetadata) {
   pt::TempDir tmp;
   const fs::path scene = turntable_scene(tmp.path());

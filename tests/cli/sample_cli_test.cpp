@@ -52,6 +52,44 @@ TEST(CliSample, WritesBinaryPlyAndPrintsASummary) {
   }
 }
 
+// The points a render makes: every object, transformed. Two unit cubes' worth of bunny, the second
+// moved 10 along x: points on both, by area; an output over one of the scene's inputs (the second
+// mesh) is refused.
+TEST(CliSample, EveryObjectOfTheSceneIsSampled) {
+  testing::TempDir tmp;
+  const std::string mesh = (testing::data_dir() / "meshes/bunny.obj").string();
+  const auto scene = tmp / "two.json";
+  std::filesystem::copy_file(mesh, tmp / "second.obj");
+  testing::write_text(scene,
+                      "{\"objects\": [{\"mesh\": \"" + mesh +
+                          "\"}, {\"mesh\": \"second.obj\", "
+                          "\"transform\": {\"translate\": [10, 0, 0]}}], \"sampling\": {\"count\": 400}}");
+  const auto r = run_pelt("sample " + quoted(scene) + " -o " + quoted(tmp / "p.ply") + " -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("on bunny.obj and 1 more (13196 triangles)"), std::string::npos) << r.out;
+  const std::string ply = testing::read_text(tmp / "p.ply");
+  const size_t end = ply.find("end_header\n");
+  ASSERT_NE(end, std::string::npos);
+  ASSERT_EQ(ply.size(), end + 11 + 400 * 36);
+  int moved = 0;
+  for (size_t i = 0; i < 400; ++i) {
+    float x = 0;
+    std::memcpy(&x, ply.data() + end + 11 + i * 36, 4);
+    moved += x > 5.0f;
+  }
+  EXPECT_GT(moved, 150);  // half each, by area
+  EXPECT_LT(moved, 250);
+  // A second object's mesh is an input too: -o over it is refused and the file kept.
+  std::filesystem::copy_file(testing::test_data_dir() / "tilt_grid.ply", tmp / "grid.ply");
+  const auto scene2 = tmp / "grid.json";
+  testing::write_text(scene2, "{\"objects\": [{\"mesh\": \"" + mesh + "\"}, {\"mesh\": \"grid.ply\"}]}");
+  const std::string before = testing::read_text(tmp / "grid.ply");
+  const auto over = run_pelt("sample " + quoted(scene2) + " -o " + quoted(tmp / "grid.ply") + " -q");
+  EXPECT_EQ(over.status, 2) << over.err;
+  EXPECT_NE(over.err.find("input"), std::string::npos) << over.err;
+  EXPECT_EQ(testing::read_text(tmp / "grid.ply"), before);
+}
+
 TEST(CliSample, SetOverridesAsciiAndThreadsGiveTheSameFile) {
   testing::TempDir tmp;
   const auto scene = write_scene(tmp);
