@@ -14,7 +14,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <sstream>
 #include <stdexcept>
 
 extern char** environ;
@@ -30,20 +29,6 @@ struct AcquireOptions {
   int seed = 1, samples = 0, btf_size = 32, unit_size = 128, views = 0, lowpass = 1;
   bool force = false;
 };
-
-// An executable named `name` on PATH, or empty.
-fs::path find_on_path(const std::string& name) {
-  const char* path = std::getenv("PATH");
-  if (!path) return {};
-  std::stringstream ss(path);
-  std::string dir;
-  while (std::getline(ss, dir, ':')) {
-    if (dir.empty()) continue;
-    const fs::path p = fs::path(dir) / name;
-    if (access(p.c_str(), X_OK) == 0 && !fs::is_directory(p)) return p;
-  }
-  return {};
-}
 
 fs::path find_blender(const std::string& given) {
   const char* install = "install it with `apt-get install -y --no-install-recommends blender python3-numpy`";

@@ -58,6 +58,9 @@ void add_force_option(CLI::App& sub);
 // Records the run's inputs named on the command line as inputs (io/atomic_file.h note_input),
 // before they are read, so an output naming one of them is refused before any work.
 void note_inputs(const std::vector<std::filesystem::path>& inputs);
+// An executable named `name` on PATH (an empty entry is the working folder, as a shell reads it),
+// or empty.
+std::filesystem::path find_on_path(const std::string& name);
 // Every file a scene reads besides its unit folder: the scene file, each object's mesh, maps and
 // groom, the BTF and the environment images (so no output may replace one of them).
 std::vector<std::filesystem::path> scene_inputs(const SceneDesc& desc,

@@ -1,6 +1,8 @@
 // The outputs of `pelt render` (render_output.h).
 #include "render_output.h"
 
+#include "commands.h"
+
 #include <pelt/core/error.h>
 #include <pelt/io/image_io.h>
 
@@ -179,24 +181,8 @@ void write_frame(const FrameFiles& files, const Frame& f, ExrPrecision precision
 
 // ---- Video
 
-namespace {
-std::string find_on_path(const std::string& name) {
-  const char* path = std::getenv("PATH");
-  std::string dirs = path ? path : "";
-  size_t at = 0;
-  while (at <= dirs.size()) {
-    const size_t end = std::min(dirs.find(':', at), dirs.size());
-    const std::string dir = dirs.substr(at, end - at);
-    const fs::path p = fs::path(dir.empty() ? "." : dir) / name;
-    if (access(p.c_str(), X_OK) == 0 && !fs::is_directory(p)) return p.string();
-    at = end + 1;
-  }
-  return {};
-}
-}  // namespace
-
 VideoWriter::VideoWriter(fs::path path, double fps) : path_(std::move(path)), fps_(fps) {
-  ffmpeg_ = find_on_path("ffmpeg");
+  ffmpeg_ = find_on_path("ffmpeg").string();
   if (ffmpeg_.empty())
     throw InputError(path_.string(),
                      "--video needs ffmpeg, which is not on PATH (install it, or render "

@@ -8,8 +8,11 @@
 
 #include "commands.h"
 
+#include <unistd.h>
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <cstdlib>
 
 namespace fs = std::filesystem;
 
@@ -26,6 +29,19 @@ void add_preset_option(CLI::App& sub, std::string& preset) {
 
 void note_inputs(const std::vector<fs::path>& inputs) {
   for (const fs::path& p : inputs) note_input(p);
+}
+
+fs::path find_on_path(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  const std::string dirs = path ? path : "";
+  for (size_t at = 0; at <= dirs.size();) {
+    const size_t end = std::min(dirs.find(':', at), dirs.size());
+    const std::string dir = dirs.substr(at, end - at);
+    const fs::path p = fs::path(dir.empty() ? "." : dir) / name;
+    if (access(p.c_str(), X_OK) == 0 && !fs::is_directory(p)) return p;
+    at = end + 1;
+  }
+  return {};
 }
 
 std::vector<fs::path> scene_inputs(const SceneDesc& desc, const fs::path& scene_file) {
