@@ -2,9 +2,9 @@
 # Remakes the bundled BTFs data/btf/{fur,carpet,towel}.pbtf with `pelt btf synth` (K = 1,
 # 64 x 64 pixels per image, seed 1) and the pictures of docs/btf.md. Run from the repository
 # root after building (cmake --build build --target pelt).
-# The bundled BTFs keep the Kajiya-Kay fibre (--fibre kajiya-kay): the energy-conserving default
-# (--fibre lambert) matches a Cycles patch better but darkens the reference scenes to about half
-# their luminance (docs/fidelity.md), so the bundled data stays until the patch matches the grooms.
+# The bundled BTFs keep the Kajiya-Kay fibre (--fibre kajiya-kay, now also the default): the
+# energy-conserving --fibre lambert is about 2.4 times too dark against a Cycles acquisition
+# (docs/btf.md). The acquired fur is data/btf/fur_acquired.pbtf (scripts/make_acquired.sh).
 set -euo pipefail
 pelt=${PELT:-build/pelt}
 mkdir -p data/btf docs/images

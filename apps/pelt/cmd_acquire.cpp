@@ -3,6 +3,7 @@
 #include <pelt/btf/import.h>
 #include <pelt/btf/pbtf.h>
 #include <pelt/core/error.h>
+#include <pelt/core/text.h>
 #include <pelt/scene/scene_desc.h>
 
 #include "commands.h"
@@ -26,7 +27,9 @@ namespace fs = std::filesystem;
 
 struct AcquireOptions {
   std::string material, unit, btf, pbtf, blender, script;
-  int seed = 1, samples = 0, btf_size = 32, unit_size = 128, views = 0, lowpass = 1;
+  int seed = 1, samples = 0, btf_size = 16, unit_size = 128, views = 0, lowpass = 1;
+  // 0 / negative: the script's defaults (the reference grooms' description).
+  double density = 0, elevation = -1, strand_length = 0;
   bool force = false;
 };
 
@@ -143,6 +146,9 @@ void run_acquire(const AcquireOptions& o) {
                                 std::to_string(o.btf_size)};
   if (o.samples > 0) args.insert(args.end(), {"--samples", std::to_string(o.samples)});
   if (o.views > 0) args.insert(args.end(), {"--views", std::to_string(o.views)});
+  if (o.density > 0) args.insert(args.end(), {"--density", compact_number(o.density)});
+  if (o.elevation >= 0) args.insert(args.end(), {"--elevation", compact_number(o.elevation)});
+  if (o.strand_length > 0) args.insert(args.end(), {"--strand-length", compact_number(o.strand_length)});
   fs::path unit_tmp, btf_tmp;
   if (!o.unit.empty()) {
     unit_tmp = temp_beside(o.unit);
@@ -160,7 +166,12 @@ void run_acquire(const AcquireOptions& o) {
     throw std::runtime_error(blender.string() + " failed (exit status " + std::to_string(rc) + ")");
   if (!o.pbtf.empty()) {
     BtfImportReport r;
-    const LowPassBtf b = import_btf(btf_tmp, BtfImportOptions{o.lowpass}, &r);
+    LowPassBtf b = import_btf(btf_tmp, BtfImportOptions{o.lowpass}, &r);
+    // Where it came from (the import's own line names the temporary folder).
+    b.description = "Cycles acquisition of " + o.material + " (pelt acquire --material " + o.material +
+                    " --seed " + std::to_string(o.seed) + " --btf-size " + std::to_string(o.btf_size) +
+                    (o.samples > 0 ? " --samples " + std::to_string(o.samples) : std::string()) + "), " +
+                    std::to_string(r.images) + " images, low-pass K = " + std::to_string(o.lowpass);
     write_pbtf(o.pbtf, b);
     std::printf("wrote: %s (%d views x %d lights, K = %d)\n", o.pbtf.c_str(), r.views, r.lights, o.lowpass);
   }
@@ -190,6 +201,16 @@ void register_acquire(CLI::App& app) {
   sub->add_option("--samples", o.samples, "Cycles samples per pixel (default: 128 unit, 256 BTF)");
   sub->add_option("--unit-size", o.unit_size, "Unit image height in pixels");
   sub->add_option("--btf-size", o.btf_size, "BTF image size in pixels (square)");
+  sub->add_option("--density", o.density,
+                  "Tufts per strand length of the BTF patch (default: the reference grooms')")
+      ->check(CLI::Range(0.2, 20.0));
+  sub->add_option("--elevation", o.elevation,
+                  "Tilt elevation of the patch's tufts, degrees (default: the grooms')")
+      ->check(CLI::Range(0.0, 90.0));
+  sub->add_option("--strand-length", o.strand_length,
+                  "Strand length in Blender units (default 0.04, the grooms' size: Cycles' hair is not "
+                  "scale-invariant)")
+      ->check(CLI::Range(1e-4, 100.0));
   sub->add_option("--views", o.views,
                   "Only the first N BTF views (a quick test; the set is then incomplete)");
   sub->add_flag("--force", o.force, "Replace existing outputs");

@@ -142,7 +142,8 @@ void register_btf_import(CLI::App& btf) {
 // ---- btf synth
 
 struct BtfSynthCliOptions {
-  std::string preset = "fur", out, precision = "half", fibre = "lambert";
+  std::string preset = "fur", out, precision = "half",
+              fibre = "kajiya-kay";  // closer to a Cycles acquisition (docs/btf.md)
   int k = 1, size = 64;
   uint64_t seed = 1;
 };
@@ -178,7 +179,8 @@ void register_btf_synth(CLI::App& btf) {
   sub->add_option("--seed", o.seed, "Seed of the procedural patch");
   sub->add_option(
       "--fibre", o.fibre,
-      "Fibre model: lambert (energy-conserving, with multiple scattering) or kajiya-kay (the old one)");
+      "Fibre model: kajiya-kay (default: the closer to a Cycles acquisition of fur) or lambert "
+      "(an energy-conserving cylinder with multiple scattering, about 2.4 times too dark against it)");
   add_precision_option(*sub, o.precision);
   add_common_options(*sub);
   add_force_option(*sub);
@@ -258,7 +260,8 @@ void register_btf_eval(CLI::App& btf) {
   sub->add_option("--view", o.view,
                   "View direction THETA,PHI in degrees (theta > 90: below the horizon, clamped)")
       ->required();
-  sub->add_option("--light", o.light, "Light direction THETA,PHI in degrees (theta >= 90: no light)")
+  sub->add_option("--light", o.light,
+                  "Light direction THETA,PHI in degrees (past the BTF's horizon fade: no light)")
       ->required();
   sub->add_option("--uv", o.uv, "Texture coordinates U,V (wrap)");
   sub->callback([] { run(o); });

@@ -65,7 +65,7 @@ void register_unit_info(CLI::App& unit) {
 // ---- unit synth
 
 struct UnitSynthCliOptions {
-  std::string preset = "fur", out, fibre = "lambert";
+  std::string preset = "fur", out, fibre = "kajiya-kay";  // closer to a Cycles acquisition (docs/btf.md)
   UnitSynthOptions synth;  // --size, --seed, --supersampling and --name land here directly
   std::vector<float> angles{160, 130, 90, 40, 10}, phis;
 };
@@ -99,7 +99,8 @@ void register_unit_synth(CLI::App& unit) {
   sub->add_option("--name", o.synth.name, "The unit's name (empty: the preset's)");
   sub->add_option(
       "--fibre", o.fibre,
-      "Fibre model: lambert (energy-conserving, with multiple scattering) or kajiya-kay (the old one)");
+      "Fibre model: kajiya-kay (default: the closer to a Cycles acquisition of fur) or lambert "
+      "(an energy-conserving cylinder with multiple scattering, about 2.4 times too dark against it)");
   sub->add_option("-o,--output", o.out, "Output unit folder (an existing unit is replaced only with --force)")
       ->required();
   add_common_options(*sub);

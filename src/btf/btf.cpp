@@ -20,9 +20,14 @@ LowPassBtf::LowPassBtf(std::vector<HemiDirection> views, std::vector<HemiDirecti
   view_interp_ = HemisphereInterpolator(views_);
   light_interp_ = HemisphereInterpolator(lights_);
   float top = 0;
-  for (const HemiDirection& d : lights_) top = std::max(top, d.theta_deg);
-  fade_start_deg_ = std::min(top, 89.0f);
-  fade_cos_ = std::cos(radians(fade_start_deg_));
+  for (const HemiDirection& d : views_) PELT_CHECK(d.theta_deg <= 90) << "view theta " << d.theta_deg;
+  for (const HemiDirection& d : lights_) {
+    PELT_CHECK(d.theta_deg <= kMaxLightThetaDeg) << "light theta " << d.theta_deg;
+    top = std::max(top, d.theta_deg);
+  }
+  below_sampled_ = top > 90.0f;
+  fade_start_deg_ = below_sampled_ ? top : std::min(top, 89.0f);
+  update_fade();
   data_.assign(n, 0.0f);
 }
 
@@ -42,22 +47,31 @@ DirWeights LowPassBtf::view_weights(const Vec3& v) const {
 
 void LowPassBtf::set_light_below_horizon_deg(float deg) {
   below_deg_ = std::clamp(deg, 0.0f, 60.0f);
-  below_sin_ = std::sin(radians(below_deg_));
+  update_fade();
+}
+
+void LowPassBtf::update_fade() {
+  fade_cos_ = std::cos(radians(fade_start_deg_));
+  fade_end_deg_ = 90.0f + below_deg_;
+  if (below_sampled_) fade_end_deg_ = std::max(fade_end_deg_, fade_start_deg_ + kMeasuredFadeDeg);
+  fade_end_deg_ = std::min(fade_end_deg_, 180.0f);
+  // 90° exactly: cos would be ~4e-8, and a light on the horizon must give nothing there.
+  end_cos_ = fade_end_deg_ == 90.0f ? 0.0f : std::cos(radians(fade_end_deg_));
 }
 
 DirWeights LowPassBtf::light_weights(const Vec3& l) const {
   const float len = glm::length(l);
   if (!(len > 0)) return DirWeights{};
-  const float c = l.z / len;  // cos θ; below the horizon, minus the sine of the depth
-  if (!(c > -below_sin_) || (below_sin_ == 0.0f && !(l.z > 0))) return DirWeights{};
+  const float c = l.z / len;  // cos θ
+  if (!(c > end_cos_)) return DirWeights{};
   DirWeights w;
-  if (l.z > 0) {
+  if (l.z > 0 || below_sampled_) {
     w = light_interp_.weights(l);
   } else {
     w = light_interp_.weights_at(horizon_point(l));
   }
   if (c < fade_cos_) {
-    const float t = (c + below_sin_) / (fade_cos_ + below_sin_);
+    const float t = (c - end_cos_) / (fade_cos_ - end_cos_);
     const float s = t * t * (3.0f - 2.0f * t);
     for (int i = 0; i < w.count; ++i) w.weight[i] *= s;
   }

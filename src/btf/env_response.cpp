@@ -11,8 +11,8 @@ LightFootprints light_footprints(const LowPassBtf& btf) {
   PELT_CHECK(!btf.empty()) << "an empty BTF";
   constexpr int kTheta = 256, kPhi = 512;
   const size_t nl = size_t(btf.light_count());
-  // The light weights reach light_below_horizon_deg() below the horizon (fur is a volume).
-  const double theta_max = kPi / 2 + double(radians(btf.light_below_horizon_deg()));
+  // The light weights reach to the fade's end, below the horizon when set (fur is a volume).
+  const double theta_max = double(radians(btf.light_fade_end_deg()));
   // Per θ ring, partial sums (the rings run in parallel, then add up in order: deterministic).
   std::vector<std::vector<double>> ring_omega(kTheta), ring_moment(kTheta);
   parallel_for(kTheta, 8, [&](size_t b, size_t e) {

@@ -243,7 +243,7 @@ std::vector<D2> disc_points(const std::vector<HemiDirection>& dirs) {
   PELT_CHECK(!dirs.empty() && dirs.size() < 65536) << dirs.size() << " directions";
   std::vector<D2> p;
   for (const HemiDirection& d : dirs) {
-    PELT_CHECK(d.theta_deg >= 0 && d.theta_deg <= 90) << "theta " << d.theta_deg;
+    PELT_CHECK(d.theta_deg >= 0 && d.theta_deg < 180) << "theta " << d.theta_deg;
     const double r = double(d.theta_deg) / 90.0, f = double(d.phi_deg) * std::numbers::pi / 180.0;
     p.emplace_back(r * std::cos(f), r * std::sin(f));
   }

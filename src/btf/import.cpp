@@ -378,9 +378,11 @@ std::optional<BtfImageName> parse_btf_image_name(std::string_view stem, std::str
   if (at != s.size()) return fail("unexpected '" + std::string(stem.substr(at)) + "' after the view azimuth");
   for (const HemiDirection* d : {&n.light, &n.view}) {
     const char* what = d == &n.light ? "light" : "view";
-    if (!(d->theta_deg <= 90))
-      return fail(std::string(what) + " elevation " + std::to_string(int(d->theta_deg)) +
-                  " is beyond 90 degrees");
+    // Lights may be sampled below the horizon (a virtual acquisition lights fur from there).
+    const float top = d == &n.light ? LowPassBtf::kMaxLightThetaDeg : 90.0f;
+    if (!(d->theta_deg <= top))
+      return fail(std::string(what) + " elevation " + std::to_string(int(d->theta_deg)) + " is beyond " +
+                  std::to_string(int(top)) + " degrees");
     if (!(d->phi_deg < 360))
       return fail(std::string(what) + " azimuth " + std::to_string(int(d->phi_deg)) +
                   " is not below 360 degrees");

@@ -207,15 +207,19 @@ void check_payload(const std::string& s, const DecodedHeader& h, const std::stri
 }
 
 // `n` directions from byte `at` on (advanced past them): each in range, no two the same.
+// Views are at most 90 degrees from the normal, lights at most LowPassBtf::kMaxLightThetaDeg
+// (sets may sample light below the horizon).
 std::vector<HemiDirection> read_directions(const std::string& s, size_t& at, uint32_t n, const char* what,
                                            const std::string& name) {
+  const bool light = std::string(what) == "light";
+  const float top = light ? LowPassBtf::kMaxLightThetaDeg : 90.0f;
   std::vector<HemiDirection> d(n);
   for (uint32_t i = 0; i < n; ++i, at += 8) {
     d[i].theta_deg = le_f32(s, at), d[i].phi_deg = le_f32(s, at + 4);
-    if (!(d[i].theta_deg >= 0 && d[i].theta_deg <= 90) || !(d[i].phi_deg >= 0 && d[i].phi_deg < 360)) {
+    if (!(d[i].theta_deg >= 0 && d[i].theta_deg <= top) || !(d[i].phi_deg >= 0 && d[i].phi_deg < 360)) {
       throw InputError(name, std::string(what) + " direction " + std::to_string(i) + " (theta " +
                                  compact_number(d[i].theta_deg) + ", phi " + compact_number(d[i].phi_deg) +
-                                 ") is outside theta in [0, 90], phi in [0, 360)");
+                                 ") is outside theta in [0, " + compact_number(top) + "], phi in [0, 360)");
     }
   }
   for (uint32_t i = 0; i < n; ++i) {

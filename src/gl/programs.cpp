@@ -26,7 +26,8 @@ void set_btf_uniforms(const Program& p, const LowPassBtf& btf, const BtfTables& 
   glProgramUniform1uiv(p.id(), p.uniform("u_hemi_header"), 24, t.header);
   glProgramUniform1uiv(p.id(), p.uniform("u_hemi_base"), 2, t.base);
   glProgramUniform1f(p.id(), p.uniform("u_fade_cos"), std::cos(radians(btf.light_fade_start_deg())));
-  glProgramUniform1f(p.id(), p.uniform("u_below_sin"), btf.light_below_horizon_sin());
+  glProgramUniform1f(p.id(), p.uniform("u_end_cos"), btf.light_fade_end_cos());
+  glProgramUniform1i(p.id(), p.uniform("u_lights_below"), btf.lights_below_horizon() ? 1 : 0);
   glProgramUniform1f(p.id(), p.uniform("u_uv_scale"), uv_scale);
 }
 

@@ -168,7 +168,7 @@ put("btf/mismatched_sizes/tl000 pl000 tv000 pv000.png", px)
 put("btf/mismatched_sizes/tl045 pl000 tv000 pv000.png", px3)
 put("btf/bad_image/tl000 pl000 tv000 pv000.png", px)
 put("btf/bad_image/tl045 pl000 tv000 pv000.png", px[:30])
-put("btf/elevation_95/tl095 pl000 tv000 pv000.png", px)
+put("btf/elevation_95/tl000 pl000 tv095 pv000.png", px)  # views stop at 90 (lights may go to 150)
 put("btf/no_images/readme.txt", "nothing here\n")
 mem = io.BytesIO()
 with zipfile.ZipFile(mem, "w") as z:  # fixed dates, so the files come out the same every time

@@ -292,6 +292,48 @@ TEST(LowPassBtf, LightBelowTheHorizonFadesOutAtTheSetDepth) {
   EXPECT_EQ(b.light_weights(direction_from_angles(90.5f, 30)).count, 0);
 }
 
+// A set that samples lights below the horizon (virtual acquisition: rings at 100 and 110
+// degrees) is looked up where the light is, exact at those samples; the fade runs from the
+// deepest ring to the deeper of 90 + below_horizon_deg and that ring + kMeasuredFadeDeg.
+TEST(LowPassBtf, LightsSampledBelowTheHorizonAreLookedUpThere) {
+  std::vector<HemiDirection> lights = ubo2003_directions();
+  for (float t : {90.0f, 100.0f, 110.0f})
+    for (int i = 0; i < 24; ++i) lights.push_back(HemiDirection{t, 15.0f * float(i)});
+  LowPassBtf b(ubo2003_directions(), lights, 1);
+  // Value = 1 + theta / 100 of the light: a lookup's value tells where it was looked up.
+  for (size_t v = 0; v < b.views().size(); ++v)
+    for (size_t l = 0; l < lights.size(); ++l)
+      for (int c = 0; c < 3; ++c)
+        b.data()[(v * lights.size() + l) * 3 + size_t(c)] = 1 + lights[l].theta_deg / 100;
+  EXPECT_TRUE(b.lights_below_horizon());
+  EXPECT_FLOAT_EQ(b.light_fade_start_deg(), 110.0f);
+  EXPECT_FLOAT_EQ(b.light_fade_end_deg(), 120.0f);
+  const Vec3 v = direction_from_angles(30, 0);
+  for (float t : {100.0f, 110.0f}) {
+    const DirWeights w = b.light_weights(direction_from_angles(t, 45));
+    EXPECT_NEAR(w.total(), 1.0f, 1e-5f) << t;
+    EXPECT_NEAR(b.eval(Vec2(0.5f), b.view_weights(v), w).x, 1 + t / 100, 1e-4f) << t;
+  }
+  // Between the rings: between their values (not the horizon's).
+  EXPECT_NEAR(b.eval(Vec2(0.5f), b.view_weights(v), b.light_weights(direction_from_angles(105, 45))).x, 2.05f,
+              2e-3f);
+  float prev = 1.0f;
+  for (float t = 110.0f; t < 121.0f; t += 0.05f) {
+    const float s = b.light_weights(direction_from_angles(t, 30)).total();
+    EXPECT_LE(s, prev + 1e-6f) << "theta " << t;
+    EXPECT_LT(prev - s, 0.02f) << "theta " << t;
+    prev = s;
+  }
+  EXPECT_EQ(b.light_weights(direction_from_angles(120.5f, 30)).count, 0);
+  // A scene's depth further than that moves the end.
+  b.set_light_below_horizon_deg(40.0f);
+  EXPECT_FLOAT_EQ(b.light_fade_end_deg(), 130.0f);
+  EXPECT_GT(b.light_weights(direction_from_angles(125, 30)).total(), 0.0f);
+  // Views stay clamped to the horizon.
+  EXPECT_EQ(b.view_weights(direction_from_angles(120, 40)).index[0],
+            b.view_weights(direction_from_angles(90, 40)).index[0]);
+}
+
 TEST(LowPassBtf, SplitEvaluationMatchesDirect) {
   const LowPassBtf b = make_btf(4);
   Rng r(2);
@@ -367,7 +409,8 @@ TEST(Pbtf, RoundTripFloat32IsExact) {
 
 TEST(Pbtf, RoundTripHalfThroughAFile) {
   testing::TempDir tmp;
-  const std::vector<HemiDirection> v{{0, 0}, {40, 90}, {40, 270}}, l{{10, 0}, {50, 120}, {50, 240}, {70, 0}};
+  // One light below the horizon: lights are stored to 150 degrees.
+  const std::vector<HemiDirection> v{{0, 0}, {40, 90}, {40, 270}}, l{{10, 0}, {50, 120}, {50, 240}, {105, 0}};
   LowPassBtf b = make_btf(3, v, l);
   b.data()[5] = 1234.5f;  // above 1: highlights survive float16
   b.data()[6] = 0.0f;
@@ -383,6 +426,8 @@ TEST(Pbtf, RoundTripHalfThroughAFile) {
   }
   EXPECT_EQ(c.data()[6], 0.0f);
   EXPECT_EQ(c.views()[1].phi_deg, 90.0f);
+  EXPECT_EQ(c.lights()[3].theta_deg, 105.0f);
+  EXPECT_TRUE(c.lights_below_horizon());
 }
 
 TEST(Pbtf, HalfConversion) {

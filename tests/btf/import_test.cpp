@@ -175,8 +175,14 @@ TEST(ParseName, UboAndUtiaNames) {
   std::string why;
   EXPECT_FALSE(parse_btf_image_name("tl015 pl000 tv030", &why));
   EXPECT_EQ(why, "expected a space or '_' before 'pv'");
-  EXPECT_FALSE(parse_btf_image_name("tl095 pl000 tv030 pv000", &why));
-  EXPECT_EQ(why, "light elevation 95 is beyond 90 degrees");
+  // Lights may be sampled below the horizon (to 150 degrees), views not.
+  n = parse_btf_image_name("tl110 pl015 tv030 pv000");
+  ASSERT_TRUE(n);
+  EXPECT_EQ(n->light.theta_deg, 110);
+  EXPECT_FALSE(parse_btf_image_name("tl155 pl000 tv030 pv000", &why));
+  EXPECT_EQ(why, "light elevation 155 is beyond 150 degrees");
+  EXPECT_FALSE(parse_btf_image_name("tl015 pl000 tv095 pv000", &why));
+  EXPECT_EQ(why, "view elevation 95 is beyond 90 degrees");
   EXPECT_FALSE(parse_btf_image_name("tl015 pl000 tv030 pv360", &why));
   EXPECT_EQ(why, "view azimuth 360 is not below 360 degrees");
   EXPECT_FALSE(parse_btf_image_name("tl015 pl000 tv030 pv060 copy", &why));

@@ -96,7 +96,7 @@ TEST(Synth, FibreOptionReachesTheRendererAndChangesTheBtf) {
   const std::string kk = (tmp / "kk.pbtf").string(), lambert = (tmp / "lambert.pbtf").string();
   auto r = testing::run_pelt("btf synth --preset fur --size 8 --fibre kajiya-kay -q -o '" + kk + "'");
   ASSERT_EQ(r.status, 0) << r.err;
-  r = testing::run_pelt("btf synth --preset fur --size 8 -q -o '" + lambert + "'");
+  r = testing::run_pelt("btf synth --preset fur --size 8 --fibre lambert -q -o '" + lambert + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   const LowPassBtf a = read_pbtf(kk), b = read_pbtf(lambert);
   EXPECT_NE(a.description.find("kajiya-kay fibres"), std::string::npos) << a.description;
@@ -118,6 +118,21 @@ TEST(Synth, UnknownPresetIsAUsageError) {
   BtfSynthOptions o;
   o.preset = "velvet";
   EXPECT_THROW(synthesize_btf(o), UsageError);
+}
+
+// The acquired fur (scripts/make_acquired.sh): the 81 UBO2003 views, 177 lights down to 20 degrees
+// below the horizon, said to come from pelt acquire; lit from overhead and still lit from below
+// the horizon.
+TEST(Bundled, AcquiredFurSamplesLightBelowTheHorizon) {
+  const LowPassBtf b = read_pbtf(testing::data_dir() / "btf" / "fur_acquired.pbtf");
+  EXPECT_EQ(b.view_count(), 81);
+  EXPECT_EQ(b.light_count(), 177);
+  EXPECT_TRUE(b.lights_below_horizon());
+  EXPECT_FLOAT_EQ(b.light_fade_start_deg(), 110.0f);
+  EXPECT_NE(b.description.find("Cycles acquisition of fur (pelt acquire"), std::string::npos) << b.description;
+  const Vec3 v(0, 0, 1);
+  EXPECT_GT(b.eval(Vec2(0.5f), v, Vec3(0, 0, 1)).y, 0.05f);
+  EXPECT_GT(b.eval(Vec2(0.5f), v, direction_from_angles(100, 0)).y, 0.0f);
 }
 
 TEST(Bundled, FurCarpetTowelAreValidUboBtfs) {

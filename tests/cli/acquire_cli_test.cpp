@@ -114,10 +114,13 @@ TEST(CliAcquire, PassesTheMaterialAndSizesToTheScript) {
   testing::TempDir tmp;
   const fs::path blender =
       fake_blender(tmp, std::string("echo \"$@\" > ") + quoted(tmp / "args") + "\n" + kWriteUnit);
-  const auto r = run_pelt("acquire --material towel --seed 7 --unit-size 64 --samples 9 --unit " +
-                          quoted(tmp / "u") + " --blender " + quoted(blender));
+  const auto r = run_pelt(
+      "acquire --material towel --seed 7 --unit-size 64 --samples 9 --density 2.5 "
+      "--elevation 70 --strand-length 0.05 --unit " +
+      quoted(tmp / "u") + " --blender " + quoted(blender));
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string args = testing::read_text(tmp / "args");
+  EXPECT_NE(args.find("--density 2.5 --elevation 70 --strand-length 0.05"), std::string::npos) << args;
   EXPECT_NE(args.find("--material towel --seed 7 --unit-size 64"), std::string::npos) << args;
   EXPECT_NE(args.find("--samples 9"), std::string::npos) << args;
   EXPECT_NE(args.find("--unit-out " + (tmp / "u").string() + ".acquire-"), std::string::npos) << args;

@@ -137,9 +137,9 @@ TEST(UnitCli, SynthInfoSheet) {
   EXPECT_GT(sheet.width(), 3 * 16);
   EXPECT_GT(sheet.height(), 2 * 32);
 
-  // --fibre reaches the renderer: the old model gives other pictures.
+  // --fibre reaches the renderer: the other model (the default is kajiya-kay) gives other pictures.
   r = run_pelt(
-      "unit synth --preset towel --size 24 --supersampling 1 --angles 150,90,30 --fibre kajiya-kay -q -o " +
+      "unit synth --preset towel --size 24 --supersampling 1 --angles 150,90,30 --fibre lambert -q -o " +
       (tmp / "towel_kk").string());
   ASSERT_EQ(r.status, 0) << r.err;
   {

@@ -273,6 +273,7 @@ TEST(FibreModel, MultipleScatteringVanishesWithAlbedoAndGrowsWithDensity) {
     StrandPatch patch = make_patch(StrandPreset::Towel, 3, 1.0f);
     patch.period = period;
     StrandRenderOptions o;
+    o.fibre = FibreModel::Lambert;  // the model with the multiple-scattering term
     o.self_shadowing = false;
     o.ground = true;
     o.ground_albedo = Vec3(0.0f);
@@ -297,6 +298,7 @@ TEST(FibreModel, BothModelsRenderAndDiffer) {
   const StrandPatch patch = make_patch(StrandPreset::Fur, 1, 1.0f);
   const StrandCamera cam = tile_camera(30, 0, 24);
   StrandRenderOptions o;
+  o.fibre = FibreModel::Lambert;
   o.ground = true;
   const std::vector<StrandLight> light{{glm::normalize(Vec3(-0.5f, 0.1f, 1.0f)), Vec3(1.0f)}};
   const double lambert = mean_channel(render_strands(patch, cam, light, o).rgba, 1);

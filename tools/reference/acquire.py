@@ -42,9 +42,21 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import grooms  # noqa: E402
 import render_reference as rr  # noqa: E402
 
-ELEVATION = {"fur": 35.0, "carpet": 90.0, "towel": 90.0}
-DENSITY = {"fur": 8, "carpet": 7, "towel": 5}  # tufts per unit length, as make_patch
-PATCH_TUFT = {"fur": dict(count=12, spread=0.04), "carpet": dict(per_ply=14), "towel": dict(per_ply=8)}
+# The patch is built from the description the reference grooms have (tools/reference/scenes):
+# the grooms' own tuft model (grooms.TUFTS with its defaults: 48 hairs a fur lock, 26 fibres a
+# carpet ply, 13 a towel ply), their tilt elevation, and their density in tufts per strand length
+# (tufts per area x the strand length squared, square-rooted: bunny 2.2, cat 3.0, carpet plane
+# 4.4, carpet sphere 3.9, towel 2.9).
+ELEVATION = {"fur": 30.0, "carpet": 90.0, "towel": 70.0}
+DENSITY = {"fur": 2.6, "carpet": 4.2, "towel": 2.9}  # tufts per strand length
+# Tufts a side of one period (the period is TUFTS_A_SIDE / density strand lengths).
+TUFTS_A_SIDE = 6
+# The strand length in Blender units. Cycles' hair is not scale-invariant: the same patch of
+# carpet under the same light and view measured a luminance of 0.135 with strands 1 unit long,
+# 0.161 at 0.2 units and 0.164 at 0.04 (the reference grooms' strands are 0.03-0.05 units long,
+# and a Cycles render of the reference groom's own strands there gives 0.163). So the patch is
+# made at the grooms' size.
+STRAND_LENGTH = 0.04
 
 
 def parse_args():
@@ -59,6 +71,11 @@ def parse_args():
     ap.add_argument("--btf-size", type=int, default=32)
     ap.add_argument("--samples", type=int, default=0)
     ap.add_argument("--views", type=int, default=0, help="only the first N views (a quick test)")
+    ap.add_argument("--density", type=float, default=0.0, help="tufts per strand length (default: the grooms')")
+    ap.add_argument("--elevation", type=float, default=-1.0, help="tilt elevation, degrees (default: the grooms')")
+    ap.add_argument("--strand-length", type=float, default=STRAND_LENGTH, help="in Blender units")
+    ap.add_argument("--format", choices=["exr", "png"], default="exr",
+                    help="BTF images: linear float EXR (default: no clipping, no quantisation) or sRGB PNG")
     return ap.parse_args(argv)
 
 
@@ -225,22 +242,24 @@ def direction(th, ph):
     return (math.sin(t) * math.cos(p), math.sin(t) * math.sin(p), math.cos(t))
 
 
-def patch_strands(preset, seed, copies):
-    """A period-1 patch in the patch frame (z up, tilt towards +x), with its copies within
-    `copies` periods around it."""
+def patch_strands(preset, seed, copies, density, elevation_deg):
+    """A square patch in the patch frame (z up, tilt towards +x) in strand units (a strand is
+    about 1 long), one period = TUFTS_A_SIDE / density wide, with its copies within `copies`
+    periods around it. Returns (points, radii, albedos, period)."""
     rng = np.random.default_rng(seed)
-    n = DENSITY[preset]
-    e = math.radians(ELEVATION[preset])
-    pts, rad, alb = grooms.TUFTS[preset](rng, n * n, **PATCH_TUFT[preset])
+    n = TUFTS_A_SIDE
+    period = n / density
+    e = math.radians(elevation_deg)
+    pts, rad, alb = grooms.TUFTS[preset](rng, n * n)
     r = np.array([-math.sin(e), 0.0, math.cos(e)])
     s = np.array([0.0, -1.0, 0.0])
     t = np.array([math.cos(e), 0.0, math.sin(e)])
     T = n * n
     jj, ii = np.divmod(np.arange(T), n)
-    x0 = (ii + 0.5 + 0.7 * (rng.random(T) - 0.5)) / n
-    y0 = (jj + 0.5 + 0.7 * (rng.random(T) - 0.5)) / n
+    x0 = period * (ii + 0.5 + 0.7 * (rng.random(T) - 0.5)) / n
+    y0 = period * (jj + 0.5 + 0.7 * (rng.random(T) - 0.5)) / n
     turn = np.radians(12.0) * (2 * rng.random(T) - 1) if preset == "fur" else 2 * math.pi * rng.random(T)
-    scale = 0.92 + 0.16 * rng.random(T)  # strand units; the period is 1
+    scale = 0.92 + 0.16 * rng.random(T)  # as grooms.build_groom
     q = (pts[..., 0:1] * r + pts[..., 1:2] * s + pts[..., 2:3] * t) * scale[:, None, None, None]
     ct, st = np.cos(turn)[:, None, None], np.sin(turn)[:, None, None]
     xr, yr = ct * q[..., 0] - st * q[..., 1], st * q[..., 0] + ct * q[..., 1]
@@ -251,29 +270,70 @@ def patch_strands(preset, seed, copies):
     all_p, all_r, all_a = [], [], []
     for dj in range(-copies, copies + 1):
         for di in range(-copies, copies + 1):
-            all_p.append(world_pts + np.array([di, dj, 0.0]))
+            all_p.append(world_pts + np.array([di * period, dj * period, 0.0]))
             all_r.append(rad)
             all_a.append(alb)
-    return np.concatenate(all_p), np.concatenate(all_r), np.concatenate(all_a)
+    return np.concatenate(all_p), np.concatenate(all_r), np.concatenate(all_a), period
 
 
-def acquire_btf(a):
+def light_directions():
+    """The UBO2003 directions, rings of 24 at 85 and 90 degrees (grazing), and rings of 24 at
+    100 and 110 degrees: below the patch's horizon, where a volume of fur over a curved body
+    still catches light (the base plane casts no shadow, so such a light reaches the fibres
+    through the fur beside them, and the base itself, lit from behind, stays dark)."""
+    ring = lambda th: [(th, 360.0 * i / 24) for i in range(24)]
+    return ubo_directions() + ring(85) + ring(90) + ring(100) + ring(110)
+
+
+def write_exr(path, rgb):
+    """rgb: [H, W, 3] linear float, top row first; written as a float RGB OpenEXR."""
+    h, w, _ = rgb.shape
+    img = bpy.data.images.new("out", w, h, alpha=False, float_buffer=True)
+    # Non-Color: saved as given. A new float image is otherwise taken as linear and written
+    # through the display transform (sRGB-encoded numbers in a file every reader takes as linear).
+    img.colorspace_settings.name = "Non-Color"
+    px = np.ones((h, w, 4), dtype=np.float32)
+    px[..., :3] = rgb[::-1]
+    img.pixels.foreach_set(px.reshape(-1))
+    img.filepath_raw = path + ".tmp.exr"
+    img.file_format = "OPEN_EXR"
+    img.save()
+    bpy.data.images.remove(img)
+    os.replace(path + ".tmp.exr", path)
+
+
+def rectify(img, px_x, px_y, res):
+    x0, y0 = np.clip(np.floor(px_x).astype(int), 0, res - 2), np.clip(np.floor(px_y).astype(int), 0, res - 2)
+    fx, fy = np.clip(px_x - x0, 0, 1)[..., None], np.clip(px_y - y0, 0, 1)[..., None]
+    return (img[y0, x0] * (1 - fx) * (1 - fy) + img[y0, x0 + 1] * fx * (1 - fy) +
+            img[y0 + 1, x0] * (1 - fx) * fy + img[y0 + 1, x0 + 1] * fx * fy)
+
+
+def setup_patch(a, res):
+    """The patch scene: strands, base, lights in their own light groups, the compositor writing
+    each group's pass. Returns (scene, light names, pass folder, period in Blender units)."""
     preset = a.material
-    views = ubo_directions()
-    lights = ubo_directions() + [(85, 360.0 * i / 24) for i in range(24)] + [(90, 360.0 * i / 24) for i in range(24)]
-    N = a.btf_size
-    # Render resolution: the period's projection at about N pixels across, plus the margin.
-    copies = 4
-    res = 2 * N
-    s = base_render(a.samples or 256, res, res)
+    density = a.density or DENSITY[preset]
+    elevation = a.elevation if a.elevation >= 0 else ELEVATION[preset]
+    copies = 3
+    s = base_render(a.samples or 48, res, res)
     s.render.film_transparent = False
-    pts, rad, alb = patch_strands(preset, a.seed, copies)
+    s.render.use_persistent_data = True  # the BVH is built once for all views
+    # No clamping: with a light group per direction Cycles picks one of ~180 suns per light
+    # sample and weights it by their count, so the references' indirect clamp (10, right for one
+    # sun) cuts most multiply-scattered light. A fur patch at the fur plane's view and light
+    # (rectified mean, linear RGB): one sun 0.182 0.159 0.131; 154 suns clamped 0.070 0.061 0.051,
+    # unclamped 0.171 0.140 0.105.
+    s.cycles.sample_clamp_indirect = 0.0
+    pts, rad, alb, period = patch_strands(preset, a.seed, copies, density, elevation)
+    L = a.strand_length
     # The strands of tufts far from the period cannot be seen through it; they still shade it.
-    rr.add_strands(pts, rad, alb, rr.hair_material(preset))
+    rr.add_strands(pts * L, rad * L, alb, rr.hair_material(preset))
     ground = bpy.data.meshes.new("ground")
-    big = copies + 1.0
+    big = (copies + 1.0) * period * L
     ground.from_pydata([(-big, -big, 0), (big, -big, 0), (big, big, 0), (-big, big, 0)], [], [(0, 1, 2, 3)])
     gobj = bpy.data.objects.new("ground", ground)
+    gobj.visible_shadow = False
     ground.materials.append(rr.diffuse_material("base", tuple(0.5 * np.asarray(grooms.BASE_ALBEDO[preset]))))
     s.collection.objects.link(gobj)
     w = bpy.data.worlds.new("black")
@@ -282,12 +342,11 @@ def acquire_btf(a):
     s.world = w
     vl = s.view_layers[0]
     names = []
-    for k, (th, ph) in enumerate(lights):
+    for k, (th, ph) in enumerate(light_directions()):
         name = "L%03d" % k
         vl.lightgroups.add(name=name)
         sun(name, direction(th, ph), 1.0, group=name)
         names.append(name)
-    # The compositor writes each light group's pass to its own EXR.
     s.use_nodes = True
     nt = s.node_tree
     nt.nodes.clear()
@@ -303,11 +362,38 @@ def acquire_btf(a):
         fo.file_slots.new(name)
         nt.links.new(rl.outputs["Combined_" + name], fo.inputs[name])
     s.render.filepath = os.path.join(tmp, "combined.exr")
+    return s, names, tmp, period * L
+
+
+def write_sample(a, light, view, c):
+    out = os.path.join(a.btf_out, "tl%03d pl%03d tv%03d pv%03d.%s" % (
+        round(light[0]), round(light[1]), round(view[0]), round(view[1]), a.format))
+    if a.format == "exr":
+        write_exr(out, np.ascontiguousarray(c, dtype=np.float32))
+    else:
+        write_png(out, np.round(srgb_encode(c) * 255).astype(np.uint8))
+
+
+def acquire_btf(a):
+    views = ubo_directions()
+    lights = light_directions()
+    N = a.btf_size
+    res = 2 * N  # the period's projection at about N pixels across, plus the margin
     os.makedirs(a.btf_out, exist_ok=True)
+    s, names, tmp, P = setup_patch(a, res)
+    # The patch's description is mirror-symmetric about its xz plane (the tilt leans towards +x,
+    # the tufts' turns and jitter are symmetric), so the view (theta, phi) under the light
+    # (theta_l, phi_l) is the view (theta, 360 - phi) under (theta_l, 360 - phi_l) with the
+    # rectified image's rows flipped (base y -> period - y). Only the views with phi in [0, 180]
+    # are rendered; the others are written as those mirrors (46 renders instead of 81).
+    rendered = [d for d in views if d[1] <= 180.0 + 1e-6]
+    mirrors = {d: [m for m in views if m[1] > 180.0 + 1e-6 and abs(m[0] - d[0]) < 1e-6 and
+                   abs((360.0 - m[1]) - d[1]) < 1e-3] for d in rendered}
+    light_index = {(round(th, 3), round(ph % 360.0, 3)): k for k, (th, ph) in enumerate(lights)}
     if a.views:
-        views = views[:a.views]
+        rendered = rendered[:a.views]
     timing = []
-    for vi, (tv, pv) in enumerate(views):
+    for vi, (tv, pv) in enumerate(rendered):
         t0 = time.time()
         v = Vector(direction(tv, pv))
         up_hint = Vector((0, 1, 0)) if abs(v.y) < 0.9 else Vector((1, 0, 0))
@@ -316,35 +402,33 @@ def acquire_btf(a):
         # Ortho window: the period's base square projected, plus one pixel.
         up = (up_hint - up_hint.dot(v) * v).normalized()
         right = up.cross(v)
-        corners = [Vector((x, y, 0)) for x in (0, 1) for y in (0, 1)]
+        corners = [Vector((x, y, 0)) for x in (0, P) for y in (0, P)]
         xs = [c.dot(right) for c in corners]
         ys = [c.dot(up) for c in corners]
         extent = max(max(xs) - min(xs), max(ys) - min(ys)) * (1 + 2.0 / res)
-        center = Vector((0.5, 0.5, 0.0))
+        center = Vector((0.5 * P, 0.5 * P, 0.0))
         cam, right, up = ortho_camera(tuple(v), tuple(up), tuple(center), extent, 1.0)
         s.frame_set(1)
         bpy.ops.render.render(write_still=False)
         bpy.data.objects.remove(cam)
         # Rectify: base point (x, y, 0) -> image position.
         jj, ii = np.mgrid[0:N, 0:N]
-        bx, by = (ii + 0.5) / N, 1.0 - (jj + 0.5) / N
-        rel = np.stack([bx - 0.5, by - 0.5, np.zeros_like(bx)], -1)
+        bx, by = P * (ii + 0.5) / N, P * (1.0 - (jj + 0.5) / N)
+        rel = np.stack([bx - 0.5 * P, by - 0.5 * P, np.zeros_like(bx)], -1)
         u = (rel @ np.array(right)) / extent + 0.5  # 0..1 left to right
         w_ = 0.5 - (rel @ np.array(up)) / extent  # 0..1 top to bottom
         px_x, px_y = u * res - 0.5, w_ * res - 0.5
         for k, name in enumerate(names):
             path = os.path.join(tmp, "%s%04d.exr" % (name, 1))
-            img = read_exr(path)[..., :3]
+            c = rectify(read_exr(path)[..., :3], px_x, px_y, res)
             os.remove(path)
-            x0, y0 = np.clip(np.floor(px_x).astype(int), 0, res - 2), np.clip(np.floor(px_y).astype(int), 0, res - 2)
-            fx, fy = np.clip(px_x - x0, 0, 1)[..., None], np.clip(px_y - y0, 0, 1)[..., None]
-            c = (img[y0, x0] * (1 - fx) * (1 - fy) + img[y0, x0 + 1] * fx * (1 - fy) +
-                 img[y0 + 1, x0] * (1 - fx) * fy + img[y0 + 1, x0 + 1] * fx * fy)
             tl, pl = lights[k]
-            out = "tl%03d pl%03d tv%03d pv%03d.png" % (round(tl), round(pl), round(tv), round(pv))
-            write_png(os.path.join(a.btf_out, out), np.round(srgb_encode(c) * 255).astype(np.uint8))
+            write_sample(a, (tl, pl), (tv, pv), c)
+            for mv in mirrors[(tv, pv)]:
+                ml = lights[light_index[(round(tl, 3), round((360.0 - pl) % 360.0, 3))]]
+                write_sample(a, ml, mv, c[::-1])
         timing.append(time.time() - t0)
-        print("acquire: view %d/%d (theta %g, phi %g): %.1f s" % (vi + 1, len(views), tv, pv, timing[-1]),
+        print("acquire: view %d/%d (theta %g, phi %g): %.1f s" % (vi + 1, len(rendered), tv, pv, timing[-1]),
               flush=True)
     for f in os.listdir(tmp):
         os.remove(os.path.join(tmp, f))

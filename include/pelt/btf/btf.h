@@ -22,14 +22,17 @@
 // Evaluation (the renderer's hot path, allocation-free): view_weights() and light_weights() give
 // at most three (index, weight) pairs each — barycentric on a Delaunay triangulation of each
 // hemisphere's samples, see hemisphere.h — and eval() sums at most 4 texels × 3 × 3 samples.
-// Directions below the horizon: a view with z < 0 is clamped to the horizon (z = 0, same azimuth);
-// a light more than d = light_below_horizon_deg() below it gives no light (empty weights, eval
-// returns 0), one less far below is looked up at the horizon (same azimuth). Between the highest
-// sampled light elevation θmax and that depth the light weights (clamped to the outermost samples)
-// fade with s((cos θ + sin d) / (cos θmax + sin d)), s(t) = 3t² − 2t³: 1 at θmax, 0 at d below the
-// horizon, C¹ on both ends, so a setting light darkens smoothly instead of switching off. d is 0
-// (the fade ends at the horizon) unless set; scenes set btf.below_horizon_deg (20).
-
+// Directions below the horizon: a view with z < 0 is clamped to the horizon (z = 0, same azimuth).
+// Lights: sets may sample light directions below the horizon (θ up to kMaxLightThetaDeg: fur is a
+// volume, and a virtual acquisition can light its strands from there); the deepest sampled light
+// elevation is θmax. A set sampled no further than the horizon (a measured one) fades between
+// θmax (at most 89°) and d = light_below_horizon_deg() below the horizon, a light below the
+// horizon being looked up at the horizon (same azimuth); a set sampled below it is looked up
+// where the light is (clamped to the samples' hull past θmax) and fades between θmax and the
+// deeper of 90° + d and θmax + kMeasuredFadeDeg. The fade is s((cos θ − cos θend) /
+// (cos θmax − cos θend)), s(t) = 3t² − 2t³: 1 at θmax, 0 at θend, C¹ on both ends, so a setting
+// light darkens smoothly instead of switching off; past θend a light gives no light (empty
+// weights, eval returns 0). d is 0 unless set; scenes set btf.below_horizon_deg (20).
 #include <pelt/btf/hemisphere.h>
 #include <pelt/core/math.h>
 
@@ -111,8 +114,20 @@ class LowPassBtf {
   // Free text saying where the data came from (stored in the .pbtf).
   std::string description;
 
-  // The highest sampled light elevation, where the horizon fade starts (degrees, at most 89).
+  // Light elevations are at most this (60° below the horizon); views at most 90°.
+  static constexpr float kMaxLightThetaDeg = 150.0f;
+  // How far past the deepest light sample of a set sampled below the horizon the fade runs.
+  static constexpr float kMeasuredFadeDeg = 10.0f;
+
+  // The deepest sampled light elevation θmax, where the fade starts (degrees; at most 89 for a
+  // set sampled no further than the horizon).
   float light_fade_start_deg() const { return fade_start_deg_; }
+  // Where the fade ends (degrees from the normal) and its cosine, for shaders that mirror
+  // light_weights().
+  float light_fade_end_deg() const { return fade_end_deg_; }
+  float light_fade_end_cos() const { return end_cos_; }
+  // Whether the set samples lights below the horizon.
+  bool lights_below_horizon() const { return below_sampled_; }
 
   // How far below a point's horizon a light still reaches the fur (degrees; 0: the fade ends
   // at the horizon, as measured sets have it). Fur is a volume: a light a little below the
@@ -121,18 +136,20 @@ class LowPassBtf {
   // fade from the top sample runs on to this depth, with the light looked up at the horizon
   // (its azimuth kept) once it is below it. Without it every surface past the terminator is
   // black at once, and so is every silhouette pixel whose normal turns away from the light.
+  // A set whose light samples reach below the horizon fades past them as above.
   void set_light_below_horizon_deg(float deg);
   float light_below_horizon_deg() const { return below_deg_; }
-  // sin of that depth, for shaders that mirror light_weights().
-  float light_below_horizon_sin() const { return below_sin_; }
 
  private:
   std::vector<HemiDirection> views_, lights_;
   int k_ = 0;
   std::vector<float> data_;
   HemisphereInterpolator view_interp_, light_interp_;
+  void update_fade();
   float fade_start_deg_ = 89.0f, fade_cos_ = 0.0f;
-  float below_deg_ = 0.0f, below_sin_ = 0.0f;
+  float fade_end_deg_ = 90.0f, end_cos_ = 0.0f;
+  float below_deg_ = 0.0f;
+  bool below_sampled_ = false;
 };
 
 // The Bonn UBO2003 sampling: θ = 0, 15, 30, 45, 60, 75° with 1, 6, 12, 18, 20, 24 azimuths evenly

@@ -4,8 +4,8 @@
 // hemisphere per pixel.
 //
 // The BTF is interpolated over light direction with weights w_l(ω) (LowPassBtf::light_weights:
-// barycentric on the light samples' triangulation, faded towards the horizon or to
-// light_below_horizon_deg() below it, zero further down), so
+// barycentric on the light samples' triangulation, faded past the deepest sample to
+// light_fade_end_deg(), zero further down), so
 // under radiance L(ω) from every direction a texel t seen from view sample v sends
 //     ∫ Σ_l BTF(t, v, l) w_l(ω) L(ω) dω = Σ_l BTF(t, v, l) ∫ w_l(ω) L(ω) dω.
 // Per light sample the footprint's solid angle Ω_l = ∫ w_l dω and its first moment
@@ -24,8 +24,8 @@
 // Normalisation: Σ_l Ω_l = ∫ Σ_l w_l dω = 2π (1 − cos θmax / 2) — the whole hemisphere less what
 // the horizon fade between the highest light sample θmax and the horizon takes (∫₀¹ s = 1/2 of
 // that band's cos-measure) — so a BTF constant c over its light samples has A = c · 2π (1 − cos θmax / 2).
-// With light below the horizon (btf.below_horizon_deg) the integral runs on to that depth and
-// the total grows by the fade's share of the band below the horizon.
+// With light below the horizon (btf.below_horizon_deg, or a set sampled below it) the integral
+// runs on to the fade's end and the total grows by what the weights cover below the horizon.
 
 #include <pelt/btf/btf.h>
 

@@ -27,7 +27,8 @@ struct BtfSynthOptions {
   uint64_t seed = 1;           // of the procedural patch
   float tile_size = 1.0f;      // patch period in strand units (about one strand length)
   bool self_shadowing = true;
-  FibreModel fibre = FibreModel::Lambert;  // how a fibre scatters (strands.h)
+  FibreModel fibre =
+      FibreModel::KajiyaKay;  // how a fibre scatters (strands.h; the default is the closer to Cycles)
 };
 
 struct BtfSynthReport {

@@ -30,8 +30,9 @@ struct UnitSynthOptions {
   int size = 128;  // image height, pixels; the width follows the unit's shape
   uint64_t seed = 1;
   int supersampling = 3;
-  std::string name;                        // empty: the preset's name
-  FibreModel fibre = FibreModel::Lambert;  // how a fibre scatters (strands.h)
+  std::string name;  // empty: the preset's name
+  FibreModel fibre =
+      FibreModel::KajiyaKay;  // how a fibre scatters (strands.h; the default is the closer to Cycles)
 };
 
 // Throws UsageError for bad options (no angles, angles out of range, duplicate views, size out of

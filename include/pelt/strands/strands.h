@@ -35,7 +35,7 @@
 // `color` its linear RGB radiance (a white Lambertian plane facing the light has radiance
 // `color`). Shading per fibre with unit tangent T, light L, eye E and half vector H = N(L + E),
 // by the fibre model (StrandRenderOptions::fibre):
-//  - FibreModel::Lambert (the default; derived in strand_render.cpp, docs/btf.md): a fibre is a
+//  - FibreModel::Lambert (derived in strand_render.cpp, docs/btf.md): a fibre is a
 //    cylinder with a Lambertian surface, single-scattering albedo a, whose width-averaged
 //    radiance is (1 − F_R) a sin(T, L) ((π − ψ) cos ψ + sin ψ) / 4 (ψ the azimuth between L and E
 //    about T), plus the Kajiya–Kay lobe (1 − (T·H)²)^(shininess / 2) normalised to reflect the
@@ -43,7 +43,8 @@
 //    albedo. In Tile framing a
 //    multiple-scattering term (Chandrasekhar–Hapke, from a, the light's and the eye's elevation
 //    and the layer's opacity towards the light) is added to every fibre. `specular` is unused.
-//  - FibreModel::KajiyaKay (Kajiya & Kay 1989, single scattering only, not energy-conserving):
+//  - FibreModel::KajiyaKay (the default: the closer to a Cycles acquisition, docs/btf.md; Kajiya &
+//    Kay 1989, single scattering only, not energy-conserving):
 //      albedo · diffuse · sin(T, L) + specular · (1 − (T·H)²)^(shininess / 2).
 // Either times the light's colour and its transmittance through the other fibres
 // (self-shadowing), plus `ambient` · albedo (a for Lambert) · colour unshadowed. Self-shadowing
@@ -131,7 +132,7 @@ struct StrandRenderOptions {
   float ambient = 0.0f;        // unshadowed share of each light, times albedo
   bool ground = false;         // Tile framing: an opaque Lambertian base plane z = 0 under the fibres
   Vec3 ground_albedo{0.15f};
-  FibreModel fibre = FibreModel::Lambert;
+  FibreModel fibre = FibreModel::KajiyaKay;
 };
 
 // The scattering of one fibre under FibreModel::Lambert, per unit light colour (the derivation

@@ -116,7 +116,8 @@ uniform int u_btf_k;
 uniform int u_btf_views;
 uniform int u_btf_lights;
 uniform float u_fade_cos;
-uniform float u_below_sin;
+uniform float u_end_cos;
+uniform bool u_lights_below;
 uniform float u_uv_scale;
 
 struct DirW {
@@ -227,22 +228,23 @@ DirW view_weights(vec3 v) {
   return hemi_weights_at(0, horizon_point(v));
 }
 
-// LowPassBtf::light_weights: faded from the top sample to u_below_sin below the horizon, looked
-// up at the horizon (same azimuth) below it.
+// LowPassBtf::light_weights: faded from the deepest sample (cos u_fade_cos) to cos u_end_cos;
+// below the horizon looked up at the horizon (same azimuth) unless the set samples lights there
+// (u_lights_below).
 DirW light_weights(vec3 l) {
   DirW w;
   w.count = 0;
   float len = length(l);
   if (!(len > 0.0)) return w;
   float c = l.z / len;
-  if (!(c > -u_below_sin) || (u_below_sin == 0.0 && !(l.z > 0.0))) return w;
-  if (l.z > 0.0) {
+  if (!(c > u_end_cos)) return w;
+  if (l.z > 0.0 || u_lights_below) {
     w = hemi_weights_at(1, disc_point(l));
   } else {
     w = hemi_weights_at(1, horizon_point(l));
   }
   if (c < u_fade_cos) {
-    float t = (c + u_below_sin) / (u_fade_cos + u_below_sin);
+    float t = (c - u_end_cos) / (u_fade_cos - u_end_cos);
     w.w *= t * t * (3.0 - 2.0 * t);
   }
   return w;
