@@ -81,7 +81,6 @@ void write_preview(const SampleOptions& o, const SceneDesc& scene, const Mesh& m
   }
 }
 
-// The scene's points and tilts, written as PLY and said on stdout.
 // The scene's points as a render makes them: every object (transformed), its maps and its groom
 // (scene/scene_objects.h).
 SurfacePoints scene_points(const SceneDesc& scene, const SceneObjects& objects, const SamplingDesc& sampling,
@@ -90,6 +89,7 @@ SurfacePoints scene_points(const SceneDesc& scene, const SceneObjects& objects, 
   return make_points(objects, sampling, scene.tilt, nominal, scene_path.string(), run);
 }
 
+// The scene's points and tilts, written as PLY and said on stdout.
 SurfacePoints sample_and_write(const SampleOptions& o, const std::filesystem::path& scene_path,
                                const SceneDesc& scene, const SceneObjects& objects,
                                const ProgressRange& run) {

@@ -53,8 +53,8 @@ void LowPassBtf::set_light_below_horizon_deg(float deg) {
 void LowPassBtf::update_fade() {
   fade_cos_ = std::cos(radians(fade_start_deg_));
   fade_end_deg_ = 90.0f + below_deg_;
+  // At most 150 + 10 degrees: the constructor holds lights to kMaxLightThetaDeg.
   if (below_sampled_) fade_end_deg_ = std::max(fade_end_deg_, fade_start_deg_ + kMeasuredFadeDeg);
-  fade_end_deg_ = std::min(fade_end_deg_, 180.0f);
   // 90° exactly: cos would be ~4e-8, and a light on the horizon must give nothing there.
   end_cos_ = fade_end_deg_ == 90.0f ? 0.0f : std::cos(radians(fade_end_deg_));
 }

@@ -207,12 +207,10 @@ void check_payload(const std::string& s, const DecodedHeader& h, const std::stri
 }
 
 // `n` directions from byte `at` on (advanced past them): each in range, no two the same.
-// Views are at most 90 degrees from the normal, lights at most LowPassBtf::kMaxLightThetaDeg
-// (sets may sample light below the horizon).
+// `top`: the largest theta allowed (views 90, lights LowPassBtf::kMaxLightThetaDeg: sets may sample
+// light below the horizon).
 std::vector<HemiDirection> read_directions(const std::string& s, size_t& at, uint32_t n, const char* what,
-                                           const std::string& name) {
-  const bool light = std::string(what) == "light";
-  const float top = light ? LowPassBtf::kMaxLightThetaDeg : 90.0f;
+                                           float top, const std::string& name) {
   std::vector<HemiDirection> d(n);
   for (uint32_t i = 0; i < n; ++i, at += 8) {
     d[i].theta_deg = le_f32(s, at), d[i].phi_deg = le_f32(s, at + 4);
@@ -255,8 +253,9 @@ LowPassBtf decode_pbtf(const std::string& s, const std::string& name, PbtfInfo* 
   const DecodedHeader h = read_header(s, name);
   check_payload(s, h, name);
   size_t at = kPbtfHeaderBytes;
-  std::vector<HemiDirection> views = read_directions(s, at, h.nv, "view", name);
-  std::vector<HemiDirection> lights = read_directions(s, at, h.nl, "light", name);
+  std::vector<HemiDirection> views = read_directions(s, at, h.nv, "view", 90.0f, name);
+  std::vector<HemiDirection> lights =
+      read_directions(s, at, h.nl, "light", LowPassBtf::kMaxLightThetaDeg, name);
   LowPassBtf btf(std::move(views), std::move(lights), int(h.k));
   btf.description = s.substr(at, h.desc_bytes);
   at += h.desc_bytes;

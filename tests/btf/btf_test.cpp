@@ -52,6 +52,19 @@ LowPassBtf make_btf(int k, std::vector<HemiDirection> views = ubo2003_directions
   return b;
 }
 
+// Walks the light from `from` to `to` degrees at azimuth 30: the weights' total never rises and
+// never drops by more than 0.02 a step of 0.05 degrees (a continuous fade). Returns the last total.
+float expect_smooth_fade(const LowPassBtf& b, float from, float to) {
+  float prev = 1.0f;
+  for (float t = from; t < to; t += 0.05f) {
+    const float s = b.light_weights(direction_from_angles(t, 30)).total();
+    EXPECT_LE(s, prev + 1e-6f) << "theta " << t;
+    EXPECT_LT(prev - s, 0.02f) << "theta " << t;
+    prev = s;
+  }
+  return prev;
+}
+
 TEST(Hemisphere, UboSamplingHas81DirectionsInSixRings) {
   const auto d = ubo2003_directions();
   ASSERT_EQ(d.size(), 81u);
@@ -252,13 +265,7 @@ TEST(LowPassBtf, EvalIsBoundedWrapsAndHandlesTheHorizon) {
   const DirWeights at75 = b.light_weights(direction_from_angles(75, 30));
   EXPECT_NEAR(at75.total(), 1.0f, 1e-5f);  // no fade at or above the last ring
   EXPECT_FLOAT_EQ(b.light_fade_start_deg(), 75.0f);
-  float prev = 1.0f;
-  for (float t = 75.0f; t < 90.0f; t += 0.05f) {
-    const float s = b.light_weights(direction_from_angles(t, 30)).total();
-    EXPECT_LE(s, prev + 1e-6f);
-    EXPECT_LT(prev - s, 0.02f) << "theta " << t;
-    prev = s;
-  }
+  const float prev = expect_smooth_fade(b, 75.0f, 90.0f);
   EXPECT_LT(prev, 0.01f);
 }
 
@@ -274,13 +281,7 @@ TEST(LowPassBtf, LightBelowTheHorizonFadesOutAtTheSetDepth) {
   EXPECT_GT(b.light_weights(direction_from_angles(90, 30)).total(), 0.05f);  // the horizon: lit
   EXPECT_GT(b.light_weights(direction_from_angles(100, 30)).total(), 0.0f);
   EXPECT_EQ(b.light_weights(direction_from_angles(110.5f, 30)).count, 0);
-  float prev = 1.0f;
-  for (float t = 75.0f; t < 111.0f; t += 0.05f) {
-    const float s = b.light_weights(direction_from_angles(t, 30)).total();
-    EXPECT_LE(s, prev + 1e-6f) << "theta " << t;
-    EXPECT_LT(prev - s, 0.02f) << "theta " << t;
-    prev = s;
-  }
+  const float prev = expect_smooth_fade(b, 75.0f, 111.0f);
   EXPECT_LT(prev, 1e-3f);
   // Below the horizon the light is looked up at the horizon, scaled by the fade.
   const DirWeights h = b.light_weights(direction_from_angles(90, 30)),
@@ -317,13 +318,7 @@ TEST(LowPassBtf, LightsSampledBelowTheHorizonAreLookedUpThere) {
   // Between the rings: between their values (not the horizon's).
   EXPECT_NEAR(b.eval(Vec2(0.5f), b.view_weights(v), b.light_weights(direction_from_angles(105, 45))).x, 2.05f,
               2e-3f);
-  float prev = 1.0f;
-  for (float t = 110.0f; t < 121.0f; t += 0.05f) {
-    const float s = b.light_weights(direction_from_angles(t, 30)).total();
-    EXPECT_LE(s, prev + 1e-6f) << "theta " << t;
-    EXPECT_LT(prev - s, 0.02f) << "theta " << t;
-    prev = s;
-  }
+  expect_smooth_fade(b, 110.0f, 121.0f);
   EXPECT_EQ(b.light_weights(direction_from_angles(120.5f, 30)).count, 0);
   // A scene's depth further than that moves the end.
   b.set_light_below_horizon_deg(40.0f);

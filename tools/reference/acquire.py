@@ -309,9 +309,10 @@ def rectify(img, px_x, px_y, res):
             img[y0 + 1, x0] * (1 - fx) * fy + img[y0 + 1, x0 + 1] * fx * fy)
 
 
-def setup_patch(a, res):
-    """The patch scene: strands, base, lights in their own light groups, the compositor writing
-    each group's pass. Returns (scene, light names, pass folder, period in Blender units)."""
+def setup_patch(a, res, lights):
+    """The patch scene: strands, base, a sun in its own light group per direction of `lights`, the
+    compositor writing each group's pass. Returns (scene, light names, pass folder, period in
+    Blender units)."""
     preset = a.material
     density = a.density or DENSITY[preset]
     elevation = a.elevation if a.elevation >= 0 else ELEVATION[preset]
@@ -342,7 +343,7 @@ def setup_patch(a, res):
     s.world = w
     vl = s.view_layers[0]
     names = []
-    for k, (th, ph) in enumerate(light_directions()):
+    for k, (th, ph) in enumerate(lights):
         name = "L%03d" % k
         vl.lightgroups.add(name=name)
         sun(name, direction(th, ph), 1.0, group=name)
@@ -380,7 +381,7 @@ def acquire_btf(a):
     N = a.btf_size
     res = 2 * N  # the period's projection at about N pixels across, plus the margin
     os.makedirs(a.btf_out, exist_ok=True)
-    s, names, tmp, P = setup_patch(a, res)
+    s, names, tmp, P = setup_patch(a, res, lights)
     # The patch's description is mirror-symmetric about its xz plane (the tilt leans towards +x,
     # the tufts' turns and jitter are symmetric), so the view (theta, phi) under the light
     # (theta_l, phi_l) is the view (theta, 360 - phi) under (theta_l, 360 - phi_l) with the
