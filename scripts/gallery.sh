@@ -96,6 +96,11 @@ scene=examples/fig6_btf.json strip shading "BTF per pixel" "btf.shading_rate=1" 
   "2x2 blocks" "btf.shading_rate=2" "8-pixel lattice (default)" "btf.shading_rate=8"
 strip shadows "no shadow maps" "shadows.enabled=false camera.azimuth_deg=-60" \
   "shadows of the body (default)" "shadows.enabled=true camera.azimuth_deg=-60"
+strip data "synthetic unit and BTF" "unit.path=data/units/fur btf.path=data/btf/fur.pbtf camera.azimuth_deg=-60" \
+  "acquired with Cycles (default)" "camera.azimuth_deg=-60"
+strip curved "flat BTF, no bounce" "btf.curved_horizon=false bounce.enabled=false camera.azimuth_deg=150" \
+  "bounce off the body" "btf.curved_horizon=false camera.azimuth_deg=150" \
+  "and the curved horizon (default)" "btf.curved_horizon=true camera.azimuth_deg=150"
 strip elevation "elevation 10°" "tilt.elevation_deg=10" "30° (paper)" "tilt.elevation_deg=30" "60°" "tilt.elevation_deg=60"
 
 # fidelity_NAME.png: pelt | the Cycles reference | the difference (pelt compare --diff), for every

@@ -8,6 +8,7 @@
 
 #include "commands.h"
 
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -26,7 +27,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct AcquireOptions {
-  std::string material, unit, btf, pbtf, blender, script;
+  std::string material, unit, btf, pbtf, blender, script, unit_light = "furnace";
   int seed = 1, samples = 0, btf_size = 16, unit_size = 128, views = 0, lowpass = 1;
   // 0 / negative: the script's defaults (the reference grooms' description).
   double density = 0, elevation = -1, strand_length = 0;
@@ -91,13 +92,19 @@ void install(const fs::path& temp, const fs::path& final_path) {
   fs::rename(temp, final_path);
 }
 
-int run_child(const std::vector<std::string>& args) {
+// Runs args[0] with args and waits; with `silent`, its stdout (Blender's progress lines) goes to
+// /dev/null, its stderr (the errors) stays.
+int run_child(const std::vector<std::string>& args, bool silent) {
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (silent) posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
   pid_t pid = 0;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0)
-    throw std::runtime_error("could not start " + args[0]);
+  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) throw std::runtime_error("could not start " + args[0]);
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR) throw std::runtime_error("waiting for " + args[0] + " failed");
@@ -144,6 +151,7 @@ void run_acquire(const AcquireOptions& o) {
                                 std::to_string(o.unit_size),
                                 "--btf-size",
                                 std::to_string(o.btf_size)};
+  args.insert(args.end(), {"--unit-light", o.unit_light});
   if (o.samples > 0) args.insert(args.end(), {"--samples", std::to_string(o.samples)});
   if (o.views > 0) args.insert(args.end(), {"--views", std::to_string(o.views)});
   if (o.density > 0) args.insert(args.end(), {"--density", compact_number(o.density)});
@@ -161,7 +169,7 @@ void run_acquire(const AcquireOptions& o) {
     args.insert(args.end(), {"--btf-out", btf_tmp.string()});
   }
   std::fflush(stdout);
-  const int rc = run_child(args);
+  const int rc = run_child(args, common().quiet);
   if (rc != 0)
     throw std::runtime_error(blender.string() + " failed (exit status " + std::to_string(rc) + ")");
   if (!o.pbtf.empty()) {
@@ -200,6 +208,10 @@ void register_acquire(CLI::App& app) {
   sub->add_option("--seed", o.seed, "Seed of the strands");
   sub->add_option("--samples", o.samples, "Cycles samples per pixel (default: 128 unit, 256 BTF)");
   sub->add_option("--unit-size", o.unit_size, "Unit image height in pixels");
+  sub->add_option("--unit-light", o.unit_light,
+                  "The unit's lighting: furnace (a white environment only: the pattern carries no light "
+                  "direction) or key (a key sun and a sun at the eye, which put a light direction into it)")
+      ->check(CLI::IsMember({"furnace", "key"}));
   sub->add_option("--btf-size", o.btf_size, "BTF image size in pixels (square)");
   sub->add_option("--density", o.density,
                   "Tufts per strand length of the BTF patch (default: the reference grooms')")

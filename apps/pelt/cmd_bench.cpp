@@ -172,11 +172,12 @@ void print_json(const BenchOptions& o, const fs::path& scene_path, const Scene& 
       "\"points\": %zu, \"micropolygons\": %zu, \"thresholds\": %zu, \"composite\": \"%s\", "
       "\"ms_per_frame\": %.3f, \"fps\": %.2f, \"stages\": {\"build\": %.3f, \"surface\": %.3f, "
       "\"pattern\": %.3f, \"composite\": %.3f}, \"shadows\": {\"maps\": %d, \"map_build_ms\": %.3f, "
-      "\"ms_per_frame_off\": %.3f, \"fps_off\": %.2f, \"surface_off\": %.3f}}\n",
+      "\"ms_per_frame_off\": %.3f, \"fps_off\": %.2f, \"surface_off\": %.3f}, \"bounce_build_ms\": %.3f}\n",
       scene_path.string().c_str(), o.backend.c_str(), device.c_str(), o.frames, o.width, o.height,
       thread_count(), scene.points().size(), r.micropolygons, scene.desc().pattern.thresholds.size(),
       std::string(kCompositeModeNames.name(scene.desc().composite)).c_str(), r.total, r.fps(), r.build,
-      r.surface, r.pattern, r.composite, sh.maps, sh.build_ms, sh.off.total, sh.off.fps(), sh.off.surface);
+      r.surface, r.pattern, r.composite, sh.maps, sh.build_ms, sh.off.total, sh.off.fps(), sh.off.surface,
+      scene.bounce_build_ms());
 }
 
 void print_table(const BenchOptions& o, const fs::path& scene_path, const Scene& scene,
@@ -196,6 +197,9 @@ void print_table(const BenchOptions& o, const fs::path& scene_path, const Scene&
   if (sh.maps > 0)
     std::printf("  %-22s %10.2f   (%.1f fps; %d shadow map%s, built once in %.1f ms)\n", "total, shadows off",
                 sh.off.total, sh.off.fps(), sh.maps, sh.maps == 1 ? "" : "s", sh.build_ms);
+  if (!scene.bounce().empty())
+    std::printf("  (the bounce off the body, gathered once with the lights: %.1f ms)\n",
+                scene.bounce_build_ms());
   if (o.backend == "cpu")
     std::printf(
         "  (stages overlap: the surface pass runs alongside the prepass, the build and, per pixel, the\n"

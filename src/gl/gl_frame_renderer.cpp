@@ -38,6 +38,7 @@ void GlFrameRenderer::sync() {
     s.uvs.clear();
     if (p.has_uv) s.uvs = p.uv;
     s.scales = p.scale, s.tints = p.tint;
+    s.bounce = point_bounce(scene_);
     gpu_->points_changed();
   }
   if (now.geometry != seen_.geometry) {

@@ -102,7 +102,7 @@ void set_camera(const Program& p, const Camera& cam) {
 // One mesh on the GPU: vertex attributes and triangles.
 struct GpuMesh {
   VertexArray vao;
-  Buffer positions, normals, x_axes, uvs, indices;
+  Buffer positions, normals, x_axes, uvs, bounce_lift, indices;
   GLsizei index_count = 0;
 
   void upload(const SurfaceGeometry& g, bool shading_attributes) {
@@ -130,6 +130,16 @@ struct GpuMesh {
         attrib(3, uvs, 2, sizeof(Vec2));
       }
       // Without uvs attribute 3 is disabled and reads the default (0, 0).
+      // The bounce and the horizon lift, zeros where the mesh has none (a disabled attribute would
+      // read (0, 0, 0, 1): a lift of one radian).
+      const size_t n = g.positions.size();
+      std::vector<Vec4> bl(n, Vec4(0));
+      for (size_t i = 0; i < n; ++i)
+        bl[i] = Vec4(g.bounce.size() == n ? g.bounce[i] : Vec3(0),
+                     g.horizon_lift.size() == n ? g.horizon_lift[i] : 0.0f);
+      bounce_lift = make_buffer();
+      buffer_data(bounce_lift, bl);
+      attrib(4, bounce_lift, 4, sizeof(Vec4));
     }
     glVertexArrayElementBuffer(vao.id(), indices.id());
     check_gl("uploading a mesh");
@@ -208,6 +218,7 @@ struct GlRenderer::Impl {
     glProgramUniform1i(p.id(), p.uniform("u_light_count"), GLint(s.lights.size()));
     glProgramUniform1f(p.id(), p.uniform("u_exposure"), s.exposure);
     if (s.btf) set_btf_uniforms(p, *s.btf, tables, s.uv_scale);
+    if (s.btf) glProgramUniform1i(p.id(), p.uniform("u_env_response"), s.env_response ? 1 : 0);
     if (s.btf || !s.unit) {  // the programs that light (BTF, Lambert) read the environment
       const bool env = s.environment && (!s.btf || s.env_response);
       glProgramUniform1i(p.id(), p.uniform("u_env"), env ? 1 : 0);
@@ -440,6 +451,14 @@ void GlRenderer::Impl::composite(const GlScene& s, const Camera& cam, bool has_u
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
+std::vector<Vec4> point_bounce(const Scene& sc) {
+  std::vector<Vec4> b;
+  if (sc.bounce().empty() && sc.horizon_lift().empty()) return b;
+  b.reserve(sc.point_shading().size());
+  for (const ShadePoint& sp : sc.point_shading()) b.push_back(Vec4(sp.bounce, sp.horizon_lift));
+  return b;
+}
+
 GlScene gl_scene(const Scene& sc) {
   GlScene s;
   s.surface = sc.surface_geometry();
@@ -451,6 +470,7 @@ GlScene gl_scene(const Scene& sc) {
   if (pts.has_uv) s.uvs = pts.uv;
   s.scales = pts.scale;
   s.tints = pts.tint;
+  s.bounce = point_bounce(sc);
   s.unit = sc.unit();
   s.btf = sc.btf();
   const SceneDesc& d = sc.desc();
@@ -561,18 +581,20 @@ void GlRenderer::points_changed() {
   PELT_CHECK(scene_.uvs.empty() || scene_.uvs.size() == n)
       << "points: " << scene_.uvs.size() << " uvs for " << n;
   PELT_CHECK((scene_.scales.empty() || scene_.scales.size() == n) &&
-             (scene_.tints.empty() || scene_.tints.size() == n))
-      << "points: inconsistent scale or tint counts";
-  check_allocation(n * 64, "GL point buffer");
+             (scene_.tints.empty() || scene_.tints.size() == n) &&
+             (scene_.bounce.empty() || scene_.bounce.size() == n))
+      << "points: inconsistent scale, tint or bounce counts";
+  check_allocation(n * 80, "GL point buffer");
   std::vector<float> data;
-  data.reserve(n * 16);
+  data.reserve(n * 20);
   for (size_t i = 0; i < n; ++i) {
     const Vec3 p = scene_.positions[i], nn = scene_.normals[i], t = scene_.tilts[i];
     const Vec2 uv = scene_.uvs.empty() ? Vec2(0) : scene_.uvs[i];
     const float s = scene_.scales.empty() ? 1.0f : scene_.scales[i];
     const Vec3 c = scene_.tints.empty() ? Vec3(1) : scene_.tints[i];
-    data.insert(data.end(),
-                {p.x, p.y, p.z, uv.x, nn.x, nn.y, nn.z, uv.y, t.x, t.y, t.z, s, c.x, c.y, c.z, 0.0f});
+    const Vec4 b = scene_.bounce.empty() ? Vec4(0) : scene_.bounce[i];
+    data.insert(data.end(), {p.x, p.y, p.z, uv.x, nn.x, nn.y, nn.z, uv.y, t.x, t.y,
+                             t.z, s,   c.x, c.y,  c.z,  0.0f, b.x,  b.y,  b.z, b.w});
   }
   buffer_data(m.points, data);
   buffer_data(m.micros, n * 112, nullptr);  // sizeof(Micro) in std430

@@ -18,7 +18,9 @@ Vec3 BtfShader::shade_tracked(const ShadePoint& sp, const Vec3& v, uint32_t& sha
     const Light& light = lights_[i];
     Vec3 l, radiance;
     light.at(sp.p, l, radiance);
-    const Vec3 ll(glm::dot(l, x), glm::dot(l, y), glm::dot(l, z));
+    Vec3 ll(glm::dot(l, x), glm::dot(l, y), glm::dot(l, z));
+    // The fur on a curved body sees the light past the skin's horizon (ShadePoint::horizon_lift).
+    if (sp.horizon_lift > 0) ll = lift_horizon(ll, sp.horizon_lift);
     const DirWeights lw = btf_.light_weights(ll);
     if (lw.count == 0) continue;
     if (light.shadow) {
@@ -35,7 +37,10 @@ Vec3 BtfShader::shade_tracked(const ShadePoint& sp, const Vec3& v, uint32_t& sha
     }
     sum += radiance * btf_.eval(tw, vw, lw);
   }
-  if (env_) {
+  // The bounce (render/bounce.h) is, like the environment, a radiance arriving from around the
+  // normal: the BTF's response to it is A · b / π, with A that of a uniform environment.
+  const bool bounce = response_ && (sp.bounce.x > 0 || sp.bounce.y > 0 || sp.bounce.z > 0);
+  if (env_ || bounce) {
     if (!looked_up) {
       const Vec3 vl(glm::dot(v, x), glm::dot(v, y), glm::dot(v, z));
       vw = btf_.view_weights(vl);
@@ -49,7 +54,8 @@ Vec3 BtfShader::shade_tracked(const ShadePoint& sp, const Vec3& v, uint32_t& sha
     // surface to cos θ), an environment's colour is radiance (a constant c lights that surface to
     // c, as LambertShader has it and as the references' Cycles world does). Radiance c over dω is
     // then a directional light of colour c dω / π, so the response to it is A · E / π.
-    sum += a * env_->irradiance(glm::dot(dw, dw) > 1e-20f ? dw : z) * (1.0f / kPi);
+    const Vec3 e = env_ ? env_->irradiance(glm::dot(dw, dw) > 1e-20f ? dw : z) : Vec3(0);
+    sum += a * (e + sp.bounce) * (1.0f / kPi);
   }
   return sum * exposure_;
 }

@@ -19,7 +19,7 @@ std::vector<Light> make_lights(const std::vector<LightDesc>& descs) {
 }
 
 Vec3 LambertShader::shade_tracked(const ShadePoint& sp, const Vec3&, uint32_t& shadow_state) const {
-  Vec3 c = env_ ? albedo_ * env_->irradiance(sp.n) : Vec3(ambient_ * albedo_);
+  Vec3 c = (env_ ? env_->irradiance(sp.n) : Vec3(ambient_)) * albedo_ + albedo_ * sp.bounce;
   shadow_state = 0;
   for (size_t i = 0; i < lights_.size(); ++i) {
     const Light& light = lights_[i];

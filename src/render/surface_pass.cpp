@@ -19,6 +19,9 @@ ShadePoint interpolate(const SurfaceGeometry& g, uint32_t face, float b1, float 
   sp.n = normalize_or(n, g.normals[t.x]);
   sp.x_axis = tangent_axis(b0 * g.x_axes[t.x] + b1 * g.x_axes[t.y] + b2 * g.x_axes[t.z], sp.n);
   if (!g.uvs.empty()) sp.uv = b0 * g.uvs[t.x] + b1 * g.uvs[t.y] + b2 * g.uvs[t.z];
+  if (!g.bounce.empty()) sp.bounce = b0 * g.bounce[t.x] + b1 * g.bounce[t.y] + b2 * g.bounce[t.z];
+  if (!g.horizon_lift.empty())
+    sp.horizon_lift = b0 * g.horizon_lift[t.x] + b1 * g.horizon_lift[t.y] + b2 * g.horizon_lift[t.z];
   return sp;
 }
 

@@ -306,6 +306,9 @@ class SurfaceTileShading {
     m.p = 0.25f * (sp[0].p + sp[1].p + sp[2].p + sp[3].p);
     m.n = normalize_or(sp[0].n + sp[1].n + sp[2].n + sp[3].n, sp[0].n);
     m.uv = 0.25f * (sp[0].uv + sp[1].uv + sp[2].uv + sp[3].uv);
+    m.bounce = 0.25f * (sp[0].bounce + sp[1].bounce + sp[2].bounce + sp[3].bounce);
+    m.horizon_lift =
+        0.25f * (sp[0].horizon_lift + sp[1].horizon_lift + sp[2].horizon_lift + sp[3].horizon_lift);
     const float reach = 2.0f * float(size) * footprint(m.p);
     const float cos_view = glm::dot(m.n, cam_.view_vector(m.p));
     view_cos_ok = true;

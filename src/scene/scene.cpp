@@ -7,6 +7,7 @@
 #include <pelt/core/progress.h>
 #include <pelt/io/image_io.h>
 #include <pelt/material/unit_storage.h>
+#include <pelt/render/bounce.h>
 #include <pelt/sampling/tilt.h>
 
 #include <algorithm>
@@ -56,6 +57,7 @@ Scene::Scene(SceneDesc desc, bool show_progress) : desc_(std::move(desc)) {
   still_lights_ = desc_.lights;
   build_shadows();
   build_environment();
+  build_bounce();
   if (unit_) {
     std::optional<Progress> p;
     if (show_progress)
@@ -104,7 +106,24 @@ void Scene::derive() {
     surface_geom_.positions[i] += offset * offset_dirs_[i];
     body_geom_.positions[i] -= inset * offset_dirs_[i];
   }
+  surface_geom_.bounce = bounce_;
   tint_depth_tolerance_ = 0.25f * p.height + offset;
+
+  // The fur's horizon (render/curved_horizon.h): strands of the micropolygon height standing at
+  // the tilt elevation.
+  std::vector<float> lift;
+  if (btf_ && desc_.btf.curved_horizon) {
+    if (curvature_.empty())
+      curvature_ = convex_curvature(objects_.mesh.positions, objects_.mesh.normals, objects_.mesh.triangles);
+    const float h = p.height * std::sin(radians(desc_.tilt.elevation_deg));
+    lift.resize(curvature_.size());
+    for (size_t i = 0; i < lift.size(); ++i) lift[i] = pelt::horizon_lift(curvature_[i], h);
+  }
+  if (lift != horizon_lift_) {
+    horizon_lift_ = std::move(lift);
+    if (!point_shade_.empty()) build_point_shading();
+  }
+  surface_geom_.horizon_lift = horizon_lift_;
 }
 
 void Scene::build_frames() {
@@ -147,6 +166,13 @@ void Scene::build_point_shading() {
       sp.n = points_.normal[i];
       sp.x_axis = tangent_axis(points_.tilt[i], sp.n);
       sp.uv = points_.has_uv ? points_.uv[i] : Vec2(0);
+      // The per-vertex bounce and horizon at the point's barycentrics.
+      const glm::uvec3 t = objects_.mesh.triangles[points_.triangle[i]];
+      const Vec3 w = points_.bary[i];
+      sp.bounce = bounce_.empty() ? Vec3(0) : w.x * bounce_[t.x] + w.y * bounce_[t.y] + w.z * bounce_[t.z];
+      sp.horizon_lift = horizon_lift_.empty()
+                            ? 0.0f
+                            : w.x * horizon_lift_[t.x] + w.y * horizon_lift_[t.y] + w.z * horizon_lift_[t.z];
     }
   });
 }
@@ -189,7 +215,9 @@ void Scene::set_micropolygon_size(float size) {
   if (size == desc_.micropolygons.size) return;
   desc_.micropolygons.size = size;
   derive();
+  build_bounce();         // the shadows' fur lift follows the size
   ++revisions_.geometry;  // the body's inset is a fraction of the size
+  ++revisions_.points;    // the points' horizon and bounce
 }
 
 void Scene::set_thresholds(const std::vector<float>& thresholds) {
@@ -213,6 +241,7 @@ void Scene::apply_lights(const std::vector<LightDesc>& lights) {
   lights_ = make_lights(lights);
   build_shadows();
   build_environment();
+  build_bounce();
   ++revisions_.lights;
 }
 
@@ -220,6 +249,7 @@ void Scene::set_shadows_enabled(bool enabled) {
   if (enabled == desc_.shadows.enabled) return;
   desc_.shadows.enabled = enabled;
   build_shadows();
+  build_bounce();
   ++revisions_.lights;
 }
 
@@ -287,9 +317,44 @@ void Scene::build_environment() {
     images.push_back(img);
   }
   environment_.reset();
+  // The BTF's response to uniform light serves the bounce as well as the environment.
+  if (btf_ && !env_response_ && (desc_.bounce.enabled || !entries.empty())) env_response_.emplace(*btf_);
   if (entries.empty()) return;
   environment_ = std::make_unique<Environment>(entries, images, desc_.camera.up);
-  if (btf_ && !env_response_) env_response_.emplace(*btf_);
+}
+
+// The body's albedo for the bounce: the BTF's response to uniform light (A / π: a white
+// Lambertian surface would give 1), averaged over its texels and views; the bare body's
+// Lambertian albedo (CpuRenderer's LambertShader) without a BTF. A unit without a BTF is drawn
+// unlit (WhiteShader) and gets no bounce.
+void Scene::build_bounce() {
+  const bool before = !bounce_.empty();
+  bounce_.clear();
+  bounce_build_ms_ = 0;
+  if (desc_.bounce.enabled && (btf_ || !unit_)) {
+    const auto t0 = std::chrono::steady_clock::now();
+    Vec3 albedo(0.8f);
+    if (btf_) {
+      const std::vector<float>& a = env_response_->data();
+      Vec3 sum(0);
+      for (size_t i = 0; i + 5 < a.size(); i += 6) sum += Vec3(a[i], a[i + 1], a[i + 2]);
+      albedo = sum / (kPi * float(std::max<size_t>(1, a.size() / 6)));
+    }
+    bounce_ = bounce_radiance(objects_.mesh.positions, objects_.mesh.normals, objects_.mesh.triangles,
+                              lights_, environment_.get(), albedo, desc_.bounce.emitters);
+    bounce_build_ms_ =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  }
+  if (bounce_.empty() && !before) return;
+  // Into the shading inputs, once they exist (the constructor samples and derives afterwards).
+  if (!surface_geom_.positions.empty()) {
+    surface_geom_.bounce = bounce_;
+    ++revisions_.geometry;
+  }
+  if (!point_shade_.empty()) {
+    build_point_shading();
+    ++revisions_.points;
+  }
 }
 
 Camera Scene::camera(int width, int height) const {

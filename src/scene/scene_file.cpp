@@ -79,6 +79,7 @@ void read_btf(JsonReader r, BtfDesc& d) {
   d.uv_scale = float(r.number("uv_scale", d.uv_scale, 1e-6, 1e6));
   d.shading_rate = int(r.integer("shading_rate", d.shading_rate, 1, 8));
   d.below_horizon_deg = float(r.number("below_horizon_deg", d.below_horizon_deg, 0.0, 60.0));
+  d.curved_horizon = r.boolean("curved_horizon", d.curved_horizon);
   if (d.shading_rate != 1 && d.shading_rate != 2 && d.shading_rate != 4 && d.shading_rate != 8)
     r.fail("shading_rate", "1, 2, 4 or 8");
   r.finish();
@@ -149,6 +150,13 @@ void read_shadows(JsonReader r, ShadowDesc& d) {
   r.finish();
 }
 
+// The scene-level "bounce" section (render/bounce.h).
+void read_bounce(JsonReader r, BounceDesc& d) {
+  d.enabled = r.boolean("enabled", d.enabled);
+  d.emitters = int(r.integer("emitters", d.emitters, 1, 1 << 20));
+  r.finish();
+}
+
 void read_camera(JsonReader r, CameraDesc& d) {
   d.projection = r.enumeration("projection", d.projection, kProjectionNames);
   d.eye = r.vec3("eye");
@@ -197,6 +205,7 @@ SceneDesc build(const Json& doc, const std::string& file, const fs::path& base_d
     for (auto& l : r.object_array("lights")) s.lights.push_back(read_light(l));
   }
   read_shadows(r.object("shadows"), s.shadows);
+  read_bounce(r.object("bounce"), s.bounce);
   read_camera(r.object("camera"), s.camera);
   read_image(r.object("image"), s.image);
   read_animation(r.object("animation"), s.animation);

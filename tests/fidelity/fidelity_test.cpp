@@ -126,15 +126,16 @@ INSTANTIATE_TEST_SUITE_P(References, Fidelity, ::testing::ValuesIn(load_cases())
 
 // Issue 19, point 3: no black fringes or light holes. No pixel pelt covers is darker than the
 // reference's darkest 1 % unless the reference has fur that dark within 2 px (the compare tool's
-// dark outliers; the light below the horizon and the environment put light on every covered
-// pixel). The fur and towel references, on both backends; the carpet's tuft gaps are still
-// darker than Cycles' (65 and 463 of ~70k covered pixels), which the fidelity floor above holds.
+// dark outliers). The fur, the carpet sphere and the towel references, on both backends. The
+// carpet plane's tuft gaps are still darker than Cycles' (~600 of ~70k covered pixels: the body
+// seen between tufts at half the unit's gray), which the fidelity floor above holds.
 //
-// With the body's shadow maps (on by default) a few pixels of the bunny's chest under its chin,
-// in the head's shadow, fall below that floor (2 of ~60k covered pixels at 512², luminance
-// 0.009-0.023, on both backends): Cycles lights them with light bounced off the lit fur around
-// them, which pelt does not trace, and the fur lift (shadows.fur_lift) takes them only from 3 to
-// 2. The test allows that many and no more; a black fringe is hundreds.
+// What puts light on every covered pixel: the light below the horizon, the environment, the
+// bounce off the body (render/bounce.h: under the chin and between the paws) and the curved
+// horizon (render/curved_horizon.h: along the terminator, where the flat-measured acquired BTFs
+// send nothing; without it the bunny has ~30 such pixels and the carpet sphere ~540). The cat
+// keeps one or two pixels at its chin; the test allows that many and no more (a black fringe is
+// hundreds).
 constexpr size_t kShadowedCreasePx = 2;
 
 class NoBlackFringes : public ::testing::TestWithParam<std::string> {};
@@ -167,7 +168,7 @@ TEST_P(NoBlackFringes, NoCoveredPixelDarkerThanTheReferenceAllows) {
 }
 
 INSTANTIATE_TEST_SUITE_P(References, NoBlackFringes,
-                         ::testing::Values("bunny_fur", "cat_fur", "towel_torus"));
+                         ::testing::Values("bunny_fur", "cat_fur", "carpet_sphere", "towel_torus"));
 
 TEST(FidelityBaseline, CoversEveryReference) {
   const auto cases = load_cases();

@@ -19,10 +19,15 @@ namespace {
 // The threshold jitter is held at 0: on the footprint's blurred levels it turns the soft tufts
 // into per-micropolygon grain, which the contrast would count as strands.
 double dense_fur_contrast(const std::string& rule, const std::string& jitter = "0") {
-  const std::filesystem::path scene_file = std::filesystem::path(PELT_SOURCE_DIR) / "examples/bunny_fur.json";
-  const Scene scene(parse_scene(
-      scene_file, {"sampling.count=40000", "micropolygons.size=0.015", "pattern.mip_level=" + rule,
-                   "pattern.threshold_jitter=" + jitter, "image.width=256", "image.height=256"}));
+  // The synthetic fur (data/units/fur): its tufts are the strands these numbers were written for
+  // (the acquired unit the scene uses now, lit by a white environment, has less contrast: 0.32).
+  const std::filesystem::path root(PELT_SOURCE_DIR);
+  const Scene scene(
+      parse_scene(root / "examples/bunny_fur.json",
+                  {"sampling.count=40000", "micropolygons.size=0.015", "pattern.mip_level=" + rule,
+                   "pattern.threshold_jitter=" + jitter, "image.width=256", "image.height=256",
+                   "unit.path=" + (root / "data/units/fur").string(),
+                   "btf.path=" + (root / "data/btf/fur.pbtf").string()}));
   CpuRenderer r(scene);
   const metrics::NamedImage a{r.render(scene.camera()).final, rule};
   return metrics::compare_images(a, a, nullptr, metrics::CompareOptions{}).a.strand_contrast;

@@ -5,16 +5,12 @@
 #include <gtest/gtest.h>
 
 #include "../testing.h"
+#include "directional_light.h"
 
 namespace pelt {
 namespace {
 
-Light directional(const Vec3& toward) {
-  Light l;
-  l.type = LightType::Directional;
-  l.direction = glm::normalize(toward);
-  return l;
-}
+using testing::directional;
 
 // A 4 x 4 floor in y = 0 and, 0.5 above it, a 0.5 x 0.5 square (both facing +y).
 void floor_and_card(std::vector<Vec3>& pos, std::vector<glm::uvec3>& tris, Bounds& b) {

@@ -2,7 +2,7 @@
 
     blender -b --factory-startup --python tools/reference/acquire.py -- \
         --material fur|carpet|towel [--unit-out DIR] [--btf-out DIR] [--seed N] \
-        [--unit-angles 160,130,90,40,10] [--unit-size 128] [--btf-size 32] [--samples N]
+        [--unit-angles 160,130,90,40,10] [--unit-light furnace|key] [--unit-size 128] [--btf-size 32] [--samples N]
 
 Called by `pelt acquire` (apps/pelt/cmd_acquire.cpp), which checks the outputs first.
 
@@ -71,6 +71,8 @@ def parse_args():
     ap.add_argument("--btf-size", type=int, default=32)
     ap.add_argument("--samples", type=int, default=0)
     ap.add_argument("--views", type=int, default=0, help="only the first N views (a quick test)")
+    ap.add_argument("--unit-light", choices=["furnace", "key"], default="furnace",
+                    help="the unit lighting: a white environment only, or a key sun and a sun at the eye")
     ap.add_argument("--density", type=float, default=0.0, help="tufts per strand length (default: the grooms')")
     ap.add_argument("--elevation", type=float, default=-1.0, help="tilt elevation, degrees (default: the grooms')")
     ap.add_argument("--strand-length", type=float, default=STRAND_LENGTH, help="in Blender units")
@@ -187,10 +189,13 @@ def acquire_unit(a):
     h_px = a.unit_size
     w_px = max(8, 2 * int(math.ceil(h_px * half_width / height)))
     s = base_render(a.samples or 128, w_px, h_px)
-    world(0.1)
     rr.add_strands(pts, rad, alb, rr.hair_material(preset))
-    key = Vector((0.75, 0.25, 0.6)).normalized()
-    sun("key", key, 0.8)
+    furnace = a.unit_light == "furnace"
+    if furnace:
+        world(1.0)
+    else:  # the earlier lighting, kept to compare with: a key sun, a sun at the eye, a dim world
+        world(0.005)
+        sun("key", Vector((0.75, 0.25, 0.6)).normalized(), 0.8)
     views, tmp = [], a.unit_out + ".exr"
     os.makedirs(a.unit_out, exist_ok=True)
     for i, th in enumerate(thetas):
@@ -198,10 +203,11 @@ def acquire_unit(a):
         view = (0.0, math.sin(t), math.cos(t))  # phi = 90: v = sin(theta) s + cos(theta) t
         up = np.array([0.0, -math.cos(t), math.sin(t)])
         cam, _, _ = ortho_camera(view, up, tuple(up * mids[i]), height, w_px / h_px)
-        eye_light = sun("eye", view, 0.45)
+        eye_light = None if furnace else sun("eye", view, 0.45)
         s.render.filepath = tmp
         bpy.ops.render.render(write_still=True)
-        bpy.data.objects.remove(eye_light)
+        if eye_light:
+            bpy.data.objects.remove(eye_light)
         bpy.data.objects.remove(cam)
         px = read_exr(tmp)
         alpha = np.clip(px[..., 3], 0, 1)
@@ -221,8 +227,9 @@ def acquire_unit(a):
         write_png(os.path.join(a.unit_out, name), np.stack([g, al], -1))
         entries.append({"aspect": round(w_px / h_px, 4), "image": name,
                         "root": [0.5, round(v["root"][1], 4)], "theta_deg": v["theta"]})
-    unit = {"description": "Cycles acquisition of %s (tools/reference/acquire.py --material %s --seed %d)"
-            % (preset, preset, a.seed), "kind": "isotropic", "name": preset, "version": 1, "views": entries}
+    unit = {"description": "Cycles acquisition of %s (tools/reference/acquire.py --material %s --seed %d "
+            "--unit-light %s)" % (preset, preset, a.seed, a.unit_light),
+            "kind": "isotropic", "name": preset, "version": 1, "views": entries}
     with open(os.path.join(a.unit_out, "unit.json"), "w") as f:
         json.dump(unit, f, indent=2)
         f.write("\n")

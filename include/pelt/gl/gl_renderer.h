@@ -62,6 +62,8 @@ struct GlScene {
   // Per point, optional (empty: 1 / white): the size scale and the tint (SurfacePoints).
   std::vector<float> scales;
   std::vector<Vec3> tints;
+  // Per point, the bounce (rgb) and the horizon lift (w) of Scene::point_shading (empty: none).
+  std::vector<Vec4> bounce;
   const MaterialUnit* unit = nullptr;  // null: no pattern pass
   UnitSelect select = UnitSelect::Nearest;
   const LowPassBtf* btf = nullptr;  // null: white (with a unit) or Lambert shading
@@ -81,6 +83,8 @@ struct GlScene {
 
 // The GlScene of a Scene's current state (its points, geometry, parameters, unit and BTF).
 GlScene gl_scene(const Scene& scene);
+// Per point, the bounce and horizon lift of Scene::point_shading (empty when the scene has neither).
+std::vector<Vec4> point_bounce(const Scene& scene);
 
 class GlRenderer {
  public:

@@ -11,6 +11,7 @@
 
 #include <pelt/btf/btf.h>
 #include <pelt/btf/env_response.h>
+#include <pelt/render/curved_horizon.h>
 #include <pelt/render/environment.h>
 #include <pelt/render/lights.h>
 #include <pelt/render/surface_pass.h>
@@ -24,16 +25,19 @@ struct BtfDesc {
   std::filesystem::path path;  // a .pbtf file; empty = no BTF pass (white shading)
   float offset = 0.0f;         // offset surface distance, fraction of the model's length
   float uv_scale = 1.0f;       // texture repeats per unit of mesh uv
-  int shading_rate =
-      8;  // 1: shade every pixel; 2: once per 2x2 block on one smooth piece of surface;
-          // 4 (8): on a 4 (8)-pixel lattice, interpolated over cells on one smooth piece  // How far below
-          // the horizon a light still reaches the fur (LowPassBtf::set_light_below_horizon_deg).
+  // 1: shade every pixel; 2: once per 2x2 block on one smooth piece of surface; 4 (8): on a 4
+  // (8)-pixel lattice, interpolated over cells on one smooth piece.
+  int shading_rate = 8;
+  // How far below the horizon a light still reaches the fur (LowPassBtf::set_light_below_horizon_deg).
   float below_horizon_deg = 20.0f;
+  // The fur's horizon opened by the body's curvature (render/curved_horizon.h).
+  bool curved_horizon = true;
 };
 
 class BtfShader final : public SurfaceShader {
  public:
-  // `environment` and `response` (both or neither; borrowed) add the environment light.
+  // `environment` (borrowed) adds the environment light, `response` (borrowed) the BTF's response
+  // to it and to the bounce (ShadePoint::bounce); an environment without a response is ignored.
   BtfShader(const LowPassBtf& btf, std::vector<Light> lights, float uv_scale, float exposure,
             const Environment* environment = nullptr, const BtfEnvResponse* response = nullptr)
       : btf_(btf),

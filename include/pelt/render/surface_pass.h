@@ -18,6 +18,8 @@ namespace pelt {
 struct ShadePoint {
   Vec3 p, n, x_axis;
   Vec2 uv{0};
+  Vec3 bounce{0};          // light bounced off the body onto p (render/bounce.h; 0 without)
+  float horizon_lift = 0;  // Δ of render/curved_horizon.h, radians (0: the flat BTF's horizon)
 };
 
 // Outgoing linear RGB at a surface point toward the eye (v: unit, from p to the eye).
@@ -42,10 +44,12 @@ inline uint32_t shadow_state_bits(int light, float visibility) {
 
 // A mesh prepared for the surface pass: per-vertex attributes in the layout the pass reads.
 struct SurfaceGeometry {
-  std::vector<Vec3> positions;  // possibly pushed out along the normals (offset surface)
-  std::vector<Vec3> normals;    // unit
-  std::vector<Vec3> x_axes;     // unit, perpendicular to the normals
-  std::vector<Vec2> uvs;        // empty when the mesh has none
+  std::vector<Vec3> positions;      // possibly pushed out along the normals (offset surface)
+  std::vector<Vec3> normals;        // unit
+  std::vector<Vec3> x_axes;         // unit, perpendicular to the normals
+  std::vector<Vec2> uvs;            // empty when the mesh has none
+  std::vector<Vec3> bounce;         // render/bounce.h's b per vertex; empty: none
+  std::vector<float> horizon_lift;  // render/curved_horizon.h's Δ per vertex; empty: none
   std::vector<glm::uvec3> triangles;
 };
 

@@ -58,6 +58,12 @@ class Scene {
   // response to environment light (null without a BTF or without an environment).
   const Environment* environment() const { return environment_.get(); }
   const BtfEnvResponse* env_response() const { return env_response_ ? &*env_response_ : nullptr; }
+  // Per mesh vertex, the light bounced off the body onto it (render/bounce.h; empty when off).
+  const std::vector<Vec3>& bounce() const { return bounce_; }
+  // Per mesh vertex, Δ of render/curved_horizon.h (empty without a BTF or when off).
+  const std::vector<float>& horizon_lift() const { return horizon_lift_; }
+  // Time the last bounce took to gather (0 when off).
+  double bounce_build_ms() const { return bounce_build_ms_; }
   // Per point, what the per-image tints shade where the surface layer hides the point.
   const std::vector<ShadePoint>& point_shading() const { return point_shade_; }
 
@@ -113,10 +119,10 @@ class Scene {
   void derive();
   void build_frames();
   void build_point_shading();
-  void build_environment();  // from desc_.lights; reads (and keeps) the images the entries name
-  void build_shadows();
-  void update_shadow_lift();  // the maps' fur lift from the micropolygon size (derive())      // a map per
-                              // shadowing light of lights_, reusing those still right
+  void build_environment();   // from desc_.lights; reads (and keeps) the images the entries name
+  void build_shadows();       // a map per shadowing light of lights_, reusing those still right
+  void update_shadow_lift();  // the maps' fur lift from the micropolygon size (derive())
+  void build_bounce();        // bounce_ from the lights, shadows and environment; into the shading
   void apply_lights(
       const std::vector<LightDesc>& lights);  // set_lights without keeping them as the still lights
 
@@ -135,7 +141,11 @@ class Scene {
   std::unique_ptr<Environment> environment_;
   std::optional<BtfEnvResponse> env_response_;
   std::vector<ShadePoint> point_shade_;
-  SurfaceGeometry frames_;  // the mesh with its per-vertex BTF frame axes, before offset or inset
+  std::vector<Vec3> bounce_;
+  double bounce_build_ms_ = 0;
+  std::vector<float> curvature_;     // per vertex, render/curved_horizon.h's κ (the mesh's; once)
+  std::vector<float> horizon_lift_;  // per vertex, Δ (derive(); empty without a BTF or when off)
+  SurfaceGeometry frames_;           // the mesh with its per-vertex BTF frame axes, before offset or inset
   MicropolygonParams micropolygons_;
   PatternParams pattern_;
   SurfaceGeometry surface_geom_, body_geom_;

@@ -2,15 +2,15 @@
 // Scene description: what parse_scene() reads from a JSON scene file, gathered. Each section's
 // type (and its defaults, written once) lives in the module that uses it: SamplingDesc and
 // TiltDesc in sampling/, CameraDesc in raster/, UnitDesc in material/, MicropolygonDesc,
-// PatternDesc, BtfDesc, LightDesc and ShadowDesc in render/; the enums' names, which the parser and the
-// command line share, are tables beside the enums (core/names.h). Nothing here knows how to
-// render: scene/scene.h builds a Scene from a SceneDesc. The schema is documented key by key in
-// docs/scene.md.
+// PatternDesc, BtfDesc, LightDesc, ShadowDesc and BounceDesc in render/; the enums' names, which the parser
+// and the command line share, are tables beside the enums (core/names.h). Nothing here knows how to render:
+// scene/scene.h builds a Scene from a SceneDesc. The schema is documented key by key in docs/scene.md.
 
 #include <pelt/core/math.h>
 #include <pelt/geometry/mesh.h>
 #include <pelt/material/view_select.h>
 #include <pelt/raster/camera.h>
+#include <pelt/render/bounce.h>
 #include <pelt/render/btf_shader.h>
 #include <pelt/render/composite.h>
 #include <pelt/render/lights.h>
@@ -48,6 +48,7 @@ struct SceneDesc {
   BtfDesc btf;
   std::vector<LightDesc> lights{LightDesc{}};
   ShadowDesc shadows;
+  BounceDesc bounce;
   CameraDesc camera;
   ImageDesc image;
   CompositeMode composite = CompositeMode::PerPixel;

@@ -206,7 +206,7 @@ float linear_depth(float z) {
 
 // per_image_tints(): the surface layer at the point's projection where the point is visible
 // there, else the shading computed at the point itself.
-vec3 tint_at(vec3 p, vec3 n, vec3 t, vec2 uv) {
+vec3 tint_at(vec3 p, vec3 n, vec3 t, vec2 uv, vec4 bl) {
   vec4 c = u_view_proj * vec4(p, 1.0);
   if (c.w > 0.0) {
     float iw = 1.0 / c.w;
@@ -223,7 +223,7 @@ vec3 tint_at(vec3 p, vec3 n, vec3 t, vec2 uv) {
     }
   }
   atomicCounterIncrement(c_at_point);
-  return shade(p, n, tangent_axis(t, n), uv, view_vector(p));
+  return shade(p, n, tangent_axis(t, n), uv, view_vector(p), bl);
 }
 
 void main() {
@@ -270,7 +270,7 @@ void main() {
   }
   m.wl = vec4(w, lod);
   m.tint = vec4(P.c.rgb, 1.0);
-  if (u_per_image != 0) m.tint.rgb *= tint_at(p, n, t, vec2(P.p_u.w, P.n_v.w));
+  if (u_per_image != 0) m.tint.rgb *= tint_at(p, n, t, vec2(P.p_u.w, P.n_v.w), P.b);
   atomicCounterIncrement(c_kept);
   micros[i] = m;
 }

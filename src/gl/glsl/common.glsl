@@ -51,6 +51,7 @@ struct Point {
   vec4 n_v;
   vec4 t;  // w: the size scale (SurfacePoints::scale)
   vec4 c;  // rgb: the point's tint (SurfacePoints::tint)
+  vec4 b;  // rgb: the bounce at the point (ShadePoint::bounce), w: its horizon_lift
 };
 layout(std430, binding = 0) readonly buffer Points { Point points[]; };
 

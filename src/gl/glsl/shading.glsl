@@ -291,6 +291,7 @@ vec3 btf_eval(vec2 uv, DirW vw, DirW lw) {
 // The BTF's response to environment light (btf/env_response.h, the CPU layout:
 // env_resp[((j * K + i) * V + view) * 6 + 0..5] = A rgb, D xyz), interpolated like btf_eval.
 layout(std430, binding = 7) readonly buffer EnvResp { float env_resp[]; };
+uniform int u_env_response;  // 1 when EnvResp holds the scene's response (an environment or a bounce)
 
 void env_response(vec2 uv, DirW vw, out vec3 a, out vec3 d) {
   int x0 = 0, x1 = 0, y0 = 0, y1 = 0;
@@ -314,9 +315,24 @@ void env_response(vec2 uv, DirW vw, out vec3 a, out vec3 d) {
   }
 }
 
-// BtfShader::shade: view and lights in the frame z = n, x = x_axis, y = z × x; the environment
-// as A · E(D), D the bent normal turned into world space.
-vec3 shade(vec3 p, vec3 n, vec3 x_axis, vec2 uv, vec3 v) {
+// render/curved_horizon.h's lift_horizon: the light's angle remapped so that the curved fur's
+// horizon, `lift` radians past the skin's, lands on the flat BTF's.
+vec3 lift_horizon(vec3 l, float lift) {
+  if (l.z >= sin(lift)) return l;  // θ ≤ 90° − Δ: unchanged
+  float z = clamp(l.z, -1.0, 1.0);
+  float theta = acos(z), t0 = 0.5 * kPi - lift;
+  float t = theta <= 0.5 * kPi + lift ? 0.5 * (theta + t0) : theta - lift;
+  float s = sqrt(max(0.0, 1.0 - z * z));
+  if (!(s > 1e-6)) return vec3(sin(t), 0.0, cos(t));  // straight below: any azimuth
+  float k = sin(t) / s;
+  return vec3(l.x * k, l.y * k, cos(t));
+}
+
+// BtfShader::shade: view and lights in the frame z = n, x = x_axis, y = z × x, each light's
+// angle lifted by the fur's curved horizon (bl.w); the environment as A · E(D), D the bent
+// normal turned into world space; the bounce (render/bounce.h, bl.rgb) as A · b.
+vec3 shade(vec3 p, vec3 n, vec3 x_axis, vec2 uv, vec3 v, vec4 bl) {
+  vec3 bounce = bl.rgb;
   vec3 z = n, x = x_axis, y = cross(z, x);
   vec3 vl = vec3(dot(v, x), dot(v, y), dot(v, z));
   DirW vw = view_weights(vl);
@@ -324,17 +340,21 @@ vec3 shade(vec3 p, vec3 n, vec3 x_axis, vec2 uv, vec3 v) {
   for (int i = 0; i < u_light_count; ++i) {
     vec3 l, rad;
     light_at(i, p, l, rad);
-    DirW lw = light_weights(vec3(dot(l, x), dot(l, y), dot(l, z)));
+    vec3 ll = vec3(dot(l, x), dot(l, y), dot(l, z));
+    if (bl.w > 0.0) ll = lift_horizon(ll, bl.w);
+    DirW lw = light_weights(ll);
     if (lw.count == 0) continue;
     float vis = shadow_visibility(i, p, z, l);
     if (vis <= 0.0) continue;
     sum += (rad * vis) * btf_eval(uv * u_uv_scale, vw, lw);
   }
-  if (u_env != 0) {
+  bool has_bounce = u_env_response != 0 && (bounce.x > 0.0 || bounce.y > 0.0 || bounce.z > 0.0);
+  if (u_env != 0 || has_bounce) {
     vec3 a, d;
     env_response(uv * u_uv_scale, vw, a, d);
     vec3 dw = d.x * x + d.y * y + d.z * z;
-    sum += a * env_irradiance(dot(dw, dw) > 1e-20 ? dw : z) / kPi;  // BtfShader::shade's units
+    vec3 e = u_env != 0 ? env_irradiance(dot(dw, dw) > 1e-20 ? dw : z) : vec3(0.0);
+    sum += a * (e + bounce) / kPi;  // BtfShader::shade's units
   }
   return sum * u_exposure;
 }
@@ -342,8 +362,8 @@ vec3 shade(vec3 p, vec3 n, vec3 x_axis, vec2 uv, vec3 v) {
 // LambertShader with its default albedo and ambient; the environment's irradiance replaces the
 // ambient where there is one.
 const float kAlbedo = 0.8, kAmbient = 0.08;
-vec3 shade(vec3 p, vec3 n, vec3 x_axis, vec2 uv, vec3 v) {
-  vec3 c = u_env != 0 ? kAlbedo * env_irradiance(n) : vec3(kAmbient * kAlbedo);
+vec3 shade(vec3 p, vec3 n, vec3 x_axis, vec2 uv, vec3 v, vec4 bl) {
+  vec3 c = (u_env != 0 ? env_irradiance(n) : vec3(kAmbient)) * kAlbedo + kAlbedo * bl.rgb;
   for (int i = 0; i < u_light_count; ++i) {
     vec3 l, rad;
     light_at(i, p, l, rad);
@@ -354,5 +374,5 @@ vec3 shade(vec3 p, vec3 n, vec3 x_axis, vec2 uv, vec3 v) {
   return c;
 }
 #else
-vec3 shade(vec3 p, vec3 n, vec3 x_axis, vec2 uv, vec3 v) { return vec3(1.0); }
+vec3 shade(vec3 p, vec3 n, vec3 x_axis, vec2 uv, vec3 v, vec4 bl) { return vec3(1.0); }
 #endif

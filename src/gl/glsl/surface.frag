@@ -4,6 +4,7 @@ in vec3 v_position;
 in vec3 v_normal;
 in vec3 v_x_axis;
 in vec2 v_uv;
+in vec4 v_bounce_lift;
 layout(location = 0) out vec4 o_color;
 void main() {
   vec3 n = v_normal;
@@ -17,5 +18,5 @@ void main() {
     if (dot(ng, v) < 0.0) ng = -ng;
     if (dot(ng, n) < 0.0) n = -n;
   }
-  o_color = vec4(shade(v_position, n, xp, v_uv, v), 1.0);
+  o_color = vec4(shade(v_position, n, xp, v_uv, v, v_bounce_lift), 1.0);
 }
