@@ -80,7 +80,9 @@ strip() {
   convert "${files[@]}" +append -define png:exclude-chunk=date,time "$out/$name.png"
 }
 
-strip thresholds "1 threshold (0.5)" "pattern.thresholds=[0.5]" "3 thresholds averaged" "pattern.thresholds=[0.4,0.5,0.6]"
+strip thresholds "1 threshold (0.5)" "pattern.thresholds=[0.5] pattern.threshold_jitter=0" \
+  "3 thresholds averaged (paper)" "pattern.thresholds=[0.4,0.5,0.6] pattern.threshold_jitter=0" \
+  "and jittered (default)" "pattern.thresholds=[0.4,0.5,0.6] pattern.threshold_jitter=0.3"
 strip selection "nearest view (paper)" "unit.select=nearest camera.azimuth_deg=35" \
   "blended views" "unit.select=blend camera.azimuth_deg=35"
 strip prepass "no depth prepass" "micropolygons.depth_prepass=false" "depth prepass (default)" "micropolygons.depth_prepass=true"

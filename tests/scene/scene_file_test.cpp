@@ -62,7 +62,18 @@ TEST(Scene, AnchoringCullingAndUnitNormalizeKeys) {
   EXPECT_EQ(d.micropolygons.cull_margin_deg, 30.0f);
   EXPECT_EQ(d.unit.normalize, UnitNormalize::Auto);
   EXPECT_EQ(d.btf.below_horizon_deg, 20.0f);
-  EXPECT_EQ(d.pattern.threshold_jitter, 0.0f);
+  EXPECT_EQ(d.pattern.threshold_jitter, 0.3f);
+  EXPECT_TRUE(d.btf.curved_horizon);
+  EXPECT_TRUE(d.bounce.enabled);
+  EXPECT_EQ(d.bounce.emitters, 4096);
+  const SceneDesc off =
+      parse_scene_text(kMinimal, "scene.json", "/base",
+                       {"bounce.enabled=false", "bounce.emitters=64", "btf.curved_horizon=false"});
+  EXPECT_FALSE(off.bounce.enabled);
+  EXPECT_EQ(off.bounce.emitters, 64);
+  EXPECT_FALSE(off.btf.curved_horizon);
+  EXPECT_EQ(error_of(kMinimal, {"bounce.emitters=0"}),
+            "scene.json: bounce.emitters (from --set): expected an integer in [1, 1048576], got 0");
   EXPECT_EQ(error_of(kMinimal, {"pattern.threshold_jitter=0.7"}),
             "scene.json: pattern.threshold_jitter (from --set): expected a number in [0, 0.5], got 0.7");
   EXPECT_EQ(

@@ -54,11 +54,13 @@ struct PatternDesc {
   // then drawn by the fraction (t - a) / jitter of the micropolygons instead of by none, so thin
   // strand tips and overlapping fringes add up to fractional coverage (the idea of hashed alpha
   // testing, Wyman & McGuire 2017, per micropolygon so that the layers stay ordered; downward
-  // only, so no texel the paper's test draws is dropped and no hole opens). 0 (the default): the
-  // paper's fixed thresholds. Measured at 0.3 (docs/fidelity.md): band IoU bunny 0.83 -> 0.87,
-  // cat 0.84 -> 0.88, strand contrast 0.80 -> 0.72, and two isolated dark pixels on the towel
-  // (faint dark texels let in), which is why it is not the default.
-  float threshold_jitter = 0.0f;
+  // only, so no texel the paper's test draws is dropped and no hole opens). 0: the paper's fixed
+  // thresholds. The default since session 9 (docs/fidelity.md): with the acquired data, the
+  // bounce and the curved horizon, 0.3 takes the fur's band IoU over 0.90 (bunny 0.868 -> 0.905,
+  // cat 0.891 -> 0.931) and raises low-pass SSIM and luminance toward the references', with no
+  // dark pixel; the fur's strand contrast falls (0.69 -> 0.60). (In session 6, with the
+  // synthetic data, it let two dark towel pixels in and stayed off.)
+  float threshold_jitter = 0.3f;
 };
 
 // The threshold offset of the micropolygon of point `id` (PatternDesc::threshold_jitter), the
