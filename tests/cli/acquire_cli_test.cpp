@@ -124,6 +124,28 @@ TEST(CliAcquire, PassesTheMaterialAndSizesToTheScript) {
   EXPECT_NE(args.find("--material towel --seed 7 --unit-size 64"), std::string::npos) << args;
   EXPECT_NE(args.find("--samples 9"), std::string::npos) << args;
   EXPECT_NE(args.find("--unit-out " + (tmp / "u").string() + ".acquire-"), std::string::npos) << args;
+  EXPECT_NE(args.find("--unit-light furnace"), std::string::npos) << args;  // the default
+  auto again = run_pelt("acquire --material fur --unit-light key --unit " + quoted(tmp / "k") +
+                        " --blender " + quoted(blender));
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_NE(testing::read_text(tmp / "args").find("--unit-light key"), std::string::npos);
+  again = run_pelt("acquire --material fur --unit-light sun --unit " + quoted(tmp / "s") + " --blender " +
+                   quoted(blender));
+  EXPECT_EQ(again.status, 2) << again.err;
+}
+
+// -q: Blender's progress lines (its stdout) are not shown; what pelt wrote still is, and
+// Blender's errors (its stderr) would be.
+TEST(CliAcquire, QuietHidesBlendersProgress) {
+  testing::TempDir tmp;
+  const fs::path blender = fake_blender(tmp, std::string("echo 'Fra:1 Sample 1/128'\n") + kWriteUnit);
+  auto r = run_pelt("acquire --material fur --unit " + quoted(tmp / "u") + " --blender " + quoted(blender));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("Fra:1 Sample"), std::string::npos) << r.out;
+  r = run_pelt("acquire -q --material fur --unit " + quoted(tmp / "v") + " --blender " + quoted(blender));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.find("Fra:1 Sample"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("wrote: " + (tmp / "v").string()), std::string::npos) << r.out;
 }
 
 }  // namespace
