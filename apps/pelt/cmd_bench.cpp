@@ -1,6 +1,6 @@
 // pelt bench [SCENE] [--frames N] [--width W --height H] [--threads N] [--json]: frames of a
 // camera orbit, timed per stage, loading excluded; with shadow maps, the orbit again with shadows
-// off.
+// off; with the bounce or the curved horizon, the orbit again with both off.
 #include <pelt/core/parallel.h>
 #include <pelt/scene/frame_renderer.h>
 #include <pelt/scene/scene.h>
@@ -156,6 +156,9 @@ struct ShadowCost {
   int maps = 0;
   double build_ms = 0;
   Orbit off;
+  // The orbit again with the bounce and the curved horizon off (when the scene has either).
+  bool light_terms = false;
+  Orbit light_terms_off;
 };
 
 int shadow_maps(const Scene& scene) {
@@ -172,12 +175,13 @@ void print_json(const BenchOptions& o, const fs::path& scene_path, const Scene& 
       "\"points\": %zu, \"micropolygons\": %zu, \"thresholds\": %zu, \"composite\": \"%s\", "
       "\"ms_per_frame\": %.3f, \"fps\": %.2f, \"stages\": {\"build\": %.3f, \"surface\": %.3f, "
       "\"pattern\": %.3f, \"composite\": %.3f}, \"shadows\": {\"maps\": %d, \"map_build_ms\": %.3f, "
-      "\"ms_per_frame_off\": %.3f, \"fps_off\": %.2f, \"surface_off\": %.3f}, \"bounce_build_ms\": %.3f}\n",
+      "\"ms_per_frame_off\": %.3f, \"fps_off\": %.2f, \"surface_off\": %.3f}, \"bounce_build_ms\": %.3f, "
+      "\"ms_per_frame_bounce_horizon_off\": %.3f}\n",
       scene_path.string().c_str(), o.backend.c_str(), device.c_str(), o.frames, o.width, o.height,
       thread_count(), scene.points().size(), r.micropolygons, scene.desc().pattern.thresholds.size(),
       std::string(kCompositeModeNames.name(scene.desc().composite)).c_str(), r.total, r.fps(), r.build,
       r.surface, r.pattern, r.composite, sh.maps, sh.build_ms, sh.off.total, sh.off.fps(), sh.off.surface,
-      scene.bounce_build_ms());
+      scene.bounce_build_ms(), sh.light_terms ? sh.light_terms_off.total : r.total);
 }
 
 void print_table(const BenchOptions& o, const fs::path& scene_path, const Scene& scene,
@@ -188,17 +192,18 @@ void print_table(const BenchOptions& o, const fs::path& scene_path, const Scene&
       "  %dx%d, %d frames of an orbit, %d threads, %zu points, up to %zu micropolygons, %zu thresholds, %s\n",
       o.width, o.height, o.frames, thread_count(), scene.points().size(), r.micropolygons,
       scene.desc().pattern.thresholds.size(), composite_label(scene.desc().composite).c_str());
-  std::printf("  %-22s %10s\n", "stage", "median ms");
-  std::printf("  %-22s %10.2f\n", "micropolygon build", r.build);
-  std::printf("  %-22s %10.2f\n", "BTF (surface) pass", r.surface);
-  std::printf("  %-22s %10.2f\n", "pattern pass", r.pattern);
-  std::printf("  %-22s %10.2f\n", "composite", r.composite);
-  std::printf("  %-22s %10.2f   (%.1f fps)\n", "total", r.total, r.fps());
+  std::printf("  %-26s %10s\n", "stage", "median ms");
+  std::printf("  %-26s %10.2f\n", "micropolygon build", r.build);
+  std::printf("  %-26s %10.2f\n", "BTF (surface) pass", r.surface);
+  std::printf("  %-26s %10.2f\n", "pattern pass", r.pattern);
+  std::printf("  %-26s %10.2f\n", "composite", r.composite);
+  std::printf("  %-26s %10.2f   (%.1f fps)\n", "total", r.total, r.fps());
   if (sh.maps > 0)
-    std::printf("  %-22s %10.2f   (%.1f fps; %d shadow map%s, built once in %.1f ms)\n", "total, shadows off",
+    std::printf("  %-26s %10.2f   (%.1f fps; %d shadow map%s, built once in %.1f ms)\n", "total, shadows off",
                 sh.off.total, sh.off.fps(), sh.maps, sh.maps == 1 ? "" : "s", sh.build_ms);
-  if (!scene.bounce().empty())
-    std::printf("  (the bounce off the body, gathered once with the lights: %.1f ms)\n",
+  if (sh.light_terms)
+    std::printf("  %-26s %10.2f   (%.1f fps; the bounce gathered once with the lights in %.1f ms)\n",
+                "total, bounce+horizon off", sh.light_terms_off.total, sh.light_terms_off.fps(),
                 scene.bounce_build_ms());
   if (o.backend == "cpu")
     std::printf(
@@ -223,6 +228,15 @@ void run(const BenchOptions& o) {
     scene.set_shadows_enabled(true);
   } else {
     sh.off = r;
+  }
+  sh.light_terms = !scene.bounce().empty() || !scene.horizon_lift().empty();
+  if (sh.light_terms) {
+    const bool bounce = scene.desc().bounce.enabled, horizon = scene.desc().btf.curved_horizon;
+    scene.set_bounce_enabled(false);
+    scene.set_curved_horizon(false);
+    sh.light_terms_off = run_orbit(o, scene, *renderer);
+    scene.set_bounce_enabled(bounce);
+    scene.set_curved_horizon(horizon);
   }
   if (o.json)
     print_json(o, scene_path, scene, device, r, sh);

@@ -253,6 +253,21 @@ void Scene::set_shadows_enabled(bool enabled) {
   ++revisions_.lights;
 }
 
+void Scene::set_bounce_enabled(bool enabled) {
+  if (enabled == desc_.bounce.enabled) return;
+  desc_.bounce.enabled = enabled;
+  build_environment();  // the BTF's response serves the bounce
+  build_bounce();
+  ++revisions_.lights;
+}
+
+void Scene::set_curved_horizon(bool enabled) {
+  if (enabled == desc_.btf.curved_horizon) return;
+  desc_.btf.curved_horizon = enabled;
+  derive();
+  ++revisions_.geometry, ++revisions_.points;
+}
+
 void Scene::build_shadows() {
   const ShadowDesc& sd = desc_.shadows;
   const ShadowParams params{sd.filter_texels, sd.bias, sd.normal_offset};

@@ -92,9 +92,13 @@ TEST(Cli, BenchReportsStagesAsTextAndJson) {
   for (const char* stage : {"build", "surface", "pattern", "composite"}) {
     EXPECT_GE(j.at("stages").at(stage).get<double>(), 0) << stage;
   }
+  // The default scene has the bounce and the curved horizon: the orbit again without them.
+  EXPECT_GT(j.at("ms_per_frame_bounce_horizon_off").get<double>(), 0);
+  EXPECT_GT(j.at("bounce_build_ms").get<double>(), 0);
   r = run_pelt("bench --frames 1 --width 64 --height 64 --threads 1");
   ASSERT_EQ(r.status, 0) << r.err;
-  for (const char* line : {"micropolygon build", "BTF (surface) pass", "pattern pass", "composite", "fps"}) {
+  for (const char* line : {"micropolygon build", "BTF (surface) pass", "pattern pass", "composite", "fps",
+                           "total, shadows off", "total, bounce+horizon off"}) {
     EXPECT_NE(r.out.find(line), std::string::npos) << line << " in\n" << r.out;
   }
   r = run_pelt("bench no_such_scene.json");

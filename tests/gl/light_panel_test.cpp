@@ -81,6 +81,16 @@ TEST(ViewerLightPanel, SceneTakesEveryChoice) {
   scene.set_shadows_enabled(p.shadows);
   EXPECT_EQ(scene.lights().at(0).shadow, nullptr);
   EXPECT_FALSE(scene.desc().shadows.enabled);
+  // The bounce and the curved horizon, as the panel's checkboxes set them.
+  EXPECT_TRUE(p.bounce && p.curved_horizon);
+  EXPECT_FALSE(scene.bounce().empty());
+  p.bounce = false, p.curved_horizon = false;
+  scene.set_bounce_enabled(p.bounce);
+  scene.set_curved_horizon(p.curved_horizon);
+  EXPECT_TRUE(scene.bounce().empty());
+  EXPECT_FALSE(scene.desc().btf.curved_horizon);
+  scene.set_bounce_enabled(true);
+  scene.set_curved_horizon(true);
   // Moving the key light gives it a map made for its new direction.
   scene.set_shadows_enabled(true);
   p.set_key(-60, 20);

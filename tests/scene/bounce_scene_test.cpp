@@ -77,4 +77,21 @@ TEST(BounceScene, OnlyAddsLightAndFollowsTheLights) {
   EXPECT_EQ(s.surface_geometry().bounce, s.bounce());
 }
 
+// The setters the viewer uses give the scene built with those values, bit for bit.
+TEST(BounceScene, SettersMatchTheKeys) {
+  const Scene built(scene_desc({"bounce.enabled=false", "btf.curved_horizon=false"}));
+  Scene s(scene_desc());
+  s.set_bounce_enabled(false);
+  s.set_curved_horizon(false);
+  const Image a = CpuRenderer(built).render(built.camera()).final,
+              b = CpuRenderer(s).render(s.camera()).final;
+  ASSERT_EQ(a.width(), b.width());
+  EXPECT_EQ(a.data(), b.data());
+  s.set_bounce_enabled(true);
+  s.set_curved_horizon(true);
+  const Scene fresh(scene_desc());
+  EXPECT_EQ(CpuRenderer(fresh).render(fresh.camera()).final.data(),
+            CpuRenderer(s).render(s.camera()).final.data());
+}
+
 }  // namespace pelt

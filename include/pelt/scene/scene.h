@@ -104,6 +104,10 @@ class Scene {
   void set_lights(const std::vector<LightDesc>& lights);
   // Shadows on or off (the scene's "shadows.enabled"); the maps are kept while off.
   void set_shadows_enabled(bool enabled);
+  // The bounce ("bounce.enabled") and the curved horizon ("btf.curved_horizon") on or off: the
+  // same scene as one built with that value.
+  void set_bounce_enabled(bool enabled);
+  void set_curved_horizon(bool enabled);
   // Resamples the points (count, method, seed) and recomputes tilts and the BTF frames.
   void resample(const SamplingDesc& sampling, const TiltDesc& tilt, ProgressRange progress = {});
 

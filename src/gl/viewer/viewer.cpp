@@ -169,7 +169,8 @@ void draw_fur_panel(Scene& scene, FurPanel& p) {
   scene.set_composite(p.composite == 1 ? CompositeMode::PerImage : CompositeMode::PerPixel);
 }
 
-// The key light, the environment and shadows; an image that cannot be read is reported in
+// The key light, the environment, shadows, the bounce and the curved horizon (docs/scene.md,
+// "Light on a curved body"); an image that cannot be read is reported in
 // `status` and the previous lights are kept.
 void draw_light_panel(Scene& scene, LightPanel& p, std::string& status) {
   bool changed = false;
@@ -189,6 +190,9 @@ void draw_light_panel(Scene& scene, LightPanel& p, std::string& status) {
   changed |= ImGui::SliderFloat("env rotation", &p.rotation_deg, -180.0f, 180.0f, "%.0f deg");
   changed |= ImGui::SliderFloat("env intensity", &p.intensity, 0.0f, 4.0f, "%.2f");
   if (ImGui::Checkbox("shadows", &p.shadows)) scene.set_shadows_enabled(p.shadows);
+  if (ImGui::Checkbox("bounce", &p.bounce)) scene.set_bounce_enabled(p.bounce);
+  ImGui::SameLine();
+  if (ImGui::Checkbox("curved horizon", &p.curved_horizon)) scene.set_curved_horizon(p.curved_horizon);
   if (!changed) return;
   try {
     scene.set_lights(p.lights());
