@@ -10,7 +10,8 @@
 # Needs Blender (apt-get install -y --no-install-recommends blender python3-numpy); the tests and
 # renders never do. Run from the repository root after building (cmake --build build --target pelt).
 # Measured on the 2-core development machine: 46 renders each (the other 35 views are their
-# mirrors), fur about 4 minutes, carpet about 12, towel about 9; a unit 10 s.
+# mirrors), fur 197 s and carpet 746 s unloaded; carpet 1,074 s and towel 603 s while builds
+# shared the cores; a unit 2-16 s.
 set -euo pipefail
 pelt=${PELT:-build/pelt}
 units=" ${UNITS:-fur} "

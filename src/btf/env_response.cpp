@@ -3,6 +3,7 @@
 #include <pelt/core/error.h>
 #include <pelt/core/parallel.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace pelt {
@@ -75,6 +76,12 @@ BtfEnvResponse::BtfEnvResponse(const LowPassBtf& btf)
       o[3] = float(d.x), o[4] = float(d.y), o[5] = float(d.z);
     }
   });
+}
+
+Vec3 BtfEnvResponse::mean_response() const {
+  Vec3 sum(0);
+  for (size_t i = 0; i + 5 < data_.size(); i += 6) sum += Vec3(data_[i], data_[i + 1], data_[i + 2]);
+  return sum / float(std::max<size_t>(1, data_.size() / 6));
 }
 
 }  // namespace pelt

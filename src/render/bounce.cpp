@@ -2,7 +2,7 @@
 
 #include <pelt/core/error.h>
 #include <pelt/core/parallel.h>
-#include <pelt/render/shadow_map.h>
+#include <pelt/render/shaders.h>
 
 namespace pelt {
 namespace {
@@ -11,20 +11,6 @@ struct Emitter {
   Vec3 p, n, power;  // power: B_q · A_q
   float area_over_pi;
 };
-
-// The radiance the body leaves vertex q with, over ρ (see bounce.h).
-Vec3 irradiance_at(const Vec3& p, const Vec3& n, const std::vector<Light>& lights, const Environment* env) {
-  Vec3 e = env ? env->irradiance(n) : Vec3(0);
-  for (const Light& light : lights) {
-    Vec3 l, radiance;
-    light.at(p, l, radiance);
-    const float c = glm::dot(n, l);
-    if (!(c > 0)) continue;
-    const float vis = light.shadow ? light.shadow->visibility(p, n, l) : 1.0f;
-    e += radiance * (c * vis);
-  }
-  return e;
-}
 
 }  // namespace
 
@@ -45,12 +31,17 @@ std::vector<Vec3> bounce_radiance(const std::vector<Vec3>& positions, const std:
   double total = 0, chosen = 0;
   for (size_t i = 0; i < V; ++i) total += area[i], chosen += i % stride == 0 ? area[i] : 0.0f;
   const float scale = chosen > 0 ? float(total / chosen) : 0.0f;
+  // B_q: a Lambertian surface of the body's albedo under the lights (with their shadows) and the
+  // environment, as the bare body is shaded (no ambient: only the scene's own light bounces).
+  const LambertShader lit(lights, 1.0f, 0.0f, environment);
   std::vector<Emitter> em;
   em.reserve(V / stride + 1);
   for (size_t q = 0; q < V; q += stride) {
     const float a = area[q] * scale;
     if (!(a > 0)) continue;
-    const Vec3 b = albedo * irradiance_at(positions[q], normals[q], lights, environment);
+    ShadePoint sp;
+    sp.p = positions[q], sp.n = normals[q];
+    const Vec3 b = albedo * lit.shade(sp, normals[q]);
     if (b.x <= 0 && b.y <= 0 && b.z <= 0) continue;
     em.push_back({positions[q], normals[q], b * a, a / kPi});
   }

@@ -348,13 +348,7 @@ void Scene::build_bounce() {
   bounce_build_ms_ = 0;
   if (desc_.bounce.enabled && (btf_ || !unit_)) {
     const auto t0 = std::chrono::steady_clock::now();
-    Vec3 albedo(0.8f);
-    if (btf_) {
-      const std::vector<float>& a = env_response_->data();
-      Vec3 sum(0);
-      for (size_t i = 0; i + 5 < a.size(); i += 6) sum += Vec3(a[i], a[i + 1], a[i + 2]);
-      albedo = sum / (kPi * float(std::max<size_t>(1, a.size() / 6)));
-    }
+    const Vec3 albedo = btf_ ? env_response_->mean_response() * (1.0f / kPi) : Vec3(0.8f);
     bounce_ = bounce_radiance(objects_.mesh.positions, objects_.mesh.normals, objects_.mesh.triangles,
                               lights_, environment_.get(), albedo, desc_.bounce.emitters);
     bounce_build_ms_ =

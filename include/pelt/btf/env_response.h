@@ -64,6 +64,8 @@ class BtfEnvResponse {
   int view_count() const { return views_; }
   // Σ_l Ω_l (see above).
   float total_solid_angle() const { return total_; }
+  // A averaged over every texel and view sample (RGB).
+  Vec3 mean_response() const;
 
  private:
   std::vector<float> data_;
