@@ -97,7 +97,8 @@ strip composite "per pixel" "composite=per_pixel" "per image" "composite=per_ima
 scene=examples/fig6_btf.json strip shading "BTF per pixel" "btf.shading_rate=1" \
   "2x2 blocks" "btf.shading_rate=2" "8-pixel lattice (default)" "btf.shading_rate=8"
 strip shadows "no shadow maps" "shadows.enabled=false camera.azimuth_deg=-60" \
-  "shadows of the body (default)" "shadows.enabled=true camera.azimuth_deg=-60"
+  "shadows of the body" "shadows.enabled=true shadows.fur=false camera.azimuth_deg=-60" \
+  "and of the fur (default)" "shadows.enabled=true shadows.fur=true camera.azimuth_deg=-60"
 strip data "synthetic unit and BTF" "unit.path=data/units/fur btf.path=data/btf/fur.pbtf camera.azimuth_deg=-60" \
   "acquired with Cycles (default)" "camera.azimuth_deg=-60"
 strip curved "flat BTF, no bounce" "btf.curved_horizon=false bounce.enabled=false camera.azimuth_deg=150" \

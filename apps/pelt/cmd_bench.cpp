@@ -156,6 +156,10 @@ struct ShadowCost {
   int maps = 0;
   double build_ms = 0;
   Orbit off;
+  // The orbit again with the fur's opacity maps off (when the scene has any).
+  int fur_maps = 0;
+  double fur_build_ms = 0;
+  Orbit fur_off;
   // The orbit again with the bounce and the curved horizon off (when the scene has either).
   bool light_terms = false;
   Orbit light_terms_off;
@@ -167,6 +171,12 @@ int shadow_maps(const Scene& scene) {
   return n;
 }
 
+int fur_maps(const Scene& scene) {
+  int n = 0;
+  for (const Light& l : scene.lights()) n += l.shadow && l.shadow->fur();
+  return n;
+}
+
 void print_json(const BenchOptions& o, const fs::path& scene_path, const Scene& scene,
                 const std::string& device, const Orbit& r, const ShadowCost& sh) {
   std::printf(
@@ -175,13 +185,15 @@ void print_json(const BenchOptions& o, const fs::path& scene_path, const Scene& 
       "\"points\": %zu, \"micropolygons\": %zu, \"thresholds\": %zu, \"composite\": \"%s\", "
       "\"ms_per_frame\": %.3f, \"fps\": %.2f, \"stages\": {\"build\": %.3f, \"surface\": %.3f, "
       "\"pattern\": %.3f, \"composite\": %.3f}, \"shadows\": {\"maps\": %d, \"map_build_ms\": %.3f, "
-      "\"ms_per_frame_off\": %.3f, \"fps_off\": %.2f, \"surface_off\": %.3f}, \"bounce_build_ms\": %.3f, "
+      "\"ms_per_frame_off\": %.3f, \"fps_off\": %.2f, \"surface_off\": %.3f, \"fur_maps\": %d, "
+      "\"fur_build_ms\": %.3f, \"ms_per_frame_fur_off\": %.3f}, \"bounce_build_ms\": %.3f, "
       "\"ms_per_frame_bounce_horizon_off\": %.3f}\n",
       scene_path.string().c_str(), o.backend.c_str(), device.c_str(), o.frames, o.width, o.height,
       thread_count(), scene.points().size(), r.micropolygons, scene.desc().pattern.thresholds.size(),
       std::string(kCompositeModeNames.name(scene.desc().composite)).c_str(), r.total, r.fps(), r.build,
       r.surface, r.pattern, r.composite, sh.maps, sh.build_ms, sh.off.total, sh.off.fps(), sh.off.surface,
-      scene.bounce_build_ms(), sh.light_terms ? sh.light_terms_off.total : r.total);
+      sh.fur_maps, sh.fur_build_ms, sh.fur_maps > 0 ? sh.fur_off.total : r.total, scene.bounce_build_ms(),
+      sh.light_terms ? sh.light_terms_off.total : r.total);
 }
 
 void print_table(const BenchOptions& o, const fs::path& scene_path, const Scene& scene,
@@ -201,6 +213,10 @@ void print_table(const BenchOptions& o, const fs::path& scene_path, const Scene&
   if (sh.maps > 0)
     std::printf("  %-26s %10.2f   (%.1f fps; %d shadow map%s, built once in %.1f ms)\n", "total, shadows off",
                 sh.off.total, sh.off.fps(), sh.maps, sh.maps == 1 ? "" : "s", sh.build_ms);
+  if (sh.fur_maps > 0)
+    std::printf("  %-26s %10.2f   (%.1f fps; %d fur opacity map%s, made in %.1f ms)\n",
+                "total, fur shadows off", sh.fur_off.total, sh.fur_off.fps(), sh.fur_maps,
+                sh.fur_maps == 1 ? "" : "s", sh.fur_build_ms);
   if (sh.light_terms)
     std::printf("  %-26s %10.2f   (%.1f fps; the bounce gathered once with the lights in %.1f ms)\n",
                 "total, bounce+horizon off", sh.light_terms_off.total, sh.light_terms_off.fps(),
@@ -228,6 +244,13 @@ void run(const BenchOptions& o) {
     scene.set_shadows_enabled(true);
   } else {
     sh.off = r;
+  }
+  sh.fur_maps = fur_maps(scene);
+  sh.fur_build_ms = scene.fur_shadow_build_ms();
+  if (sh.fur_maps > 0) {
+    scene.set_fur_shadows(false);
+    sh.fur_off = run_orbit(o, scene, *renderer);
+    scene.set_fur_shadows(true);
   }
   sh.light_terms = !scene.bounce().empty() || !scene.horizon_lift().empty();
   if (sh.light_terms) {

@@ -160,6 +160,7 @@ struct GlRenderer::Impl {
   Buffer points, micros, views, by_theta, roots, btf, hemi, lights, counters, env_response, shadow_depth;
   const BtfEnvResponse* env_response_uploaded = nullptr;
   std::vector<const ShadowMap*> shadows_uploaded;  // the maps in shadow_depth, in light order
+  std::vector<uint64_t> furs_uploaded;             // their fur maps' revisions
   void upload_lights(const GlScene& s);
   Texture env_map;  // the environment's prefiltered map (texture unit 3)
   size_t point_count = 0;
@@ -242,7 +243,13 @@ constexpr float kClearDepth = 1.0f;
 // rebuilt only when a light moves).
 void GlRenderer::Impl::upload_lights(const GlScene& s) {
   std::vector<const ShadowMap*> maps;
-  for (const Light& l : s.lights) maps.push_back(l.shadow);
+  std::vector<uint64_t> furs;
+  for (const Light& l : s.lights)
+    maps.push_back(l.shadow), furs.push_back(l.shadow ? l.shadow->fur_revision() : 0);
+  // The fur maps' texels follow all the depths in the same buffer.
+  int fur_base = 0;
+  for (const ShadowMap* m : maps)
+    if (m) fur_base += m->depth().width() * m->depth().height();
   std::vector<float> data;
   int base = 0;
   for (const Light& l : s.lights) {
@@ -260,16 +267,28 @@ void GlRenderer::Impl::upload_lights(const GlScene& s) {
                              c.forward.y, c.forward.z, m ? m->texel_scale() : 0.0f, sp.filter_texels, sp.bias,
                              sp.normal_offset, sp.lift});
     if (m) base += m->depth().width() * m->depth().height();
+    const FurOpacityMap* f = m ? m->fur() : nullptr;
+    const int32_t fur_ints[4] = {f ? fur_base : -1, f ? f->size() : 0, 0, 0};
+    for (const int32_t i : fur_ints) data.push_back(std::bit_cast<float>(i));
+    const float h = f ? f->height() : 0.0f;
+    data.insert(data.end(),
+                {FurOpacityMap::kLayerEnd[0] * h, FurOpacityMap::kLayerEnd[1] * h,
+                 FurOpacityMap::kLayerEnd[2] * h, f ? f->texel_scale() : 0.0f, h, FurOpacityMap::kSlopeTexels,
+                 FurOpacityMap::kMinCos, FurOpacityMap::kMinHalfWidth * h});
+    if (f) fur_base += 8 * f->size() * f->size();
   }
   buffer_data(lights, data);
-  if (maps != shadows_uploaded) {
+  if (maps != shadows_uploaded || furs != furs_uploaded) {
     std::vector<float> depths;
-    depths.reserve(size_t(base));
+    depths.reserve(size_t(fur_base));
     for (const ShadowMap* m : maps)
       if (m) depths.insert(depths.end(), m->depth().data().begin(), m->depth().data().end());
+    for (const ShadowMap* m : maps)
+      if (m && m->fur())
+        for (const Vec4& t : m->fur()->texels()) depths.insert(depths.end(), {t.x, t.y, t.z, t.w});
     if (depths.empty()) depths.push_back(0.0f);  // a buffer with storage, bound but unread
     buffer_data(shadow_depth, depths);
-    shadows_uploaded = maps;
+    shadows_uploaded = maps, furs_uploaded = furs;
   }
 }
 

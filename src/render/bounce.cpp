@@ -31,9 +31,12 @@ std::vector<Vec3> bounce_radiance(const std::vector<Vec3>& positions, const std:
   double total = 0, chosen = 0;
   for (size_t i = 0; i < V; ++i) total += area[i], chosen += i % stride == 0 ? area[i] : 0.0f;
   const float scale = chosen > 0 ? float(total / chosen) : 0.0f;
-  // B_q: a Lambertian surface of the body's albedo under the lights (with their shadows) and the
-  // environment, as the bare body is shaded (no ambient: only the scene's own light bounces).
-  const LambertShader lit(lights, 1.0f, 0.0f, environment);
+  // B_q: a Lambertian surface of the body's albedo under the lights (with the body's shadows) and
+  // the environment, as the bare body is shaded (no ambient: only the scene's own light bounces).
+  // The fur's opacity maps are left out: they follow the points and the micropolygon size, which
+  // the bounce then would too, for a second-order change (fur shadowing the fur that bounces).
+  LambertShader lit(lights, 1.0f, 0.0f, environment);
+  lit.set_fur_shadows(false);
   std::vector<Emitter> em;
   em.reserve(V / stride + 1);
   for (size_t q = 0; q < V; q += stride) {

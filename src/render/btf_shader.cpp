@@ -24,10 +24,10 @@ Vec3 BtfShader::shade_tracked(const ShadePoint& sp, const Vec3& v, uint32_t& sha
     const DirWeights lw = btf_.light_weights(ll);
     if (lw.count == 0) continue;
     if (light.shadow) {
-      const float vis = light.shadow->visibility(sp.p, sp.n, l);
-      shadow_state |= shadow_state_bits(int(i), vis);
-      if (vis <= 0) continue;
-      radiance *= vis;
+      const ShadowMap::Sample vis = light.shadow->sample(sp.p, sp.n, l);
+      shadow_state |= shadow_state_bits(int(i), vis.body);
+      if (vis.body <= 0) continue;
+      radiance *= vis.value();
     }
     if (!looked_up) {
       const Vec3 vl(glm::dot(v, x), glm::dot(v, y), glm::dot(v, z));

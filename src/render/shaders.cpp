@@ -28,9 +28,9 @@ Vec3 LambertShader::shade_tracked(const ShadePoint& sp, const Vec3&, uint32_t& s
     const float cos_l = glm::dot(sp.n, l);
     if (!(cos_l > 0)) continue;
     if (light.shadow) {
-      const float vis = light.shadow->visibility(sp.p, sp.n, l);
-      shadow_state |= shadow_state_bits(int(i), vis);
-      radiance *= vis;
+      const ShadowMap::Sample vis = light.shadow->sample(sp.p, sp.n, l);
+      shadow_state |= shadow_state_bits(int(i), vis.body);
+      radiance *= fur_shadows_ ? vis.value() : vis.body;
     }
     c += albedo_ * cos_l * radiance;
   }

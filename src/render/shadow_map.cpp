@@ -4,6 +4,7 @@
 #include <pelt/render/surface_pass.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -77,13 +78,26 @@ ShadowMap::ShadowMap(const Light& light, const std::vector<Vec3>& positions,
   for (size_t i = 0; i < n; ++i) d[i] = linear_depth(cam_, d[i]);
 }
 
+void ShadowMap::set_fur(std::unique_ptr<FurOpacityMap> fur) {
+  static std::atomic<uint64_t> revisions{0};
+  fur_ = std::move(fur);
+  fur_revision_ = ++revisions;
+}
+
 bool ShadowMap::made_for(const Light& light) const {
   if (light.type != type_) return false;
   return light.type == LightType::Directional ? light.direction == direction_ : light.position == position_;
 }
 
-float ShadowMap::visibility(const Vec3& p, const Vec3& n, const Vec3& l) const {
-  if (empty()) return 1.0f;
+ShadowMap::Sample ShadowMap::sample(const Vec3& p, const Vec3& n, const Vec3& l) const {
+  if (empty()) return {};
+  Sample out;
+  out.body = body_visibility(p, n, l);
+  if (fur_ && out.body > 0) out.fur = fur_->transmittance(p + n * params_.lift, n, l, params_.lift);
+  return out;
+}
+
+float ShadowMap::body_visibility(const Vec3& p, const Vec3& n, const Vec3& l) const {
   const float depth_p = glm::dot(p - cam_.eye, cam_.forward);
   const float texel = cam_.orthographic() ? texel_scale_ : texel_scale_ * std::max(depth_p, 0.0f);
   const Vec3 q = p + n * (params_.lift + params_.normal_offset * texel);

@@ -8,6 +8,8 @@
 #include <pelt/io/image_io.h>
 #include <pelt/material/unit_storage.h>
 #include <pelt/render/bounce.h>
+#include <pelt/render/fur_shadow.h>
+#include <pelt/render/unit_selector.h>
 #include <pelt/sampling/tilt.h>
 
 #include <algorithm>
@@ -72,7 +74,6 @@ void Scene::derive() {
   const MicropolygonDesc& md = desc_.micropolygons;
   MicropolygonParams& p = micropolygons_;
   p.height = md.size * bounds_.length();
-  update_shadow_lift();
   float aspect = md.aspect;
   if (unit_ && aspect <= 0) aspect = unit_->views.front().aspect;
   if (aspect <= 0) aspect = 0.5f;
@@ -124,6 +125,7 @@ void Scene::derive() {
     if (!point_shade_.empty()) build_point_shading();
   }
   surface_geom_.horizon_lift = horizon_lift_;
+  update_fur_shadows();
 }
 
 void Scene::build_frames() {
@@ -253,6 +255,13 @@ void Scene::set_shadows_enabled(bool enabled) {
   ++revisions_.lights;
 }
 
+void Scene::set_fur_shadows(bool enabled) {
+  if (enabled == desc_.shadows.fur) return;
+  desc_.shadows.fur = enabled;
+  update_fur_shadows();  // the bounce sees the body's shadows only
+  ++revisions_.lights;
+}
+
 void Scene::set_bounce_enabled(bool enabled) {
   if (enabled == desc_.bounce.enabled) return;
   desc_.bounce.enabled = enabled;
@@ -295,7 +304,7 @@ void Scene::build_shadows() {
   for (auto& m : shadow_maps_)
     if (m && kept.size() < 4) kept.push_back(std::move(m));
   shadow_maps_ = std::move(kept);
-  update_shadow_lift();
+  update_fur_shadows();
   shadow_build_ms_ =
       built ? std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() : 0.0;
 }
@@ -303,10 +312,37 @@ void Scene::build_shadows() {
 // Where fur grows (a unit), the lit receiver is the fur layer: the lookup is raised to the
 // middle of the strands, so a crease the skin cannot see the light from still lights the fur
 // standing out of it. Without a unit the receiver is the surface itself.
-void Scene::update_shadow_lift() {
-  const float lift = unit_ ? desc_.shadows.fur_lift * desc_.micropolygons.size * bounds_.length() : 0.0f;
+//
+// The fur's deep opacity maps (render/fur_shadow.h) are made here too, for the maps of the lights
+// that shine now: they depend on the points, the micropolygon size and the thresholds, which is
+// what derive() follows. Splatting the strands takes about a millisecond.
+void Scene::update_fur_shadows() {
+  const float height = desc_.micropolygons.size * bounds_.length();
+  const float lift = unit_ ? desc_.shadows.fur_lift * height : 0.0f;
   for (auto& m : shadow_maps_)
     if (m) m->set_lift(lift);
+  const bool fur = unit_ && desc_.shadows.fur && points_.size() > 0 && micropolygons_.width > 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  bool made = false;
+  std::vector<float> coverage;
+  std::optional<UnitSelector> selector;
+  if (fur)
+    coverage = unit_view_coverage(*unit_, desc_.pattern.thresholds),
+    selector.emplace(*unit_, desc_.unit.select);
+  for (auto& m : shadow_maps_) {
+    if (!m) continue;
+    const auto l =
+        std::find_if(lights_.begin(), lights_.end(), [&](const Light& x) { return x.shadow == m.get(); });
+    if (!fur || l == lights_.end()) {
+      if (m->fur()) m->set_fur(nullptr);  // kept for a light that is gone: made again when it is back
+      continue;
+    }
+    m->set_fur(std::make_unique<FurOpacityMap>(
+        m->camera(), height, fur_strands(points_, micropolygons_, *selector, coverage, *l)));
+    made = true;
+  }
+  fur_shadow_build_ms_ =
+      made ? std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() : 0.0;
 }
 
 void Scene::build_environment() {

@@ -142,6 +142,7 @@ LightDesc read_light(JsonReader r) {
 // The scene-level "shadows" section (render/shadow_map.h).
 void read_shadows(JsonReader r, ShadowDesc& d) {
   d.enabled = r.boolean("enabled", d.enabled);
+  d.fur = r.boolean("fur", d.fur);
   d.map_size = int(r.integer("map_size", d.map_size, 16, 8192));
   d.filter_texels = float(r.number("filter_texels", d.filter_texels, 0.0, 8.0));
   d.bias = float(r.number("bias", d.bias, 0.0, 100.0));

@@ -95,6 +95,10 @@ TEST(Cli, BenchReportsStagesAsTextAndJson) {
   // The default scene has the bounce and the curved horizon: the orbit again without them.
   EXPECT_GT(j.at("ms_per_frame_bounce_horizon_off").get<double>(), 0);
   EXPECT_GT(j.at("bounce_build_ms").get<double>(), 0);
+  // And its key light's fur opacity map: the orbit again without it.
+  EXPECT_EQ(j.at("shadows").at("fur_maps").get<int>(), 1);
+  EXPECT_GT(j.at("shadows").at("fur_build_ms").get<double>(), 0);
+  EXPECT_GT(j.at("shadows").at("ms_per_frame_fur_off").get<double>(), 0);
   r = run_pelt("bench --frames 1 --width 64 --height 64 --threads 1");
   ASSERT_EQ(r.status, 0) << r.err;
   for (const char* line : {"micropolygon build", "BTF (surface) pass", "pattern pass", "composite", "fps",

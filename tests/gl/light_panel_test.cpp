@@ -77,6 +77,15 @@ TEST(ViewerLightPanel, SceneTakesEveryChoice) {
     EXPECT_EQ(scene.environment() != nullptr, choice != LightPanel::None) << LightPanel::kEnvNames[choice];
   }
   ASSERT_NE(scene.lights().at(0).shadow, nullptr);
+  // The fur's opacity map, as its checkbox sets it.
+  EXPECT_TRUE(p.fur_shadows);
+  ASSERT_NE(scene.unit(), nullptr);
+  EXPECT_NE(scene.lights().at(0).shadow->fur(), nullptr);
+  p.fur_shadows = false;
+  scene.set_fur_shadows(p.fur_shadows);
+  EXPECT_EQ(scene.lights().at(0).shadow->fur(), nullptr);
+  EXPECT_FALSE(scene.desc().shadows.fur);
+  scene.set_fur_shadows(true);
   p.shadows = false;
   scene.set_shadows_enabled(p.shadows);
   EXPECT_EQ(scene.lights().at(0).shadow, nullptr);

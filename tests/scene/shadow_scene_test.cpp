@@ -2,6 +2,7 @@
 // to the picture (off: exactly the picture without maps; on: darker where the body hides the
 // light, never brighter).
 #include <pelt/core/error.h>
+#include <pelt/render/fur_shadow.h>
 #include <pelt/render/shadow_map.h>
 #include <pelt/scene/cpu_renderer.h>
 #include <pelt/scene/scene.h>
@@ -137,6 +138,64 @@ TEST(Shadows, MapsAreBuiltOncePerLight) {
   ASSERT_NE(scene.lights()[0].shadow, nullptr);
   EXPECT_TRUE(scene.lights()[0].shadow->made_for(scene.lights()[0]));
   EXPECT_FALSE(map->made_for(scene.lights()[0]));
+}
+
+// The fur's deep opacity maps (render/fur_shadow.h) in the scene: made for each shadowing light
+// where a unit grows, over the light's shadow map, sized from the micropolygon height and made
+// again when the size or the points change; "shadows.fur": false and set_fur_shadows(false) give
+// the same picture, and with the key light from behind the fur only darkens, somewhere.
+TEST(Shadows, FurOpacityMapsFollowTheFur) {
+  Scene scene(scene_desc({"shadows.map_size=256"}));
+  const ShadowMap* map = scene.lights().at(0).shadow;
+  ASSERT_NE(map, nullptr);
+  ASSERT_NE(map->fur(), nullptr);
+  const float height = scene.micropolygons().height;
+  EXPECT_FLOAT_EQ(map->fur()->height(), height);
+  const uint64_t rev = map->fur_revision();
+  scene.set_micropolygon_size(0.05f);
+  EXPECT_EQ(scene.lights().at(0).shadow, map);  // the body's map stays
+  EXPECT_NE(map->fur_revision(), rev);
+  EXPECT_FLOAT_EQ(map->fur()->height(), scene.micropolygons().height);
+  EXPECT_LT(map->fur()->size(), fur_map_size(2 * scene.bounds().radius(), height) + 1);
+  scene.set_fur_shadows(false);
+  EXPECT_EQ(map->fur(), nullptr);
+  scene.set_fur_shadows(true);
+  EXPECT_NE(map->fur(), nullptr);
+  // A bare body has none.
+  const Scene bare(
+      parse_scene(std::filesystem::path(PELT_SOURCE_DIR) / "tools/reference/scenes/bunny_fur_bare.json",
+                  {"image.width=64", "image.height=64"}));
+  for (const Light& l : bare.lights()) {
+    if (l.shadow) {
+      EXPECT_EQ(l.shadow->fur(), nullptr);
+    }
+  }
+  const SceneDesc d = parse_scene_text(R"({"mesh": "m.obj", "shadows": {"fur": false}})", "scene.json", ".");
+  EXPECT_FALSE(d.shadows.fur);
+  EXPECT_TRUE(parse_scene_text(R"({"mesh": "m.obj"})", "scene.json", ".").shadows.fur);
+  EXPECT_EQ(error_of(R"({"mesh": "m.obj", "shadows": {"fur": "no"}})"),
+            "scene.json: shadows.fur: expected true or false, got \"no\"");
+}
+
+TEST(Shadows, FurShadowsOffIsTheSettingAndOnOnlyDarkens) {
+  const std::vector<std::string> light = {"lights.0.direction=[0.8,-0.2,-0.55]", "btf.shading_rate=1",
+                                          "bounce.enabled=false"};
+  auto with = [&](std::vector<std::string> s) {
+    s.insert(s.end(), light.begin(), light.end());
+    return scene_desc(s);
+  };
+  const Image off = render(with({"shadows.fur=false"}));
+  Scene switched(with({}));
+  switched.set_fur_shadows(false);
+  CpuRenderer r(switched);
+  ASSERT_EQ(r.render(switched.camera()).final.data(), off.data());
+  const Image on = render(with({}));
+  size_t darker = 0;
+  for (size_t i = 0; i < on.data().size(); i += 4) {
+    for (int c = 0; c < 3; ++c) EXPECT_LE(on.data()[i + c], off.data()[i + c] + 1e-4f) << "pixel " << i / 4;
+    darker += on.data()[i] < off.data()[i] - 0.01f;
+  }
+  EXPECT_GT(darker, 20u);
 }
 
 }  // namespace pelt

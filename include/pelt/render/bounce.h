@@ -9,7 +9,8 @@
 //   b(p) = (1/π) Σ_q B_q · A_q · cos θ_p · cos θ_q / (r² + A_q / π),
 //   B_q  = ρ · (Σ_lights colour · max(0, n_q · l) · visibility + environment irradiance(n_q)),
 //
-// over emitter vertices q (area A_q, a third of the triangles around it), r = |q − p|, θ the
+// over emitter vertices q (area A_q, a third of the triangles around it; visibility the body's
+// shadow maps, without the fur's opacity maps of render/fur_shadow.h), r = |q − p|, θ the
 // angles between each normal and the line between them, both facing each other. B_q is the
 // radiance the body leaves q with in the shaders' units (a light of colour 1 lights a white
 // Lambertian surface to cos θ; Environment::irradiance is a radiance), so b(p) is in the units of

@@ -22,11 +22,15 @@ class LambertShader final : public SurfaceShader {
     return shade_tracked(sp, v, s);
   }
   Vec3 shade_tracked(const ShadePoint& sp, const Vec3& v, uint32_t& shadow_state) const override;
+  // Whether the shadow maps' fur opacity (render/fur_shadow.h) dims the lights too (the default),
+  // or the body's shadow alone (the bounce's emitters: render/bounce.h).
+  void set_fur_shadows(bool on) { fur_shadows_ = on; }
 
  private:
   std::vector<Light> lights_;
   float albedo_, ambient_;
   const Environment* env_;
+  bool fur_shadows_ = true;
 };
 
 // Constant white: the surface layer when a scene has a unit but no BTF, so the final image is

@@ -22,13 +22,19 @@
 //            per-texel tests depth(q) ≤ stored + bias, each texel weighted by its overlap with
 //            the box (filter_texels 0: the single texel under q, a hard edge).
 // Texels outside the map, or where the map saw nothing, are lit.
+//
+// With fur, the map also carries the fur's deep opacity map (render/fur_shadow.h, set by the
+// Scene from the micropolygons): sample() returns both factors, the body's test and the fur's
+// transmittance at q less the normal offset (the lifted skin point).
 
 #include <pelt/core/image.h>
 #include <pelt/geometry/mesh.h>
 #include <pelt/raster/camera.h>
+#include <pelt/render/fur_shadow.h>
 #include <pelt/render/lights.h>
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace pelt {
@@ -36,6 +42,7 @@ namespace pelt {
 // The scene file's "shadows" section (docs/scene.md).
 struct ShadowDesc {
   bool enabled = true;         // false: no maps at all (the picture before shadows, bit for bit)
+  bool fur = true;             // the fur's deep opacity map too (render/fur_shadow.h), where a unit grows
   int map_size = 2048;         // texels on a side, per light
   float filter_texels = 1.5f;  // half-width of the box filter, texels
   float bias = 1.0f;           // slope-scaled depth bias, texels
@@ -59,8 +66,16 @@ class ShadowMap {
             const Bounds& bounds, int size, const ShadowParams& params);
 
   bool empty() const { return depth_.empty(); }
-  // Fraction of the light reaching p (geometric normal n, unit direction toward the light l), in [0, 1].
-  float visibility(const Vec3& p, const Vec3& n, const Vec3& l) const;
+  // What reaches p (geometric normal n, unit direction toward the light l): the body's test and
+  // the fur's transmittance, each in [0, 1]. The shaders refine their shading rate at the body's
+  // edges only (the fur's factor is smooth over several pixels, shadow_state_bits).
+  struct Sample {
+    float body = 1.0f, fur = 1.0f;
+    float value() const { return body * fur; }
+  };
+  Sample sample(const Vec3& p, const Vec3& n, const Vec3& l) const;
+  // Their product.
+  float visibility(const Vec3& p, const Vec3& n, const Vec3& l) const { return sample(p, n, l).value(); }
 
   // For the GL backend and tests: the light's camera, the depths (size x size, row 0 at the top,
   // +inf where empty) and the lookup's constants.
@@ -74,13 +89,23 @@ class ShadowMap {
   // The light the map was rendered for (a map is reused while these stay the same).
   bool made_for(const Light& light) const;
 
+  // The fur's deep opacity map over this map's camera (null: none), and a number that changes
+  // with every change of it, unique across maps (the GL backend uploads it again when it moves).
+  void set_fur(std::unique_ptr<FurOpacityMap> fur);
+  const FurOpacityMap* fur() const { return fur_.get(); }
+  uint64_t fur_revision() const { return fur_revision_; }
+
  private:
+  float body_visibility(const Vec3& p, const Vec3& n, const Vec3& l) const;
+
   Camera cam_;
   Image depth_;
   ShadowParams params_;
   float texel_scale_ = 0;
   LightType type_ = LightType::Directional;
   Vec3 direction_{0}, position_{0};
+  std::unique_ptr<FurOpacityMap> fur_;
+  uint64_t fur_revision_ = 0;
 };
 
 }  // namespace pelt

@@ -54,6 +54,8 @@ class Scene {
   const std::vector<Light>& lights() const { return lights_; }
   // Time the last set of shadow maps took to build (0 when all were reused or none is made).
   double shadow_build_ms() const { return shadow_build_ms_; }
+  // Time the last set of the fur's opacity maps took to make (render/fur_shadow.h; 0 when none).
+  double fur_shadow_build_ms() const { return fur_shadow_build_ms_; }
   // The environment entries of the lights, summed (null when there are none), and the BTF's
   // response to environment light (null without a BTF or without an environment).
   const Environment* environment() const { return environment_.get(); }
@@ -104,6 +106,8 @@ class Scene {
   void set_lights(const std::vector<LightDesc>& lights);
   // Shadows on or off (the scene's "shadows.enabled"); the maps are kept while off.
   void set_shadows_enabled(bool enabled);
+  // The fur's deep opacity maps on or off ("shadows.fur"; render/fur_shadow.h).
+  void set_fur_shadows(bool enabled);
   // The bounce ("bounce.enabled") and the curved horizon ("btf.curved_horizon") on or off: the
   // same scene as one built with that value.
   void set_bounce_enabled(bool enabled);
@@ -125,7 +129,7 @@ class Scene {
   void build_point_shading();
   void build_environment();   // from desc_.lights; reads (and keeps) the images the entries name
   void build_shadows();       // a map per shadowing light of lights_, reusing those still right
-  void update_shadow_lift();  // the maps' fur lift from the micropolygon size (derive())
+  void update_fur_shadows();  // the maps' fur lift and fur opacity (derive(), build_shadows())
   void build_bounce();        // bounce_ from the lights, shadows and environment; into the shading
   void apply_lights(
       const std::vector<LightDesc>& lights);  // set_lights without keeping them as the still lights
@@ -140,7 +144,7 @@ class Scene {
   std::optional<LowPassBtf> btf_;
   std::vector<Light> lights_;
   std::vector<std::unique_ptr<ShadowMap>> shadow_maps_;
-  double shadow_build_ms_ = 0;
+  double shadow_build_ms_ = 0, fur_shadow_build_ms_ = 0;
   std::map<std::filesystem::path, Image> env_images_;
   std::unique_ptr<Environment> environment_;
   std::optional<BtfEnvResponse> env_response_;

@@ -15,6 +15,13 @@ struct Light {
   vec4 shadow_eye;
   vec4 shadow_forward;
   vec4 shadow_params;
+  // The fur's deep opacity map (render/fur_shadow.h), where fur.x >= 0: its first float in
+  // shadow_depth[] (eight a texel: z0, a1, a2, a3, m1, m2, m3, 0), fur.y its size; over the shadow
+  // map's camera. fur_layers: the layers' ends past z0 (world) and the texel scale; fur_params:
+  // the fur height, the slope margin in texels, the smallest |n . l| and the smallest half width.
+  ivec4 fur;
+  vec4 fur_layers;
+  vec4 fur_params;
 };
 layout(std430, binding = 6) readonly buffer Lights { Light lights[]; };
 uniform int u_light_count;
@@ -29,8 +36,47 @@ float shadow_lit(Light L, int x, int y, float limit) {
   return shadow_depth[L.shadow.x + y * size + x] >= limit ? 1.0 : 0.0;
 }
 
-// ShadowMap::visibility: normal offset, slope-scaled bias, box-filtered comparisons.
-float shadow_visibility(int i, vec3 p, vec3 n, vec3 l) {
+// One texel's τ(d) of FurOpacityMap::optical_depth: each layer's amount ramps up over its mean
+// depth ± the distance to the layer's nearer end (at least fur_params.w).
+float fur_texel(Light L, int x, int y, float d) {
+  int size = L.fur.y;
+  if (x < 0 || y < 0 || x >= size || y >= size) return 0.0;
+  int i = L.fur.x + 8 * (y * size + x);
+  float r = d - shadow_depth[i];
+  if (!(r > 0.0)) return 0.0;
+  vec3 e = L.fur_layers.xyz, s0 = vec3(0.0, e.x, e.y);
+  float tau = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    float a = shadow_depth[i + 1 + k];
+    if (!(a > 0.0)) continue;
+    float m = shadow_depth[i + 4 + k];
+    float h = max(min(m - s0[k], e[k] - m), L.fur_params.w);
+    tau += a * clamp((r - m + h) / (2.0 * h), 0.0, 1.0);
+  }
+  return tau;
+}
+
+// FurOpacityMap::transmittance at the lifted skin point q.
+float fur_transmittance(Light L, vec3 q, vec3 n, vec3 l) {
+  vec4 clip = L.shadow_view_proj * vec4(q, 1.0);
+  if (!(clip.w > 0.0)) return 1.0;
+  float size = float(L.fur.y);
+  vec2 s = vec2((clip.x / clip.w * 0.5 + 0.5) * size, (0.5 - clip.y / clip.w * 0.5) * size);
+  float c = max(abs(dot(n, l)), L.fur_params.z);
+  float depth = dot(q - L.shadow_eye.xyz, L.shadow_forward.xyz);
+  float texel = L.shadow_eye.w > 0.5 ? L.fur_layers.w : L.fur_layers.w * max(depth, 0.0);
+  float own = max(L.fur_params.x - L.shadow_params.w, 0.0) / c + L.fur_params.y * texel * sqrt(1.0 - c * c) / c;
+  float d = depth - own;
+  vec2 t = s - 0.5;
+  ivec2 t0 = ivec2(floor(t));
+  vec2 f = t - vec2(t0);
+  float tau = (1.0 - f.y) * ((1.0 - f.x) * fur_texel(L, t0.x, t0.y, d) + f.x * fur_texel(L, t0.x + 1, t0.y, d)) +
+              f.y * ((1.0 - f.x) * fur_texel(L, t0.x, t0.y + 1, d) + f.x * fur_texel(L, t0.x + 1, t0.y + 1, d));
+  return tau > 0.0 ? exp(-tau) : 1.0;
+}
+
+// ShadowMap::body_visibility: normal offset, slope-scaled bias, box-filtered comparisons.
+float body_visibility(int i, vec3 p, vec3 n, vec3 l) {
   Light L = lights[i];
   if (L.shadow.x < 0) return 1.0;
   vec3 eye = L.shadow_eye.xyz, fwd = L.shadow_forward.xyz;
@@ -64,6 +110,15 @@ float shadow_visibility(int i, vec3 p, vec3 n, vec3 l) {
   if (lit_taps == taps) return 1.0;
   if (lit_taps == 0) return 0.0;
   return clamp(sum / (4.0 * R * R), 0.0, 1.0);
+}
+
+// ShadowMap::sample's product: the body's test (normal offset, slope-scaled bias, box-filtered
+// comparisons) times the fur's transmittance where it has a map.
+float shadow_visibility(int i, vec3 p, vec3 n, vec3 l) {
+  float body = body_visibility(i, p, n, l);
+  Light L = lights[i];
+  if (body <= 0.0 || L.fur.x < 0) return body;
+  return body * fur_transmittance(L, p + n * L.shadow_params.w, n, l);
 }
 
 void light_at(int i, vec3 p, out vec3 l, out vec3 radiance) {

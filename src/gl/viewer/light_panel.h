@@ -3,8 +3,9 @@
 // key light's direction, the environment (the scene's own, none, a constant, a sky, the bundled
 // HDR image or an image named on the command line), its rotation and intensity, and shadows on
 // or off. lights() turns the state into the scene's "lights" array, which the viewer hands to
-// Scene::set_lights; shadows go to Scene::set_shadows_enabled, the bounce and the curved horizon
-// to Scene::set_bounce_enabled and set_curved_horizon.
+// Scene::set_lights; shadows go to Scene::set_shadows_enabled (the fur's opacity maps to
+// set_fur_shadows), the bounce and the curved horizon to Scene::set_bounce_enabled and
+// set_curved_horizon.
 
 #include <pelt/render/lights.h>
 #include <pelt/scene/scene_desc.h>
@@ -30,12 +31,13 @@ struct LightPanel {
   // The environment's rotation and intensity: for the scene's own entries, added to their
   // rotation and multiplying their intensity; for the others, theirs.
   float rotation_deg = 0, intensity = 1;
-  bool shadows = true, bounce = true, curved_horizon = true;
+  bool shadows = true, fur_shadows = true, bounce = true, curved_horizon = true;
   std::filesystem::path bundled, file;  // the bundled HDR image and one given (either may be empty)
 
   LightPanel(const SceneDesc& d, std::filesystem::path bundled_hdr, std::filesystem::path image)
       : base(d.lights),
         shadows(d.shadows.enabled),
+        fur_shadows(d.shadows.fur),
         bounce(d.bounce.enabled),
         curved_horizon(d.btf.curved_horizon),
         bundled(std::move(bundled_hdr)),

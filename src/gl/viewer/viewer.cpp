@@ -190,6 +190,8 @@ void draw_light_panel(Scene& scene, LightPanel& p, std::string& status) {
   changed |= ImGui::SliderFloat("env rotation", &p.rotation_deg, -180.0f, 180.0f, "%.0f deg");
   changed |= ImGui::SliderFloat("env intensity", &p.intensity, 0.0f, 4.0f, "%.2f");
   if (ImGui::Checkbox("shadows", &p.shadows)) scene.set_shadows_enabled(p.shadows);
+  ImGui::SameLine();
+  if (ImGui::Checkbox("fur shadows", &p.fur_shadows)) scene.set_fur_shadows(p.fur_shadows);
   if (ImGui::Checkbox("bounce", &p.bounce)) scene.set_bounce_enabled(p.bounce);
   ImGui::SameLine();
   if (ImGui::Checkbox("curved horizon", &p.curved_horizon)) scene.set_curved_horizon(p.curved_horizon);
