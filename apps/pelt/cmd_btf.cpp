@@ -1,5 +1,6 @@
-// pelt btf import|synth|info|eval|table|disc: low-pass-filtered BTFs (§3, §4.5).
+// pelt btf import|synth|info|eval|table|disc|compare: low-pass-filtered BTFs (§3, §4.5).
 #include <pelt/btf/btf.h>
+#include <pelt/btf/compare.h>
 #include <pelt/btf/import.h>
 #include <pelt/btf/pbtf.h>
 #include <pelt/btf/synth.h>
@@ -333,6 +334,58 @@ void register_btf_disc(CLI::App& btf) {
   sub->callback([] { run(o); });
 }
 
+// ---- btf compare
+
+struct BtfCompareCliOptions {
+  std::string a, b;
+  float floor = 1e-3f;
+};
+
+void print_bins(const char* heading, const std::vector<BtfCompareBin>& bins) {
+  std::printf("\n%-14s %6s %8s %10s %9s %9s\n", heading, "pairs", "A/B", "mean|log|", "mean A", "mean B");
+  for (const BtfCompareBin& x : bins) {
+    if (!x.pairs) continue;
+    std::printf("%-14s %6zu %8.3f %10.3f %9.4f %9.4f\n", x.label.c_str(), x.pairs, x.ratio(),
+                x.mean_abs_log(), x.mean_a(), x.mean_b());
+  }
+}
+
+void run(const BtfCompareCliOptions& o) {
+  const LowPassBtf a = read_pbtf(o.a), b = read_pbtf(o.b);
+  const BtfComparison c = compare_btfs(a, b, o.floor);
+  if (c.overall.pairs == 0) {
+    throw InputError(o.b, c.common_views && c.common_lights
+                              ? "every (view, light) pair it shares with " + o.a + " is below the floor " +
+                                    compact_number(o.floor)
+                              : "shares no (view, light) direction pair with " + o.a);
+  }
+  std::printf("A:      %s (%d views x %d lights, K = %d)\n", o.a.c_str(), a.view_count(), a.light_count(),
+              a.k());
+  std::printf("B:      %s (%d views x %d lights, K = %d)\n", o.b.c_str(), b.view_count(), b.light_count(),
+              b.k());
+  std::printf(
+      "pairs:  %zu compared (%zu views x %zu lights in both); %zu skipped (both below %g), %zu raised to "
+      "it\n",
+      c.overall.pairs, c.common_views, c.common_lights, c.skipped, double(c.floor), c.clamped);
+  std::printf("luminance A/B: %.3f (geometric mean), mean |log ratio| %.3f; mean A %.4f, mean B %.4f\n",
+              c.overall.ratio(), c.overall.mean_abs_log(), c.overall.mean_a(), c.overall.mean_b());
+  print_bins("light theta", c.by_light_theta);
+  print_bins("view theta", c.by_view_theta);
+  print_bins("|phi_l-phi_v|", c.by_azimuth);
+}
+
+void register_btf_compare(CLI::App& btf) {
+  static BtfCompareCliOptions o;
+  auto* sub = btf.add_subcommand(
+      "compare", "How close BTF A is to BTF B: luminance ratios over the direction pairs both sample");
+  sub->add_option("A", o.a, ".pbtf file (e.g. a synthetic BTF)")->required();
+  sub->add_option("B", o.b, ".pbtf file to hold it against (e.g. an acquired BTF)")->required();
+  sub->add_option("--floor", o.floor,
+                  "Luminance below which a value counts as dark (both dark: skipped; one: raised to it)")
+      ->check(CLI::PositiveNumber);
+  sub->callback([] { run(o); });
+}
+
 // ---- btf: the parent command, which only holds its sub-subcommands
 
 void register_btf(CLI::App& app) {
@@ -345,6 +398,7 @@ void register_btf(CLI::App& app) {
   register_btf_eval(*btf);
   register_btf_table(*btf);
   register_btf_disc(*btf);
+  register_btf_compare(*btf);
 }
 Registration reg(40, register_btf);
 
