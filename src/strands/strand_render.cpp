@@ -220,6 +220,13 @@ ShadowGrid make_shadow_grid(const Flat& f, float period, const Vec3& l, const St
   ShadowGrid g;
   g.periodic = periodic, g.period = period, g.l = l;
   g.layers = std::max(2, opt.shadow_layers);
+  // A periodic grid slices by height, and a point reads the depth kBias slices nearer the light
+  // than itself (point_optical_depth), so the fibres within kBias slices of height of it do not
+  // shadow it. Along a light at θ that slab is 1 / cos θ times as long: with fixed slices a
+  // grazing light skipped up to four times the occluders an overhead light skipped (at θ = 75°),
+  // which lit the patch too brightly there. Slices cos θ times as thin keep the skipped slab the
+  // same length along every light (that of the overhead light); at most 16 times as many.
+  if (periodic) g.layers = std::min(16 * g.layers, int(std::ceil(float(g.layers) / l.z)));
   g.res = std::max(4, opt.shadow_resolution);
   if (periodic) g.res = ground_res;
   if (!periodic) {

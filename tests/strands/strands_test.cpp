@@ -148,6 +148,54 @@ TEST(StrandRender, SelfShadowingDarkensAndLightsBelowTheBaseDoNothing) {
   EXPECT_GT(mean_channel(amb, 0), 0.005);
 }
 
+// A homogeneous slab: 1,200 straight fibres along y (periodic, one period long) at random x and
+// heights, so the fibres above height z have the optical depth tau(z) / cos(theta) along a light
+// at theta in the xz plane. The shadow map leaves out the fibres nearest a point towards the
+// light (so that a fibre does not shadow itself); what it leaves out, -ln T - tau / cos(theta)
+// averaged over the fibres, must be about the same for a grazing light as for one from
+// overhead (with slices of fixed height it grew as 1 / cos(theta): 3.9 times at 75 degrees).
+TEST(StrandRender, ShadowMapsLeaveOutTheSameSlabAlongEveryLight) {
+  StrandPatch patch;
+  patch.period = 1.0f;
+  const int n = 1200;
+  const float r = 0.003f;
+  uint64_t state = 12345;
+  auto uniform = [&state] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return float(state >> 40) / float(1ull << 24);
+  };
+  std::vector<float> height(n);
+  for (int i = 0; i < n; ++i) {
+    Strand s;
+    const float x = uniform();
+    height[size_t(i)] = 0.05f + 0.95f * uniform();
+    for (int k = 0; k <= 8; ++k) s.points.push_back(Vec3(x, float(k) / 8.0f, height[size_t(i)]));
+    s.radius.assign(s.points.size(), r);
+    patch.strands.push_back(std::move(s));
+  }
+  StrandRenderOptions o;
+  const float per_fibre = o.fiber_opacity * 2.0f * r;  // vertical optical depth of one fibre
+  double skipped[2] = {0, 0};
+  const float thetas[2] = {0.0f, 75.0f};
+  for (int t = 0; t < 2; ++t) {
+    const float th = radians(thetas[t]);
+    const StrandLighting L = light_strands(patch, {{Vec3(std::sin(th), 0.0f, std::cos(th)), Vec3(1.0f)}}, o);
+    double sum = 0;
+    for (int i = 0; i < n; ++i) {
+      int above = 0;
+      for (int j = 0; j < n; ++j) above += height[size_t(j)] > height[size_t(i)];
+      const double tau = double(above) * per_fibre / std::cos(th);
+      for (int k = 0; k <= 8; ++k)
+        sum += -std::log(double(L.point_transmittance[size_t(i) * 9 + size_t(k)])) - tau;
+    }
+    skipped[t] = -sum / (9.0 * n);
+  }
+  EXPECT_GT(skipped[0], 0.0);
+  EXPECT_LT(skipped[0], 0.6);
+  EXPECT_LT(skipped[1], 1.5 * skipped[0]) << skipped[0] << " overhead, " << skipped[1] << " at 75 degrees";
+  EXPECT_GT(skipped[1], 0.5 * skipped[0]) << skipped[0] << " overhead, " << skipped[1] << " at 75 degrees";
+}
+
 TEST(StrandRender, TileFramingIsPeriodic) {
   // The patch shifted by half a period renders as the image rolled by half its width.
   const StrandPatch patch = make_patch(StrandPreset::Towel, 4, 1.0f);

@@ -128,7 +128,9 @@ struct StrandRenderOptions {
   bool self_shadowing = true;  // opacity shadow maps; off: every fibre sees every light
   float fiber_opacity = 0.7f;  // share of the light a fibre blocks where it covers the light's path
   int shadow_resolution = 96;  // shadow-map cells across the patch (or the tuft's extent)
-  int shadow_layers = 32;      // depth slices of the shadow map
+  int shadow_layers = 32;      // depth slices of the shadow map (periodic patches: for a light
+                               // from overhead; a light at θ gets shadow_layers / cos θ, at most
+                               // 16 x, so the slices are equally thick along every light's path)
   float ambient = 0.0f;        // unshadowed share of each light, times albedo
   bool ground = false;         // Tile framing: an opaque Lambertian base plane z = 0 under the fibres
   Vec3 ground_albedo{0.15f};
