@@ -100,7 +100,7 @@ void register_unit_synth(CLI::App& unit) {
   sub->add_option(
       "--fibre", o.fibre,
       "Fibre model: kajiya-kay (default: the closer to a Cycles acquisition of fur) or lambert "
-      "(an energy-conserving cylinder with multiple scattering, about 2.4 times too dark against it)");
+      "(an energy-conserving cylinder with multiple scattering, about 2.5 times too dark against it)");
   sub->add_option("-o,--output", o.out, "Output unit folder (an existing unit is replaced only with --force)")
       ->required();
   add_common_options(*sub);
