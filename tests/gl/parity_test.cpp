@@ -246,6 +246,47 @@ TEST(GlParity, Shadowed) {
   compare(d, "fur + BTF, shadowed, per image");
 }
 
+// The fur's opacity maps (render/fur_shadow.h) reach the GL image: against the same scene with
+// shadows.fur off, both backends darken the same pixels, and the two images with them agree.
+TEST(GlParity, FurShadows) {
+  PELT_REQUIRE_GL();
+  pelt::testing::TempDir tmp;
+  SceneDesc d = fur_scene(write_test_btf(tmp.path(), 4));
+  LightDesc back;
+  back.direction = glm::normalize(Vec3(0.8f, -0.2f, -0.55f));
+  d.lights = {back};
+  d.btf.shading_rate = 1;
+  compare(d, "fur + BTF, fur shadows");
+  SceneDesc off = d;
+  off.shadows.fur = false;
+  const Scene on_scene(d), off_scene(off);
+  ASSERT_NE(on_scene.lights().at(0).shadow->fur(), nullptr);
+  const Camera cam = on_scene.camera(256, 256);
+  const Frame g_on = GlRenderer(gl_scene(on_scene)).render(cam);
+  const Frame g_off = GlRenderer(gl_scene(off_scene)).render(cam);
+  const Frame c_on = CpuRenderer(on_scene).render(cam);
+  const Frame c_off = CpuRenderer(off_scene).render(cam);
+  // Pixels the fur's shadow darkens by more than 0.01 (linear red), and by how much in all.
+  auto darkened = [](const Image& lit, const Image& unlit, double& sum) {
+    size_t n = 0;
+    sum = 0;
+    for (int y = 0; y < lit.height(); ++y)
+      for (int x = 0; x < lit.width(); ++x) {
+        const float drop = unlit.at(x, y, 0) - lit.at(x, y, 0);
+        n += drop > 0.01f, sum += drop;
+      }
+    return double(n);
+  };
+  double gl_sum = 0, cpu_sum = 0;
+  const double gl_dark = darkened(g_on.final, g_off.final, gl_sum);
+  const double cpu_dark = darkened(c_on.final, c_off.final, cpu_sum);
+  std::printf("pixels the fur shadows: GL %.0f (sum %.2f), CPU %.0f (sum %.2f) of %d\n", gl_dark, gl_sum,
+              cpu_dark, cpu_sum, 256 * 256);
+  EXPECT_GT(cpu_dark, 100.0);
+  EXPECT_NEAR(gl_dark, cpu_dark, 0.1 * cpu_dark);
+  EXPECT_NEAR(gl_sum, cpu_sum, 0.1 * cpu_sum);
+}
+
 TEST(GlParity, LambertMesh) {
   PELT_REQUIRE_GL();
   SceneDesc d = fur_scene();
