@@ -26,19 +26,32 @@ void over(float* o, const Vec3& c, float cov, const Vec4& bg) {
 bool fill_colour(const Image& surface, int x, int y, int radius, Vec3& out) {
   const int W = surface.width(), H = surface.height();
   for (int d = 1; d <= radius; ++d) {
-    Vec3 sum(0);
+    // The ring's pixels in one order (top and bottom rows column by column, then the sides), each
+    // drawn one's RGBA added in vector lanes: the same sums, in the same order, as adding its
+    // RGB. A ring inside the image is read without the bounds tests.
+    F4 sum = {0, 0, 0, 0};
     int n = 0;
-    auto take = [&](int xx, int yy) {
-      if (xx < 0 || yy < 0 || xx >= W || yy >= H) return;
-      const float* p = surface.pixel(xx, yy);
+    auto add = [&](const float* p) {
       if (p[3] <= 0) return;
-      sum += Vec3(p[0], p[1], p[2]);
+      sum += load4(p);
       ++n;
     };
-    for (int k = -d; k <= d; ++k) take(x + k, y - d), take(x + k, y + d);
-    for (int k = -d + 1; k <= d - 1; ++k) take(x - d, y + k), take(x + d, y + k);
+    if (x - d >= 0 && y - d >= 0 && x + d < W && y + d < H) {
+      const float* top = surface.pixel(x - d, y - d);
+      const float* bottom = surface.pixel(x - d, y + d);
+      for (int k = 0; k <= 2 * d; ++k) add(top + 4 * k), add(bottom + 4 * k);
+      const float* left = surface.pixel(x - d, y - d + 1);
+      const size_t row = size_t(W) * 4;
+      for (int k = 0; k <= 2 * d - 2; ++k, left += row) add(left), add(left + 8 * d);
+    } else {
+      auto take = [&](int xx, int yy) {
+        if (xx >= 0 && yy >= 0 && xx < W && yy < H) add(surface.pixel(xx, yy));
+      };
+      for (int k = -d; k <= d; ++k) take(x + k, y - d), take(x + k, y + d);
+      for (int k = -d + 1; k <= d - 1; ++k) take(x - d, y + k), take(x + d, y + k);
+    }
     if (n) {
-      out = Vec3(sum.x / n, sum.y / n, sum.z / n);
+      out = Vec3(sum[0] / float(n), sum[1] / float(n), sum[2] / float(n));
       return true;
     }
   }
