@@ -76,6 +76,15 @@ ShadowMap::ShadowMap(const Light& light, const std::vector<Vec3>& positions,
   float* d = depth_.pixel(0, 0);
   const size_t n = size_t(size) * size_t(size);
   for (size_t i = 0; i < n; ++i) d[i] = linear_depth(cam_, d[i]);
+  // The nearest and farthest depth of each kBlock x kBlock block of texels.
+  blocks_ = (size + kBlock - 1) / kBlock;
+  block_range_.assign(size_t(blocks_) * size_t(blocks_), Vec2(kInf, -kInf));
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      Vec2& r = block_range_[size_t(y / kBlock) * size_t(blocks_) + size_t(x / kBlock)];
+      const float v = d[size_t(y) * size_t(size) + size_t(x)];
+      r.x = std::min(r.x, v), r.y = std::max(r.y, v);
+    }
 }
 
 void ShadowMap::set_fur(std::unique_ptr<FurOpacityMap> fur) {
@@ -120,6 +129,18 @@ float ShadowMap::body_visibility(const Vec3& p, const Vec3& n, const Vec3& l) co
   const float x0 = s.x - R, x1 = s.x + R, y0 = s.y - R, y1 = s.y + R;
   const int tx0 = int(std::floor(x0)), tx1 = int(std::ceil(x1)) - 1;
   const int ty0 = int(std::floor(y0)), ty1 = int(std::ceil(y1)) - 1;
+  // Inside the map, the blocks under the box first: every test passes where their nearest depth
+  // does, none where their farthest fails (most points: the answer, 1 or 0, of the loop below).
+  if (tx0 >= 0 && ty0 >= 0 && tx1 < size && ty1 < size) {
+    float lo = kInf, hi = -kInf;
+    for (int by = ty0 / kBlock; by <= ty1 / kBlock; ++by)
+      for (int bx = tx0 / kBlock; bx <= tx1 / kBlock; ++bx) {
+        const Vec2 r = block_range_[size_t(by) * size_t(blocks_) + size_t(bx)];
+        lo = std::min(lo, r.x), hi = std::max(hi, r.y);
+      }
+    if (lo >= limit) return 1.0f;
+    if (hi < limit) return 0.0f;
+  }
   float sum = 0;
   int lit_taps = 0, taps = 0;
   for (int ty = ty0; ty <= ty1; ++ty) {

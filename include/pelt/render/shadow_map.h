@@ -98,8 +98,13 @@ class ShadowMap {
  private:
   float body_visibility(const Vec3& p, const Vec3& n, const Vec3& l) const;
 
+  static constexpr int kBlock = 4;
   Camera cam_;
   Image depth_;
+  // Per kBlock x kBlock block of texels, their nearest and farthest depth (a quick answer for a
+  // box that is all lit or all in shadow).
+  std::vector<Vec2> block_range_;
+  int blocks_ = 0;
   ShadowParams params_;
   float texel_scale_ = 0;
   LightType type_ = LightType::Directional;
