@@ -27,6 +27,84 @@ float texel_depth(const Vec4& t, const Vec4& m, const float start[3], const floa
   return tau;
 }
 
+// One sample of a strand as the map sees it: map position (texels, less half a texel), depth
+// along the light and optical area over the texel's area.
+struct Splat {
+  float x, y, depth, tau;
+};
+
+// The samples of every strand: kSamples along it, each a share of its area.
+std::vector<Splat> make_splats(const Camera& cam, const Camera::PixelSize& unit_px,
+                               const std::vector<FurStrand>& strands) {
+  constexpr int kSamples = FurOpacityMap::kSamples;
+  std::vector<Splat> splats;
+  splats.reserve(strands.size() * kSamples);
+  for (const FurStrand& s : strands) {
+    if (!(s.area > 0)) continue;
+    for (int k = 0; k < kSamples; ++k) {
+      const Vec3 p = glm::mix(s.root, s.tip, (float(k) + 0.5f) / float(kSamples));
+      const Vec4 clip = cam.to_clip(p);
+      if (!(clip.w > 0)) continue;
+      const Vec3 sc = cam.clip_to_screen(clip);
+      const float depth = glm::dot(p - cam.eye, cam.forward);
+      const float texel = unit_px.at(depth) / float(cam.width);
+      if (!(texel > 0)) continue;
+      splats.push_back({sc.x - 0.5f, sc.y - 0.5f, depth, s.area / float(kSamples) / (texel * texel)});
+    }
+  }
+  return splats;
+}
+
+// Bilinear footprints: f(texel index, weight) for the four texels of a splat (those off the n x n
+// map skipped).
+template <class F>
+void each_texel(const Splat& s, int n, F&& f) {
+  const int x0 = int(std::floor(s.x)), y0 = int(std::floor(s.y));
+  const float fx = s.x - float(x0), fy = s.y - float(y0);
+  const float w[4] = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
+  for (int j = 0; j < 4; ++j) {
+    const int x = x0 + (j & 1), y = y0 + (j >> 1);
+    if (x < 0 || y < 0 || x >= n || y >= n || !(w[j] > 0)) continue;
+    f(size_t(y) * size_t(n) + size_t(x), w[j]);
+  }
+}
+
+// The first fur each texel sees; a texel that sees none takes its 3 x 3 neighbours' nearest (the
+// smoothed opacity reaches it).
+std::vector<float> first_fur(const std::vector<Splat>& splats, int n) {
+  std::vector<float> first(size_t(n) * size_t(n), kInf), z0(first.size(), kInf);
+  for (const Splat& s : splats)
+    each_texel(s, n, [&](size_t i, float) { first[i] = std::min(first[i], s.depth); });
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      float m = first[size_t(y) * size_t(n) + size_t(x)];
+      for (int dy = -1; dy <= 1 && !(m < kInf); ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          if (xx >= 0 && yy >= 0 && xx < n && yy < n)
+            m = std::min(m, first[size_t(yy) * size_t(n) + size_t(xx)]);
+        }
+      z0[size_t(y) * size_t(n) + size_t(x)] = m;
+    }
+  return z0;
+}
+
+// [1 2 1] along the rows and the columns of an n x n map (the edges clamp).
+void smooth(std::vector<Vec3>& v, int n) {
+  std::vector<Vec3> tmp(v.size());
+  auto at = [&](const std::vector<Vec3>& a, int x, int y) {
+    return a[size_t(std::clamp(y, 0, n - 1)) * size_t(n) + size_t(std::clamp(x, 0, n - 1))];
+  };
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x)
+      tmp[size_t(y) * size_t(n) + size_t(x)] =
+          0.25f * (at(v, x - 1, y) + 2.0f * at(v, x, y) + at(v, x + 1, y));
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x)
+      v[size_t(y) * size_t(n) + size_t(x)] =
+          0.25f * (at(tmp, x, y - 1) + 2.0f * at(tmp, x, y) + at(tmp, x, y + 1));
+}
+
 }  // namespace
 
 std::vector<float> unit_view_coverage(const MaterialUnit& unit, const std::vector<float>& thresholds) {
@@ -83,82 +161,22 @@ FurOpacityMap::FurOpacityMap(const Camera& light_cam, float height, const std::v
   texel_scale_ = cam_.orthographic() ? cam_.ortho_height / float(size_)
                                      : 2.0f * std::tan(0.5f * cam_.fov_y) / float(size_);
   const int n = size_;
+  const std::vector<Splat> splats = make_splats(cam_, unit_px, strands);
+  const std::vector<float> z0 = first_fur(splats, n);
   const float end[3] = {kLayerEnd[0] * height, kLayerEnd[1] * height, kLayerEnd[2] * height};
-
-  // The splats: map position, depth and optical area of every sample.
-  struct Splat {
-    float x, y, depth, tau;
-  };
-  std::vector<Splat> splats;
-  splats.reserve(strands.size() * kSamples);
-  for (const FurStrand& s : strands) {
-    if (!(s.area > 0)) continue;
-    for (int k = 0; k < kSamples; ++k) {
-      const Vec3 p = glm::mix(s.root, s.tip, (float(k) + 0.5f) / float(kSamples));
-      const Vec4 clip = cam_.to_clip(p);
-      if (!(clip.w > 0)) continue;
-      const Vec3 sc = cam_.clip_to_screen(clip);
-      const float depth = glm::dot(p - cam_.eye, cam_.forward);
-      const float texel = unit_px.at(depth) / float(n);
-      if (!(texel > 0)) continue;
-      splats.push_back({sc.x - 0.5f, sc.y - 0.5f, depth, s.area / float(kSamples) / (texel * texel)});
-    }
-  }
-  // Bilinear footprints: the four texels of a splat and their weights (those off the map skipped).
-  auto each_texel = [&](const Splat& s, auto&& f) {
-    const int x0 = int(std::floor(s.x)), y0 = int(std::floor(s.y));
-    const float fx = s.x - float(x0), fy = s.y - float(y0);
-    const float w[4] = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
-    for (int j = 0; j < 4; ++j) {
-      const int x = x0 + (j & 1), y = y0 + (j >> 1);
-      if (x < 0 || y < 0 || x >= n || y >= n || !(w[j] > 0)) continue;
-      f(size_t(y) * size_t(n) + size_t(x), w[j]);
-    }
-  };
-  // First pass: the first fur each texel sees; a texel that sees none takes its 3 x 3
-  // neighbours' nearest (the smoothed opacity reaches it).
-  std::vector<float> first(size_t(n) * size_t(n), kInf), z0(first.size(), kInf);
-  for (const Splat& s : splats)
-    each_texel(s, [&](size_t i, float) { first[i] = std::min(first[i], s.depth); });
-  for (int y = 0; y < n; ++y)
-    for (int x = 0; x < n; ++x) {
-      float m = first[size_t(y) * size_t(n) + size_t(x)];
-      for (int dy = -1; dy <= 1 && !(m < kInf); ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int xx = x + dx, yy = y + dy;
-          if (xx >= 0 && yy >= 0 && xx < n && yy < n)
-            m = std::min(m, first[size_t(yy) * size_t(n) + size_t(xx)]);
-        }
-      z0[size_t(y) * size_t(n) + size_t(x)] = m;
-    }
-  // Second pass: each sample's optical area into the layer its depth falls in past the texel's z0,
-  // with its depth (the layer's first moment).
+  // Each sample's optical area into the layer its depth falls in past the texel's z0, with its
+  // depth (the layer's first moment); both smoothed.
   std::vector<Vec3> amount(z0.size(), Vec3(0)), moment(z0.size(), Vec3(0));
   for (const Splat& s : splats)
-    each_texel(s, [&](size_t i, float w) {
+    each_texel(s, n, [&](size_t i, float w) {
       const float r = s.depth - z0[i];
       const int k = r < end[0] ? 0 : r < end[1] ? 1 : r < end[2] ? 2 : -1;
       if (k < 0) return;
       amount[i][k] += w * s.tau;
       moment[i][k] += w * s.tau * r;
     });
-  // Smoothed by [1 2 1] along rows and columns (the edges clamp).
-  auto smooth = [&](std::vector<Vec3>& v) {
-    std::vector<Vec3> tmp(v.size());
-    auto at = [&](const std::vector<Vec3>& a, int x, int y) {
-      return a[size_t(std::clamp(y, 0, n - 1)) * size_t(n) + size_t(std::clamp(x, 0, n - 1))];
-    };
-    for (int y = 0; y < n; ++y)
-      for (int x = 0; x < n; ++x)
-        tmp[size_t(y) * size_t(n) + size_t(x)] =
-            0.25f * (at(v, x - 1, y) + 2.0f * at(v, x, y) + at(v, x + 1, y));
-    for (int y = 0; y < n; ++y)
-      for (int x = 0; x < n; ++x)
-        v[size_t(y) * size_t(n) + size_t(x)] =
-            0.25f * (at(tmp, x, y - 1) + 2.0f * at(tmp, x, y) + at(tmp, x, y + 1));
-  };
-  smooth(amount);
-  smooth(moment);
+  smooth(amount, n);
+  smooth(moment, n);
   texels_.resize(2 * z0.size());
   for (size_t i = 0; i < z0.size(); ++i) {
     Vec4 mean(0);
