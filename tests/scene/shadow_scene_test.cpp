@@ -151,12 +151,16 @@ TEST(Shadows, FurOpacityMapsFollowTheFur) {
   ASSERT_NE(map->fur(), nullptr);
   const float height = scene.micropolygons().height;
   EXPECT_FLOAT_EQ(map->fur()->height(), height);
+  // A directional light's map spans the bounding sphere: 161 texels for the bunny at 0.04.
+  EXPECT_EQ(map->fur()->size(), fur_map_size(2 * scene.bounds().radius(), height));
+  EXPECT_EQ(map->fur()->size(), 161);
   const uint64_t rev = map->fur_revision();
   scene.set_micropolygon_size(0.05f);
   EXPECT_EQ(scene.lights().at(0).shadow, map);  // the body's map stays
   EXPECT_NE(map->fur_revision(), rev);
   EXPECT_FLOAT_EQ(map->fur()->height(), scene.micropolygons().height);
-  EXPECT_LT(map->fur()->size(), fur_map_size(2 * scene.bounds().radius(), height) + 1);
+  EXPECT_EQ(map->fur()->size(), fur_map_size(2 * scene.bounds().radius(), scene.micropolygons().height));
+  EXPECT_LT(map->fur()->size(), 161);  // a taller fur, coarser texels
   scene.set_fur_shadows(false);
   EXPECT_EQ(map->fur(), nullptr);
   scene.set_fur_shadows(true);
