@@ -72,24 +72,40 @@ void composite_row(const Image& surface, const Image& pattern, const Vec4& backg
   // the scalar arithmetic.
   const F4 bg = {background.x, background.y, background.z, 1.0f};
   const I4 alpha_lane = kLanes == 3;
-  for (int x = 0, w = out.width(); x < w; ++x, p += PC, c += 4, o += 4) {
-    const float cov = p[PC - 1];
+  // Pixel x (p, c, o at its pattern, surface and output pixel).
+  auto one = [&](int px, const float* pp, const float* cp, float* op) __attribute__((always_inline)) {
+    const float cov = pp[PC - 1];
     if (kOpaque && cov <= 0) {  // no pattern: the background (most of a frame's pixels)
-      store4(o, bg);
-      continue;
+      store4(op, bg);
+      return;
     }
-    F4 s = load4(c);  // the surface colour (its alpha lane is not used)
-    if (fill_radius > 0 && c[3] <= 0 && cov > 0) {
+    F4 s = load4(cp);  // the surface colour (its alpha lane is not used)
+    if (fill_radius > 0 && cp[3] <= 0 && cov > 0) {
       Vec3 f(s[0], s[1], s[2]);
-      fill_colour(surface, x, y, fill_radius, f);
+      fill_colour(surface, px, y, fill_radius, f);
       s = F4{f.x, f.y, f.z, 0.0f};
     }
-    const F4 col = s * (PC >= 3 ? load4(p) : F4{} + p[0]);
+    const F4 col = s * (PC >= 3 ? load4(pp) : F4{} + pp[0]);
     if (kOpaque)
-      store4(o, alpha_lane ? 1.0f : cov * col + (1 - cov) * bg);
+      store4(op, alpha_lane ? 1.0f : cov * col + (1 - cov) * bg);
     else
-      over(o, Vec3(col[0], col[1], col[2]), cov, background);
+      over(op, Vec3(col[0], col[1], col[2]), cov, background);
+  };
+  int x = 0;
+  const int w = out.width();
+  if constexpr (kOpaque && PC == 2) {
+    // Four pixels at a time: where none has pattern (cov <= 0, the same test), the background
+    // in all four; otherwise each pixel as above.
+    for (; x + 4 <= w; x += 4, p += 4 * PC, c += 16, o += 16) {
+      const F4 p01 = load4(p), p23 = load4(p + 4);
+      if (lane_bits(__builtin_shufflevector(p01, p23, 1, 3, 5, 7) <= 0.0f) == 15) {
+        store4(o, bg), store4(o + 4, bg), store4(o + 8, bg), store4(o + 12, bg);
+        continue;
+      }
+      for (int k = 0; k < 4; ++k) one(x + k, p + k * PC, c + 4 * k, o + 4 * k);
+    }
   }
+  for (; x < w; ++x, p += PC, c += 4, o += 4) one(x, p, c, o);
 }
 
 }  // namespace
