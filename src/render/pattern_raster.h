@@ -465,42 +465,49 @@ class PatternTile {
             F4 z0, q0, u0, v0;
           } row = {F4{} + row1.z0, F4{} + row1.q0, F4{} + row1.u0, F4{} + row1.v0};
           const size_t p0 = at(xa, py);
-          const uint64_t* kf = w.far_keys + p0;
-          QuadRaster::Cx4Run cxs = qr.cx4_run(xa);
-          for (int px = xa; px < xb; px += 4, kf += 4) {
-            const F4 cx = cxs.next();
-            const F4 z = row.z0 + zx * cx;
-            U2 k01, k23, f01, f23;
-            depth_keys4(z, id, k01, k23);
-            std::memcpy(&f01, kf, sizeof f01);
-            std::memcpy(&f23, kf + 2, sizeof f23);
-            int live = lane_bits(I2(k01 < f01)) | (lane_bits(I2(k23 < f23)) << 2);
-            if (xb - px < 4) live &= (1 << (xb - px)) - 1;
-            if (live == 0) continue;
-            const F4 iq = 1.0f / (row.q0 + qx * cx);
-            const size_t p = p0 + size_t(px - xa);
-            const F4 u = cu0 + cdu * ((row.u0 + ux * cx) * iq), v = cv0 + cdv * ((row.v0 + vx * cx) * iq);
-            if constexpr (kColor) {
-              uint64_t key[4];
-              std::memcpy(key, &k01, sizeof k01);
-              std::memcpy(key + 2, &k23, sizeof k23);
-              fetch4_each(fetch, u, v, w.min_threshold, live,
-                          [&](int i, float ga, float a) { w.write(p + i, key[i], tint, ga, a); });
-            } else {
-              // The samples gathered in lanes, then written four at a time.
-              float ga4[4] = {0, 0, 0, 0}, a4[4] = {0, 0, 0, 0};
-              int got = 0;
-              fetch4_each(fetch, u, v, w.min_threshold, live, [&](int i, float ga, float a) {
-                ga4[i] = ga, a4[i] = a;
-                got |= 1 << i;
-              });
-              if (got == 0) continue;
-              F4 ga, a;
-              std::memcpy(&ga, ga4, sizeof ga);
-              std::memcpy(&a, a4, sizeof a);
-              w.write4(p, k01, k23, got, ga, a);
+          // The span in groups of four pixels, their centres from `cxs` (QuadRaster::Cx4Run or
+          // Cx4RunFixed: the same floats).
+          auto groups = [&](auto cxs) __attribute__((always_inline)) {
+            const uint64_t* kf = w.far_keys + p0;
+            for (int px = xa; px < xb; px += 4, kf += 4) {
+              const F4 cx = cxs.next();
+              const F4 z = row.z0 + zx * cx;
+              U2 k01, k23, f01, f23;
+              depth_keys4(z, id, k01, k23);
+              std::memcpy(&f01, kf, sizeof f01);
+              std::memcpy(&f23, kf + 2, sizeof f23);
+              int live = lane_bits(I2(k01 < f01)) | (lane_bits(I2(k23 < f23)) << 2);
+              if (xb - px < 4) live &= (1 << (xb - px)) - 1;
+              if (live == 0) continue;
+              const F4 iq = 1.0f / (row.q0 + qx * cx);
+              const size_t p = p0 + size_t(px - xa);
+              const F4 u = cu0 + cdu * ((row.u0 + ux * cx) * iq), v = cv0 + cdv * ((row.v0 + vx * cx) * iq);
+              if constexpr (kColor) {
+                uint64_t key[4];
+                std::memcpy(key, &k01, sizeof k01);
+                std::memcpy(key + 2, &k23, sizeof k23);
+                fetch4_each(fetch, u, v, w.min_threshold, live,
+                            [&](int i, float ga, float a) { w.write(p + i, key[i], tint, ga, a); });
+              } else {
+                // The samples gathered in lanes, then written four at a time.
+                float ga4[4] = {0, 0, 0, 0}, a4[4] = {0, 0, 0, 0};
+                int got = 0;
+                fetch4_each(fetch, u, v, w.min_threshold, live, [&](int i, float ga, float a) {
+                  ga4[i] = ga, a4[i] = a;
+                  got |= 1 << i;
+                });
+                if (got == 0) continue;
+                F4 ga, a;
+                std::memcpy(&ga, ga4, sizeof ga);
+                std::memcpy(&a, a4, sizeof a);
+                w.write4(p, k01, k23, got, ga, a);
+              }
             }
-          }
+          };
+          if (qr.fixed_cx)
+            groups(qr.cx4_run_fixed(xa));
+          else
+            groups(qr.cx4_run(xa));
         });
   }
 

@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace pelt {
@@ -298,6 +299,24 @@ struct QuadRaster {
   Cx4Run cx4_run(int px) const {
     return {D4{double(px), double(px) + 1, double(px) + 2, double(px) + 3} + 0.5, x0};
   }
+  // The same in fixed point, where `fixed_cx` (every pixel of the bounds, and a group's lanes past
+  // them, in 32 bits): cx = N / kSubpixel with N = (px + 0.5 - x0) kSubpixel an integer, and
+  // rounding N to float then scaling by a power of two rounds as rounding N / kSubpixel (exact in
+  // double) does, so the floats are cx4()'s bit for bit.
+  struct Cx4RunFixed {
+    I4 n;  // N of the group's four pixels
+    F4 next() {
+      const F4 c = __builtin_convertvector(n, F4) * (1.0f / float(kSubpixel));
+      n += 4 * kSubpixel;
+      return c;
+    }
+  };
+  Cx4RunFixed cx4_run_fixed(int px) const {
+    const int32_t n = int32_t(int64_t(px) * kSubpixel + kSubpixel / 2 - x0_fixed);
+    return {I4{n, n + kSubpixel, n + 2 * kSubpixel, n + 3 * kSubpixel}};
+  }
+  int32_t x0_fixed;  // corner 0's x (fixed point)
+  bool fixed_cx;     // cx4_run_fixed() holds over the bounds
 
   // Sets up the quad; false when the corners are not a proper convex quad (the caller then
   // draws two triangles).
@@ -328,6 +347,11 @@ struct QuadRaster {
     // Plane equations f(px, py) = f0 + fx (px - x0) + fy (py - y0) from corners 0, 1, 2 (pixels).
     const double s = 1.0 / kSubpixel;
     x0 = x[0] * s, y0 = y[0] * s;
+    x0_fixed = cx_fixed[0];
+    // N over the bounds' pixels and the lanes (and one step) past them.
+    const int64_t n_lo = int64_t(box.x0) * kSubpixel + kSubpixel / 2 - x[0],
+                  n_hi = (int64_t(box.x1) + 8) * kSubpixel + kSubpixel / 2 - x[0];
+    fixed_cx = n_lo >= std::numeric_limits<int32_t>::min() && n_hi <= std::numeric_limits<int32_t>::max();
     const double e1x = (x[1] - x[0]) * s, e1y = (y[1] - y[0]) * s;
     const double e2x = (x[2] - x[0]) * s, e2y = (y[2] - y[0]) * s;
     const double det = e1x * e2y - e2x * e1y;
