@@ -8,6 +8,7 @@
 #include <pelt/raster/rasterizer.h>
 #include <pelt/raster/tiles.h>
 
+#include <limits>
 #include <vector>
 
 namespace pelt {
@@ -67,8 +68,22 @@ void for_each_mesh_tile(const Camera& cam, const MeshRasterScratch& s, TileFn&& 
 // The tile's farthest depth in `depth` (tw x th, row-major), +inf when a pixel is still empty:
 // a triangle whose nearest depth is beyond it cannot be the nearest fragment anywhere in the tile.
 inline float tile_far_depth(const float* depth, size_t n) {
+  // Sixteen depths at a time in four lanes of std::max (NaN skipped as there), stopping at the
+  // first +inf, which nothing exceeds; the lanes' largest is the loop's (the order of a max
+  // changes at most the sign of a zero, which no depth comparison sees).
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  F4 m4 = {0, 0, 0, 0};
+  size_t i = 0;
+  for (; i + 16 <= n; i += 16) {
+    for (int k = 0; k < 16; k += 4) {
+      const F4 d = load4(depth + i + k);
+      m4 = m4 < d ? d : m4;
+    }
+    if (lane_bits(m4 == kInf) != 0) return kInf;
+  }
   float m = 0.0f;
-  for (size_t i = 0; i < n; ++i) m = std::max(m, depth[i]);
+  for (int k = 0; k < 4; ++k) m = std::max(m, m4[k]);
+  for (; i < n; ++i) m = std::max(m, depth[i]);
   return m;
 }
 inline float nearest_depth(const ScreenTriangle& t) {
