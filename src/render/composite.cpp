@@ -4,6 +4,7 @@
 #include <pelt/core/parallel.h>
 #include <pelt/core/simd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <limits>
 
@@ -23,9 +24,11 @@ void over(float* o, const Vec3& c, float cov, const Vec4& bg) {
 // For a pixel the pattern covers where the surface was not drawn: the mean colour of the drawn
 // surface pixels at the smallest chessboard distance (up to `radius`), searched ring by ring;
 // false when there is none. Only such pixels search (a thin band around the silhouette).
-bool fill_colour(const Image& surface, int x, int y, int radius, Vec3& out) {
+// The search starts at ring `first`, for a caller that knows the rings inside it to be empty;
+// `found` gets the ring it stopped at (radius + 1 when none).
+bool fill_colour(const Image& surface, int x, int y, int radius, int first, int& found, Vec3& out) {
   const int W = surface.width(), H = surface.height();
-  for (int d = 1; d <= radius; ++d) {
+  for (int d = first; d <= radius; ++d) {
     // The ring's pixels in one order (top and bottom rows column by column, then the sides), each
     // drawn one's RGBA added in vector lanes: the same sums, in the same order, as adding its
     // RGB. A ring inside the image is read without the bounds tests.
@@ -52,9 +55,11 @@ bool fill_colour(const Image& surface, int x, int y, int radius, Vec3& out) {
     }
     if (n) {
       out = Vec3(sum[0] / float(n), sum[1] / float(n), sum[2] / float(n));
+      found = d;
       return true;
     }
   }
+  found = radius + 1;
   return false;
 }
 
@@ -72,6 +77,11 @@ void composite_row(const Image& surface, const Image& pattern, const Vec4& backg
   // the scalar arithmetic.
   const F4 bg = {background.x, background.y, background.z, 1.0f};
   const I4 alpha_lane = kLanes == 3;
+  // The last pixel of the row that searched for a fill colour, and the ring it stopped at: a
+  // drawn pixel at chessboard distance d from its right neighbour is within d + 1 of it, so the
+  // neighbour's rings before that one less one are empty, and its search starts there (the same
+  // rings, the same sums).
+  int fill_x = -2, fill_d = 1;
   // Pixel x (p, c, o at its pattern, surface and output pixel).
   auto one = [&](int px, const float* pp, const float* cp, float* op) __attribute__((always_inline)) {
     const float cov = pp[PC - 1];
@@ -82,7 +92,9 @@ void composite_row(const Image& surface, const Image& pattern, const Vec4& backg
     F4 s = load4(cp);  // the surface colour (its alpha lane is not used)
     if (fill_radius > 0 && cp[3] <= 0 && cov > 0) {
       Vec3 f(s[0], s[1], s[2]);
-      fill_colour(surface, px, y, fill_radius, f);
+      const int first = px == fill_x + 1 ? std::max(1, fill_d - 1) : 1;
+      fill_colour(surface, px, y, fill_radius, first, fill_d, f);
+      fill_x = px;
       s = F4{f.x, f.y, f.z, 0.0f};
     }
     const F4 col = s * (PC >= 3 ? load4(pp) : F4{} + pp[0]);
