@@ -266,6 +266,7 @@ class PatternTile {
   // a micropolygon's key: a layer still holding the body's key takes the body's colour at the
   // resolve.
   void init_layers() {
+    const int K = KT > 0 ? KT : K_;  // a constant where known: the layer loops unroll
     for (int y = r_.y0; y < r_.y1; ++y) {
       if (!covered(y)) continue;
       uint64_t* kp = keys_ + size_t(y - r_.y0) * tw_ + size_t(x0_ - r_.x0);
@@ -281,7 +282,7 @@ class PatternTile {
           depth_keys4(z, I4{} + int32_t(kBodyId), k01, k23);
           k01 |= ~U2(__builtin_shufflevector(fin, fin, 0, 0, 1, 1));  // kEmpty: all bits set
           k23 |= ~U2(__builtin_shufflevector(fin, fin, 2, 2, 3, 3));
-          for (int k = 0; k < K_; ++k) {
+          for (int k = 0; k < K; ++k) {
             std::memcpy(kp + k * L_ + i, &k01, sizeof k01);
             std::memcpy(kp + k * L_ + i + 2, &k23, sizeof k23);
           }
@@ -290,7 +291,7 @@ class PatternTile {
       for (; i < n; ++i) {
         const float z = prepass_ ? prepass_->at(x0_ + i, y, 0) : std::numeric_limits<float>::infinity();
         const uint64_t key = std::isfinite(z) ? depth_key(z, kBodyId) : kEmpty;
-        for (int k = 0; k < K_; ++k) kp[k * L_ + i] = key;
+        for (int k = 0; k < K; ++k) kp[k * L_ + i] = key;
       }
     }
   }
