@@ -1,6 +1,7 @@
 #include <pelt/btf/compare.h>
 
 #include <pelt/core/error.h>
+#include <pelt/core/image.h>
 
 #include <algorithm>
 #include <cmath>
@@ -58,7 +59,7 @@ double pair_luminance(const LowPassBtf& b, int view, int light) {
   for (int j = 0; j < b.k(); ++j) {
     for (int i = 0; i < b.k(); ++i) {
       const Vec3 c = b.sample(i, j, view, light);
-      s += 0.2126 * double(c.x) + 0.7152 * double(c.y) + 0.0722 * double(c.z);
+      s += double(gray_from_rgb(c.x, c.y, c.z));
     }
   }
   return s / double(b.k() * b.k());

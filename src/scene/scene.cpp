@@ -321,7 +321,8 @@ void Scene::update_fur_shadows() {
   const float lift = unit_ ? desc_.shadows.fur_lift * height : 0.0f;
   for (auto& m : shadow_maps_)
     if (m) m->set_lift(lift);
-  const bool fur = unit_ && desc_.shadows.fur && points_.size() > 0 && micropolygons_.width > 0;
+  // The points exist once the constructor has sampled them (its first build_shadows() comes before).
+  const bool fur = unit_ && desc_.shadows.fur && points_.size() > 0;
   const auto t0 = std::chrono::steady_clock::now();
   bool made = false;
   std::vector<float> coverage;
