@@ -7,7 +7,10 @@ For every reference scene NAME (tools/reference/scenes/NAME.json with data/refer
 renders pelt's picture of that scene in each variant (CPU per pixel — the scene as written —,
 CPU per image, and the GL backend when the binary has it), compares each with the reference
 (the bare body NAME_bare.png gives the silhouette band), and compares the second Cycles groom
-NAME_seed2.png with the first: the ceiling. Prints a Markdown table per scene.
+NAME_seed2.png with the first: the ceiling. Where a reference has its twin (NAME_noise.png,
+NAME_seed2_noise.png: the same groom path-traced again with another noise seed), the comparisons
+pass it to `pelt compare --twin`, which takes the path tracer's noise out of the reference's strand
+contrast and gradient statistics. Prints a Markdown table per scene.
 
 --write also stores the numbers the fidelity regression test (tests/fidelity) holds pelt to, in
 tests/fidelity/baseline.tsv, and the tables in docs/fidelity.md between its "fidelity-table"
@@ -44,8 +47,19 @@ def run(cmd):
     return r.stdout
 
 
-def compare(pelt, a, b, body):
-    return json.loads(run([pelt, "compare", a, b, "--body", body, "--json", "-q"]))
+def twin_of(png):
+    """The reference's twin: the same groom path-traced again with another noise seed."""
+    t = png[:-4] + "_noise.png"
+    return t if os.path.exists(t) else None
+
+
+def compare(pelt, a, b, body, twin=None, twin_a=None):
+    cmd = [pelt, "compare", a, b, "--body", body, "--json", "-q"]
+    if twin:
+        cmd += ["--twin", twin]
+    if twin_a:
+        cmd += ["--twin-a", twin_a]
+    return json.loads(run(cmd))
 
 
 def has_gl(pelt):
@@ -101,7 +115,7 @@ def main():
                 t0 = time.time()
                 run([a.pelt, "render", scene, "-q", "-o", out] + extra)
                 wall = time.time() - t0
-                m = compare(a.pelt, out, ref, body)
+                m = compare(a.pelt, out, ref, body, twin_of(ref))
                 rows.append((variant, m, "%.2f s" % wall))
                 for k in METRICS:
                     baseline.append("%s\t%s\t%s\t%.6f" % (name, variant, k, m[k]))
@@ -111,11 +125,11 @@ def main():
             if os.path.exists(seed2):
                 # The same pelt picture against the second groom: a renderer faithful to the groom
                 # (not fitted to one picture's strands) scores alike on both (issue 19: within 0.02).
-                m2 = compare(a.pelt, first_out, seed2, body)
+                m2 = compare(a.pelt, first_out, seed2, body, twin_of(seed2))
                 spread = max(abs(m2[k] - first[k]) for k in METRICS if m2[k] is not None and first[k] is not None)
                 rows.append(("cpu_per_pixel vs Cycles seed 2", m2, "largest difference %.3f" % spread))
                 wall, cpu = cycles_seconds(name)
-                rows.append(("ceiling (Cycles seed 2)", compare(a.pelt, seed2, ref, body),
+                rows.append(("ceiling (Cycles seed 2)", compare(a.pelt, seed2, ref, body, twin_of(ref), twin_of(seed2)),
                              "Cycles %.0f s (%.0f s CPU)" % (wall, cpu) if wall else ""))
             head = "| %s | " % name + " | ".join(METRICS) + " | time (process) |"
             lines = ["#### " + name, "", head, "|" + "---|" * (len(METRICS) + 2)]

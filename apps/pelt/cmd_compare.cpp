@@ -1,5 +1,5 @@
-// pelt compare A B [--body BODY] [--json] [--diff OUT]: fidelity metrics of a render (A) against a
-// reference (B); docs/fidelity.md says what each number means.
+// pelt compare A B [--body BODY] [--twin B2] [--json] [--diff OUT]: fidelity metrics of a render (A) against
+// a reference (B); docs/fidelity.md says what each number means.
 #include <pelt/io/image_io.h>
 #include <pelt/metrics/compare.h>
 
@@ -16,7 +16,7 @@ namespace pelt::cli {
 namespace {
 
 struct CompareCliOptions {
-  std::string a, b, body, diff, key = "auto";
+  std::string a, b, body, twin, twin_a, diff, key = "auto";
   bool json = false;
   float diff_gain = 4.0f;
   int coarse = 0;  // 0: 4 x the fur scale
@@ -39,6 +39,9 @@ nlohmann::ordered_json image_json(const metrics::ImageStats& s) {
           {"covered_px", s.covered_px},
           {"mean_luminance", s.mean_luminance},
           {"strand_contrast", s.strand_contrast},
+          {"strand_contrast_raw", s.strand_contrast_raw},
+          {"noise_fraction", std::isfinite(s.noise_fraction) ? nlohmann::ordered_json(s.noise_fraction)
+                                                             : nlohmann::ordered_json(nullptr)},
           {"coherence", s.gradients.coherence},
           {"local_coherence", s.gradients.local_coherence},
           {"orientation_deg", s.gradients.orientation_deg},
@@ -52,6 +55,8 @@ void print_json(const CompareCliOptions& o, const metrics::CompareResult& r) {
   j["a"] = o.a;
   j["b"] = o.b;
   j["body"] = o.body.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(o.body);
+  j["twin"] = o.twin.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(o.twin);
+  j["twin_a"] = o.twin_a.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(o.twin_a);
   j["width"] = r.width;
   j["height"] = r.height;
   j["settings"] = {{"scale_px", o.m.scale_px},
@@ -106,6 +111,14 @@ void print_text(const CompareCliOptions& o, const metrics::CompareResult& r) {
               num(a.mean_luminance).c_str(), num(b.mean_luminance).c_str());
   std::printf("  %-26s %s   (A %s, B %s)\n", "strand contrast ratio", num(r.strand_contrast_ratio).c_str(),
               num(a.strand_contrast).c_str(), num(b.strand_contrast).c_str());
+  if (!o.twin.empty())
+    std::printf("  %-26s B %s with its noise, %s of its high-pass energy (from the twin %s)\n",
+                "reference noise", num(b.strand_contrast_raw).c_str(), num(b.noise_fraction, "%.3f").c_str(),
+                o.twin.c_str());
+  if (!o.twin_a.empty())
+    std::printf("  %-26s A %s with its noise, %s of its high-pass energy (from the twin %s)\n",
+                "render noise", num(a.strand_contrast_raw).c_str(), num(a.noise_fraction, "%.3f").c_str(),
+                o.twin_a.c_str());
   std::printf("  %-26s A %s, B %s   (local: A %s, B %s)\n", "gradient coherence",
               num(a.gradients.coherence).c_str(), num(b.gradients.coherence).c_str(),
               num(a.gradients.local_coherence).c_str(), num(b.gradients.local_coherence).c_str());
@@ -132,7 +145,11 @@ void run(CompareCliOptions& o) {
   const metrics::NamedImage a{read_image(o.a), o.a}, b{read_image(o.b), o.b};
   std::optional<metrics::NamedImage> body;
   if (!o.body.empty()) body = metrics::NamedImage{read_image(o.body), o.body};
-  const metrics::CompareResult r = metrics::compare_images(a, b, body ? &*body : nullptr, o.m);
+  std::optional<metrics::NamedImage> twin, twin_a;
+  if (!o.twin.empty()) twin = metrics::NamedImage{read_image(o.twin), o.twin};
+  if (!o.twin_a.empty()) twin_a = metrics::NamedImage{read_image(o.twin_a), o.twin_a};
+  const metrics::CompareResult r = metrics::compare_images(
+      a, b, body ? &*body : nullptr, o.m, twin ? &*twin : nullptr, twin_a ? &*twin_a : nullptr);
   if (!o.diff.empty()) write_image(o.diff, metrics::difference_image(a, b, o.m, o.diff_gain));
   if (o.json)
     print_json(o, r);
@@ -149,6 +166,10 @@ void register_compare(CLI::App& app) {
   sub->add_option("B", o.b, "The reference, the same size")->required();
   sub->add_option("--body", o.body,
                   "The bare body rendered with the same camera: its outline gives the band");
+  sub->add_option("--twin", o.twin,
+                  "B rendered again with another sampling (noise) seed, nothing else changed: B's "
+                  "strand contrast and gradient statistics are then those of B without its noise");
+  sub->add_option("--twin-a", o.twin_a, "The same for A, when A is path-traced too");
   sub->add_flag("--json", o.json, "Print one JSON object");
   sub->add_option("--diff", o.diff, "Write the difference image (.png or .exr)");
   sub->add_option("--diff-gain", o.diff_gain, "Scale of the difference image")

@@ -10,6 +10,7 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -88,7 +89,8 @@ void check_same_size(const NamedImage& ref, const NamedImage& other) {
 }
 
 void check_options(const CompareOptions& o) {
-  if (o.scale_px < 2) throw UsageError("the fur scale must be at least 2 pixels (its high-pass needs a window)");
+  if (o.scale_px < 2)
+    throw UsageError("the fur scale must be at least 2 pixels (its high-pass needs a window)");
   if (o.coarse_px < 1) throw UsageError("the coarse scale must be at least 1 pixel");
   if (o.band_px < 0) throw UsageError("the band width must not be negative");
   if (o.dark_radius_px < 0) throw UsageError("the dark radius must not be negative");
@@ -161,12 +163,79 @@ std::vector<float> covered_values(const Prepared& p) {
   return v;
 }
 
+// The high-passed premultiplied luminance P - box(P) (window 2r + 1).
+Plane high_pass(const Prepared& p, int r) {
+  const Plane low = box_filter(p.premul, r);
+  Plane hp(p.premul.width, p.premul.height);
+  for (size_t i = 0; i < hp.size(); ++i) hp.v[i] = p.premul.v[i] - low.v[i];
+  return hp;
+}
+
+// The structure tensor's entries (per pixel, Scharr's derivative of `hp`, y up) where the pixel's
+// 3 x 3 neighbourhood is interior; `used` marks those pixels.
+struct Tensor {
+  Plane xx, xy, yy, used;
+  double sxx = 0, sxy = 0, syy = 0;  // the entries summed over the used pixels (in double)
+};
+Tensor tensor_of(const Plane& hp, const Plane& interior) {
+  const int w = hp.width, h = hp.height;
+  Tensor t{Plane(w, h), Plane(w, h), Plane(w, h), Plane(w, h)};
+  auto inside = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h && interior.at(x, y) > 0; };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      bool all = true;
+      for (int dy = -1; dy <= 1 && all; ++dy)
+        for (int dx = -1; dx <= 1 && all; ++dx) all = inside(x + dx, y + dy);
+      if (!all) continue;
+      // Scharr's derivative (smoothing 3 10 3 across the central difference) keeps the measured
+      // direction of a fine pattern close to the true one at every angle.
+      auto H = [&](int dx, int dy) { return double(hp.at(x + dx, y + dy)); };
+      const double gx =
+          (3 * (H(1, -1) - H(-1, -1)) + 10 * (H(1, 0) - H(-1, 0)) + 3 * (H(1, 1) - H(-1, 1))) / 32;
+      const double gy =
+          -(3 * (H(-1, 1) - H(-1, -1)) + 10 * (H(0, 1) - H(0, -1)) + 3 * (H(1, 1) - H(1, -1))) / 32;
+      t.xx.at(x, y) = float(gx * gx), t.xy.at(x, y) = float(gx * gy), t.yy.at(x, y) = float(gy * gy);
+      t.used.at(x, y) = 1;
+      t.sxx += gx * gx, t.sxy += gx * gy, t.syy += gy * gy;
+    }
+  return t;
+}
+
+// Coherence, orientation and local coherence from the tensor (per-pixel entries; the noise's
+// already subtracted when there is a twin, so a window's energy can come out at or below 0: no
+// structure left there, and it does not count).
+GradientStats gradient_stats(const Tensor& t, int r, bool denoised) {
+  const double sxx = t.sxx, sxy = t.sxy, syy = t.syy;
+  const double tr = sxx + syy;
+  if (!(tr > 0)) return {kNaN, kNaN, kNaN};
+  GradientStats g;
+  g.coherence = std::sqrt((sxx - syy) * (sxx - syy) + 4 * sxy * sxy) / tr;
+  if (denoised) g.coherence = std::min(g.coherence, 1.0);
+  const double grad_deg = 0.5 * std::atan2(2 * sxy, sxx - syy) * 180.0 / std::numbers::pi;
+  g.orientation_deg = std::fmod(grad_deg + 90.0 + 360.0, 180.0);
+  const Plane lxx = box_filter(t.xx, r), lxy = box_filter(t.xy, r), lyy = box_filter(t.yy, r);
+  double num = 0, den = 0;
+  for (size_t i = 0; i < t.used.size(); ++i) {
+    if (t.used.v[i] == 0) continue;
+    const double a = lxx.v[i], b = lxy.v[i], c = lyy.v[i];
+    if (denoised && !(a + c > 0)) continue;
+    const double anisotropy = std::sqrt((a - c) * (a - c) + 4 * b * b);
+    num += denoised ? std::min(a + c, anisotropy) : anisotropy;
+    den += a + c;
+  }
+  g.local_coherence = den > 0 ? num / den : kNaN;
+  return g;
+}
+
 // Strand contrast and gradient statistics: the high-passed premultiplied luminance over the
 // covered interior (pixels whose whole scale window is covered, so the silhouette's own edge does
-// not count; the covered pixels when there is no interior).
-void structure_stats(const Prepared& p, const CompareOptions& o, ImageStats& s) {
+// not count; the covered pixels when there is no interior). With a twin (the same picture
+// rendered again with another noise seed) the noise's share is taken out: the two renders'
+// noise is independent, so half the energy of the difference of their high-passes is the noise's
+// energy in one, E|hp|^2 = E|signal|^2 + E|noise|^2, and the same holds for the structure tensor
+// entries (the noise's gradients are uncorrelated with the picture's).
+void structure_stats(const Prepared& p, const Prepared* twin, const CompareOptions& o, ImageStats& s) {
   const int w = p.lum.width, h = p.lum.height, r = o.scale_px / 2;
-  const Plane low = box_filter(p.premul, r);
   const Plane full = box_filter(p.covered, r);
   Plane interior(w, h);
   size_t n = 0;
@@ -174,67 +243,47 @@ void structure_stats(const Prepared& p, const CompareOptions& o, ImageStats& s) 
     if (p.covered.v[i] > 0 && full.v[i] >= 1.0f - 1e-5f) interior.v[i] = 1, ++n;
   if (n == 0) interior = p.covered, n = p.covered_px;
   if (n == 0) {
-    s.strand_contrast = kNaN;
+    s.strand_contrast = s.strand_contrast_raw = kNaN;
     s.gradients = {kNaN, kNaN, kNaN};
     return;
   }
-  Plane hp(w, h);
-  double e2 = 0, mean = 0;
-  for (size_t i = 0; i < hp.size(); ++i) {
-    hp.v[i] = p.premul.v[i] - low.v[i];
-    if (interior.v[i] > 0) e2 += double(hp.v[i]) * hp.v[i], mean += p.premul.v[i];
+  const Plane hp = high_pass(p, r);
+  Plane noise;  // (hp - hp_twin) / sqrt 2: one render's noise, in distribution
+  if (twin) {
+    noise = high_pass(*twin, r);
+    for (size_t i = 0; i < noise.size(); ++i)
+      noise.v[i] = float((hp.v[i] - noise.v[i]) / std::numbers::sqrt2);
   }
-  mean /= double(n);
-  s.strand_contrast = mean > 0 ? std::sqrt(e2 / double(n)) / mean : kNaN;
-
-  // Structure tensor of the high-pass's gradients (y up), where the pixel's 3x3 neighbourhood is
-  // interior. Scharr's derivative (smoothing 3 10 3 across the central difference) keeps the
-  // measured direction of a fine pattern close to the true one at every angle.
-  auto inside = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h && interior.at(x, y) > 0; };
-  Plane jxx(w, h), jxy(w, h), jyy(w, h), used(w, h);
-  double sxx = 0, sxy = 0, syy = 0;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      bool all = true;
-      for (int dy = -1; dy <= 1 && all; ++dy)
-        for (int dx = -1; dx <= 1 && all; ++dx) all = inside(x + dx, y + dy);
-      if (!all) continue;
-      auto H = [&](int dx, int dy) { return double(hp.at(x + dx, y + dy)); };
-      const double gx =
-          (3 * (H(1, -1) - H(-1, -1)) + 10 * (H(1, 0) - H(-1, 0)) + 3 * (H(1, 1) - H(-1, 1))) / 32;
-      const double gy =
-          -(3 * (H(-1, 1) - H(-1, -1)) + 10 * (H(0, 1) - H(0, -1)) + 3 * (H(1, 1) - H(1, -1))) / 32;
-      jxx.at(x, y) = float(gx * gx), jxy.at(x, y) = float(gx * gy), jyy.at(x, y) = float(gy * gy);
-      used.at(x, y) = 1;
-      sxx += gx * gx, sxy += gx * gy, syy += gy * gy;
+  double e2 = 0, en = 0, mean = 0;
+  for (size_t i = 0; i < hp.size(); ++i)
+    if (interior.v[i] > 0) {
+      e2 += double(hp.v[i]) * hp.v[i], mean += p.premul.v[i];
+      if (twin) en += double(noise.v[i]) * noise.v[i];
     }
-  const double tr = sxx + syy;
-  if (!(tr > 0)) {
-    s.gradients = {kNaN, kNaN, kNaN};
-    return;
+  mean /= double(n);
+  s.strand_contrast_raw = mean > 0 ? std::sqrt(e2 / double(n)) / mean : kNaN;
+  s.noise_fraction = twin && e2 > 0 ? std::min(1.0, en / e2) : kNaN;
+  s.strand_contrast = mean > 0 ? std::sqrt(std::max(0.0, e2 - en) / double(n)) / mean : kNaN;
+
+  Tensor t = tensor_of(hp, interior);
+  if (twin) {
+    const Tensor tn = tensor_of(noise, interior);
+    for (size_t i = 0; i < t.used.size(); ++i)
+      t.xx.v[i] -= tn.xx.v[i], t.xy.v[i] -= tn.xy.v[i], t.yy.v[i] -= tn.yy.v[i];
+    t.sxx -= tn.sxx, t.sxy -= tn.sxy, t.syy -= tn.syy;
   }
-  s.gradients.coherence = std::sqrt((sxx - syy) * (sxx - syy) + 4 * sxy * sxy) / tr;
-  const double grad_deg = 0.5 * std::atan2(2 * sxy, sxx - syy) * 180.0 / std::numbers::pi;
-  s.gradients.orientation_deg = std::fmod(grad_deg + 90.0 + 360.0, 180.0);
-  const Plane lxx = box_filter(jxx, r), lxy = box_filter(jxy, r), lyy = box_filter(jyy, r);
-  double num = 0, den = 0;
-  for (size_t i = 0; i < used.size(); ++i) {
-    if (used.v[i] == 0) continue;
-    const double a = lxx.v[i], b = lxy.v[i], c = lyy.v[i];
-    num += std::sqrt((a - c) * (a - c) + 4 * b * b);
-    den += a + c;
-  }
-  s.gradients.local_coherence = den > 0 ? num / den : kNaN;
+  s.gradients = gradient_stats(t, r, twin != nullptr);
 }
 
-ImageStats image_stats(const Prepared& p, const CompareOptions& o, std::vector<float>& sorted) {
+ImageStats image_stats(const Prepared& p, const Prepared* twin, const CompareOptions& o,
+                       std::vector<float>& sorted) {
   ImageStats s;
   s.key = p.key;
   s.covered_px = p.covered_px;
   double sl = 0, sc = 0;
   for (size_t i = 0; i < p.lum.size(); ++i) sl += p.premul.v[i], sc += p.cov.v[i];
   s.mean_luminance = sc > 0 ? sl / sc : kNaN;
-  structure_stats(p, o, s);
+  structure_stats(p, twin, o, s);
   sorted = covered_values(p);
   for (size_t k = 0; k < kQuantileLevels.size(); ++k)
     s.quantiles[k] = quantile_sorted(sorted, kQuantileLevels[k]);
@@ -320,18 +369,22 @@ Image coverage_of(const Image& image, const CoverageKey& key, std::string* used)
 }
 
 CompareResult compare_images(const NamedImage& a, const NamedImage& b, const NamedImage* body,
-                             const CompareOptions& o) {
+                             const CompareOptions& o, const NamedImage* twin, const NamedImage* twin_a) {
   check_options(o);
   check_same_size(a, b);
   if (body) check_same_size(a, *body);
+  if (twin) check_same_size(a, *twin);
+  if (twin_a) check_same_size(a, *twin_a);
   // Working set: the three images' planes and the filters' temporaries, about 48 floats a pixel.
   check_allocation(checked_mul(a.image.pixel_count(), 48 * sizeof(float)), "comparing these images");
   const Prepared pa = prepare(a, o), pb = prepare(b, o);
+  const std::optional<Prepared> pt = twin ? std::optional<Prepared>(prepare(*twin, o)) : std::nullopt,
+                                pta = twin_a ? std::optional<Prepared>(prepare(*twin_a, o)) : std::nullopt;
   CompareResult r;
   r.width = a.image.width(), r.height = a.image.height();
   std::vector<float> sa, sb;
-  r.a = image_stats(pa, o, sa);
-  r.b = image_stats(pb, o, sb);
+  r.a = image_stats(pa, pta ? &*pta : nullptr, o, sa);
+  r.b = image_stats(pb, pt ? &*pt : nullptr, o, sb);
 
   r.coverage_iou = soft_iou(pa.cov, pb.cov, nullptr);
   // The band around the body's outline (or the reference's).

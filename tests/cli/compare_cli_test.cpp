@@ -105,6 +105,8 @@ TEST(CliCompare, JsonHasEveryMetricAndIdenticalImagesScorePerfectly) {
   EXPECT_EQ(j.at("width").get<int>(), 64);
   EXPECT_EQ(j.at("band_source"), "reference");
   EXPECT_TRUE(j.at("body").is_null());
+  EXPECT_TRUE(j.at("twin").is_null());
+  EXPECT_TRUE(j.at("image_b").at("noise_fraction").is_null());
   EXPECT_EQ(j.at("settings").at("scale_px").get<int>(), 8);
   EXPECT_EQ(j.at("settings").at("coarse_px").get<int>(), 32);
   for (const char* img : {"image_a", "image_b"}) {
@@ -118,6 +120,34 @@ TEST(CliCompare, JsonHasEveryMetricAndIdenticalImagesScorePerfectly) {
       EXPECT_TRUE(s.at("quantiles").at(q).is_number());
     EXPECT_LT(s.at("quantiles").at("p1").get<double>(), s.at("quantiles").at("p99").get<double>());
   }
+}
+
+// --twin: the reference again with other noise (here: other random pixels over the same disc, all
+// of its fine structure noise); its share is reported and taken out of B's strand contrast.
+TEST(CliCompare, TwinReportsTheReferencesNoise) {
+  testing::TempDir tmp;
+  write_image(tmp / "a.png", fur_disc(64, 24, 1.0f, 1));
+  write_image(tmp / "b.png", fur_disc(64, 24, 1.0f, 2));
+  write_image(tmp / "b2.png", fur_disc(64, 24, 1.0f, 3));
+  const std::string ab = "compare " + quoted(tmp / "a.png") + " " + quoted(tmp / "b.png");
+  auto r = run_pelt(ab + " --twin " + quoted(tmp / "b2.png") + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("twin"), (tmp / "b2.png").string());
+  const auto& b = j.at("image_b");
+  EXPECT_GT(b.at("noise_fraction").get<double>(), 0.8);  // nothing but noise
+  EXPECT_LT(b.at("strand_contrast").get<double>(), 0.5 * b.at("strand_contrast_raw").get<double>());
+  // Nothing left of B's structure: the ratio is undefined (null) or large.
+  EXPECT_TRUE(j.at("strand_contrast_ratio").is_null() || j.at("strand_contrast_ratio").get<double>() > 2.0);
+  EXPECT_TRUE(j.at("image_a").at("noise_fraction").is_null());  // A's twin not given
+  r = run_pelt(ab + " --twin " + quoted(tmp / "b2.png") + " --twin-a " + quoted(tmp / "b2.png"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("reference noise"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("render noise"), std::string::npos) << r.out;
+  write_image(tmp / "small.png", fur_disc(32, 12));
+  r = run_pelt(ab + " --twin " + quoted(tmp / "small.png"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("small.png"), std::string::npos) << r.err;
 }
 
 TEST(CliCompare, SixteenBitPngReadsLikeTheFloatPicture) {

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -110,7 +111,13 @@ TEST_P(Fidelity, NoWorseThanTheBaseline) {
   const metrics::NamedImage a{read_image(out), out.string()};
   const metrics::NamedImage b{read_image(refs / (c.scene + ".png")), c.scene + ".png"};
   const metrics::NamedImage body{read_image(refs / (c.scene + "_bare.png")), c.scene + "_bare.png"};
-  const metrics::CompareResult m = metrics::compare_images(a, b, &body, metrics::CompareOptions{});
+  // The reference's twin (the same groom, other path-tracing noise) takes the noise out of its
+  // strand contrast and gradient statistics, as scripts/fidelity.py does.
+  const fs::path twin_path = refs / (c.scene + "_noise.png");
+  std::optional<metrics::NamedImage> twin;
+  if (fs::exists(twin_path)) twin = metrics::NamedImage{read_image(twin_path), twin_path.string()};
+  const metrics::CompareResult m =
+      metrics::compare_images(a, b, &body, metrics::CompareOptions{}, twin ? &*twin : nullptr);
   for (const auto& [name, base] : c.baseline) {
     const double v = metric(m, name);
     EXPECT_LE(badness(name, v), badness(name, base) + kMargin)

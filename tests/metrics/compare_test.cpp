@@ -165,6 +165,53 @@ TEST(Compare, StreaksAreCoherentAndCrossingStrandsAreNot) {
   EXPECT_NEAR(close.orientation_diff_deg, 15.0, 1.5);  // angles wrap at 180
 }
 
+// A path-traced reference at a few samples holds noise that is no strand structure: the twin (the
+// same picture with other noise) takes it out of the reference's strand contrast and gradient
+// statistics, which then match the clean picture's; the render's own statistics do not change.
+TEST(Compare, TwinTakesTheReferencesNoiseOutOfItsStructure) {
+  const Plane clean = stripes(30, 21);
+  auto noisy = [&](uint64_t seed) {
+    Rng rng(seed);
+    Plane p = clean;
+    for (float& v : p.v) v *= 1.0f + 0.9f * (rng.uniform() - 0.5f);  // pixel noise, 26 % RMS
+    return disc(p, 40);
+  };
+  const Image a = disc(clean, 40), b = noisy(31), twin = noisy(32);
+  const CompareResult truth = cmp(a, a);
+  const CompareResult raw = cmp(a, b);
+  const NamedImage na = named(a, "a.png"), nb = named(b, "b.png"), nt = named(twin, "twin.png");
+  const CompareResult r = compare_images(na, nb, nullptr, {}, &nt);
+  // Without the twin the noise adds to the contrast and blurs the stripes' one direction.
+  EXPECT_GT(raw.b.strand_contrast, 1.15 * truth.b.strand_contrast);
+  EXPECT_LT(raw.b.gradients.local_coherence, truth.b.gradients.local_coherence - 0.2);
+  EXPECT_TRUE(std::isnan(raw.b.noise_fraction));
+  EXPECT_EQ(raw.b.strand_contrast_raw, raw.b.strand_contrast);
+  // With it, what is left is the clean picture's.
+  EXPECT_NEAR(r.b.strand_contrast, truth.b.strand_contrast, 0.04 * truth.b.strand_contrast);
+  EXPECT_NEAR(r.strand_contrast_ratio, 1.0, 0.04);
+  EXPECT_NEAR(r.b.gradients.local_coherence, truth.b.gradients.local_coherence, 0.05);
+  EXPECT_NEAR(r.b.gradients.coherence, truth.b.gradients.coherence, 0.05);
+  EXPECT_LT(angle_apart(r.b.gradients.orientation_deg, 30.0), 2.0);
+  EXPECT_EQ(r.b.strand_contrast_raw, raw.b.strand_contrast);
+  const double share = 1.0 - std::pow(truth.b.strand_contrast / raw.b.strand_contrast, 2.0);
+  EXPECT_NEAR(r.b.noise_fraction, share, 0.05);
+  EXPECT_EQ(r.a.strand_contrast, raw.a.strand_contrast);  // A is not touched
+  EXPECT_EQ(r.ssim, raw.ssim);
+  // The reference as its own twin has no noise: the same numbers as without one.
+  const CompareResult self = compare_images(na, nb, nullptr, {}, &nb);
+  EXPECT_EQ(self.b.noise_fraction, 0.0);
+  EXPECT_EQ(self.b.strand_contrast, raw.b.strand_contrast);
+  EXPECT_NEAR(self.b.gradients.local_coherence, raw.b.gradients.local_coherence, 1e-9);
+  // A twin of another size is named.
+  const NamedImage small = named(disc(texture(12, 64), 20), "small.png");
+  try {
+    compare_images(na, nb, nullptr, {}, &small);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "small.png");
+  }
+}
+
 TEST(Compare, BlackRingInsideCoverageIsCountedAndFlagged) {
   const Plane t = texture(9);
   const Image ref = disc(t, 40);

@@ -1,15 +1,19 @@
 #!/usr/bin/python3
 """Regenerates the Cycles references of data/references/ from tools/reference/scenes/*.json.
 
-    python3 tools/reference/make_references.py [--pelt build/apps/pelt/pelt] [NAME...]
-            [--samples N] [--out data/references] [--only-kind groom,seed2,bare]
+    python3 tools/reference/make_references.py [--pelt build/pelt] [NAME...]
+            [--samples N] [--out data/references] [--kinds groom,seed2,bare,noise,seed2_noise]
 
 For each scene NAME (every scenes/*.json not ending in _bare.json, or those named):
   scenes/NAME_bare.json   the same scene without unit and BTF (pelt's bare Lambertian body);
   NAME.png, NAME.json     the groom of the scene's seeds (sampling.seed, tilt.seed), its timing;
   NAME_seed2.png/.json    a second groom of the same description (sampling.seed + 100,
                           tilt.seed + 100, another strand seed): the two-groom ceiling;
-  NAME_bare.png/.json     the bare body.
+  NAME_bare.png/.json     the bare body;
+  NAME_noise.png/.json, NAME_seed2_noise.png/.json
+                          the same two grooms again with another Cycles sampling seed: the
+                          difference of the pair is the path tracer's own noise, which
+                          `pelt compare --twin` takes out of the reference's fine structure.
 The sampling points and tilts come from `pelt sample` of the scene, so the strands stand where
 pelt's micropolygons stand. Needs Blender (`apt-get install blender python3-numpy`).
 """
@@ -50,7 +54,7 @@ def main():
     ap.add_argument("--blender", default=shutil.which("blender") or "blender")
     ap.add_argument("--out", default=os.path.join(ROOT, "data", "references"))
     ap.add_argument("--samples", type=int, default=0, help="Cycles samples (default: per material)")
-    ap.add_argument("--kinds", default="groom,seed2,bare")
+    ap.add_argument("--kinds", default="groom,seed2,bare,noise,seed2_noise")
     a = ap.parse_args()
     if not shutil.which(a.blender):
         sys.exit("make_references: blender not found (apt-get install -y --no-install-recommends blender)")
@@ -73,18 +77,23 @@ def main():
             samples = a.samples or SAMPLES[mat]
             sseed = scene.get("sampling", {}).get("seed", 1)
             tseed = scene.get("tilt", {}).get("seed", 2)
-            jobs = []
+            seed2_sets = ["--set", "sampling.seed=%d" % (sseed + 100), "--set", "tilt.seed=%d" % (tseed + 100)]
+            jobs = []  # (output, pelt sample's settings, strand seed, Cycles' sampling seed)
             if "groom" in kinds:
-                jobs.append((name, [], 1))
+                jobs.append((name, [], 1, 0))
             if "seed2" in kinds:
-                jobs.append((name + "_seed2", ["--set", "sampling.seed=%d" % (sseed + 100),
-                                               "--set", "tilt.seed=%d" % (tseed + 100)], 2))
-            for out_name, sets, seed in jobs:
+                jobs.append((name + "_seed2", seed2_sets, 2, 0))
+            if "noise" in kinds:
+                jobs.append((name + "_noise", [], 1, 1))
+            if "seed2_noise" in kinds:
+                jobs.append((name + "_seed2_noise", seed2_sets, 2, 1))
+            for out_name, sets, seed, noise_seed in jobs:
                 ply = os.path.join(tmp, out_name + ".ply")
                 subprocess.run([a.pelt, "sample", path, "-o", ply] + sets, check=True)
                 subprocess.run([a.blender, "-b", "--factory-startup", "--python",
                                 os.path.join(HERE, "render_reference.py"), "--", "--scene", path,
                                 "--points", ply, "--seed", str(seed), "--samples", str(samples),
+                                "--noise-seed", str(noise_seed),
                                 "--points-per-strand", str(POINTS_PER_STRAND[mat]),
                                 "--out", os.path.join(a.out, out_name + ".png"),
                                 "--timing", os.path.join(a.out, out_name + ".json")], check=True)

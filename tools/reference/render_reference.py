@@ -50,13 +50,16 @@ def parse_args():
     ap.add_argument("--points-per-strand", type=int, default=8)
     ap.add_argument("--timing")
     ap.add_argument("--threads", type=int, default=0)
+    ap.add_argument("--noise-seed", type=int, default=0,
+                    help="Cycles' sampling seed: two renders of one groom differing only in it "
+                         "measure the path tracer's own noise")
     a = ap.parse_args(argv)
     if not a.bare and not a.points:
         ap.error("--points is needed unless --bare")
     return a
 
 
-def setup_render(scene, cam, samples, threads):
+def setup_render(scene, cam, samples, threads, noise_seed=0):
     s = bpy.context.scene
     s.render.engine = "CYCLES"
     s.cycles.device = "CPU"
@@ -70,7 +73,7 @@ def setup_render(scene, cam, samples, threads):
     s.cycles.transmission_bounces = 8
     s.cycles.transparent_max_bounces = 8
     s.cycles.sample_clamp_indirect = 10.0
-    s.cycles.seed = 0
+    s.cycles.seed = noise_seed
     s.cycles_curves.shape = "RIBBONS"  # sub-pixel fibres: flat ribbons, much cheaper than 3D curves
     s.cycles_curves.subdivisions = 2
     s.render.film_transparent = True
@@ -271,11 +274,11 @@ def main():
     pos, tris = pelt_scene.load_mesh(scene["mesh_path"])
     cam = pelt_scene.camera(scene, pos)
     bpy.ops.wm.read_factory_settings(use_empty=True)
-    setup_render(scene, cam, a.samples, a.threads)
+    setup_render(scene, cam, a.samples, a.threads, a.noise_seed)
     add_camera(cam)
     add_lights(scene)
     info = {"scene": os.path.relpath(a.scene, os.path.dirname(os.path.abspath(a.out))),
-            "blender": bpy.app.version_string, "samples": a.samples,
+            "blender": bpy.app.version_string, "samples": a.samples, "noise_seed": a.noise_seed,
             "exposure": EXPOSURE, "environment": environment_of(scene)}
     if a.bare:
         add_body(pos, tris, diffuse_material("bare", (BARE_ALBEDO,) * 3))

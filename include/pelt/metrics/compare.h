@@ -15,6 +15,7 @@
 
 #include <array>
 #include <cstddef>
+#include <limits>
 #include <string>
 
 namespace pelt::metrics {
@@ -43,9 +44,9 @@ struct NamedImage {
 };
 
 struct CompareOptions {
-  int scale_px = 8;  // the fur's scale (>= 2): low-pass SSIM block, strand-contrast high-pass window
-  int coarse_px = 32;              // the large-scale-shading SSIM block
-  int band_px = 6;                 // half-width of the band around the silhouette
+  int scale_px = 8;    // the fur's scale (>= 2): low-pass SSIM block, strand-contrast high-pass window
+  int coarse_px = 32;  // the large-scale-shading SSIM block
+  int band_px = 6;     // half-width of the band around the silhouette
   double covered_threshold = 0.5;  // coverage at which a pixel counts as covered
   double black_threshold = 0.01;   // linear luminance below which a covered pixel is "black"
   int dark_radius_px = 2;          // "the reference is dark there": within this many pixels
@@ -62,10 +63,15 @@ struct GradientStats {
 
 // Per-image statistics.
 struct ImageStats {
-  std::string key;             // how coverage was found: "alpha", "key #rrggbb" or "none"
-  size_t covered_px = 0;       // pixels with coverage >= covered_threshold
-  double mean_luminance = 0;   // sum(coverage * L) / sum(coverage)
-  double strand_contrast = 0;  // RMS(L - lowpass(L)) / mean(L) over the covered interior
+  std::string key;                 // how coverage was found: "alpha", "key #rrggbb" or "none"
+  size_t covered_px = 0;           // pixels with coverage >= covered_threshold
+  double mean_luminance = 0;       // sum(coverage * L) / sum(coverage)
+  double strand_contrast = 0;      // RMS(L - lowpass(L)) / mean(L) over the covered interior; with a
+                                   // twin, of the picture without its noise
+  double strand_contrast_raw = 0;  // the same with the noise (equal to strand_contrast without a twin)
+  double noise_fraction =
+      std::numeric_limits<double>::quiet_NaN();  // with a twin: the noise's
+                                                 // share of the high-pass energy (NaN without one)
   GradientStats gradients;
   std::array<double, 7> quantiles{};  // of L over the covered pixels, at kQuantileLevels
   size_t black_px = 0;                // covered pixels with L < black_threshold
@@ -106,10 +112,17 @@ struct CompareResult {
   double dark_outliers_fraction = 0;  // of A's covered pixels
 };
 
-// Compares render `a` against reference `b`, optionally with the bare body's image for the band.
-// Throws InputError naming the file when the sizes differ or a pixel is not finite.
+// Compares render `a` against reference `b`, optionally with the bare body's image for the band,
+// and with b's twin: the same scene rendered again by the same path tracer with another sampling
+// (noise) seed, and nothing else changed. A path-traced reference at a few samples per pixel holds
+// much of its fine-scale energy as noise, which is no strand structure; with the twin, b's strand
+// contrast and gradient statistics are estimated for the picture without its noise (the noise's
+// energy and structure tensor, from the difference of the two, subtracted); `twin_a` does the same
+// for a (when a is itself path-traced: the two-groom ceiling). Throws InputError naming the file
+// when the sizes differ or a pixel is not finite.
 CompareResult compare_images(const NamedImage& a, const NamedImage& b, const NamedImage* body,
-                             const CompareOptions& options);
+                             const CompareOptions& options, const NamedImage* twin = nullptr,
+                             const NamedImage* twin_a = nullptr);
 
 // The coverage (0..1, one channel) of an image under a key; `used` gets the key's description.
 Image coverage_of(const Image& image, const CoverageKey& key, std::string* used = nullptr);
