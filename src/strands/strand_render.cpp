@@ -56,6 +56,24 @@ namespace pelt {
 // fibre fragment of the patch (shadowed or not: it is diffuse light). M → 0 as a → 0 (it is of order a²) and
 // grows with density through 1 − T. A lone tuft (no base plane, Ortho framing) gets no multiple scattering:
 // its fibres are few.
+//
+// The fibres do not scatter isotropically: a Lambertian cylinder sends light back towards where it
+// came from. Its asymmetry g, the mean cosine of the scattering angle Θ (cos Θ = −L·E) over the
+// light it scatters: with T = z, the radiance a c sinθ_L f(ψ) / 4, f(ψ) = (π − ψ) cos ψ + sin ψ,
+// is seen over the width sinθ_E, so the scattered power towards E goes as f(ψ) sin²θ_E dθ_E dψ.
+// L·E = sinθ_L sinθ_E cos ψ + cosθ_L cosθ_E; the second term averages to 0 (odd about θ_E = π/2),
+// the mean of sinθ_E over sin²θ_E dθ_E is (4/3) / (π/2) = 8 / (3π), and the mean of cos ψ over
+// f(ψ) dψ on [0, π] is (π² / 4) / 4 = π² / 16, so
+//   g = −sinθ_L (8 / (3π)) (π² / 16) = −(π/6) sinθ_L
+// (−0.52 for a light across the fibre, 0 along it). The light the fibre lets pass (1 −
+// fiber_opacity) goes straight on and is not counted as extinction (neither in the shadow maps
+// nor in τ), so this is the whole phase function of what τ counts. g is linear in sinθ_L, so the
+// layer's g is −(π/6) times the mean sinθ_L over the fibres weighted by the light each intercepts
+// (its projected area along the light). The similarity relation (van de Hulst) replaces the layer
+// by an isotropically scattering one that diffuses light alike: albedo a' = a (1 − g) / (1 − a g),
+// optical depth τ' = τ (1 − a g) (so that (1 − a') τ' = (1 − a) τ); M is taken at a' with
+// 1 − T = 1 − exp(−τ'). For these back-scattering fibres a' > a (fur overhead, g ≈ −0.42: a = 0.5
+// gives a' = 0.59). (The R lobe, F_R of the light, is left out of the term as before.)
 
 namespace {
 
@@ -111,6 +129,22 @@ float FibreScattering::specular(const Vec3& T, const Vec3& L, const Vec3& E) con
 
 float FibreScattering::single(const Vec3& T, const Vec3& L, const Vec3& E, float a) const {
   return (1.0f - kFresnelR) * a * lambert_cylinder(T, L, E) + specular(T, L, E);
+}
+
+float FibreScattering::similar_albedo(float a, float g) {
+  a = std::clamp(a, 0.0f, 1.0f), g = std::clamp(g, -1.0f, 1.0f);
+  const float d = 1.0f - a * g;
+  return d > 0.0f ? std::clamp(a * (1.0f - g) / d, 0.0f, 1.0f) : a;  // d = 0 only at a = g = 1
+}
+
+float FibreScattering::cylinder_asymmetry(float sin_tl) {
+  return -kPi / 6.0f * std::clamp(sin_tl, 0.0f, 1.0f);
+}
+
+float FibreScattering::multiple(float a, float g, float mu0, float mu, float layer_depth) {
+  const float depth =
+      std::max(0.0f, layer_depth) * (1.0f - std::clamp(a, 0.0f, 1.0f) * std::clamp(g, -1.0f, 1.0f));
+  return multiple(similar_albedo(a, g), mu0, mu, 1.0f - std::exp(-depth));
 }
 
 float FibreScattering::multiple(float a, float mu0, float mu, float layer_opacity) {
@@ -546,19 +580,24 @@ float composite(std::vector<Frag>& tmp, bool ground, std::vector<Record>& rec) {
   return 1.0f - trans;
 }
 
-// The share of the light from direction l (unit, l.z > 0) that the fibres of a periodic patch stop
-// on the way down to the base, were they spread evenly over the period: 1 − exp(−τ), τ = the
-// fibres' projected area along l times `fiber_opacity` over the period's area across the beam.
-// (Clumped fibres stop less: this is an upper bound of the shadow maps' mean.)
-float layer_opacity(const Flat& f, float period, const Vec3& l, float fiber_opacity) {
-  if (!(l.z > 0.02f) || !(period > 0.0f)) return 0.0f;
-  double area = 0.0;
+// The fibres of a periodic patch as a layer towards the light from direction l (layer_scattering
+// in strands.h): τ = their projected area along l times `fiber_opacity` over the period's area
+// across the beam, were they spread evenly (clumped fibres stop less: 1 − exp(−τ) is an upper
+// bound of the shadow maps' mean), and g = −(π/6) × the mean sinθ_L weighted by that area.
+LayerScattering layer_of(const Flat& f, float period, const Vec3& l, float fiber_opacity) {
+  LayerScattering layer;
+  if (!(l.z > 0.02f) || !(period > 0.0f)) return layer;
+  double area = 0.0, sin_area = 0.0;
   for (const uint32_t i0 : f.seg) {
-    const Vec3 p0 = f.pos[i0], p1 = f.pos[i0 + 1];
-    area += double((f.rad[i0] + f.rad[i0 + 1]) * glm::length(glm::cross(p1 - p0, l)));
+    const Vec3 d = f.pos[i0 + 1] - f.pos[i0];
+    const float across = glm::length(glm::cross(d, l)), len = glm::length(d);
+    const double a = double((f.rad[i0] + f.rad[i0 + 1]) * across);
+    area += a;
+    if (len > 0.0f) sin_area += a * double(std::min(1.0f, across / len));
   }
-  const double tau = double(fiber_opacity) * area / (double(period) * double(period) * double(l.z));
-  return float(1.0 - std::exp(-tau));
+  layer.depth = float(double(fiber_opacity) * area / (double(period) * double(period) * double(l.z)));
+  layer.asymmetry = area > 0.0 ? FibreScattering::cylinder_asymmetry(float(sin_area / area)) : 0.0f;
+  return layer;
 }
 
 // Shading of the composited records of a pixel, per light, into premultiplied colour.
@@ -596,17 +635,18 @@ struct Shader {
     }
     if (opt.fibre == FibreModel::Lambert) prepare_lambert(pr);
   }
-  // In Tile framing, the multiple scattering; the layer's opacity towards each light is that of
-  // the fibres spread evenly over the period (layer_opacity).
+  // In Tile framing, the multiple scattering; the layer towards each light is the fibres spread
+  // evenly over the period, with their cylinders' asymmetry (layer_of).
   void prepare_lambert(const Projector& pr) {
     const size_t NL = Ld.size(), NS = f.albedo.size();
     multiple.assign(NS * NL, Vec3(0.0f));
     if (!pr.tile) return;
     for (size_t l = 0; l < NL; ++l) {
-      const float opacity = layer_opacity(f, pr.period, Ld[l], opt.fiber_opacity);
+      const LayerScattering layer = layer_of(f, pr.period, Ld[l], opt.fiber_opacity);
       for (size_t i = 0; i < NS; ++i)
         for (int c = 0; c < 3; ++c)
-          multiple[i * NL + l][c] = FibreScattering::multiple(f.albedo[i][c], Ld[l].z, V.z, opacity);
+          multiple[i * NL + l][c] =
+              FibreScattering::multiple(f.albedo[i][c], layer.asymmetry, Ld[l].z, V.z, layer.depth);
     }
   }
   void add(float* acc, size_t l, float w, const Vec3& rad) const {
@@ -771,6 +811,10 @@ StrandLighting light_strands(const StrandPatch& patch, const std::vector<StrandL
     }
   });
   return L;
+}
+
+LayerScattering layer_scattering(const StrandPatch& patch, const Vec3& direction, float fiber_opacity) {
+  return layer_of(flatten(patch), patch.period, glm::normalize(direction), fiber_opacity);
 }
 
 StrandImage render_strands(const StrandPatch& patch, const StrandCamera& camera,

@@ -338,6 +338,146 @@ TEST(FibreModel, MultipleScatteringVanishesWithAlbedoAndGrowsWithDensity) {
   EXPECT_GT(dense, 1.1 * sparse) << dense << " vs " << sparse;
 }
 
+// The mean cosine of the scattering angle (cos Θ = −L·E) of a Lambertian cylinder, by quadrature
+// over all eye directions, weighted by the power it sends each way (radiance × projected width).
+TEST(FibreModel, LambertCylinderScattersBackwardsWithAsymmetryMinusPiOverSixSinThetaL) {
+  const Vec3 T(0, 0, 1);
+  constexpr int NT = 240, NP = 240;
+  for (float tl_deg : {90.0f, 60.0f, 30.0f, 10.0f, 0.0f}) {
+    const float tl = radians(tl_deg);
+    const Vec3 L(std::sin(tl), 0.0f, std::cos(tl));
+    double power = 0.0, moment = 0.0;
+    for (int i = 0; i < NT; ++i) {
+      const float te = (float(i) + 0.5f) * kPi / NT, st = std::sin(te);
+      for (int j = 0; j < NP; ++j) {
+        const float pe = (float(j) + 0.5f) * 2.0f * kPi / NP;
+        const Vec3 E(st * std::cos(pe), st * std::sin(pe), std::cos(te));
+        const double w = double(FibreScattering::lambert_cylinder(T, L, E)) * st * st;
+        power += w, moment += w * double(-glm::dot(L, E));
+      }
+    }
+    const double g = power > 0.0 ? moment / power : 0.0;
+    EXPECT_NEAR(FibreScattering::cylinder_asymmetry(std::sin(tl)), g, 2e-3) << "θ_L " << tl_deg;
+  }
+  EXPECT_NEAR(FibreScattering::cylinder_asymmetry(1.0f), -kPi / 6.0f, 1e-6f);
+  EXPECT_EQ(FibreScattering::cylinder_asymmetry(0.0f), 0.0f);
+}
+
+TEST(FibreModel, SimilarAlbedoIsTheAlbedoAtZeroAsymmetryAndStaysWithinBounds) {
+  for (float a : {0.0f, 0.1f, 0.27f, 0.5f, 0.78f, 0.95f, 1.0f}) {
+    EXPECT_EQ(FibreScattering::similar_albedo(a, 0.0f), a);
+    float last = 2.0f;
+    for (float g : {-1.0f, -0.52f, -0.2f, 0.0f, 0.3f, 0.86f, 1.0f}) {
+      const float s = FibreScattering::similar_albedo(a, g);
+      EXPECT_GE(s, 0.0f) << a << ", " << g;
+      EXPECT_LE(s, 1.0f) << a << ", " << g;
+      EXPECT_LE(s, last) << a << ", " << g;  // falls as the scattering turns forwards
+      last = s;
+      if (a > 0.0f && a < 1.0f && g > 0.0f) {
+        EXPECT_LT(s, a) << a << ", " << g;
+      }
+      if (a > 0.0f && a < 1.0f && g < 0.0f) {
+        EXPECT_GT(s, a) << a << ", " << g;
+      }
+    }
+  }
+  EXPECT_EQ(FibreScattering::similar_albedo(1.0f, 0.86f), 1.0f);           // no absorption stays none
+  EXPECT_EQ(FibreScattering::similar_albedo(0.5f, 1.0f), 0.0f);            // all forwards: nothing diffuses
+  EXPECT_NEAR(FibreScattering::similar_albedo(0.5f, -0.5f), 0.6f, 1e-6f);  // 0.5 · 1.5 / 1.25
+}
+
+TEST(FibreModel, AnisotropicMultipleScatteringReducesToTheIsotropicTermAndConservesEnergy) {
+  for (float a : {0.1f, 0.5f, 0.9f})
+    for (float tau : {0.0f, 0.4f, 3.0f})
+      for (float mu0 : {0.26f, 0.7f, 1.0f}) {
+        const float iso = FibreScattering::multiple(a, mu0, 0.8f, 1.0f - std::exp(-tau));
+        EXPECT_EQ(FibreScattering::multiple(a, 0.0f, mu0, 0.8f, tau), iso) << a << ", " << tau;
+        if (tau > 0.0f) {
+          EXPECT_LT(FibreScattering::multiple(a, 0.5f, mu0, 0.8f, tau), iso) << a << ", " << tau;
+          EXPECT_GT(FibreScattering::multiple(a, -0.5f, mu0, 0.8f, tau), iso) << a << ", " << tau;
+        }
+      }
+  // Energy: the plane albedo 2 ∫ R μ dμ / μ0 of the whole reflection (single + multiple) of a
+  // thick layer stays within 1 for every albedo below 1 and asymmetry; at albedo 1 it is 1 to
+  // within Hapke's closed form of H (4 % over at μ0 = 1).
+  for (float a : {0.3f, 0.7f, 0.95f, 1.0f})
+    for (float g : {-0.52f, 0.0f, 0.86f})
+      for (float mu0 : {0.26f, 0.5f, 1.0f}) {
+        const float as = FibreScattering::similar_albedo(a, g);
+        double albedo = 0.0;
+        constexpr int N = 400;
+        for (int i = 0; i < N; ++i) {
+          const float mu = (float(i) + 0.5f) / N;
+          const float r = 0.25f * as * mu0 / (mu0 + mu) + FibreScattering::multiple(a, g, mu0, mu, 50.0f);
+          albedo += 2.0 * double(r) * mu / N / mu0;
+        }
+        EXPECT_LE(albedo, a < 1.0f ? 1.0 : 1.045) << a << ", " << g << ", " << mu0;
+        if (a == 1.0f) {
+          EXPECT_GT(albedo, 0.96) << g << ", " << mu0;
+        }
+        EXPECT_GT(albedo, 0.0) << a << ", " << g << ", " << mu0;
+      }
+}
+
+// The layer a patch's fibres make: straight vertical fibres (T = z) lit at θ meet the light at
+// θ_L = θ, so g = −(π/6) sin θ, and their optical depth is opacity · n · 2 r h sin θ / (P² cos θ).
+TEST(FibreModel, LayerScatteringOfVerticalFibres) {
+  StrandPatch patch;
+  patch.period = 1.0f;
+  for (int i = 0; i < 4; ++i) {
+    Strand s;
+    s.points = {Vec3(0.25f * float(i), 0.3f, 0.0f), Vec3(0.25f * float(i), 0.3f, 0.5f),
+                Vec3(0.25f * float(i), 0.3f, 1.0f)};
+    s.radius = {0.01f, 0.01f, 0.01f};
+    patch.strands.push_back(s);
+  }
+  for (float theta_deg : {0.0f, 30.0f, 60.0f}) {
+    const float t = radians(theta_deg);
+    const LayerScattering layer = layer_scattering(patch, Vec3(std::sin(t), 0.0f, std::cos(t)), 0.7f);
+    EXPECT_NEAR(layer.asymmetry, -kPi / 6.0f * std::sin(t), 1e-5f) << theta_deg;
+    EXPECT_NEAR(layer.depth, 0.7f * 4.0f * 2.0f * 0.01f * std::sin(t) / std::cos(t), 1e-5f) << theta_deg;
+  }
+  EXPECT_EQ(layer_scattering(patch, Vec3(1, 0, 0), 0.7f).depth, 0.0f);  // the horizon
+  patch.period = 0.0f;
+  EXPECT_EQ(layer_scattering(patch, Vec3(0, 0, 1), 0.7f).depth, 0.0f);  // a lone tuft
+  // The presets' fibres back-scatter, less than a cylinder across the light.
+  for (StrandPreset preset : {StrandPreset::Fur, StrandPreset::Carpet, StrandPreset::Towel}) {
+    const LayerScattering layer = layer_scattering(make_patch(preset, 1, 1.0f), Vec3(0, 0, 1), 0.7f);
+    EXPECT_LT(layer.asymmetry, -0.05f) << strand_preset_name(preset);
+    EXPECT_GT(layer.asymmetry, -kPi / 6.0f) << strand_preset_name(preset);
+    EXPECT_GT(layer.depth, 0.1f) << strand_preset_name(preset);
+  }
+}
+
+// A rendered patch carries the anisotropic term with its layer's asymmetry: with no shadows and a
+// black base, the second difference of the radiance in the albedo is the fibres' coverage times
+// that of M(a, g) (single scattering is linear in a, the R lobe does not depend on it).
+TEST(FibreModel, RenderedPatchCarriesTheMultipleScatteringOfItsLayer) {
+  StrandPatch patch = make_patch(StrandPreset::Towel, 3, 1.0f);
+  StrandRenderOptions o;
+  o.fibre = FibreModel::Lambert;
+  o.self_shadowing = false;
+  o.ground_albedo = Vec3(0.0f);
+  const StrandCamera cam = tile_camera(20, 0, 24);
+  const Vec3 l = glm::normalize(Vec3(0.5f, 0.1f, 1.0f));
+  const std::vector<StrandLight> light{{l, Vec3(1.0f)}};
+  const double coverage = mean_channel(render_strands(patch, cam, light, o).rgba, 3);  // no base
+  o.ground = true;
+  auto radiance = [&](float a) {
+    for (Strand& s : patch.strands) s.albedo = Vec3(a);
+    return mean_channel(render_strands(patch, cam, light, o).rgba, 0);
+  };
+  const double rendered = radiance(0.9f) - 2.0 * radiance(0.45f) + radiance(0.0f);
+  const LayerScattering layer = layer_scattering(patch, l, o.fiber_opacity);
+  auto expected = [&](float g) {
+    auto m = [&](float a) { return double(FibreScattering::multiple(a, g, l.z, cam.view.z, layer.depth)); };
+    return coverage * (m(0.9f) - 2.0 * m(0.45f) + m(0.0f));
+  };
+  EXPECT_LT(layer.asymmetry, -0.1f);
+  EXPECT_NEAR(rendered, expected(layer.asymmetry), 0.01 * expected(layer.asymmetry));
+  EXPECT_GT(rendered, 1.05 * expected(0.0f));  // more than isotropic fibres would give
+}
+
 TEST(FibreModel, BothModelsRenderAndDiffer) {
   EXPECT_EQ(parse_fibre_model("lambert"), FibreModel::Lambert);
   EXPECT_EQ(parse_fibre_model("kajiya-kay"), FibreModel::KajiyaKay);

@@ -41,8 +41,9 @@
 //    about T), plus the Kajiya–Kay lobe (1 − (T·H)²)^(shininess / 2) normalised to reflect the
 //    Fresnel share F_R = 0.075, both times fiber_opacity and the transmittance; a is the strand's
 //    albedo. In Tile framing a
-//    multiple-scattering term (Chandrasekhar–Hapke, from a, the light's and the eye's elevation
-//    and the layer's opacity towards the light) is added to every fibre. `specular` is unused.
+//    multiple-scattering term (Chandrasekhar–Hapke by the similarity relation, from a, the
+//    cylinder's asymmetry, the light's and the eye's elevation and the layer's optical depth
+//    towards the light: layer_scattering) is added to every fibre. `specular` is unused.
 //  - FibreModel::KajiyaKay (the default: the closer to a Cycles acquisition, docs/btf.md; Kajiya &
 //    Kay 1989, single scattering only, not energy-conserving):
 //      albedo · diffuse · sin(T, L) + specular · (1 − (T·H)²)^(shininess / 2).
@@ -151,10 +152,23 @@ class FibreScattering {
   float specular(const Vec3& T, const Vec3& L, const Vec3& E) const;
   // A Lambertian cylinder of albedo 1: sin(T, L) ((π − ψ) cos ψ + sin ψ) / 4.
   static float lambert_cylinder(const Vec3& T, const Vec3& L, const Vec3& E);
-  // Radiance scattered two or more times out of a layer of fibres of single-scattering albedo a
-  // lit from elevation cosine mu0, seen from mu, that stops the share `layer_opacity` of the
-  // light: (a / 4) mu0 / (mu0 + mu) (H(mu0) H(mu) − 1) layer_opacity.
+  // Radiance scattered two or more times out of a layer of isotropically scattering fibres of
+  // single-scattering albedo a lit from elevation cosine mu0, seen from mu, that stops the share
+  // `layer_opacity` of the light: (a / 4) mu0 / (mu0 + mu) (H(mu0) H(mu) − 1) layer_opacity.
   static float multiple(float a, float mu0, float mu, float layer_opacity);
+  // The same for fibres whose scattering has the asymmetry g (the mean cosine of the scattering
+  // angle) in a layer of optical depth `layer_depth` along the light, by the similarity relation:
+  // the isotropic term at the albedo similar_albedo(a, g) and the depth layer_depth (1 − a g),
+  // multiple(a', mu0, mu, 1 − exp(−layer_depth (1 − a g))). g = 0 is multiple(a, mu0, mu,
+  // 1 − exp(−layer_depth)).
+  static float multiple(float a, float g, float mu0, float mu, float layer_depth);
+  // The similarity relation's albedo a (1 − g) / (1 − a g): that of the isotropically scattering
+  // medium that diffuses light like one of albedo a and asymmetry g (van de Hulst); a for g = 0,
+  // below a for forward scattering (g > 0), above it for backward scattering; within [0, 1].
+  static float similar_albedo(float a, float g);
+  // The asymmetry of a Lambertian cylinder's scattering (lambert_cylinder) for a light at the
+  // angle θ_L to its tangent, sin_tl = sin θ_L: −(π/6) sin θ_L (it scatters backwards).
+  static float cylinder_asymmetry(float sin_tl);
   static constexpr float kFresnel = 0.075f;  // F_R: a dielectric fibre of IOR 1.55, width-averaged
 
  private:
@@ -184,6 +198,19 @@ struct StrandLighting {
 // base plane (direction.z <= 0) of a periodic patch reach nothing.
 StrandLighting light_strands(const StrandPatch& patch, const std::vector<StrandLight>& lights,
                              const StrandRenderOptions& options = {});
+
+// A periodic patch's fibres read as a layer of scattering medium over the base, towards a light
+// from `direction` (unit, towards the light): the optical depth of the fibres spread evenly over
+// the period, down to the base (their projected area along the light times `fiber_opacity` over
+// the period's area across the beam), and the asymmetry of their Lambertian-cylinder scattering
+// averaged over the light they intercept, −(π/6) times the intercept-weighted mean sin θ_L.
+// Zero for a lone tuft (period 0) and a light at or below the horizon. FibreModel::Lambert's
+// multiple-scattering term takes both.
+struct LayerScattering {
+  float depth = 0.0f;
+  float asymmetry = 0.0f;
+};
+LayerScattering layer_scattering(const StrandPatch& patch, const Vec3& direction, float fiber_opacity);
 
 // The patch seen by `camera`, lit by all `lights` together.
 StrandImage render_strands(const StrandPatch& patch, const StrandCamera& camera,
