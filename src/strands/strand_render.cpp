@@ -44,36 +44,44 @@ namespace pelt {
 // while a = albedo lands within 15 % of its total.)
 //
 // Multiple scattering (order two and higher). The patch is read as a layer of isotropically
-// scattering medium of single-scattering albedo a over its base. For a thick layer, lit by c from
-// μ0 = cos θ_light and seen from μ = cos θ_view against the base's normal, Chandrasekhar's
-// reflection function gives the radiance (a c / 4) μ0 / (μ0 + μ) H(μ0) H(μ), of which
-// (a c / 4) μ0 / (μ0 + μ) is single scattering; with Hapke's closed form of the H function,
-// H(μ) = (1 + 2μ) / (1 + 2γμ), the multiply scattered part is
+// scattering medium of single-scattering albedo a over its base (made anisotropic below). For a
+// thick layer, lit by c from μ0 = cos θ_light and seen from μ = cos θ_view against the base's
+// normal, Chandrasekhar's reflection function gives the radiance
+// (a c / 4) μ0 / (μ0 + μ) H(μ0) H(μ), of which (a c / 4) μ0 / (μ0 + μ) is single scattering; with
+// Hapke's closed form of the H function, H(μ) = (1 + 2μ) / (1 + 2γμ), γ = √(1 − a), the multiply
+// scattered part is
 //   M = (a c / 4) μ0 / (μ0 + μ) (H(μ0) H(μ) − 1).
 // A layer of finite density scatters only the share 1 − T of the light, T = the transmittance of
-// the light down to the base through the patch's fibres spread evenly (exp(−their projected
-// area along the light × fiber_opacity / the period's area across the beam)), so M (1 − T) is added to every
-// fibre fragment of the patch (shadowed or not: it is diffuse light). M → 0 as a → 0 (it is of order a²) and
-// grows with density through 1 − T. A lone tuft (no base plane, Ortho framing) gets no multiple scattering:
-// its fibres are few.
+// the light down to the base through the patch's fibres spread evenly (exp(−τ), τ = their
+// projected area along the light × fiber_opacity / the period's area across the beam), so
+// M (1 − T) is added to every fibre fragment of the patch (shadowed or not: it is diffuse light).
+// M → 0 as a → 0 (it is of order a²) and grows with density through 1 − T. A lone tuft (no base
+// plane, Ortho framing) gets no multiple scattering: its fibres are few.
 //
-// The fibres do not scatter isotropically: a Lambertian cylinder sends light back towards where it
-// came from. Its asymmetry g, the mean cosine of the scattering angle Θ (cos Θ = −L·E) over the
-// light it scatters: with T = z, the radiance a c sinθ_L f(ψ) / 4, f(ψ) = (π − ψ) cos ψ + sin ψ,
-// is seen over the width sinθ_E, so the scattered power towards E goes as f(ψ) sin²θ_E dθ_E dψ.
+// The fibres do not scatter isotropically, and they scatter more than a. Of the light a fibre
+// intercepts it sends out ω = (1 − F_R) a + F_R (the white furnace of single()): the cylinder's
+// share and the R lobe's. The cylinder sends light back towards where it came from: its asymmetry
+// g_d, the mean cosine of the scattering angle Θ (cos Θ = −L·E) over the light it scatters, is
+// found thus. With T = z, the radiance a c sinθ_L f(ψ) / 4, f(ψ) = (π − ψ) cos ψ + sin ψ, is seen
+// over the width sinθ_E, so the power scattered towards E goes as f(ψ) sin²θ_E dθ_E dψ.
 // L·E = sinθ_L sinθ_E cos ψ + cosθ_L cosθ_E; the second term averages to 0 (odd about θ_E = π/2),
 // the mean of sinθ_E over sin²θ_E dθ_E is (4/3) / (π/2) = 8 / (3π), and the mean of cos ψ over
 // f(ψ) dψ on [0, π] is (π² / 4) / 4 = π² / 16, so
-//   g = −sinθ_L (8 / (3π)) (π² / 16) = −(π/6) sinθ_L
-// (−0.52 for a light across the fibre, 0 along it). The light the fibre lets pass (1 −
-// fiber_opacity) goes straight on and is not counted as extinction (neither in the shadow maps
-// nor in τ), so this is the whole phase function of what τ counts. g is linear in sinθ_L, so the
-// layer's g is −(π/6) times the mean sinθ_L over the fibres weighted by the light each intercepts
-// (its projected area along the light). The similarity relation (van de Hulst) replaces the layer
-// by an isotropically scattering one that diffuses light alike: albedo a' = a (1 − g) / (1 − a g),
-// optical depth τ' = τ (1 − a g) (so that (1 − a') τ' = (1 − a) τ); M is taken at a' with
-// 1 − T = 1 − exp(−τ'). For these back-scattering fibres a' > a (fur overhead, g ≈ −0.42: a = 0.5
-// gives a' = 0.59). (The R lobe, F_R of the light, is left out of the term as before.)
+//   g_d = −sinθ_L (8 / (3π)) (π² / 16) = −(π/6) sinθ_L
+// (−0.52 for a light across the fibre, 0 along it). The R lobe's g_r has no closed form; it is
+// tabulated with its normalisation (−0.31 across the fibre, 0.85 at 10° from it: the specular
+// cone turns forwards as the light comes along the fibre). The fibre's g = ((1 − F_R) a g_d +
+// F_R g_r) / ω. The light the fibre lets pass (1 − fiber_opacity) goes straight on and is not
+// counted as extinction (neither in the shadow maps nor in τ): that is the similarity relation
+// applied to its forward peak already, so g is the phase function of all that τ counts. g_d and
+// g_r are taken over the fibres weighted by the light each intercepts (its projected area along
+// the light; g_d is linear in sinθ_L, so its layer value is −(π/6) times the weighted mean
+// sinθ_L). The similarity relation (van de Hulst) replaces the layer by an isotropically
+// scattering one that diffuses light alike: albedo ω' = ω (1 − g) / (1 − ω g), optical depth
+// τ' = τ (1 − ω g) (so that (1 − ω') τ' = (1 − ω) τ); M is taken at ω' with 1 − T = 1 − exp(−τ').
+// These fibres back-scatter (g < 0), so ω' > ω: fur lit from overhead has g_d ≈ −0.42 and
+// g_r ≈ 0.10, and a = 0.5 becomes ω = 0.54, g = −0.35, ω' = 0.61. A black fibre keeps the R lobe's
+// share: M(F_R), under 0.001.
 
 namespace {
 
@@ -90,20 +98,23 @@ FibreScattering::FibreScattering(float shininess) : shininess_(shininess) {
   // norm_[k] = π sinθ_L / ∫ lobe sin²θ_E dθ_E dφ_E at θ_L = (π/2) k / (kLobeNodes − 1), T = z.
   constexpr int NT = 96, NP = 48;
   norm_.resize(kLobeNodes);
+  asym_.resize(kLobeNodes);
   for (int k = 0; k < kLobeNodes; ++k) {
     const float theta = std::max(float(k), 0.1f) / float(kLobeNodes - 1) * 0.5f * kPi;
     const float c = std::cos(theta), s = std::sin(theta);
     const Vec3 L(s, 0.0f, c);
-    double sum = 0.0;
+    double sum = 0.0, moment = 0.0;
     for (int i = 0; i < NT; ++i) {
       const float te = (float(i) + 0.5f) * kPi / float(NT), ste = std::sin(te);
       for (int j = 0; j < NP; ++j) {  // φ in [0, π], doubled by symmetry
         const float pe = (float(j) + 0.5f) * kPi / float(NP);
         const Vec3 E(ste * std::cos(pe), ste * std::sin(pe), std::cos(te));
         const Vec3 H = normalize_or(L + E, E);
-        sum += double(r_lobe(H.z, shininess)) * ste * ste;
+        const double w = double(r_lobe(H.z, shininess)) * ste * ste;
+        sum += w, moment -= w * double(glm::dot(L, E));
       }
     }
+    asym_[size_t(k)] = sum > 0.0 ? float(moment / sum) : 0.0f;
     const double integral = sum * (kPi / NT) * (kPi / NP) * 2.0;
     norm_[size_t(k)] = integral > 0.0 ? float(kPi * s / integral) : 0.0f;
   }
@@ -127,6 +138,13 @@ float FibreScattering::specular(const Vec3& T, const Vec3& L, const Vec3& E) con
   return kFresnelR * norm * r_lobe(glm::dot(T, normalize_or(L + E, E)), shininess_);
 }
 
+float FibreScattering::specular_asymmetry(float abs_cos_tl) const {
+  const float x = std::acos(std::clamp(abs_cos_tl, 0.0f, 1.0f)) / (0.5f * kPi) * float(kLobeNodes - 1);
+  const int k = std::min(int(x), kLobeNodes - 2);
+  const float t = x - float(k);
+  return asym_[size_t(k)] * (1.0f - t) + asym_[size_t(k) + 1] * t;
+}
+
 float FibreScattering::single(const Vec3& T, const Vec3& L, const Vec3& E, float a) const {
   return (1.0f - kFresnelR) * a * lambert_cylinder(T, L, E) + specular(T, L, E);
 }
@@ -139,6 +157,14 @@ float FibreScattering::similar_albedo(float a, float g) {
 
 float FibreScattering::cylinder_asymmetry(float sin_tl) {
   return -kPi / 6.0f * std::clamp(sin_tl, 0.0f, 1.0f);
+}
+
+float FibreScattering::fibre_albedo(float a) {
+  return (1.0f - kFresnelR) * a + kFresnelR;
+}
+
+float FibreScattering::fibre_asymmetry(float a, float diffuse_g, float specular_g) {
+  return ((1.0f - kFresnelR) * a * diffuse_g + kFresnelR * specular_g) / fibre_albedo(a);
 }
 
 float FibreScattering::multiple(float a, float g, float mu0, float mu, float layer_depth) {
@@ -583,20 +609,24 @@ float composite(std::vector<Frag>& tmp, bool ground, std::vector<Record>& rec) {
 // The fibres of a periodic patch as a layer towards the light from direction l (layer_scattering
 // in strands.h): τ = their projected area along l times `fiber_opacity` over the period's area
 // across the beam, were they spread evenly (clumped fibres stop less: 1 − exp(−τ) is an upper
-// bound of the shadow maps' mean), and g = −(π/6) × the mean sinθ_L weighted by that area.
-LayerScattering layer_of(const Flat& f, float period, const Vec3& l, float fiber_opacity) {
+// bound of the shadow maps' mean), and the cylinders' and the R lobe's asymmetries weighted by that
+// area.
+LayerScattering layer_of(const Flat& f, float period, const Vec3& l, float fiber_opacity,
+                         const FibreScattering& fs) {
   LayerScattering layer;
   if (!(l.z > 0.02f) || !(period > 0.0f)) return layer;
-  double area = 0.0, sin_area = 0.0;
+  double area = 0.0, sin_area = 0.0, spec_area = 0.0;
   for (const uint32_t i0 : f.seg) {
     const Vec3 d = f.pos[i0 + 1] - f.pos[i0];
     const float across = glm::length(glm::cross(d, l)), len = glm::length(d);
     const double a = double((f.rad[i0] + f.rad[i0 + 1]) * across);
     area += a;
     if (len > 0.0f) sin_area += a * double(std::min(1.0f, across / len));
+    if (len > 0.0f) spec_area += a * double(fs.specular_asymmetry(std::abs(glm::dot(d, l)) / len));
   }
+  layer.specular_asymmetry = area > 0.0 ? float(spec_area / area) : 0.0f;
   layer.depth = float(double(fiber_opacity) * area / (double(period) * double(period) * double(l.z)));
-  layer.asymmetry = area > 0.0 ? FibreScattering::cylinder_asymmetry(float(sin_area / area)) : 0.0f;
+  layer.diffuse_asymmetry = area > 0.0 ? FibreScattering::cylinder_asymmetry(float(sin_area / area)) : 0.0f;
   return layer;
 }
 
@@ -635,18 +665,22 @@ struct Shader {
     }
     if (opt.fibre == FibreModel::Lambert) prepare_lambert(pr);
   }
-  // In Tile framing, the multiple scattering; the layer towards each light is the fibres spread
-  // evenly over the period, with their cylinders' asymmetry (layer_of).
+  // In Tile framing, the multiple scattering of each strand's fibres (albedo and asymmetry) in the
+  // layer towards each light, the fibres spread evenly over the period (layer_of).
   void prepare_lambert(const Projector& pr) {
     const size_t NL = Ld.size(), NS = f.albedo.size();
     multiple.assign(NS * NL, Vec3(0.0f));
     if (!pr.tile) return;
     for (size_t l = 0; l < NL; ++l) {
-      const LayerScattering layer = layer_of(f, pr.period, Ld[l], opt.fiber_opacity);
+      const LayerScattering layer = layer_of(f, pr.period, Ld[l], opt.fiber_opacity, fs);
       for (size_t i = 0; i < NS; ++i)
-        for (int c = 0; c < 3; ++c)
+        for (int c = 0; c < 3; ++c) {
+          const float a = f.albedo[i][c];
+          const float g =
+              FibreScattering::fibre_asymmetry(a, layer.diffuse_asymmetry, layer.specular_asymmetry);
           multiple[i * NL + l][c] =
-              FibreScattering::multiple(f.albedo[i][c], layer.asymmetry, Ld[l].z, V.z, layer.depth);
+              FibreScattering::multiple(FibreScattering::fibre_albedo(a), g, Ld[l].z, V.z, layer.depth);
+        }
     }
   }
   void add(float* acc, size_t l, float w, const Vec3& rad) const {
@@ -813,8 +847,9 @@ StrandLighting light_strands(const StrandPatch& patch, const std::vector<StrandL
   return L;
 }
 
-LayerScattering layer_scattering(const StrandPatch& patch, const Vec3& direction, float fiber_opacity) {
-  return layer_of(flatten(patch), patch.period, glm::normalize(direction), fiber_opacity);
+LayerScattering layer_scattering(const StrandPatch& patch, const Vec3& direction, float fiber_opacity,
+                                 const FibreScattering& fibre) {
+  return layer_of(flatten(patch), patch.period, glm::normalize(direction), fiber_opacity, fibre);
 }
 
 StrandImage render_strands(const StrandPatch& patch, const StrandCamera& camera,

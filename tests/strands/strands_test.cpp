@@ -363,6 +363,45 @@ TEST(FibreModel, LambertCylinderScattersBackwardsWithAsymmetryMinusPiOverSixSinT
   EXPECT_EQ(FibreScattering::cylinder_asymmetry(0.0f), 0.0f);
 }
 
+// The R lobe's asymmetry by quadrature of the lobe itself; and the fibre's albedo and asymmetry
+// mix the two parts by their shares.
+TEST(FibreModel, SpecularLobeTurnsForwardsAsTheLightComesAlongTheFibre) {
+  const Vec3 T(0, 0, 1);
+  constexpr int NT = 240, NP = 240;
+  for (float shininess : {12.0f, 60.0f}) {
+    const FibreScattering fs(shininess);
+    float last = -1.0f;
+    for (float tl_deg : {90.0f, 60.0f, 30.0f, 10.0f}) {
+      const float tl = radians(tl_deg);
+      const Vec3 L(std::sin(tl), 0.0f, std::cos(tl));
+      double power = 0.0, moment = 0.0;
+      for (int i = 0; i < NT; ++i) {
+        const float te = (float(i) + 0.5f) * kPi / NT, st = std::sin(te);
+        for (int j = 0; j < NP; ++j) {
+          const float pe = (float(j) + 0.5f) * 2.0f * kPi / NP;
+          const Vec3 E(st * std::cos(pe), st * std::sin(pe), std::cos(te));
+          const double w = double(fs.specular(T, L, E)) * st * st;
+          power += w, moment += w * double(-glm::dot(L, E));
+        }
+      }
+      const float g = fs.specular_asymmetry(std::cos(tl));
+      EXPECT_NEAR(g, moment / power, 0.01) << shininess << ", θ_L " << tl_deg;
+      EXPECT_GT(g, last) << shininess << ", θ_L " << tl_deg;
+      last = g;
+    }
+    EXPECT_GT(last, 0.5f);  // nearly along the fibre: mostly forwards
+  }
+  EXPECT_EQ(FibreScattering::fibre_albedo(1.0f), 1.0f);  // the white furnace
+  EXPECT_EQ(FibreScattering::fibre_albedo(0.0f), FibreScattering::kFresnel);
+  EXPECT_NEAR(FibreScattering::fibre_asymmetry(0.4f, -0.3f, -0.3f), -0.3f, 1e-6f);
+  EXPECT_NEAR(FibreScattering::fibre_asymmetry(0.0f, -0.5f, 0.7f), 0.7f, 1e-6f);  // only the R lobe
+  const float a = 0.5f, gd = -0.4f, gr = 0.6f;
+  EXPECT_NEAR(FibreScattering::fibre_asymmetry(a, gd, gr),
+              ((1.0f - FibreScattering::kFresnel) * a * gd + FibreScattering::kFresnel * gr) /
+                  FibreScattering::fibre_albedo(a),
+              1e-6f);
+}
+
 TEST(FibreModel, SimilarAlbedoIsTheAlbedoAtZeroAsymmetryAndStaysWithinBounds) {
   for (float a : {0.0f, 0.1f, 0.27f, 0.5f, 0.78f, 0.95f, 1.0f}) {
     EXPECT_EQ(FibreScattering::similar_albedo(a, 0.0f), a);
@@ -431,20 +470,27 @@ TEST(FibreModel, LayerScatteringOfVerticalFibres) {
     s.radius = {0.01f, 0.01f, 0.01f};
     patch.strands.push_back(s);
   }
+  const FibreScattering fs(60.0f);
   for (float theta_deg : {0.0f, 30.0f, 60.0f}) {
     const float t = radians(theta_deg);
-    const LayerScattering layer = layer_scattering(patch, Vec3(std::sin(t), 0.0f, std::cos(t)), 0.7f);
-    EXPECT_NEAR(layer.asymmetry, -kPi / 6.0f * std::sin(t), 1e-5f) << theta_deg;
+    const LayerScattering layer = layer_scattering(patch, Vec3(std::sin(t), 0.0f, std::cos(t)), 0.7f, fs);
+    EXPECT_NEAR(layer.diffuse_asymmetry, -kPi / 6.0f * std::sin(t), 1e-5f) << theta_deg;
+    // (Along the fibres nothing is intercepted: no depth, no asymmetry.)
+    EXPECT_NEAR(layer.specular_asymmetry, theta_deg > 0.0f ? fs.specular_asymmetry(std::cos(t)) : 0.0f, 1e-5f)
+        << theta_deg;
     EXPECT_NEAR(layer.depth, 0.7f * 4.0f * 2.0f * 0.01f * std::sin(t) / std::cos(t), 1e-5f) << theta_deg;
   }
-  EXPECT_EQ(layer_scattering(patch, Vec3(1, 0, 0), 0.7f).depth, 0.0f);  // the horizon
+  EXPECT_EQ(layer_scattering(patch, Vec3(1, 0, 0), 0.7f, fs).depth, 0.0f);  // the horizon
   patch.period = 0.0f;
-  EXPECT_EQ(layer_scattering(patch, Vec3(0, 0, 1), 0.7f).depth, 0.0f);  // a lone tuft
+  EXPECT_EQ(layer_scattering(patch, Vec3(0, 0, 1), 0.7f, fs).depth, 0.0f);  // a lone tuft
   // The presets' fibres back-scatter, less than a cylinder across the light.
   for (StrandPreset preset : {StrandPreset::Fur, StrandPreset::Carpet, StrandPreset::Towel}) {
-    const LayerScattering layer = layer_scattering(make_patch(preset, 1, 1.0f), Vec3(0, 0, 1), 0.7f);
-    EXPECT_LT(layer.asymmetry, -0.05f) << strand_preset_name(preset);
-    EXPECT_GT(layer.asymmetry, -kPi / 6.0f) << strand_preset_name(preset);
+    const LayerScattering layer = layer_scattering(make_patch(preset, 1, 1.0f), Vec3(0, 0, 1), 0.7f, fs);
+    EXPECT_LT(layer.diffuse_asymmetry, -0.05f) << strand_preset_name(preset);
+    EXPECT_GT(layer.diffuse_asymmetry, -kPi / 6.0f) << strand_preset_name(preset);
+    EXPECT_LT(FibreScattering::fibre_asymmetry(0.5f, layer.diffuse_asymmetry, layer.specular_asymmetry),
+              -0.05f)
+        << strand_preset_name(preset);
     EXPECT_GT(layer.depth, 0.1f) << strand_preset_name(preset);
   }
 }
@@ -468,14 +514,19 @@ TEST(FibreModel, RenderedPatchCarriesTheMultipleScatteringOfItsLayer) {
     return mean_channel(render_strands(patch, cam, light, o).rgba, 0);
   };
   const double rendered = radiance(0.9f) - 2.0 * radiance(0.45f) + radiance(0.0f);
-  const LayerScattering layer = layer_scattering(patch, l, o.fiber_opacity);
-  auto expected = [&](float g) {
-    auto m = [&](float a) { return double(FibreScattering::multiple(a, g, l.z, cam.view.z, layer.depth)); };
+  const FibreScattering fs(patch.shading.shininess);
+  const LayerScattering layer = layer_scattering(patch, l, o.fiber_opacity, fs);
+  auto expected = [&](bool anisotropic) {
+    auto m = [&](float a) {
+      const float g = FibreScattering::fibre_asymmetry(a, layer.diffuse_asymmetry, layer.specular_asymmetry);
+      return double(FibreScattering::multiple(FibreScattering::fibre_albedo(a), anisotropic ? g : 0.0f, l.z,
+                                              cam.view.z, layer.depth));
+    };
     return coverage * (m(0.9f) - 2.0 * m(0.45f) + m(0.0f));
   };
-  EXPECT_LT(layer.asymmetry, -0.1f);
-  EXPECT_NEAR(rendered, expected(layer.asymmetry), 0.01 * expected(layer.asymmetry));
-  EXPECT_GT(rendered, 1.05 * expected(0.0f));  // more than isotropic fibres would give
+  EXPECT_LT(layer.diffuse_asymmetry, -0.1f);
+  EXPECT_NEAR(rendered, expected(true), 0.01 * expected(true));
+  EXPECT_GT(rendered, 1.05 * expected(false));  // more than isotropic fibres would give
 }
 
 TEST(FibreModel, BothModelsRenderAndDiffer) {

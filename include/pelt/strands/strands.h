@@ -41,9 +41,10 @@
 //    about T), plus the Kajiya–Kay lobe (1 − (T·H)²)^(shininess / 2) normalised to reflect the
 //    Fresnel share F_R = 0.075, both times fiber_opacity and the transmittance; a is the strand's
 //    albedo. In Tile framing a
-//    multiple-scattering term (Chandrasekhar–Hapke by the similarity relation, from a, the
-//    cylinder's asymmetry, the light's and the eye's elevation and the layer's optical depth
-//    towards the light: layer_scattering) is added to every fibre. `specular` is unused.
+//    multiple-scattering term (Chandrasekhar–Hapke by the similarity relation, from the fibre's
+//    albedo (1 − F_R) a + F_R and asymmetry — its cylinder's and its R lobe's —, the light's and
+//    the eye's elevation and the layer's optical depth towards the light: layer_scattering) is
+//    added to every fibre. `specular` is unused.
 //  - FibreModel::KajiyaKay (the default: the closer to a Cycles acquisition, docs/btf.md; Kajiya &
 //    Kay 1989, single scattering only, not energy-conserving):
 //      albedo · diffuse · sin(T, L) + specular · (1 − (T·H)²)^(shininess / 2).
@@ -150,6 +151,9 @@ class FibreScattering {
   // The R lobe: (1 − (T·H)²)^(shininess / 2), scaled so that it reflects F_R of the light the
   // fibre intercepts, for every angle between T and L.
   float specular(const Vec3& T, const Vec3& L, const Vec3& E) const;
+  // The asymmetry (mean cosine of the scattering angle) of the R lobe for a light at the angle
+  // θ_L to the tangent, |cos θ_L| = abs_cos_tl (tabulated with the normalisation).
+  float specular_asymmetry(float abs_cos_tl) const;
   // A Lambertian cylinder of albedo 1: sin(T, L) ((π − ψ) cos ψ + sin ψ) / 4.
   static float lambert_cylinder(const Vec3& T, const Vec3& L, const Vec3& E);
   // Radiance scattered two or more times out of a layer of isotropically scattering fibres of
@@ -169,11 +173,17 @@ class FibreScattering {
   // The asymmetry of a Lambertian cylinder's scattering (lambert_cylinder) for a light at the
   // angle θ_L to its tangent, sin_tl = sin θ_L: −(π/6) sin θ_L (it scatters backwards).
   static float cylinder_asymmetry(float sin_tl);
+  // A fibre of albedo a as a scatterer: its single-scattering albedo (1 − F_R) a + F_R (what
+  // single() returns of the light, white furnace), and the asymmetry of its scattering, the
+  // diffuse part's g_d and the R lobe's g_r weighted by their shares of that albedo.
+  static float fibre_albedo(float a);
+  static float fibre_asymmetry(float a, float diffuse_g, float specular_g);
   static constexpr float kFresnel = 0.075f;  // F_R: a dielectric fibre of IOR 1.55, width-averaged
 
  private:
   float shininess_;
   std::vector<float> norm_;
+  std::vector<float> asym_;
 };
 
 // Linear RGB and alpha (coverage), 4 channels, straight (not premultiplied) alpha. With a ground
@@ -202,15 +212,17 @@ StrandLighting light_strands(const StrandPatch& patch, const std::vector<StrandL
 // A periodic patch's fibres read as a layer of scattering medium over the base, towards a light
 // from `direction` (unit, towards the light): the optical depth of the fibres spread evenly over
 // the period, down to the base (their projected area along the light times `fiber_opacity` over
-// the period's area across the beam), and the asymmetry of their Lambertian-cylinder scattering
-// averaged over the light they intercept, −(π/6) times the intercept-weighted mean sin θ_L.
-// Zero for a lone tuft (period 0) and a light at or below the horizon. FibreModel::Lambert's
-// multiple-scattering term takes both.
+// the period's area across the beam), and the asymmetries of the fibres' Lambertian-cylinder
+// scattering (−(π/6) times the mean sin θ_L) and of their R lobe (`fibre`'s), each averaged over
+// the light the fibres intercept. Zero for a lone tuft (period 0) and a light at or below the
+// horizon. FibreModel::Lambert's multiple-scattering term takes them.
 struct LayerScattering {
   float depth = 0.0f;
-  float asymmetry = 0.0f;
+  float diffuse_asymmetry = 0.0f;   // the cylinders' (FibreScattering::cylinder_asymmetry)
+  float specular_asymmetry = 0.0f;  // the R lobe's (FibreScattering::specular_asymmetry)
 };
-LayerScattering layer_scattering(const StrandPatch& patch, const Vec3& direction, float fiber_opacity);
+LayerScattering layer_scattering(const StrandPatch& patch, const Vec3& direction, float fiber_opacity,
+                                 const FibreScattering& fibre);
 
 // The patch seen by `camera`, lit by all `lights` together.
 StrandImage render_strands(const StrandPatch& patch, const StrandCamera& camera,
