@@ -3,7 +3,7 @@
 # 64 x 64 pixels per image, seed 1) and the pictures of docs/btf.md. Run from the repository
 # root after building (cmake --build build --target pelt).
 # The bundled BTFs keep the Kajiya-Kay fibre (--fibre kajiya-kay, now also the default): the
-# energy-conserving --fibre lambert is about 2.5 times too dark against the acquired fur
+# energy-conserving --fibre lambert is about twice too dark against the acquired fur
 # (docs/btf.md, `pelt btf compare`). The acquired fur is data/btf/fur_acquired.pbtf
 # (scripts/make_acquired.sh). The bundled files predate session 10's shadow-map change: remaking
 # them now changes them (and the golden images drawn with them).

@@ -181,7 +181,7 @@ void register_btf_synth(CLI::App& btf) {
   sub->add_option(
       "--fibre", o.fibre,
       "Fibre model: kajiya-kay (default: the closer to a Cycles acquisition of fur) or lambert "
-      "(an energy-conserving cylinder with multiple scattering, about 2.5 times too dark against it)");
+      "(an energy-conserving cylinder with multiple scattering, about twice too dark against it)");
   add_precision_option(*sub, o.precision);
   add_common_options(*sub);
   add_force_option(*sub);
