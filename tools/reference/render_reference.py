@@ -50,6 +50,9 @@ def parse_args():
     ap.add_argument("--points-per-strand", type=int, default=8)
     ap.add_argument("--timing")
     ap.add_argument("--threads", type=int, default=0)
+    ap.add_argument("--holdout-body", action="store_true",
+                    help="The body a holdout: the film's alpha is then the strands' coverage alone "
+                         "(what of the body shows between them is transparent)")
     ap.add_argument("--noise-seed", type=int, default=0,
                     help="Cycles' sampling seed: two renders of one groom differing only in it "
                          "measure the path tracer's own noise")
@@ -295,10 +298,11 @@ def main():
         pts, rad, alb = grooms.build_groom(preset, roots, normals, tilts, scale, a.seed)
         pts, rad = resample(pts, rad, a.points_per_strand)
         skin = 0.5 * np.asarray(grooms.BASE_ALBEDO[preset])
-        add_body(pos, tris, diffuse_material("skin", tuple(skin)))
+        body = add_body(pos, tris, diffuse_material("skin", tuple(skin)))
+        body.is_holdout = a.holdout_body
         add_strands(pts, rad, alb, hair_material(preset))
         info.update({"kind": "groom", "material": preset, "seed": a.seed, "tufts": len(roots),
-                     "strands": int(pts.shape[0]), "points_per_strand": int(pts.shape[1]),
+                     "holdout_body": a.holdout_body, "strands": int(pts.shape[0]), "points_per_strand": int(pts.shape[1]),
                      "strand_scale": scale, "micropolygon_height": L})
     t1, c1 = time.time(), time.process_time()
     bpy.context.scene.render.filepath = os.path.abspath(a.out)
