@@ -8,7 +8,34 @@
 namespace pelt {
 namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
-}
+
+// The frame lattice's storage, kept from frame to frame: the calling thread's own, or a fresh one
+// while that is in use (a pass started on this thread as it waits inside another's tiles).
+class LatticeLease {
+ public:
+  LatticeLease() : kept_(!busy()) {
+    if (kept_) busy() = true;
+  }
+  ~LatticeLease() {
+    if (kept_) busy() = false;
+  }
+  LatticeLease(const LatticeLease&) = delete;
+  LatticeLease& operator=(const LatticeLease&) = delete;
+  surface_detail::FrameLattice& get() { return kept_ ? kept() : own_; }
+
+ private:
+  static bool& busy() {
+    thread_local bool b = false;
+    return b;
+  }
+  static surface_detail::FrameLattice& kept() {
+    thread_local surface_detail::FrameLattice l;
+    return l;
+  }
+  bool kept_;
+  surface_detail::FrameLattice own_;
+};
+}  // namespace
 
 ShadePoint interpolate(const SurfaceGeometry& g, uint32_t face, float b1, float b2) {
   const glm::uvec3 t = g.triangles[face];
@@ -65,6 +92,9 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
     out.depth.reshape(cam.width, cam.height, 1);
   else
     out.depth = DepthImage();
+  LatticeLease lease;
+  surface_detail::FrameLattice& lattice = lease.get();
+  if (step >= 4) lattice.start(cam.width, cam.height);
   for_each_mesh_tile(cam, scratch, [&](const PixelRect& r, const PixelRect& dr, auto&& fragments) {
     Visibility vis(dr);
     const bool drew = vis.draw(fragments);
@@ -75,7 +105,7 @@ void surface_pass(const Camera& cam, const SurfaceGeometry& g, const SurfaceShad
       for (int y = r.y0; y < r.y1; ++y) std::fill(out.color.pixel(r.x0, y), out.color.pixel(r.x1, y), 0.0f);
       return;
     }
-    SurfaceTileShading(cam, g, shader, scratch, vis, r, dr, out.color).shade(step);
+    SurfaceTileShading(cam, g, shader, scratch, vis, r, dr, out.color, &lattice).shade(step);
   });
 }
 

@@ -8,7 +8,9 @@
 #include <pelt/render/surface_pass.h>
 
 #include <algorithm>
+#include <atomic>
 #include <limits>
+#include <thread>
 #include <vector>
 
 namespace pelt::surface_detail {
@@ -99,6 +101,52 @@ class Visibility {
   int32_t* tri_;
 };
 
+// A lattice point (rates 4 and 8: the pixels whose x and y are multiples of 4): its hit resolved
+// and shaded.
+struct Corner {
+  bool shaded = false;  // false: background
+  uint32_t face = ~0u;
+  ShadePoint sp;
+  Vec3 col;
+  uint32_t shadow = 0;  // SurfaceShader::shade_tracked's state
+};
+
+// The frame's lattice points, each shaded at most once per frame, on demand: a point on a tile's
+// right or bottom border is also a corner of the tiles beside it (drawn in their aprons), and
+// whichever tile needs it first shades it while the others read the result (or wait the moment it
+// takes, when two need it at once). A point's shading does not depend on the tile that computes
+// it (a pixel of the apron is what its own tile finds), so the image does not either.
+class FrameLattice {
+ public:
+  // Every point of a width x height image not looked at yet.
+  void start(int width, int height) {
+    w_ = (width + 3) / 4;
+    const size_t n = size_t(w_) * size_t((height + 3) / 4);
+    if (points_.size() < n) points_.resize(n);
+    state_.assign(n, kFree);
+  }
+  // The point at pixel (4 i, 4 j).
+  size_t index(int i, int j) const { return size_t(j) * size_t(w_) + size_t(i); }
+  Corner& point(size_t k) { return points_[k]; }
+  // Whether the caller is to shade point k now (then publish() it); false once it is shaded
+  // (waiting while another tile shades it).
+  bool claim(size_t k) {
+    std::atomic_ref<int8_t> s(state_[k]);
+    int8_t v = s.load(std::memory_order_acquire);
+    if (v == kDone) return false;
+    if (v == kFree && s.compare_exchange_strong(v, kBusy, std::memory_order_acquire)) return true;
+    while (s.load(std::memory_order_acquire) != kDone) std::this_thread::yield();
+    return false;
+  }
+  void publish(size_t k) { std::atomic_ref<int8_t>(state_[k]).store(kDone, std::memory_order_release); }
+
+ private:
+  static constexpr int8_t kFree = 0, kBusy = 1, kDone = 2;
+  int w_ = 0;
+  std::vector<Corner> points_;  // kept from frame to frame: only the states are reset
+  std::vector<int8_t> state_;
+};
+
 // Shades tile `r` (drawn rectangle `dr`) into `color` from its visibility buffer, at a rate.
 // A block of pixels seeing several triangles is still one smooth piece of surface when its
 // corner points lie within a few pixels' footprint of each other and their normals and texture
@@ -119,7 +167,7 @@ class SurfaceTileShading {
 
   SurfaceTileShading(const Camera& cam, const SurfaceGeometry& g, const SurfaceShader& shader,
                      const MeshRasterScratch& scratch, const Visibility& vis, const PixelRect& r,
-                     const PixelRect& dr, Image& color)
+                     const PixelRect& dr, Image& color, FrameLattice* lattice = nullptr)
       : cam_(cam),
         g_(g),
         shader_(shader),
@@ -128,9 +176,10 @@ class SurfaceTileShading {
         r_(r),
         dr_(dr),
         color_(color),
-        pixel_size_(cam.pixel_size_at(1.0f)) {}
+        pixel_size_(cam.pixel_size_at(1.0f)),
+        lattice_(lattice) {}
 
-  // The whole tile at shading rate `step` (1, 2, 4 or 8).
+  // The whole tile at shading rate `step` (1, 2, 4 or 8; 4 and 8 need the frame's lattice).
   void shade(int step) {
     if (step == 1) {
       per_pixel(r_.x0, r_.y0, r_.x1, r_.y1);
@@ -141,7 +190,6 @@ class SurfaceTileShading {
         for (int x = r_.x0; x < r_.x1; x += 2) block2(x, y);
       return;
     }
-    start_lattice();
     for (int y = r_.y0; y < r_.y1; y += step)
       for (int x = r_.x0; x < r_.x1; x += step) {
         if (step == 8 && cell(x, y, 8)) continue;
@@ -209,7 +257,7 @@ class SurfaceTileShading {
   // only the view cosines disagree (the view's elevation changing across the cell, near
   // silhouettes), the cell is kept when its interpolation predicts the exact shading at its
   // centre. Returns false (nothing written) for a cell that must split (8 into 4, 4 into 2x2
-  // blocks). The lattice points a tile's cells share are shaded once, on demand.
+  // blocks). The lattice points cells share are shaded once, on demand (FrameLattice).
   bool cell(int x, int y, int size) {
     // The cell's far corners must exist: inside the drawn rectangle (not past the image).
     if (x + size >= dr_.x1 || y + size >= dr_.y1 || x + size > r_.x1 || y + size > r_.y1) return false;
@@ -219,7 +267,7 @@ class SurfaceTileShading {
     for (int k = 0; k < 4; ++k) {
       // A shadow's edge (a penumbra at a corner, or corners lit by different lights) is not
       // interpolated across.
-      if (c[k]->state != 1 || c[k]->shadow != c[0]->shadow || (c[k]->shadow >> 16) != 0) return false;
+      if (!c[k]->shaded || c[k]->shadow != c[0]->shadow || (c[k]->shadow >> 16) != 0) return false;
       sp[k] = c[k]->sp;
     }
     ShadePoint m;
@@ -236,28 +284,11 @@ class SurfaceTileShading {
     return true;
   }
 
-  // The tile's lattice points (those inside the drawn rectangle), none looked at yet.
-  void start_lattice() {
-    lw_ = (dr_.x1 - r_.x0 + 3) / 4;
-    const int lh = (dr_.y1 - r_.y0 + 3) / 4;
-    lattice().assign(size_t(lw_) * size_t(lh), Corner{});
-    corners_ = lattice().data();
-  }
-
  private:
   struct Resolved {
     uint32_t face;
     float b1, b2;
   };
-  // A lattice point: its hit resolved and shaded, once.
-  struct Corner {
-    int8_t state = 0;  // 0: not yet looked at; 1: shaded; -1: background
-    uint32_t face = ~0u;
-    ShadePoint sp;
-    Vec3 col;
-    uint32_t shadow = 0;  // SurfaceShader::shade_tracked's state
-  };
-
   // A hit's mesh face (~0u where nothing was drawn), and its face and barycentrics.
   uint32_t face_of(const Hit& h) const { return h.tri == ~0u ? ~0u : scratch_.face[h.tri]; }
   Resolved resolve(const Hit& h) const {
@@ -342,26 +373,33 @@ class SurfaceTileShading {
     return true;
   }
 
+  // The tile's lattice point (i, j), at pixel (x0 + 4 i, y0 + 4 j), shaded once per frame.
   const Corner& corner(int i, int j) {
-    Corner& c = corners_[size_t(j) * lw_ + i];
-    if (c.state == 0) {
-      const Hit h = vis_.hit(r_.x0 + 4 * i, r_.y0 + 4 * j);
-      if (h.tri == ~0u) {
-        c.state = -1;
-      } else {
-        const Resolved o = resolve(h);
-        Vec3 v;
-        c.sp = point_at(o.face, o.b1, o.b2, v);
-        c.col = shader_.shade_tracked(c.sp, v, c.shadow);
-        c.face = o.face;
-        c.state = 1;
+    const size_t k = lattice_->index(r_.x0 / 4 + i, r_.y0 / 4 + j);
+    Corner& c = lattice_->point(k);
+    if (lattice_->claim(k)) {
+      try {
+        shade_corner(i, j, c);
+      } catch (...) {
+        lattice_->publish(k);  // no tile waits forever on it
+        throw;
       }
+      lattice_->publish(k);
     }
     return c;
   }
-  static std::vector<Corner>& lattice() {
-    thread_local std::vector<Corner> v;
-    return v;
+  void shade_corner(int i, int j, Corner& c) const {
+    const Hit h = vis_.hit(r_.x0 + 4 * i, r_.y0 + 4 * j);
+    if (h.tri == ~0u) {
+      c.shaded = false, c.face = ~0u, c.col = Vec3(0), c.shadow = 0;
+      return;
+    }
+    const Resolved o = resolve(h);
+    Vec3 v;
+    c.sp = point_at(o.face, o.b1, o.b2, v);
+    c.col = shader_.shade_tracked(c.sp, v, c.shadow);
+    c.face = o.face;
+    c.shaded = true;
   }
 
   // Whether every pixel of the cell sees the surface its corners span: on a corner's (flat)
@@ -410,8 +448,7 @@ class SurfaceTileShading {
   const PixelRect r_, dr_;
   Image& color_;
   const float pixel_size_;
-  int lw_ = 0;  // lattice points per row
-  Corner* corners_ = nullptr;
+  FrameLattice* const lattice_;
 };
 
 }  // namespace pelt::surface_detail

@@ -185,6 +185,9 @@ TEST(SurfacePass, LatticeShadingInterpolatesAPlaneExactly) {
     }
     EXPECT_EQ(lattice.color.data(), small_tiles.color.data()) << rate;
     EXPECT_EQ(lattice.depth.data(), small_tiles.depth.data()) << rate;
+    // A lattice point on a tile's border is shaded once, by one of the tiles beside it: the
+    // shading calls do not depend on the tile size either.
+    EXPECT_EQ(small_tiles_shader.calls, lattice_shader.calls) << rate;
   }
 }
 
@@ -311,8 +314,9 @@ TEST(SurfaceStages, ACellOnTheSquareIsInterpolatedAndOneOverItsEdgeSplits) {
     ASSERT_TRUE(vis.draw(fragments));
     EXPECT_EQ(vis.hit(2, 2).tri, ~0u);  // background
     EXPECT_NE(vis.hit(12, 12).tri, ~0u);
-    SurfaceTileShading s(cam, g, shader, scratch, vis, r, dr, color);
-    s.start_lattice();
+    FrameLattice lattice;
+    lattice.start(32, 32);
+    SurfaceTileShading s(cam, g, shader, scratch, vis, r, dr, color, &lattice);
     EXPECT_FALSE(s.cell(4, 4, 8));  // its corner (4, 4) sees no surface
     const int before = shader.calls;
     ASSERT_TRUE(s.cell(8, 8, 8));  // inside: interpolated from its four corners
