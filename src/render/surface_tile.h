@@ -233,10 +233,16 @@ class SurfaceTileShading {
         put4(x, y, col);
         return;
       }
-      const Hit* const four[4] = {&a, &b, &c, &d};
-      Vec3 col;
-      if (a.tri != ~0u && b.tri != ~0u && c.tri != ~0u && d.tri != ~0u && shade_block(four, col)) {
-        put4(x, y, col);
+      if (a.tri != ~0u && b.tri != ~0u && c.tri != ~0u && d.tri != ~0u) {
+        const Hit* const four[4] = {&a, &b, &c, &d};
+        ShadePoint sp[4];
+        Vec3 v[4], col;
+        if (shade_block(four, sp, v, col)) {
+          put4(x, y, col);
+        } else {  // per pixel, at the points shade_block found (what shade_at computes)
+          put(x, y, shader_.shade(sp[0], v[0])), put(x + 1, y, shader_.shade(sp[1], v[1]));
+          put(x, y + 1, shader_.shade(sp[2], v[2])), put(x + 1, y + 1, shader_.shade(sp[3], v[3]));
+        }
         return;
       }
     }
@@ -354,10 +360,9 @@ class SurfaceTileShading {
   }
 
   // A 2x2 block seeing several triangles, shaded once at the mean of its four points when they
-  // are one smooth piece of surface whose view cosines agree.
-  bool shade_block(const Hit* const h[4], Vec3& col) const {
-    ShadePoint sp[4];
-    Vec3 v[4];
+  // are one smooth piece of surface whose view cosines agree. sp and v get the four points and
+  // views (point_at) either way.
+  bool shade_block(const Hit* const h[4], ShadePoint sp[4], Vec3 v[4], Vec3& col) const {
     for (int i = 0; i < 4; ++i) {
       const Resolved o = resolve(*h[i]);
       sp[i] = point_at(o.face, o.b1, o.b2, v[i]);
