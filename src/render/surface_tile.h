@@ -107,6 +107,7 @@ struct Corner {
   bool shaded = false;  // false: background
   uint32_t face = ~0u;
   ShadePoint sp;
+  Vec3 v;  // the view vector at sp.p (Camera::view_vector)
   Vec3 col;
   uint32_t shadow = 0;  // SurfaceShader::shade_tracked's state
 };
@@ -270,15 +271,17 @@ class SurfaceTileShading {
     const int i = (x - r_.x0) / 4, j = (y - r_.y0) / 4, d = size / 4;
     const Corner* c[4] = {&corner(i, j), &corner(i + d, j), &corner(i, j + d), &corner(i + d, j + d)};
     ShadePoint sp[4];
+    Vec3 v[4];
     for (int k = 0; k < 4; ++k) {
       // A shadow's edge (a penumbra at a corner, or corners lit by different lights) is not
       // interpolated across.
       if (!c[k]->shaded || c[k]->shadow != c[0]->shadow || (c[k]->shadow >> 16) != 0) return false;
-      sp[k] = c[k]->sp;
+      sp[k] = c[k]->sp, v[k] = c[k]->v;
     }
     ShadePoint m;
+    Vec3 mv;
     bool view_cos_ok;
-    if (!smooth(sp, size, m, view_cos_ok)) return false;
+    if (!smooth(sp, v, size, m, mv, view_cos_ok)) return false;
     if (!cell_sees_corners(x, y, size, c, sp, footprint(m.p))) return false;
     if (!view_cos_ok && !centre_predicted(x, y, size, i, j, c)) return false;
     const float inv = 1.0f / float(size);
@@ -337,9 +340,11 @@ class SurfaceTileShading {
     return cam_.orthographic() ? pixel_size_ : pixel_size_ * glm::dot(p - cam_.eye, cam_.forward);
   }
 
-  // The four points are one smooth piece of surface `size` pixels across; m gets their mean,
-  // and `view_cos_ok` whether their view cosines agree too.
-  bool smooth(const ShadePoint sp[4], int size, ShadePoint& m, bool& view_cos_ok) const {
+  // The four points (seen along v: their view vectors) are one smooth piece of surface `size`
+  // pixels across; m gets their mean, mv its view vector, and `view_cos_ok` whether their view
+  // cosines agree too.
+  bool smooth(const ShadePoint sp[4], const Vec3 v[4], int size, ShadePoint& m, Vec3& mv,
+              bool& view_cos_ok) const {
     m.p = 0.25f * (sp[0].p + sp[1].p + sp[2].p + sp[3].p);
     m.n = normalize_or(sp[0].n + sp[1].n + sp[2].n + sp[3].n, sp[0].n);
     m.uv = 0.25f * (sp[0].uv + sp[1].uv + sp[2].uv + sp[3].uv);
@@ -347,14 +352,15 @@ class SurfaceTileShading {
     m.horizon_lift =
         0.25f * (sp[0].horizon_lift + sp[1].horizon_lift + sp[2].horizon_lift + sp[3].horizon_lift);
     const float reach = 2.0f * float(size) * footprint(m.p);
-    const float cos_view = glm::dot(m.n, cam_.view_vector(m.p));
+    mv = cam_.view_vector(m.p);
+    const float cos_view = glm::dot(m.n, mv);
     view_cos_ok = true;
     for (int i = 0; i < 4; ++i) {
       const Vec2 du = glm::abs(sp[i].uv - m.uv);
       if (glm::dot(sp[i].n, m.n) < kMinNormalDot || glm::length(sp[i].p - m.p) > reach ||
           std::max(du.x, du.y) > kMaxUvSpread)
         return false;
-      view_cos_ok &= std::abs(glm::dot(sp[i].n, cam_.view_vector(sp[i].p)) - cos_view) <= kMaxViewCosSpread;
+      view_cos_ok &= std::abs(glm::dot(sp[i].n, v[i]) - cos_view) <= kMaxViewCosSpread;
     }
     return true;
   }
@@ -368,13 +374,14 @@ class SurfaceTileShading {
       sp[i] = point_at(o.face, o.b1, o.b2, v[i]);
     }
     ShadePoint m;
+    Vec3 mv;
     bool view_cos_ok;
-    if (!smooth(sp, 2, m, view_cos_ok) || !view_cos_ok) return false;
+    if (!smooth(sp, v, 2, m, mv, view_cos_ok) || !view_cos_ok) return false;
     Vec3 x = sp[0].x_axis + sp[1].x_axis + sp[2].x_axis + sp[3].x_axis;
     x -= glm::dot(x, m.n) * m.n;
     if (glm::dot(x, x) < 1e-12f) return false;  // the four axes cancel: no mean axis
     m.x_axis = glm::normalize(x);
-    col = shader_.shade(m, cam_.view_vector(m.p));
+    col = shader_.shade(m, mv);
     return true;
   }
 
@@ -400,9 +407,8 @@ class SurfaceTileShading {
       return;
     }
     const Resolved o = resolve(h);
-    Vec3 v;
-    c.sp = point_at(o.face, o.b1, o.b2, v);
-    c.col = shader_.shade_tracked(c.sp, v, c.shadow);
+    c.sp = point_at(o.face, o.b1, o.b2, c.v);
+    c.col = shader_.shade_tracked(c.sp, c.v, c.shadow);
     c.face = o.face;
     c.shaded = true;
   }
