@@ -418,12 +418,17 @@ class SurfaceTileShading {
   bool cell_sees_corners(int x, int y, int size, const Corner* const c[4], const ShadePoint sp[4],
                          float tolerance) const {
     const float inv = 1.0f / float(size);
+    uint32_t on_corner_face = ~0u;  // the last triangle found on a corner's face (neighbours share it)
     for (int yy = 0; yy < size; ++yy)
       for (int xx = 0; xx < size; ++xx) {
         const Hit h = vis_.hit(x + xx, y + yy);
         if (h.tri == ~0u) return false;
+        if (h.tri == on_corner_face) continue;
         const uint32_t f = scratch_.face[h.tri];
-        if (f == c[0]->face || f == c[1]->face || f == c[2]->face || f == c[3]->face) continue;
+        if (f == c[0]->face || f == c[1]->face || f == c[2]->face || f == c[3]->face) {
+          on_corner_face = h.tri;
+          continue;
+        }
         const Resolved o = resolve(h);
         const glm::uvec3 t = g_.triangles[f];
         const Vec3 p =
