@@ -140,6 +140,10 @@ class FrameLattice {
     return false;
   }
   void publish(size_t k) { std::atomic_ref<int8_t>(state_[k]).store(kDone, std::memory_order_release); }
+  // Whether point k is shaded (and its Corner then final).
+  bool shaded(size_t k) {
+    return std::atomic_ref<int8_t>(state_[k]).load(std::memory_order_acquire) == kDone;
+  }
 
  private:
   static constexpr int8_t kFree = 0, kBusy = 1, kDone = 2;
@@ -178,7 +182,9 @@ class SurfaceTileShading {
         dr_(dr),
         color_(color),
         pixel_size_(cam.pixel_size_at(1.0f)),
-        lattice_(lattice) {}
+        lattice_(lattice),
+        li0_(r.x0 / 4),
+        lj0_(r.y0 / 4) {}
 
   // The whole tile at shading rate `step` (1, 2, 4 or 8; 4 and 8 need the frame's lattice).
   void shade(int step) {
@@ -387,18 +393,19 @@ class SurfaceTileShading {
 
   // The tile's lattice point (i, j), at pixel (x0 + 4 i, y0 + 4 j), shaded once per frame.
   const Corner& corner(int i, int j) {
-    const size_t k = lattice_->index(r_.x0 / 4 + i, r_.y0 / 4 + j);
-    Corner& c = lattice_->point(k);
-    if (lattice_->claim(k)) {
-      try {
-        shade_corner(i, j, c);
-      } catch (...) {
-        lattice_->publish(k);  // no tile waits forever on it
-        throw;
-      }
-      lattice_->publish(k);
+    const size_t k = lattice_->index(li0_ + i, lj0_ + j);
+    if (!lattice_->shaded(k)) shade_corner_once(k, i, j);  // the call only for a point not shaded yet
+    return lattice_->point(k);
+  }
+  [[gnu::noinline]] void shade_corner_once(size_t k, int i, int j) {
+    if (!lattice_->claim(k)) return;
+    try {
+      shade_corner(i, j, lattice_->point(k));
+    } catch (...) {
+      lattice_->publish(k);  // no tile waits forever on it
+      throw;
     }
-    return c;
+    lattice_->publish(k);
   }
   void shade_corner(int i, int j, Corner& c) const {
     const Hit h = vis_.hit(r_.x0 + 4 * i, r_.y0 + 4 * j);
@@ -465,6 +472,7 @@ class SurfaceTileShading {
   Image& color_;
   const float pixel_size_;
   FrameLattice* const lattice_;
+  const int li0_, lj0_;  // the tile's first lattice point, in lattice units
 };
 
 }  // namespace pelt::surface_detail
