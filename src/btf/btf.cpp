@@ -82,7 +82,7 @@ TexelWeights LowPassBtf::texel_weights(Vec2 uv) const {
   TexelWeights t;
   const size_t texel_stride = views_.size() * lights_.size() * 3;
   if (k_ == 1) {
-    t.count = 1, t.offset[0] = 0, t.weight[0] = 1.0f;
+    t.count = 1, t.offset[0] = 0, t.texel[0] = 0, t.weight[0] = 1.0f;
     return t;
   }
   auto axis = [&](float c, int& i0, int& i1, float& f) {
@@ -91,7 +91,8 @@ TexelWeights LowPassBtf::texel_weights(Vec2 uv) const {
     const float fl = std::floor(x);
     f = x - fl;
     i0 = int(fl);
-    i0 = ((i0 % k_) + k_) % k_;
+    // Wrapped into [0, K): x lies in [-0.5, K - 0.5), so i0 mostly does already (no division).
+    if (unsigned(i0) >= unsigned(k_)) i0 = ((i0 % k_) + k_) % k_;
     i1 = i0 + 1 == k_ ? 0 : i0 + 1;
   };
   int x0, x1, y0, y1;
@@ -104,7 +105,8 @@ TexelWeights LowPassBtf::texel_weights(Vec2 uv) const {
     for (int a = 0; a < 2; ++a) {
       const float w = wx[a] * wy[b];
       if (!(w > 0)) continue;
-      t.offset[t.count] = uint32_t((size_t(ys[b]) * size_t(k_) + size_t(xs[a])) * texel_stride);
+      t.texel[t.count] = uint32_t(size_t(ys[b]) * size_t(k_) + size_t(xs[a]));
+      t.offset[t.count] = uint32_t(size_t(t.texel[t.count]) * texel_stride);
       t.weight[t.count] = w;
       ++t.count;
     }

@@ -45,6 +45,7 @@ namespace pelt {
 struct TexelWeights {
   int count = 0;
   uint32_t offset[4] = {0, 0, 0, 0};  // float offset of the texel's (view 0, light 0) red value
+  uint32_t texel[4] = {0, 0, 0, 0};   // the texel's index, j · K + i (offset = texel · V · L · 3)
   float weight[4] = {0, 0, 0, 0};
 };
 

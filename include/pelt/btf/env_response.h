@@ -48,8 +48,8 @@ class BtfEnvResponse {
   void eval(const TexelWeights& t, const DirWeights& view, Vec3& a, Vec3& d) const {
     a = Vec3(0), d = Vec3(0);
     for (int i = 0; i < t.count; ++i) {
-      // The BTF's texel offset is texel · V · L · 3; here a texel holds V · 6 floats.
-      const float* base = data_.data() + size_t(t.offset[i]) / size_t(lights_) * 2;
+      // Here a texel holds V · 6 floats (its index, not the BTF's offset: no division by L).
+      const float* base = data_.data() + size_t(t.texel[i]) * size_t(views_) * 6;
       for (int b = 0; b < view.count; ++b) {
         const float* p = base + size_t(view.index[b]) * 6;
         const float w = t.weight[i] * view.weight[b];
