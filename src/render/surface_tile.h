@@ -8,7 +8,9 @@
 #include <pelt/render/surface_pass.h>
 
 #include <algorithm>
+#include <atomic>
 #include <limits>
+#include <thread>
 #include <vector>
 
 namespace pelt::surface_detail {
@@ -99,6 +101,57 @@ class Visibility {
   int32_t* tri_;
 };
 
+// A lattice point (rates 4 and 8: the pixels whose x and y are multiples of 4): its hit resolved
+// and shaded.
+struct Corner {
+  bool shaded = false;  // false: background
+  uint32_t face = ~0u;
+  ShadePoint sp;
+  Vec3 v;  // the view vector at sp.p (Camera::view_vector)
+  Vec3 col;
+  uint32_t shadow = 0;  // SurfaceShader::shade_tracked's state
+};
+
+// The frame's lattice points, each shaded at most once per frame, on demand: a point on a tile's
+// right or bottom border is also a corner of the tiles beside it (drawn in their aprons), and
+// whichever tile needs it first shades it while the others read the result (or wait the moment it
+// takes, when two need it at once). A point's shading does not depend on the tile that computes
+// it (a pixel of the apron is what its own tile finds), so the image does not either.
+class FrameLattice {
+ public:
+  // Every point of a width x height image not looked at yet.
+  void start(int width, int height) {
+    w_ = (width + 3) / 4;
+    const size_t n = size_t(w_) * size_t((height + 3) / 4);
+    if (points_.size() < n) points_.resize(n);
+    state_.assign(n, kFree);
+  }
+  // The point at pixel (4 i, 4 j).
+  size_t index(int i, int j) const { return size_t(j) * size_t(w_) + size_t(i); }
+  Corner& point(size_t k) { return points_[k]; }
+  // Whether the caller is to shade point k now (then publish() it); false once it is shaded
+  // (waiting while another tile shades it).
+  bool claim(size_t k) {
+    std::atomic_ref<int8_t> s(state_[k]);
+    int8_t v = s.load(std::memory_order_acquire);
+    if (v == kDone) return false;
+    if (v == kFree && s.compare_exchange_strong(v, kBusy, std::memory_order_acquire)) return true;
+    while (s.load(std::memory_order_acquire) != kDone) std::this_thread::yield();
+    return false;
+  }
+  void publish(size_t k) { std::atomic_ref<int8_t>(state_[k]).store(kDone, std::memory_order_release); }
+  // Whether point k is shaded (and its Corner then final).
+  bool shaded(size_t k) {
+    return std::atomic_ref<int8_t>(state_[k]).load(std::memory_order_acquire) == kDone;
+  }
+
+ private:
+  static constexpr int8_t kFree = 0, kBusy = 1, kDone = 2;
+  int w_ = 0;
+  std::vector<Corner> points_;  // kept from frame to frame: only the states are reset
+  std::vector<int8_t> state_;
+};
+
 // Shades tile `r` (drawn rectangle `dr`) into `color` from its visibility buffer, at a rate.
 // A block of pixels seeing several triangles is still one smooth piece of surface when its
 // corner points lie within a few pixels' footprint of each other and their normals and texture
@@ -119,7 +172,7 @@ class SurfaceTileShading {
 
   SurfaceTileShading(const Camera& cam, const SurfaceGeometry& g, const SurfaceShader& shader,
                      const MeshRasterScratch& scratch, const Visibility& vis, const PixelRect& r,
-                     const PixelRect& dr, Image& color)
+                     const PixelRect& dr, Image& color, FrameLattice* lattice = nullptr)
       : cam_(cam),
         g_(g),
         shader_(shader),
@@ -128,9 +181,12 @@ class SurfaceTileShading {
         r_(r),
         dr_(dr),
         color_(color),
-        pixel_size_(cam.pixel_size_at(1.0f)) {}
+        pixel_size_(cam.pixel_size_at(1.0f)),
+        lattice_(lattice),
+        li0_(r.x0 / 4),
+        lj0_(r.y0 / 4) {}
 
-  // The whole tile at shading rate `step` (1, 2, 4 or 8).
+  // The whole tile at shading rate `step` (1, 2, 4 or 8; 4 and 8 need the frame's lattice).
   void shade(int step) {
     if (step == 1) {
       per_pixel(r_.x0, r_.y0, r_.x1, r_.y1);
@@ -141,7 +197,6 @@ class SurfaceTileShading {
         for (int x = r_.x0; x < r_.x1; x += 2) block2(x, y);
       return;
     }
-    start_lattice();
     for (int y = r_.y0; y < r_.y1; y += step)
       for (int x = r_.x0; x < r_.x1; x += step) {
         if (step == 8 && cell(x, y, 8)) continue;
@@ -185,10 +240,16 @@ class SurfaceTileShading {
         put4(x, y, col);
         return;
       }
-      const Hit* const four[4] = {&a, &b, &c, &d};
-      Vec3 col;
-      if (a.tri != ~0u && b.tri != ~0u && c.tri != ~0u && d.tri != ~0u && shade_block(four, col)) {
-        put4(x, y, col);
+      if (a.tri != ~0u && b.tri != ~0u && c.tri != ~0u && d.tri != ~0u) {
+        const Hit* const four[4] = {&a, &b, &c, &d};
+        ShadePoint sp[4];
+        Vec3 v[4], col;
+        if (shade_block(four, sp, v, col)) {
+          put4(x, y, col);
+        } else {  // per pixel, at the points shade_block found (what shade_at computes)
+          put(x, y, shader_.shade(sp[0], v[0])), put(x + 1, y, shader_.shade(sp[1], v[1]));
+          put(x, y + 1, shader_.shade(sp[2], v[2])), put(x + 1, y + 1, shader_.shade(sp[3], v[3]));
+        }
         return;
       }
     }
@@ -209,22 +270,24 @@ class SurfaceTileShading {
   // only the view cosines disagree (the view's elevation changing across the cell, near
   // silhouettes), the cell is kept when its interpolation predicts the exact shading at its
   // centre. Returns false (nothing written) for a cell that must split (8 into 4, 4 into 2x2
-  // blocks). The lattice points a tile's cells share are shaded once, on demand.
+  // blocks). The lattice points cells share are shaded once, on demand (FrameLattice).
   bool cell(int x, int y, int size) {
     // The cell's far corners must exist: inside the drawn rectangle (not past the image).
     if (x + size >= dr_.x1 || y + size >= dr_.y1 || x + size > r_.x1 || y + size > r_.y1) return false;
     const int i = (x - r_.x0) / 4, j = (y - r_.y0) / 4, d = size / 4;
     const Corner* c[4] = {&corner(i, j), &corner(i + d, j), &corner(i, j + d), &corner(i + d, j + d)};
     ShadePoint sp[4];
+    Vec3 v[4];
     for (int k = 0; k < 4; ++k) {
       // A shadow's edge (a penumbra at a corner, or corners lit by different lights) is not
       // interpolated across.
-      if (c[k]->state != 1 || c[k]->shadow != c[0]->shadow || (c[k]->shadow >> 16) != 0) return false;
-      sp[k] = c[k]->sp;
+      if (!c[k]->shaded || c[k]->shadow != c[0]->shadow || (c[k]->shadow >> 16) != 0) return false;
+      sp[k] = c[k]->sp, v[k] = c[k]->v;
     }
     ShadePoint m;
+    Vec3 mv;
     bool view_cos_ok;
-    if (!smooth(sp, size, m, view_cos_ok)) return false;
+    if (!smooth(sp, v, size, m, mv, view_cos_ok)) return false;
     if (!cell_sees_corners(x, y, size, c, sp, footprint(m.p))) return false;
     if (!view_cos_ok && !centre_predicted(x, y, size, i, j, c)) return false;
     const float inv = 1.0f / float(size);
@@ -236,28 +299,11 @@ class SurfaceTileShading {
     return true;
   }
 
-  // The tile's lattice points (those inside the drawn rectangle), none looked at yet.
-  void start_lattice() {
-    lw_ = (dr_.x1 - r_.x0 + 3) / 4;
-    const int lh = (dr_.y1 - r_.y0 + 3) / 4;
-    lattice().assign(size_t(lw_) * size_t(lh), Corner{});
-    corners_ = lattice().data();
-  }
-
  private:
   struct Resolved {
     uint32_t face;
     float b1, b2;
   };
-  // A lattice point: its hit resolved and shaded, once.
-  struct Corner {
-    int8_t state = 0;  // 0: not yet looked at; 1: shaded; -1: background
-    uint32_t face = ~0u;
-    ShadePoint sp;
-    Vec3 col;
-    uint32_t shadow = 0;  // SurfaceShader::shade_tracked's state
-  };
-
   // A hit's mesh face (~0u where nothing was drawn), and its face and barycentrics.
   uint32_t face_of(const Hit& h) const { return h.tri == ~0u ? ~0u : scratch_.face[h.tri]; }
   Resolved resolve(const Hit& h) const {
@@ -300,9 +346,11 @@ class SurfaceTileShading {
     return cam_.orthographic() ? pixel_size_ : pixel_size_ * glm::dot(p - cam_.eye, cam_.forward);
   }
 
-  // The four points are one smooth piece of surface `size` pixels across; m gets their mean,
-  // and `view_cos_ok` whether their view cosines agree too.
-  bool smooth(const ShadePoint sp[4], int size, ShadePoint& m, bool& view_cos_ok) const {
+  // The four points (seen along v: their view vectors) are one smooth piece of surface `size`
+  // pixels across; m gets their mean, mv its view vector, and `view_cos_ok` whether their view
+  // cosines agree too.
+  bool smooth(const ShadePoint sp[4], const Vec3 v[4], int size, ShadePoint& m, Vec3& mv,
+              bool& view_cos_ok) const {
     m.p = 0.25f * (sp[0].p + sp[1].p + sp[2].p + sp[3].p);
     m.n = normalize_or(sp[0].n + sp[1].n + sp[2].n + sp[3].n, sp[0].n);
     m.uv = 0.25f * (sp[0].uv + sp[1].uv + sp[2].uv + sp[3].uv);
@@ -310,58 +358,66 @@ class SurfaceTileShading {
     m.horizon_lift =
         0.25f * (sp[0].horizon_lift + sp[1].horizon_lift + sp[2].horizon_lift + sp[3].horizon_lift);
     const float reach = 2.0f * float(size) * footprint(m.p);
-    const float cos_view = glm::dot(m.n, cam_.view_vector(m.p));
+    mv = cam_.view_vector(m.p);
+    const float cos_view = glm::dot(m.n, mv);
     view_cos_ok = true;
     for (int i = 0; i < 4; ++i) {
       const Vec2 du = glm::abs(sp[i].uv - m.uv);
       if (glm::dot(sp[i].n, m.n) < kMinNormalDot || glm::length(sp[i].p - m.p) > reach ||
           std::max(du.x, du.y) > kMaxUvSpread)
         return false;
-      view_cos_ok &= std::abs(glm::dot(sp[i].n, cam_.view_vector(sp[i].p)) - cos_view) <= kMaxViewCosSpread;
+      view_cos_ok &= std::abs(glm::dot(sp[i].n, v[i]) - cos_view) <= kMaxViewCosSpread;
     }
     return true;
   }
 
   // A 2x2 block seeing several triangles, shaded once at the mean of its four points when they
-  // are one smooth piece of surface whose view cosines agree.
-  bool shade_block(const Hit* const h[4], Vec3& col) const {
-    ShadePoint sp[4];
-    Vec3 v[4];
+  // are one smooth piece of surface whose view cosines agree. sp and v get the four points and
+  // views (point_at) either way.
+  bool shade_block(const Hit* const h[4], ShadePoint sp[4], Vec3 v[4], Vec3& col) const {
     for (int i = 0; i < 4; ++i) {
       const Resolved o = resolve(*h[i]);
       sp[i] = point_at(o.face, o.b1, o.b2, v[i]);
     }
     ShadePoint m;
+    Vec3 mv;
     bool view_cos_ok;
-    if (!smooth(sp, 2, m, view_cos_ok) || !view_cos_ok) return false;
+    if (!smooth(sp, v, 2, m, mv, view_cos_ok) || !view_cos_ok) return false;
     Vec3 x = sp[0].x_axis + sp[1].x_axis + sp[2].x_axis + sp[3].x_axis;
     x -= glm::dot(x, m.n) * m.n;
     if (glm::dot(x, x) < 1e-12f) return false;  // the four axes cancel: no mean axis
     m.x_axis = glm::normalize(x);
-    col = shader_.shade(m, cam_.view_vector(m.p));
+    col = shader_.shade(m, mv);
     return true;
   }
 
+  // The tile's lattice point (i, j), at pixel (x0 + 4 i, y0 + 4 j), shaded once per frame.
   const Corner& corner(int i, int j) {
-    Corner& c = corners_[size_t(j) * lw_ + i];
-    if (c.state == 0) {
-      const Hit h = vis_.hit(r_.x0 + 4 * i, r_.y0 + 4 * j);
-      if (h.tri == ~0u) {
-        c.state = -1;
-      } else {
-        const Resolved o = resolve(h);
-        Vec3 v;
-        c.sp = point_at(o.face, o.b1, o.b2, v);
-        c.col = shader_.shade_tracked(c.sp, v, c.shadow);
-        c.face = o.face;
-        c.state = 1;
-      }
-    }
-    return c;
+    const size_t k = lattice_->index(li0_ + i, lj0_ + j);
+    if (!lattice_->shaded(k)) shade_corner_once(k, i, j);  // the call only for a point not shaded yet
+    return lattice_->point(k);
   }
-  static std::vector<Corner>& lattice() {
-    thread_local std::vector<Corner> v;
-    return v;
+  [[gnu::noinline]] void shade_corner_once(size_t k, int i, int j) {
+    if (!lattice_->claim(k)) return;
+    try {
+      shade_corner(i, j, lattice_->point(k));
+    } catch (...) {
+      lattice_->publish(k);  // no tile waits forever on it
+      throw;
+    }
+    lattice_->publish(k);
+  }
+  void shade_corner(int i, int j, Corner& c) const {
+    const Hit h = vis_.hit(r_.x0 + 4 * i, r_.y0 + 4 * j);
+    if (h.tri == ~0u) {
+      c.shaded = false, c.face = ~0u, c.col = Vec3(0), c.shadow = 0;
+      return;
+    }
+    const Resolved o = resolve(h);
+    c.sp = point_at(o.face, o.b1, o.b2, c.v);
+    c.col = shader_.shade_tracked(c.sp, c.v, c.shadow);
+    c.face = o.face;
+    c.shaded = true;
   }
 
   // Whether every pixel of the cell sees the surface its corners span: on a corner's (flat)
@@ -369,12 +425,17 @@ class SurfaceTileShading {
   bool cell_sees_corners(int x, int y, int size, const Corner* const c[4], const ShadePoint sp[4],
                          float tolerance) const {
     const float inv = 1.0f / float(size);
+    uint32_t on_corner_face = ~0u;  // the last triangle found on a corner's face (neighbours share it)
     for (int yy = 0; yy < size; ++yy)
       for (int xx = 0; xx < size; ++xx) {
         const Hit h = vis_.hit(x + xx, y + yy);
         if (h.tri == ~0u) return false;
+        if (h.tri == on_corner_face) continue;
         const uint32_t f = scratch_.face[h.tri];
-        if (f == c[0]->face || f == c[1]->face || f == c[2]->face || f == c[3]->face) continue;
+        if (f == c[0]->face || f == c[1]->face || f == c[2]->face || f == c[3]->face) {
+          on_corner_face = h.tri;
+          continue;
+        }
         const Resolved o = resolve(h);
         const glm::uvec3 t = g_.triangles[f];
         const Vec3 p =
@@ -410,8 +471,8 @@ class SurfaceTileShading {
   const PixelRect r_, dr_;
   Image& color_;
   const float pixel_size_;
-  int lw_ = 0;  // lattice points per row
-  Corner* corners_ = nullptr;
+  FrameLattice* const lattice_;
+  const int li0_, lj0_;  // the tile's first lattice point, in lattice units
 };
 
 }  // namespace pelt::surface_detail
