@@ -10,8 +10,8 @@
 # Needs Blender (apt-get install -y --no-install-recommends blender python3-numpy); the tests and
 # renders never do. Run from the repository root after building (cmake --build build --target pelt).
 # Measured on the 2-core development machine: 46 renders each (the other 35 views are their
-# mirrors), fur 197 s and carpet 746 s unloaded; carpet 1,074 s and towel 603 s while builds
-# shared the cores; a unit 2-16 s.
+# mirrors), about 40 s a material with the strands at the model's radius (session 11; 197-1,074 s
+# before, when every strand was 0.005 units thick); a unit 2-16 s.
 set -euo pipefail
 pelt=${PELT:-build/pelt}
 units=" ${UNITS:-fur} "

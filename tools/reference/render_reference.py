@@ -252,7 +252,12 @@ def add_strands(points, radius, albedo, material):
     info.inputs["Object"].default_value = src
     g.links.new(info.outputs["Geometry"], m2c.inputs["Mesh"])
     g.links.new(m2c.outputs["Curve"], setr.inputs["Curve"])
-    g.links.new(named.outputs["Attribute"], setr.inputs["Radius"])
+    # The float output: the node has one "Attribute" output per data type, and outputs["Attribute"]
+    # is the first (the vector one), unavailable for FLOAT. Linked to it, Set Curve Radius kept the
+    # Curves default of 0.005 for every strand whatever its radius (the references and acquisitions
+    # made before session 11 have that width; docs/references.md).
+    float_out = next(o for o in named.outputs if o.type == "VALUE")
+    g.links.new(float_out, setr.inputs["Radius"])
     g.links.new(setr.outputs["Curve"], setm.inputs["Geometry"])
     g.links.new(setm.outputs["Geometry"], go.inputs[0])
     obj.data.materials.append(material)
