@@ -338,25 +338,33 @@ TEST(FibreModel, MultipleScatteringVanishesWithAlbedoAndGrowsWithDensity) {
   EXPECT_GT(dense, 1.1 * sparse) << dense << " vs " << sparse;
 }
 
-// The mean cosine of the scattering angle (cos Θ = −L·E) of a Lambertian cylinder, by quadrature
-// over all eye directions, weighted by the power it sends each way (radiance × projected width).
+// The mean cosine of the scattering angle (cos Θ = −L·E) of a fibre along z lit from L, by
+// quadrature over all eye directions, weighted by the power `radiance(E)` sends each way (radiance
+// × projected width).
+template <class Radiance>
+double asymmetry_by_quadrature(const Vec3& L, Radiance radiance) {
+  constexpr int NT = 240, NP = 240;
+  double power = 0.0, moment = 0.0;
+  for (int i = 0; i < NT; ++i) {
+    const float te = (float(i) + 0.5f) * kPi / NT, st = std::sin(te);
+    for (int j = 0; j < NP; ++j) {
+      const float pe = (float(j) + 0.5f) * 2.0f * kPi / NP;
+      const Vec3 E(st * std::cos(pe), st * std::sin(pe), std::cos(te));
+      const double w = double(radiance(E)) * st * st;
+      power += w, moment += w * double(-glm::dot(L, E));
+    }
+  }
+  return power > 0.0 ? moment / power : 0.0;
+}
+
+// A Lambertian cylinder's asymmetry against the closed form.
 TEST(FibreModel, LambertCylinderScattersBackwardsWithAsymmetryMinusPiOverSixSinThetaL) {
   const Vec3 T(0, 0, 1);
-  constexpr int NT = 240, NP = 240;
   for (float tl_deg : {90.0f, 60.0f, 30.0f, 10.0f, 0.0f}) {
     const float tl = radians(tl_deg);
     const Vec3 L(std::sin(tl), 0.0f, std::cos(tl));
-    double power = 0.0, moment = 0.0;
-    for (int i = 0; i < NT; ++i) {
-      const float te = (float(i) + 0.5f) * kPi / NT, st = std::sin(te);
-      for (int j = 0; j < NP; ++j) {
-        const float pe = (float(j) + 0.5f) * 2.0f * kPi / NP;
-        const Vec3 E(st * std::cos(pe), st * std::sin(pe), std::cos(te));
-        const double w = double(FibreScattering::lambert_cylinder(T, L, E)) * st * st;
-        power += w, moment += w * double(-glm::dot(L, E));
-      }
-    }
-    const double g = power > 0.0 ? moment / power : 0.0;
+    const double g =
+        asymmetry_by_quadrature(L, [&](const Vec3& E) { return FibreScattering::lambert_cylinder(T, L, E); });
     EXPECT_NEAR(FibreScattering::cylinder_asymmetry(std::sin(tl)), g, 2e-3) << "θ_L " << tl_deg;
   }
   EXPECT_NEAR(FibreScattering::cylinder_asymmetry(1.0f), -kPi / 6.0f, 1e-6f);
@@ -367,25 +375,16 @@ TEST(FibreModel, LambertCylinderScattersBackwardsWithAsymmetryMinusPiOverSixSinT
 // mix the two parts by their shares.
 TEST(FibreModel, SpecularLobeTurnsForwardsAsTheLightComesAlongTheFibre) {
   const Vec3 T(0, 0, 1);
-  constexpr int NT = 240, NP = 240;
   for (float shininess : {12.0f, 60.0f}) {
     const FibreScattering fs(shininess);
     float last = -1.0f;
     for (float tl_deg : {90.0f, 60.0f, 30.0f, 10.0f}) {
       const float tl = radians(tl_deg);
       const Vec3 L(std::sin(tl), 0.0f, std::cos(tl));
-      double power = 0.0, moment = 0.0;
-      for (int i = 0; i < NT; ++i) {
-        const float te = (float(i) + 0.5f) * kPi / NT, st = std::sin(te);
-        for (int j = 0; j < NP; ++j) {
-          const float pe = (float(j) + 0.5f) * 2.0f * kPi / NP;
-          const Vec3 E(st * std::cos(pe), st * std::sin(pe), std::cos(te));
-          const double w = double(fs.specular(T, L, E)) * st * st;
-          power += w, moment += w * double(-glm::dot(L, E));
-        }
-      }
+      const double quadrature =
+          asymmetry_by_quadrature(L, [&](const Vec3& E) { return fs.specular(T, L, E); });
       const float g = fs.specular_asymmetry(std::cos(tl));
-      EXPECT_NEAR(g, moment / power, 0.01) << shininess << ", θ_L " << tl_deg;
+      EXPECT_NEAR(g, quadrature, 0.01) << shininess << ", θ_L " << tl_deg;
       EXPECT_GT(g, last) << shininess << ", θ_L " << tl_deg;
       last = g;
     }
