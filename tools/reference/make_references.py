@@ -90,7 +90,7 @@ def main():
             for out_name, sets, seed, noise_seed in jobs:
                 ply = os.path.join(tmp, out_name + ".ply")
                 subprocess.run([a.pelt, "sample", path, "-o", ply] + sets, check=True)
-                subprocess.run([a.blender, "-b", "--factory-startup", "--python",
+                subprocess.run([a.blender, "-b", "--factory-startup", "--python-exit-code", "1", "--python",
                                 os.path.join(HERE, "render_reference.py"), "--", "--scene", path,
                                 "--points", ply, "--seed", str(seed), "--samples", str(samples),
                                 "--noise-seed", str(noise_seed),
@@ -98,7 +98,7 @@ def main():
                                 "--out", os.path.join(a.out, out_name + ".png"),
                                 "--timing", os.path.join(a.out, out_name + ".json")], check=True)
             if "bare" in kinds:
-                subprocess.run([a.blender, "-b", "--factory-startup", "--python",
+                subprocess.run([a.blender, "-b", "--factory-startup", "--python-exit-code", "1", "--python",
                                 os.path.join(HERE, "render_reference.py"), "--", "--scene", bare_path,
                                 "--bare", "--samples", "16",
                                 "--out", os.path.join(a.out, name + "_bare.png"),

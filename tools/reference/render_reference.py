@@ -263,7 +263,22 @@ def add_strands(points, radius, albedo, material):
     obj.data.materials.append(material)
     mod = obj.modifiers.new("to_curves", "NODES")
     mod.node_group = g
+    check_radius(obj, radius)
     return obj
+
+
+def check_radius(obj, radius):
+    """Stops unless the evaluated curves carry the strands' radii (a wrong socket once left every
+    strand at the Curves default of 0.005 without a word)."""
+    data = obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).data
+    want = np.asarray(radius, dtype=np.float32).reshape(-1)
+    got = np.empty(len(want), dtype=np.float32)
+    if "radius" not in data.attributes or len(data.attributes["radius"].data) != len(want):
+        raise RuntimeError("render_reference: the strands' curves have no radius per point")
+    data.attributes["radius"].data.foreach_get("value", got)
+    if not np.allclose(got, want, rtol=1e-5, atol=1e-9):
+        raise RuntimeError("render_reference: the strands' radius did not reach Cycles (%.4g given, "
+                           "%.4g evaluated)" % (float(want.mean()), float(got.mean())))
 
 
 def resample(points, radius, count):
