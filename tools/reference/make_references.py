@@ -47,6 +47,12 @@ def material(scene):
     return "fur"
 
 
+def render(blender, args):
+    """render_reference.py in Blender with `args`; a Python error in it is Blender's exit status."""
+    subprocess.run([blender, "-b", "--factory-startup", "--python-exit-code", "1", "--python",
+                    os.path.join(HERE, "render_reference.py"), "--"] + args, check=True)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("names", nargs="*")
@@ -87,22 +93,21 @@ def main():
                 jobs.append((name + "_noise", [], 1, 1))
             if "seed2_noise" in kinds:
                 jobs.append((name + "_seed2_noise", seed2_sets, 2, 1))
+            plies = {}  # one `pelt sample` per groom: a groom and its noise twin share the points
             for out_name, sets, seed, noise_seed in jobs:
-                ply = os.path.join(tmp, out_name + ".ply")
-                subprocess.run([a.pelt, "sample", path, "-o", ply] + sets, check=True)
-                subprocess.run([a.blender, "-b", "--factory-startup", "--python-exit-code", "1", "--python",
-                                os.path.join(HERE, "render_reference.py"), "--", "--scene", path,
-                                "--points", ply, "--seed", str(seed), "--samples", str(samples),
-                                "--noise-seed", str(noise_seed),
-                                "--points-per-strand", str(POINTS_PER_STRAND[mat]),
-                                "--out", os.path.join(a.out, out_name + ".png"),
-                                "--timing", os.path.join(a.out, out_name + ".json")], check=True)
+                ply = plies.get(tuple(sets))
+                if ply is None:
+                    ply = plies[tuple(sets)] = os.path.join(tmp, out_name + ".ply")
+                    subprocess.run([a.pelt, "sample", path, "-o", ply] + sets, check=True)
+                render(a.blender, ["--scene", path, "--points", ply, "--seed", str(seed),
+                                   "--samples", str(samples), "--noise-seed", str(noise_seed),
+                                   "--points-per-strand", str(POINTS_PER_STRAND[mat]),
+                                   "--out", os.path.join(a.out, out_name + ".png"),
+                                   "--timing", os.path.join(a.out, out_name + ".json")])
             if "bare" in kinds:
-                subprocess.run([a.blender, "-b", "--factory-startup", "--python-exit-code", "1", "--python",
-                                os.path.join(HERE, "render_reference.py"), "--", "--scene", bare_path,
-                                "--bare", "--samples", "16",
-                                "--out", os.path.join(a.out, name + "_bare.png"),
-                                "--timing", os.path.join(a.out, name + "_bare.json")], check=True)
+                render(a.blender, ["--scene", bare_path, "--bare", "--samples", "16",
+                                   "--out", os.path.join(a.out, name + "_bare.png"),
+                                   "--timing", os.path.join(a.out, name + "_bare.json")])
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 
