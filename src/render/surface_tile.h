@@ -3,6 +3,7 @@
 // tile (the nearest fragment per pixel) and SurfaceTileShading, which shades a tile from it at a
 // shading rate of 1, 2, 4 or 8 (surface_pass.h says what each rate computes).
 
+#include <pelt/core/error.h>
 #include <pelt/core/simd.h>
 #include <pelt/raster/mesh_raster.h>
 #include <pelt/render/surface_pass.h>
@@ -197,6 +198,7 @@ class SurfaceTileShading {
         for (int x = r_.x0; x < r_.x1; x += 2) block2(x, y);
       return;
     }
+    PELT_CHECK(lattice_ != nullptr) << "shading rate " << step << " needs the frame's lattice";
     for (int y = r_.y0; y < r_.y1; y += step)
       for (int x = r_.x0; x < r_.x1; x += step) {
         if (step == 8 && cell(x, y, 8)) continue;
