@@ -6,8 +6,9 @@
 For every reference scene NAME (tools/reference/scenes/NAME.json with data/references/NAME.png):
 renders pelt's picture of that scene in each variant (CPU per pixel — the scene as written —,
 CPU per image, and the GL backend when the binary has it), compares each with the reference
-(the bare body NAME_bare.png gives the silhouette band), and compares the second Cycles groom
-NAME_seed2.png with the first: the ceiling. Where a reference has its twin (NAME_noise.png,
+(the bare body NAME_bare.png gives the silhouette band), renders the scene's second groom (its
+seeds + 100, as make_references.py made NAME_seed2.png) and compares it with Cycles' second groom,
+and compares the second Cycles groom with the first: the ceiling. Where a reference has its twin (NAME_noise.png,
 NAME_seed2_noise.png: the same groom path-traced again with another noise seed), the comparisons
 pass it to `pelt compare --twin`, which takes the path tracer's noise out of the reference's strand
 contrast and gradient statistics. Prints a Markdown table per scene.
@@ -28,6 +29,8 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENES = os.path.join(ROOT, "tools", "reference", "scenes")
 REFS = os.path.join(ROOT, "data", "references")
+sys.path.insert(0, os.path.join(ROOT, "tools", "reference"))
+import make_references  # noqa: E402  (the second groom's seeds, as the references were made)
 
 # name, extra `pelt render` arguments. The test (tests/fidelity/fidelity_test.cpp) uses the same.
 VARIANTS = [
@@ -38,6 +41,20 @@ VARIANTS = [
 # The metrics the regression test holds, and the table's columns.
 METRICS = ["coverage_iou", "band_iou", "ssim", "ssim_lowpass", "ssim_coarse", "mean_luminance_ratio",
            "strand_contrast_ratio", "local_coherence_diff", "luminance_w1", "dark_outliers_fraction"]
+
+
+# The scores issue 19 asks to be alike on two grooms (the similarity measures and the energy); the
+# strand measures differ between the two Cycles grooms themselves by a few per cent (the ceiling).
+SCORES = ["coverage_iou", "band_iou", "ssim", "ssim_lowpass", "ssim_coarse", "mean_luminance_ratio"]
+
+
+def spread(m1, m2):
+    return max(abs(m2[k] - m1[k]) for k in SCORES if m2[k] is not None and m1[k] is not None)
+
+
+def groom2_sets(scene_path):
+    with open(scene_path) as f:
+        return make_references.groom2_sets(json.load(f))
 
 
 def run(cmd):
@@ -123,11 +140,18 @@ def main():
                     first, first_out = m, out
             seed2 = os.path.join(REFS, name + "_seed2.png")
             if os.path.exists(seed2):
-                # The same pelt picture against the second groom: a renderer faithful to the groom
-                # (not fitted to one picture's strands) scores alike on both (issue 19: within 0.02).
-                m2 = compare(a.pelt, first_out, seed2, body, twin_of(seed2))
-                spread = max(abs(m2[k] - first[k]) for k in METRICS if m2[k] is not None and first[k] is not None)
-                rows.append(("cpu_per_pixel vs Cycles seed 2", m2, "largest difference %.3f" % spread))
+                # pelt's picture of the second groom (the same description, its seeds: the
+                # settings make_references.py made it with) against Cycles' picture of it: a
+                # renderer faithful to the description, not fitted to one picture, scores alike on
+                # both grooms (issue 19: within 0.02; the fidelity test holds SCORES to that).
+                out2 = os.path.join(tmp, "%s_groom2.png" % name)
+                run([a.pelt, "render", scene, "-q", "-o", out2] + groom2_sets(scene))
+                m2 = compare(a.pelt, out2, seed2, body, twin_of(seed2))
+                rows.append(("groom 2: pelt vs Cycles", m2, "largest score difference %.3f" % spread(first, m2)))
+                # The first groom's picture against the second groom's: how much the scores owe to
+                # pelt drawing its strands where the first groom has them (fine SSIM, mostly).
+                m12 = compare(a.pelt, first_out, seed2, body, twin_of(seed2))
+                rows.append(("cpu_per_pixel vs Cycles groom 2", m12, "largest score difference %.3f" % spread(first, m12)))
                 wall, cpu = cycles_seconds(name)
                 rows.append(("ceiling (Cycles seed 2)", compare(a.pelt, seed2, ref, body, twin_of(ref), twin_of(seed2)),
                              "Cycles %.0f s (%.0f s CPU)" % (wall, cpu) if wall else ""))

@@ -6,6 +6,7 @@
 
 #include <pelt/io/image_io.h>
 #include <pelt/metrics/compare.h>
+#include <pelt/scene/scene_desc.h>
 
 #include <gtest/gtest.h>
 
@@ -130,6 +131,55 @@ INSTANTIATE_TEST_SUITE_P(References, Fidelity, ::testing::ValuesIn(load_cases())
                          [](const ::testing::TestParamInfo<Case>& p) {
                            return p.param.scene + "_" + p.param.variant;
                          });
+
+// Issue 19, point 1: "the same pelt settings against a second Cycles groom seed score within 0.02
+// of the first (no fitting to one picture)". pelt draws each groom from its description (the
+// scene, with the second groom's seeds: both + 100, as tools/reference/make_references.py made
+// NAME_seed2.png); its scores against the two Cycles grooms must agree. The strand measures
+// (contrast, coherence, W1) are left out: the two Cycles grooms differ in them by a few per cent
+// themselves (docs/fidelity.md, the ceiling rows).
+constexpr double kGroomSpread = 0.02;
+
+metrics::CompareResult measure_groom(const std::string& name, const std::string& suffix,
+                                     const std::string& sets) {
+  const fs::path refs = kRoot / "data/references";
+  const fs::path scene = kRoot / "tools/reference/scenes" / (name + ".json");
+  testing::TempDir tmp;
+  const fs::path out = tmp / "pelt.png";
+  const auto r = testing::run_pelt("render " + testing::shell_quote(scene.string()) + sets + " -q -o " +
+                                   testing::shell_quote(out.string()));
+  EXPECT_EQ(r.status, 0) << r.err;
+  const metrics::NamedImage a{read_image(out), out.string()};
+  const std::string ref = name + suffix;
+  const metrics::NamedImage b{read_image(refs / (ref + ".png")), ref + ".png"};
+  const metrics::NamedImage body{read_image(refs / (name + "_bare.png")), name + "_bare.png"};
+  const metrics::NamedImage twin{read_image(refs / (ref + "_noise.png")), ref + "_noise.png"};
+  return metrics::compare_images(a, b, &body, metrics::CompareOptions{}, &twin);
+}
+
+class SecondGroom : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SecondGroom, ScoresAlikeOnBothGrooms) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "the Release suite checks the pictures; under the sanitizers it only costs time";
+#endif
+  const std::string name = GetParam();
+  const SceneDesc desc = parse_scene(kRoot / "tools/reference/scenes" / (name + ".json"));
+  const std::string sets = " --set sampling.seed=" + std::to_string(desc.sampling.seed + 100) +
+                           " --set tilt.seed=" + std::to_string(desc.tilt.seed + 100);
+  const metrics::CompareResult g1 = measure_groom(name, "", "");
+  const metrics::CompareResult g2 = measure_groom(name, "_seed2", sets);
+  for (const char* score :
+       {"coverage_iou", "band_iou", "ssim", "ssim_lowpass", "ssim_coarse", "mean_luminance_ratio"})
+    EXPECT_LE(std::abs(metric(g1, score) - metric(g2, score)), kGroomSpread)
+        << name << ": " << score << " is " << metric(g1, score) << " on the first groom, "
+        << metric(g2, score) << " on the second";
+}
+
+INSTANTIATE_TEST_SUITE_P(References, SecondGroom,
+                         ::testing::Values("bunny_fur", "cat_fur", "carpet_plane", "carpet_sphere",
+                                           "towel_torus"),
+                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 
 // Issue 19, point 3: no black fringes or light holes. No pixel pelt covers is darker than the
 // reference's darkest 1 % unless the reference has fur that dark within 2 px (the compare tool's

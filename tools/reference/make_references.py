@@ -47,6 +47,13 @@ def material(scene):
     return "fur"
 
 
+def groom2_sets(scene):
+    """`pelt sample` / `pelt render` settings of a scene's second groom: both seeds + 100."""
+    sseed = scene.get("sampling", {}).get("seed", 1)
+    tseed = scene.get("tilt", {}).get("seed", 2)
+    return ["--set", "sampling.seed=%d" % (sseed + 100), "--set", "tilt.seed=%d" % (tseed + 100)]
+
+
 def render(blender, args):
     """render_reference.py in Blender with `args`; a Python error in it is Blender's exit status."""
     subprocess.run([blender, "-b", "--factory-startup", "--python-exit-code", "1", "--python",
@@ -81,9 +88,7 @@ def main():
                 f.write("\n")
             mat = material(scene)
             samples = a.samples or SAMPLES[mat]
-            sseed = scene.get("sampling", {}).get("seed", 1)
-            tseed = scene.get("tilt", {}).get("seed", 2)
-            seed2_sets = ["--set", "sampling.seed=%d" % (sseed + 100), "--set", "tilt.seed=%d" % (tseed + 100)]
+            seed2_sets = groom2_sets(scene)
             jobs = []  # (output, pelt sample's settings, strand seed, Cycles' sampling seed)
             if "groom" in kinds:
                 jobs.append((name, [], 1, 0))
