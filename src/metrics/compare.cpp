@@ -5,6 +5,7 @@
 #include <pelt/metrics/plane.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -171,15 +172,14 @@ Plane high_pass(const Prepared& p, int r) {
   return hp;
 }
 
-// The structure tensor's entries (per pixel, Scharr's derivative of `hp`, y up) where the pixel's
-// 3 x 3 neighbourhood is interior; `used` marks those pixels.
-struct Tensor {
-  Plane xx, xy, yy, used;
-  double sxx = 0, sxy = 0, syy = 0;  // the entries summed over the used pixels (in double)
+// Scharr's derivative of `hp` (y up) per pixel whose 3 x 3 neighbourhood is interior; `used`
+// marks those pixels.
+struct Gradients {
+  Plane gx, gy, used;
 };
-Tensor tensor_of(const Plane& hp, const Plane& interior) {
+Gradients gradients_of(const Plane& hp, const Plane& interior) {
   const int w = hp.width, h = hp.height;
-  Tensor t{Plane(w, h), Plane(w, h), Plane(w, h), Plane(w, h)};
+  Gradients g{Plane(w, h), Plane(w, h), Plane(w, h)};
   auto inside = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h && interior.at(x, y) > 0; };
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
@@ -190,38 +190,85 @@ Tensor tensor_of(const Plane& hp, const Plane& interior) {
       // Scharr's derivative (smoothing 3 10 3 across the central difference) keeps the measured
       // direction of a fine pattern close to the true one at every angle.
       auto H = [&](int dx, int dy) { return double(hp.at(x + dx, y + dy)); };
-      const double gx =
-          (3 * (H(1, -1) - H(-1, -1)) + 10 * (H(1, 0) - H(-1, 0)) + 3 * (H(1, 1) - H(-1, 1))) / 32;
-      const double gy =
-          -(3 * (H(-1, 1) - H(-1, -1)) + 10 * (H(0, 1) - H(0, -1)) + 3 * (H(1, 1) - H(1, -1))) / 32;
-      t.xx.at(x, y) = float(gx * gx), t.xy.at(x, y) = float(gx * gy), t.yy.at(x, y) = float(gy * gy);
-      t.used.at(x, y) = 1;
-      t.sxx += gx * gx, t.sxy += gx * gy, t.syy += gy * gy;
+      g.gx.at(x, y) =
+          float((3 * (H(1, -1) - H(-1, -1)) + 10 * (H(1, 0) - H(-1, 0)) + 3 * (H(1, 1) - H(-1, 1))) / 32);
+      g.gy.at(x, y) =
+          float(-(3 * (H(-1, 1) - H(-1, -1)) + 10 * (H(0, 1) - H(0, -1)) + 3 * (H(1, 1) - H(1, -1))) / 32);
+      g.used.at(x, y) = 1;
     }
+  return g;
+}
+
+// A structure tensor per pixel from two gradient fields, the products of one's with the other's
+// (symmetrised), and its entries summed over the used pixels. From one field twice: the ordinary
+// tensor. From two renders of one picture that differ only in their path-tracing noise: the cross
+// products, whose expectation is the tensor of the picture without noise (the two noises are
+// independent, zero-mean, and independent of the picture).
+struct Tensor {
+  Plane xx, xy, yy;
+  const Plane* used = nullptr;
+  double sxx = 0, sxy = 0, syy = 0;
+};
+Tensor tensor_of(const Gradients& g1, const Gradients& g2) {
+  const int w = g1.gx.width, h = g1.gx.height;
+  Tensor t{Plane(w, h), Plane(w, h), Plane(w, h), &g1.used};
+  for (size_t i = 0; i < g1.used.size(); ++i) {
+    if (g1.used.v[i] == 0) continue;
+    const double x1 = g1.gx.v[i], y1 = g1.gy.v[i], x2 = g2.gx.v[i], y2 = g2.gy.v[i];
+    const double xx = x1 * x2, yy = y1 * y2, xy = 0.5 * (x1 * y2 + y1 * x2);
+    t.xx.v[i] = float(xx), t.xy.v[i] = float(xy), t.yy.v[i] = float(yy);
+    t.sxx += xx, t.sxy += xy, t.syy += yy;
+  }
   return t;
 }
 
-// Coherence, orientation and local coherence from the tensor (per-pixel entries; the noise's
-// already subtracted when there is a twin, so a window's energy can come out at or below 0: no
-// structure left there, and it does not count).
-GradientStats gradient_stats(const Tensor& t, int r, bool denoised) {
-  const double sxx = t.sxx, sxy = t.sxy, syy = t.syy;
-  const double tr = sxx + syy;
+// A tensor's anisotropy vector (a - c, 2b): its length over the trace is the coherence.
+struct Anisotropy {
+  double u = 0, v = 0;
+  double dot(const Anisotropy& o) const { return u * o.u + v * o.v; }
+};
+
+// Coherence, orientation and local coherence (per scale window, weighted by the window's energy).
+// Without a twin, `energy` is the picture's tensor and `own1`, `own2` are null: a window's
+// coherence is |anisotropy| / trace. With a twin, `energy` is the cross tensor of the picture and
+// its twin (the energy without the noise, in expectation), and the squared anisotropy without the
+// noise is estimated as the dot product of the anisotropies of the picture's own tensor and of the
+// twin's (`own1`, `own2`): their noise parts are independent and zero-mean, since the noise has no
+// direction. (Subtracting a noise tensor estimated from the difference of the two instead leaves
+// the noise's fluctuations in each window, and |anisotropy| turns them into coherence: with the
+// references' noise, +0.07 on a picture whose true value is 0.49.) A window whose noise-free energy
+// or squared anisotropy comes out at or below 0 has no structure left and adds nothing to the
+// anisotropy; its energy, also estimated, still counts in the denominator.
+GradientStats gradient_stats(const Tensor& energy, const Tensor* own1, const Tensor* own2, int r) {
+  const bool denoised = own1 != nullptr;
+  auto anis = [](double a, double b, double c) { return Anisotropy{a - c, 2 * b}; };
+  auto anis2 = [&](const Anisotropy& x, const Anisotropy& y) { return std::max(0.0, x.dot(y)); };
+  const double tr = energy.sxx + energy.syy;
   if (!(tr > 0)) return {kNaN, kNaN, kNaN};
   GradientStats g;
-  g.coherence = std::sqrt((sxx - syy) * (sxx - syy) + 4 * sxy * sxy) / tr;
-  if (denoised) g.coherence = std::min(g.coherence, 1.0);
-  const double grad_deg = 0.5 * std::atan2(2 * sxy, sxx - syy) * 180.0 / std::numbers::pi;
+  const Anisotropy ge = anis(energy.sxx, energy.sxy, energy.syy);
+  const double g2 = denoised
+                        ? anis2(anis(own1->sxx, own1->sxy, own1->syy), anis(own2->sxx, own2->sxy, own2->syy))
+                        : ge.dot(ge);
+  g.coherence = std::min(1.0, std::sqrt(g2) / tr);
+  const double grad_deg = 0.5 * std::atan2(ge.v, ge.u) * 180.0 / std::numbers::pi;
   g.orientation_deg = std::fmod(grad_deg + 90.0 + 360.0, 180.0);
-  const Plane lxx = box_filter(t.xx, r), lxy = box_filter(t.xy, r), lyy = box_filter(t.yy, r);
+  auto window = [r](const Tensor& t) {
+    return std::array<Plane, 3>{box_filter(t.xx, r), box_filter(t.xy, r), box_filter(t.yy, r)};
+  };
+  const auto le = window(energy);
+  std::array<Plane, 3> l1, l2;
+  if (denoised) l1 = window(*own1), l2 = window(*own2);
   double num = 0, den = 0;
-  for (size_t i = 0; i < t.used.size(); ++i) {
-    if (t.used.v[i] == 0) continue;
-    const double a = lxx.v[i], b = lxy.v[i], c = lyy.v[i];
-    if (denoised && !(a + c > 0)) continue;
-    const double anisotropy = std::sqrt((a - c) * (a - c) + 4 * b * b);
-    num += denoised ? std::min(a + c, anisotropy) : anisotropy;
-    den += a + c;
+  for (size_t i = 0; i < energy.used->size(); ++i) {
+    if (energy.used->v[i] == 0) continue;
+    const double e = le[0].v[i] + le[2].v[i];
+    const Anisotropy a = anis(le[0].v[i], le[1].v[i], le[2].v[i]);
+    const double a2 =
+        denoised ? anis2(anis(l1[0].v[i], l1[1].v[i], l1[2].v[i]), anis(l2[0].v[i], l2[1].v[i], l2[2].v[i]))
+                 : a.dot(a);
+    if (e > 0) num += std::min(e, std::sqrt(a2));
+    den += e;
   }
   g.local_coherence = den > 0 ? num / den : kNaN;
   return g;
@@ -232,8 +279,8 @@ GradientStats gradient_stats(const Tensor& t, int r, bool denoised) {
 // not count; the covered pixels when there is no interior). With a twin (the same picture
 // rendered again with another noise seed) the noise's share is taken out: the two renders'
 // noise is independent, so half the energy of the difference of their high-passes is the noise's
-// energy in one, E|hp|^2 = E|signal|^2 + E|noise|^2, and the same holds for the structure tensor
-// entries (the noise's gradients are uncorrelated with the picture's).
+// energy in one, E|hp|^2 = E|signal|^2 + E|noise|^2; the structure tensor comes from the cross
+// products of the two renders' gradients (gradient_stats says why).
 void structure_stats(const Prepared& p, const Prepared* twin, const CompareOptions& o, ImageStats& s) {
   const int w = p.lum.width, h = p.lum.height, r = o.scale_px / 2;
   const Plane full = box_filter(p.covered, r);
@@ -248,31 +295,29 @@ void structure_stats(const Prepared& p, const Prepared* twin, const CompareOptio
     return;
   }
   const Plane hp = high_pass(p, r);
-  Plane noise;  // (hp - hp_twin) / sqrt 2: one render's noise, in distribution
-  if (twin) {
-    noise = high_pass(*twin, r);
-    for (size_t i = 0; i < noise.size(); ++i)
-      noise.v[i] = float((hp.v[i] - noise.v[i]) / std::numbers::sqrt2);
-  }
+  Plane hp_twin;
+  if (twin) hp_twin = high_pass(*twin, r);
   double e2 = 0, en = 0, mean = 0;
   for (size_t i = 0; i < hp.size(); ++i)
     if (interior.v[i] > 0) {
       e2 += double(hp.v[i]) * hp.v[i], mean += p.premul.v[i];
-      if (twin) en += double(noise.v[i]) * noise.v[i];
+      // (hp - hp_twin) / sqrt 2 is one render's noise, in distribution: half the energy of the
+      // difference is the noise's.
+      if (twin) en += 0.5 * double(hp.v[i] - hp_twin.v[i]) * (hp.v[i] - hp_twin.v[i]);
     }
   mean /= double(n);
   s.strand_contrast_raw = mean > 0 ? std::sqrt(e2 / double(n)) / mean : kNaN;
   s.noise_fraction = twin && e2 > 0 ? std::min(1.0, en / e2) : kNaN;
   s.strand_contrast = mean > 0 ? std::sqrt(std::max(0.0, e2 - en) / double(n)) / mean : kNaN;
 
-  Tensor t = tensor_of(hp, interior);
-  if (twin) {
-    const Tensor tn = tensor_of(noise, interior);
-    for (size_t i = 0; i < t.used.size(); ++i)
-      t.xx.v[i] -= tn.xx.v[i], t.xy.v[i] -= tn.xy.v[i], t.yy.v[i] -= tn.yy.v[i];
-    t.sxx -= tn.sxx, t.sxy -= tn.sxy, t.syy -= tn.syy;
+  const Gradients g = gradients_of(hp, interior);
+  if (!twin) {
+    s.gradients = gradient_stats(tensor_of(g, g), nullptr, nullptr, r);
+    return;
   }
-  s.gradients = gradient_stats(t, r, twin != nullptr);
+  const Gradients gt = gradients_of(hp_twin, interior);
+  const Tensor own = tensor_of(g, g), own_twin = tensor_of(gt, gt);
+  s.gradients = gradient_stats(tensor_of(g, gt), &own, &own_twin, r);
 }
 
 ImageStats image_stats(const Prepared& p, const Prepared* twin, const CompareOptions& o,

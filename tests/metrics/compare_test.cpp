@@ -212,6 +212,56 @@ TEST(Compare, TwinTakesTheReferencesNoiseOutOfItsStructure) {
   }
 }
 
+// Fur-like structure: white noise smeared along x over 5 pixels (short streaks, local coherence
+// about a half, as the references' fur), on a larger picture so the windows' statistics settle.
+Plane streaks(uint64_t seed, int size) {
+  Rng rng(seed);
+  Plane n(size, size), out(size, size);
+  for (float& v : n.v) v = rng.uniform();
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      float sum = 0;
+      for (int k = -2; k <= 2; ++k) sum += n.at(std::clamp(x + k, 0, size - 1), y);
+      out.at(x, y) = 0.2f * (1.0f + 1.6f * (sum / 5 - 0.5f));
+    }
+  return out;
+}
+
+// Path-tracing noise blurs a window's structure tensor in every direction; the twin must take it
+// out of the local coherence without inventing coherence (subtracting a noise tensor estimated
+// from the difference of the two renders did: the noise's fluctuations in each window read as
+// anisotropy, +0.07 on fur at a 70 % noise share) and, at a noise share like the 128-sample
+// references' (about 30 %), come within 0.02 of the clean picture's. At the 32-sample share
+// (70 %) the per-window estimate still falls about 0.1 short (a square root of a noisy square is
+// low on average), which is why the references have 128 samples (docs/references.md).
+TEST(Compare, TwinLocalCoherenceIsNotInflatedByTheNoise) {
+  constexpr int kBig = 256;
+  const Plane clean = streaks(5, kBig);
+  auto noisy = [&](uint64_t seed, float rms) {
+    Rng rng(seed);
+    Plane p = clean;
+    for (float& v : p.v) v *= std::max(0.0f, 1.0f + rms * std::sqrt(12.0f) * (rng.uniform() - 0.5f));
+    return disc(p, 120);
+  };
+  const Image a = disc(clean, 120);
+  const double truth = cmp(a, a).b.gradients.local_coherence;
+  ASSERT_GT(truth, 0.3);
+  ASSERT_LT(truth, 0.8);
+  const NamedImage na = named(a, "a.png");
+  for (const float rms : {0.13f, 0.3f}) {
+    const NamedImage nb = named(noisy(11, rms), "b.png"), nt = named(noisy(12, rms), "twin.png");
+    const CompareResult r = compare_images(na, nb, nullptr, {}, &nt);
+    const double share = r.b.noise_fraction, est = r.b.gradients.local_coherence;
+    SCOPED_TRACE(::testing::Message()
+                 << "noise share " << share << ", truth " << truth << ", estimate " << est);
+    EXPECT_LE(est, truth + 0.01);
+    if (share < 0.5) {
+      EXPECT_NEAR(est, truth, 0.02);
+    }
+    EXPECT_NEAR(r.b.strand_contrast, r.a.strand_contrast, 0.03 * r.a.strand_contrast);
+  }
+}
+
 TEST(Compare, BlackRingInsideCoverageIsCountedAndFlagged) {
   const Plane t = texture(9);
   const Image ref = disc(t, 40);
