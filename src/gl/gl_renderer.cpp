@@ -397,7 +397,7 @@ void GlRenderer::Impl::build_micropolygons(const GlScene& s, const Camera& cam) 
   glProgramUniform2f(p.id(), p.uniform("u_image_size"), float(std::max(1, mp.image_width)),
                      float(std::max(1, mp.image_height)));
   glProgramUniform1f(p.id(), p.uniform("u_strand_texels"), mp.strand_texels);
-  glProgramUniform1f(p.id(), p.uniform("u_max_sharpen"), kMaxSharpen);
+  glProgramUniform1f(p.id(), p.uniform("u_max_sharpen"), mp.max_sharpen);
   glProgramUniform1i(p.id(), p.uniform("u_view_count"), GLint(s.unit->views.size()));
   glProgramUniform1i(p.id(), p.uniform("u_anisotropic"), s.unit->kind == UnitKind::Anisotropic ? 1 : 0);
   glProgramUniform1i(p.id(), p.uniform("u_blend_views"), s.select == UnitSelect::Blend ? 1 : 0);

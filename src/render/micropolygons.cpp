@@ -122,7 +122,7 @@ void build_micropolygons(const Vec3* positions, const Vec3* normals, const Vec3*
       const float h_px = height / px, w_px = glm::length(f.ph) / px;
       const float footprint = std::max(
           0.0f, std::max(std::log2(img_h / std::max(h_px, 1e-3f)), std::log2(img_w / std::max(w_px, 1e-3f))));
-      m.lod = micropolygon_lod(footprint, prm.strand_texels);
+      m.lod = micropolygon_lod(footprint, prm.strand_texels, prm.max_sharpen);
     }
   });
 }

@@ -687,7 +687,12 @@ void draw_tiles(const PatternTileContext& ctx, const Sampler& sampler, int K, bo
     });
   };
   if (color) {
-    K == 3 ? run.template operator()<3, true>() : run.template operator()<0, true>();
+    if (K == 3)
+      run.template operator()<3, true>();
+    else if (K == 5)
+      run.template operator()<5, true>();
+    else
+      run.template operator()<0, true>();
     return;
   }
   switch (K) {
@@ -702,6 +707,9 @@ void draw_tiles(const PatternTileContext& ctx, const Sampler& sampler, int K, bo
       break;
     case 4:
       run.template operator()<4, false>();
+      break;
+    case 5:
+      run.template operator()<5, false>();
       break;
     default:
       run.template operator()<0, false>();

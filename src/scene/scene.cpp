@@ -89,6 +89,7 @@ void Scene::derive() {
     p.image_width = unit_->views.front().image.width();
     p.image_height = unit_->views.front().image.height();
     p.strand_texels = desc_.pattern.mip_level == MipLevel::Strand ? unit_->texture.strand_width() : 0.0f;
+    p.max_sharpen = desc_.pattern.mip_sharpen;
   }
 
   pattern_.thresholds = desc_.pattern.thresholds;

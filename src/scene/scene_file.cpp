@@ -69,6 +69,7 @@ void read_pattern(JsonReader r, PatternDesc& d) {
   d.single_traversal = r.boolean("single_traversal", d.single_traversal);
   d.threshold_jitter = float(r.number("threshold_jitter", d.threshold_jitter, 0.0, 0.5));
   d.mip_level = r.enumeration("mip_level", d.mip_level, kMipLevelNames);
+  d.mip_sharpen = float(r.number("mip_sharpen", d.mip_sharpen, 0.0, kMaxSharpen));
   d.body_gray = float(r.number("body_gray", d.body_gray, -1.0, 1.0));
   r.finish();
 }

@@ -322,8 +322,11 @@ TEST(Micropolygon, LodFromStrandWidth) {
   // for a coarser level, however much coarser up to kMaxSharpen.
   EXPECT_FLOAT_EQ(micropolygon_lod(3.2f, 2.0f), 1.0f);
   EXPECT_FLOAT_EQ(micropolygon_lod(2.5f, 4.0f), 2.0f);
-  // Never more than kMaxSharpen levels finer than the footprint's.
+  // Never more than kMaxSharpen levels finer than the footprint's, or the scene's own limit.
   EXPECT_FLOAT_EQ(micropolygon_lod(5.5f, 2.0f), 5.5f - kMaxSharpen);
+  EXPECT_FLOAT_EQ(micropolygon_lod(3.2f, 2.0f, 0.5f), 2.7f);
+  EXPECT_FLOAT_EQ(micropolygon_lod(3.2f, 2.0f, 0.0f), 3.2f);  // 0: the footprint's level
+  EXPECT_FLOAT_EQ(micropolygon_lod(1.2f, 2.0f, 0.5f), 1.0f);  // the strand's level when nearer
   // Strands as wide as a pixel or wider: the footprint's level (never coarser).
   EXPECT_FLOAT_EQ(micropolygon_lod(0.5f, 2.0f), 0.5f);
   EXPECT_FLOAT_EQ(micropolygon_lod(0.0f, 8.0f), 0.0f);

@@ -18,15 +18,16 @@ namespace {
 // furry bunny with many small micropolygons, a few pixels high, the mip level chosen by `rule`.
 // The threshold jitter is held at 0: on the footprint's blurred levels it turns the soft tufts
 // into per-micropolygon grain, which the contrast would count as strands.
-double dense_fur_contrast(const std::string& rule, const std::string& jitter = "0") {
+double dense_fur_contrast(const std::string& rule, const std::string& jitter = "0",
+                          const std::string& sharpen = "3") {
   // The synthetic fur (data/units/fur): its tufts are the strands these numbers were written for
   // (the acquired unit the scene uses now, lit by a white environment, has less contrast: 0.32).
   const std::filesystem::path root(PELT_SOURCE_DIR);
   const Scene scene(
       parse_scene(root / "examples/bunny_fur.json",
                   {"sampling.count=40000", "micropolygons.size=0.015", "pattern.mip_level=" + rule,
-                   "pattern.threshold_jitter=" + jitter, "image.width=256", "image.height=256",
-                   "unit.path=" + (root / "data/units/fur").string(),
+                   "pattern.mip_sharpen=" + sharpen, "pattern.threshold_jitter=" + jitter, "image.width=256",
+                   "image.height=256", "unit.path=" + (root / "data/units/fur").string(),
                    "btf.path=" + (root / "data/btf/fur.pbtf").string()}));
   CpuRenderer r(scene);
   const metrics::NamedImage a{r.render(scene.camera()).final, rule};
@@ -44,6 +45,13 @@ TEST(Detail, DenseSmallMicropolygonsKeepTheirStrands) {
   EXPECT_GT(strand, 1.5 * footprint);
   EXPECT_GT(strand, 0.3);
   EXPECT_GT(dense_fur_contrast("strand", "0.3"), 0.3);  // and with the threshold jitter
+  // pattern.mip_sharpen limits how much finer: one level keeps part of the strands' contrast, 0
+  // is the footprint's level.
+  const double one = dense_fur_contrast("strand", "0", "1");
+  std::printf("mip_sharpen 1: %.3f\n", one);
+  EXPECT_GT(one, 1.15 * footprint);
+  EXPECT_LT(one, strand / 1.15);
+  EXPECT_EQ(dense_fur_contrast("strand", "0", "0"), footprint);
 }
 
 }  // namespace pelt

@@ -53,6 +53,16 @@ TEST(Scene, MeshCreaseAngle) {
             "scene.json: mesh.crease_deg: expected a number in [0, 180], got \"sharp\"");
 }
 
+// pattern.mip_sharpen: the strand rule's limit in levels, 0 (the footprint's level) to 3.
+TEST(Scene, MipSharpenKey) {
+  EXPECT_EQ(parse_scene_text(kMinimal, "scene.json", "/base").pattern.mip_sharpen, PatternDesc{}.mip_sharpen);
+  EXPECT_EQ(
+      parse_scene_text(kMinimal, "scene.json", "/base", {"pattern.mip_sharpen=0.5"}).pattern.mip_sharpen,
+      0.5f);
+  EXPECT_EQ(error_of(kMinimal, {"pattern.mip_sharpen=4"}),
+            "scene.json: pattern.mip_sharpen (from --set): expected a number in [0, 3], got 4");
+}
+
 // The look keys of issue 19: their defaults (the root anchor, no inset, culling 30 degrees past
 // the silhouette, the unit as a mean-1 modulation) and their values.
 TEST(Scene, AnchoringCullingAndUnitNormalizeKeys) {

@@ -112,11 +112,13 @@ struct MicropolygonParams {
   // The unit's strand width in level-0 texels (UnitTexture::strand_width) for the strand rule
   // of micropolygon_lod; 0: the footprint rule (pattern.mip_level = footprint).
   float strand_texels = 0.0f;
+  float max_sharpen = 3.0f;  // the strand rule's limit in levels (PatternDesc::mip_sharpen, <= kMaxSharpen)
 };
 
 // The strand rule never samples the unit more than 2^kMaxSharpen times finer than the pixel
 // footprint: beyond that the alpha test would see under 1/64 of the texels under a pixel, and the
-// picture would turn into noise that changes with every small camera move.
+// picture would turn into noise that changes with every small camera move. A scene's
+// pattern.mip_sharpen sets a limit at or below it.
 inline constexpr float kMaxSharpen = 3.0f;
 
 // The mip level of a micropolygon whose pixel footprint asks for level `footprint_lod` (log2 of
@@ -126,11 +128,13 @@ inline constexpr float kMaxSharpen = 3.0f;
 // from the gaps beside it: it samples the level at which a strand is one texel wide,
 // log2(strand_texels), when that is finer than the footprint's, so a sub-pixel strand is still drawn
 // by the alpha test as a line about a pixel wide, with the contrast of the unit's image; never
-// more than kMaxSharpen levels finer than the footprint's.
-inline float micropolygon_lod(float footprint_lod, float strand_texels) {
+// more than `max_sharpen` levels finer than the footprint's (a strand a quarter of a pixel wide
+// drawn a whole pixel wide has four times its share of the pixel: with the limit at 3 the fur's
+// strand contrast was 1.34 times the path tracer's).
+inline float micropolygon_lod(float footprint_lod, float strand_texels, float max_sharpen = kMaxSharpen) {
   if (!(strand_texels > 0.0f)) return footprint_lod;
   const float strand_level = strand_texels > 1.0f ? std::log2(strand_texels) : 0.0f;
-  return std::min(footprint_lod, std::max(strand_level, footprint_lod - kMaxSharpen));
+  return std::min(footprint_lod, std::max(strand_level, footprint_lod - max_sharpen));
 }
 
 // Builds the micropolygons of all points for `camera` (parallel; deterministic output order =

@@ -44,6 +44,11 @@ inline constexpr auto kMipLevelNames =
 // The scene file's "pattern" section (docs/scene.md).
 struct PatternDesc {
   MipLevel mip_level = MipLevel::Strand;
+  // The strand rule's limit: at most this many levels finer than the footprint's (0: the
+  // footprint's level; at most kMaxSharpen). See micropolygon_lod and docs/fidelity.md,
+  // "Session 12": against the 256-sample references, drawing a sub-pixel strand a pixel wide
+  // (the limit of 3 before) doubled its contrast.
+  float mip_sharpen = 3.0f;
   std::vector<float> thresholds{0.4f, 0.5f, 0.6f};  // §4.4
   bool single_traversal = true;                     // all thresholds in one traversal
   // Gray of the body where no micropolygon covers it (gaps between strands); NaN = half the

@@ -20,7 +20,7 @@ uniform int u_cull;
 uniform float u_cull_min_cos;
 uniform vec2 u_image_size;
 uniform float u_strand_texels;  // MicropolygonParams::strand_texels
-uniform float u_max_sharpen;    // kMaxSharpen
+uniform float u_max_sharpen;    // MicropolygonParams::max_sharpen
 uniform int u_view_count;
 uniform int u_anisotropic;
 uniform int u_blend_views;
