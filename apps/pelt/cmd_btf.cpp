@@ -180,8 +180,8 @@ void register_btf_synth(CLI::App& btf) {
   sub->add_option("--seed", o.seed, "Seed of the procedural patch");
   sub->add_option(
       "--fibre", o.fibre,
-      "Fibre model: kajiya-kay (default: the closer to a Cycles acquisition of fur) or lambert "
-      "(an energy-conserving cylinder with multiple scattering, about twice too dark against it)");
+      "Fibre model: kajiya-kay (default), chiang (Chiang et al. 2016's hair fibre, Cycles' Principled "
+      "Hair, with forward and multiple scattering) or lambert (an energy-conserving cylinder)");
   add_precision_option(*sub, o.precision);
   add_common_options(*sub);
   add_force_option(*sub);

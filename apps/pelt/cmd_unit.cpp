@@ -99,8 +99,8 @@ void register_unit_synth(CLI::App& unit) {
   sub->add_option("--name", o.synth.name, "The unit's name (empty: the preset's)");
   sub->add_option(
       "--fibre", o.fibre,
-      "Fibre model: kajiya-kay (default: the closer to a Cycles acquisition of fur) or lambert "
-      "(an energy-conserving cylinder with multiple scattering, about 2.5 times too dark against it)");
+      "Fibre model: kajiya-kay (default), chiang (Chiang et al. 2016's hair fibre, Cycles' Principled "
+      "Hair, with forward and multiple scattering) or lambert (an energy-conserving cylinder)");
   sub->add_option("-o,--output", o.out, "Output unit folder (an existing unit is replaced only with --force)")
       ->required();
   add_common_options(*sub);

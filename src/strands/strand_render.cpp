@@ -3,11 +3,14 @@
 // energy-conserving Lambertian-cylinder model with multiple scattering, or Kajiya–Kay).
 #include <pelt/strands/strands.h>
 
+#include "chiang_fibre.h"
+
 #include <pelt/core/error.h>
 #include <pelt/core/memory.h>
 #include <pelt/core/parallel.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 
@@ -182,13 +185,22 @@ float FibreScattering::multiple(float a, float mu0, float mu, float layer_opacit
 }
 
 const char* fibre_model_name(FibreModel model) {
-  return model == FibreModel::KajiyaKay ? "kajiya-kay" : "lambert";
+  switch (model) {
+    case FibreModel::KajiyaKay:
+      return "kajiya-kay";
+    case FibreModel::Chiang:
+      return "chiang";
+    case FibreModel::Lambert:
+      break;
+  }
+  return "lambert";
 }
 
 FibreModel parse_fibre_model(const std::string& name) {
   if (name == "lambert") return FibreModel::Lambert;
   if (name == "kajiya-kay") return FibreModel::KajiyaKay;
-  throw UsageError("unknown fibre model '" + name + "' (choose lambert or kajiya-kay)");
+  if (name == "chiang") return FibreModel::Chiang;
+  throw UsageError("unknown fibre model '" + name + "' (choose chiang, kajiya-kay or lambert)");
 }
 
 namespace {
@@ -630,6 +642,69 @@ LayerScattering layer_of(const Flat& f, float period, const Vec3& l, float fiber
   return layer;
 }
 
+// ---- FibreModel::Chiang: the fibres as scatterers ----
+//
+// Multiple scattering for the Chiang fibre (issue 20 point 4), by the similarity relation
+// (van de Hulst), with the fibre's own albedo ω and asymmetry g (chiang_fibre.h; forwards, g > 0:
+// fur lit across the fibres ω ≈ 0.9, g ≈ 0.4–0.5), in two parts:
+//  - Forward scattering through the patch (dual scattering's "global" part, Zinke et al. 2008,
+//    reduced to its transmittance): the light a fibre sends on (its forward share ω g, mostly TT)
+//    is counted as not stopped, so a point behind n fibres gets exp(−n (1 − ω g)) per channel
+//    instead of exp(−n). n is read from the opacity shadow map as its optical depth over
+//    `fiber_opacity` (the map deposits opacity × area; a Chiang fibre stops all the light on its
+//    width and the lobes say where it goes), and ω g is the layer's mean towards that light
+//    (chiang_layer). Zinke's spread of the forward lobe over many fibres is left out: the
+//    transmittance is taken along the light's own direction, and the point scatters it by its own
+//    S̄. The base behind the fibres gets the same coloured transmittance.
+//  - The rest of the light scattered two or more times (dual scattering's "local" back-scattering
+//    and the diffuse part): the similarity relation's isotropic layer of albedo
+//    ω' = ω (1 − g) / (1 − ω g) and optical depth n (1 − ω g), Chandrasekhar–Hapke's
+//    FibreScattering::multiple (the same term as FibreModel::Lambert's, here with g > 0, so
+//    ω' < ω), added to every fibre of a periodic patch (Tile framing), unshadowed. Its single
+//    scattering is the first part's; a lone tuft gets the first part only.
+// Toward the eye the fibres stay opaque (compositing by coverage): the light that reaches the eye
+// through a fibre in front (its TT towards the eye) is left to the second part.
+
+using AbsorptionRgb = std::array<ChiangFibre::AbsorptionIndex, 3>;
+
+// Each strand's absorption per channel, from its albedo read as Principled Hair's "Color".
+std::vector<AbsorptionRgb> strand_absorption(const Flat& f, float radial_roughness) {
+  std::vector<AbsorptionRgb> out(f.albedo.size());
+  for (size_t i = 0; i < f.albedo.size(); ++i)
+    for (int c = 0; c < 3; ++c)
+      out[i][size_t(c)] =
+          ChiangFibre::absorption_index(ChiangFibre::absorption_from_color(f.albedo[i][c], radial_roughness));
+  return out;
+}
+
+// The fibres towards the light from l (unit) as a layer: ω and ω g per channel, each weighted by
+// the light a segment intercepts (its projected area across l), and the number of fibres crossed
+// down to the base (their projected area over the period's area across the beam).
+void chiang_layer(const Flat& f, const std::vector<AbsorptionRgb>& absorb, const ChiangFibre& fibre,
+                  float period, const Vec3& l, Vec3& albedo, Vec3& forward, float& crossings) {
+  double area = 0.0, w_alb[3] = {0, 0, 0}, w_fwd[3] = {0, 0, 0};
+  for (size_t k = 0; k < f.seg.size(); ++k) {
+    const uint32_t i0 = f.seg[k];
+    const Vec3 d = f.pos[i0 + 1] - f.pos[i0];
+    const float len = glm::length(d);
+    if (!(len > 0.0f)) continue;
+    const double a = double((f.rad[i0] + f.rad[i0 + 1]) * glm::length(glm::cross(d, l)));
+    const float sin_ti = std::min(1.0f, std::abs(glm::dot(d, l)) / len);
+    const AbsorptionRgb& idx = absorb[f.seg_strand[k]];
+    area += a;
+    for (int c = 0; c < 3; ++c) {
+      const double w = double(fibre.albedo(sin_ti, idx[size_t(c)]));
+      w_alb[c] += a * w, w_fwd[c] += a * w * double(fibre.asymmetry(sin_ti, idx[size_t(c)]));
+    }
+  }
+  for (int c = 0; c < 3; ++c) {
+    albedo[c] = area > 0.0 ? float(w_alb[c] / area) : 0.0f;
+    forward[c] = area > 0.0 ? std::max(0.0f, float(w_fwd[c] / area)) : 0.0f;
+  }
+  crossings =
+      period > 0.0f && l.z > 0.02f ? float(area / (double(period) * double(period) * double(l.z))) : 0.0f;
+}
+
 // Shading of the composited records of a pixel, per light, into premultiplied colour.
 struct Shader {
   const Flat& f;
@@ -644,6 +719,11 @@ struct Shader {
   // each light ([strand * lights + light]).
   FibreScattering fs;
   std::vector<Vec3> multiple;
+  // FibreModel::Chiang: the fibre, each strand's absorption, and per light the exponent that turns
+  // the shadow map's transmittance into the forward-scattered one and the multiple scattering.
+  const ChiangFibre* chiang = nullptr;
+  std::vector<AbsorptionRgb> absorb;
+  std::vector<Vec3> extinction, chiang_multiple;
 
   Shader(const Flat& flat, const StrandLighting& lit, const StrandRenderOptions& o, const StrandShading& s,
          const Projector& pr, bool sum)
@@ -664,6 +744,36 @@ struct Shader {
       Lc[l] = lighting.lights[l].color;
     }
     if (opt.fibre == FibreModel::Lambert) prepare_lambert(pr);
+    if (opt.fibre == FibreModel::Chiang) prepare_chiang(pr);
+  }
+  // The Chiang fibre's per-light terms from the lighting's layers (see "FibreModel::Chiang" above).
+  void prepare_chiang(const Projector& pr) {
+    const size_t NL = Ld.size();
+    PELT_CHECK(lighting.layer_albedo.size() == NL && lighting.layer_forward.size() == NL &&
+               lighting.layer_crossings.size() == NL)
+        << "lighting computed for another fibre model";
+    chiang = &ChiangFibre::shared(sh.roughness, sh.roughness, sh.ior);
+    absorb = strand_absorption(f, sh.roughness);
+    extinction.resize(NL), chiang_multiple.assign(NL, Vec3(0.0f));
+    const float crossing_depth = std::max(opt.fiber_opacity, 1e-3f);  // the map's depth per fibre crossed
+    for (size_t l = 0; l < NL; ++l) {
+      for (int c = 0; c < 3; ++c) {
+        const float w = std::clamp(lighting.layer_albedo[l][c], 0.0f, 1.0f);
+        const float wg = std::clamp(lighting.layer_forward[l][c], 0.0f, w);
+        extinction[l][c] = std::max(1e-3f, 1.0f - wg) / crossing_depth;
+        if (pr.tile && w > 0.0f)
+          chiang_multiple[l][c] =
+              FibreScattering::multiple(w, wg / w, Ld[l].z, V.z, lighting.layer_crossings[l]);
+      }
+    }
+  }
+  // The shadow map's transmittance t towards light l as the forward-scattered one (Chiang fibre).
+  Vec3 forward_transmittance(float t, size_t l) const {
+    if (!(t > 0.0f)) return Vec3(0.0f);
+    if (t >= 1.0f) return Vec3(1.0f);
+    const float lt = std::log(t);
+    return Vec3(std::exp(lt * extinction[l].x), std::exp(lt * extinction[l].y),
+                std::exp(lt * extinction[l].z));
   }
   // In Tile framing, the multiple scattering of each strand's fibres (albedo and asymmetry) in the
   // layer towards each light, the fibres spread evenly over the period (layer_of).
@@ -703,7 +813,8 @@ struct Shader {
     for (size_t l = 0; l < NL; ++l) {
       const float tr = (G[c00 * NL + l] * (1 - tx) + G[c10 * NL + l] * tx) * (1 - ty) +
                        (G[c01 * NL + l] * (1 - tx) + G[c11 * NL + l] * tx) * ty;
-      add(acc, l, w, Lc[l] * opt.ground_albedo * (std::max(0.0f, Ld[l].z) * tr + opt.ambient));
+      const Vec3 trc = chiang ? forward_transmittance(tr, l) : Vec3(tr);
+      add(acc, l, w, Lc[l] * opt.ground_albedo * (std::max(0.0f, Ld[l].z) * trc + opt.ambient));
     }
   }
   // A fibre fragment, FibreModel::Lambert: single scattering shadowed and weighted by the fibre's
@@ -724,10 +835,31 @@ struct Shader {
           Lc[l] * (tr * (a * diffuse + Vec3(spec)) + multiple[size_t(si) * NL + l] + a * opt.ambient));
     }
   }
+  // A fibre fragment, FibreModel::Chiang: π S̄ (the width average, chiang_fibre.h) under the
+  // forward-scattered transmittance, plus the multiple scattering.
+  void fibre_chiang(const Record& r, float* acc) const {
+    const size_t NL = Ld.size();
+    const uint32_t v0 = f.seg[r.seg], v1 = v0 + 1, si = f.seg_strand[r.seg];
+    const Vec3 T = normalize_or(f.tan[v0] + r.s * (f.tan[v1] - f.tan[v0]), f.tan[v0]);
+    const Vec3 a = f.albedo[si];
+    const ChiangFibre::AbsorptionIndex* idx = absorb[si].data();
+    const float* t0 = lighting.point_transmittance.data() + size_t(v0) * NL;
+    const float* t1 = lighting.point_transmittance.data() + size_t(v1) * NL;
+    for (size_t l = 0; l < NL; ++l) {
+      const Vec3 tr = forward_transmittance(t0[l] + r.s * (t1[l] - t0[l]), l);
+      const Vec3 single =
+          tr.x + tr.y + tr.z > 0.0f ? kPi * chiang->width_averaged(T, Ld[l], V, idx) : Vec3(0.0f);
+      add(acc, l, r.w, Lc[l] * (single * tr + chiang_multiple[l] + a * opt.ambient));
+    }
+  }
   // A fibre fragment, FibreModel::KajiyaKay.
   void fibre(const Record& r, float* acc) const {
     if (opt.fibre == FibreModel::Lambert) {
       fibre_lambert(r, acc);
+      return;
+    }
+    if (opt.fibre == FibreModel::Chiang) {
+      fibre_chiang(r, acc);
       return;
     }
     const size_t NL = Ld.size();
@@ -844,6 +976,18 @@ StrandLighting light_strands(const StrandPatch& patch, const std::vector<StrandL
                    L.ground_transmittance.data() + l, L.ground_resolution, NL);
     }
   });
+  if (options.fibre == FibreModel::Chiang) {
+    const ChiangFibre& fibre =
+        ChiangFibre::shared(patch.shading.roughness, patch.shading.roughness, patch.shading.ior);
+    const std::vector<AbsorptionRgb> absorb = strand_absorption(f, patch.shading.roughness);
+    L.layer_albedo.assign(NL, Vec3(0.0f)), L.layer_forward.assign(NL, Vec3(0.0f)),
+        L.layer_crossings.assign(NL, 0.0f);
+    parallel_for(NL, 1, [&](size_t b, size_t e) {
+      for (size_t l = b; l < e; ++l)
+        chiang_layer(f, absorb, fibre, patch.period, glm::normalize(lights[l].direction), L.layer_albedo[l],
+                     L.layer_forward[l], L.layer_crossings[l]);
+    });
+  }
   return L;
 }
 

@@ -231,11 +231,11 @@ void build_tuft(StrandPreset preset, Rng& rng, bool for_patch, std::vector<Stran
 StrandShading preset_shading(StrandPreset preset) {
   switch (preset) {
     case StrandPreset::Fur:
-      return {1.0f, 0.30f, 60.0f};
+      return {1.0f, 0.30f, 60.0f, 0.30f};
     case StrandPreset::Carpet:
-      return {1.0f, 0.12f, 25.0f};
+      return {1.0f, 0.12f, 25.0f, 0.45f};
     case StrandPreset::Towel:
-      return {1.0f, 0.05f, 12.0f};
+      return {1.0f, 0.05f, 12.0f, 0.60f};
   }
   return {};
 }

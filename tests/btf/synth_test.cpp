@@ -109,9 +109,32 @@ TEST(Synth, FibreOptionReachesTheRendererAndChangesTheBtf) {
   r = testing::run_pelt("btf synth --preset fur --size 8 --fibre marschner -o '" + (tmp / "x.pbtf").string() +
                         "'");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("unknown fibre model 'marschner' (choose lambert or kajiya-kay)"), std::string::npos)
+  EXPECT_NE(r.err.find("unknown fibre model 'marschner' (choose chiang, kajiya-kay or lambert)"),
+            std::string::npos)
       << r.err;
   EXPECT_FALSE(fs::exists(tmp / "x.pbtf"));
+}
+
+// The Chiang fibre (issue 20.4): reachable by name, and its fur scatters forwards — over the
+// views at 75°, a light at 75° opposite the eye gives several times what the same light gives on
+// the eye's side, as in the acquired fur (0.86 against 0.11 on average; size 64: 0.61 against
+// 0.10; Kajiya–Kay 0.21 against 0.25; docs/btf.md, "Session 12").
+TEST(Synth, ChiangFibreScattersFurForwards) {
+  testing::TempDir tmp;
+  const std::string out = (tmp / "chiang.pbtf").string();
+  const auto r = testing::run_pelt("btf synth --preset fur --size 8 --fibre chiang -q -o '" + out + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const LowPassBtf b = read_pbtf(out);
+  EXPECT_NE(b.description.find("chiang fibres"), std::string::npos) << b.description;
+  double opposite = 0.0, same = 0.0;
+  for (int k = 0; k < 24; ++k) {
+    const float phi = 15.0f * float(k);
+    const Vec3 v = direction_from_angles(75, phi);
+    opposite += b.eval(Vec2(0.5f), v, direction_from_angles(75, phi + 180.0f)).y;
+    same += b.eval(Vec2(0.5f), v, direction_from_angles(75, phi)).y;
+  }
+  EXPECT_GT(opposite, 3.0 * same);
+  EXPECT_LT(opposite / 24.0, 1.0);
 }
 
 TEST(Synth, UnknownPresetIsAUsageError) {

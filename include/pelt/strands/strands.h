@@ -70,9 +70,9 @@ namespace pelt {
 enum class StrandPreset { Fur, Carpet, Towel };
 
 // How a fibre scatters light (see above).
-enum class FibreModel { Lambert, KajiyaKay };
+enum class FibreModel { Lambert, KajiyaKay, Chiang };
 
-// "lambert", "kajiya-kay".
+// "lambert", "kajiya-kay", "chiang".
 const char* fibre_model_name(FibreModel model);
 // Parses a fibre model name; throws UsageError listing the choices.
 FibreModel parse_fibre_model(const std::string& name);
@@ -93,6 +93,10 @@ struct StrandShading {
   float diffuse = 1.0f;
   float specular = 0.25f;
   float shininess = 60.0f;
+  // FibreModel::Chiang: the longitudinal and the radial roughness (both this, as the references
+  // set Principled Hair's) and the index of refraction.
+  float roughness = 0.3f;
+  float ior = 1.55f;
 };
 
 struct StrandPatch {
@@ -202,6 +206,12 @@ struct StrandLighting {
   std::vector<float> ground_transmittance;
   int ground_resolution = 0;
   float period = 0.0f;
+  // FibreModel::Chiang only, per light: the fibres as a layer of scatterers towards it (their
+  // albedo ω and forward share ω g per channel, each the mean over the fibres weighted by the light
+  // they intercept, and the number of fibres the light crosses down to the base, were they spread
+  // evenly over the period; 0 for a lone tuft). Empty for the other models.
+  std::vector<Vec3> layer_albedo, layer_forward;
+  std::vector<float> layer_crossings;
 };
 
 // Shadowing of `patch` for `lights` (all 1 when options.self_shadowing is off). Lights below the
