@@ -2,16 +2,16 @@
 # Remakes the bundled BTFs data/btf/{fur,carpet,towel}.pbtf with `pelt btf synth` (K = 1,
 # 64 x 64 pixels per image, seed 1) and the pictures of docs/btf.md. Run from the repository
 # root after building (cmake --build build --target pelt).
-# The bundled BTFs keep the Kajiya-Kay fibre (--fibre kajiya-kay, now also the default): the
-# energy-conserving --fibre lambert is about twice too dark against the acquired fur
-# (docs/btf.md, `pelt btf compare`). The acquired fur is data/btf/fur_acquired.pbtf
-# (scripts/make_acquired.sh). The bundled files predate session 10's shadow-map change: remaking
-# them now changes them (and the golden images drawn with them).
+# The bundled BTFs use the Chiang fibre (--fibre chiang, also the default since session 12): the
+# closest of the fibre models to the acquired BTFs (docs/btf.md, "Session 12: the Chiang fibre",
+# `pelt btf compare`; Kajiya-Kay is 1.6-1.8 times too bright). The acquired ones are
+# data/btf/M_acquired.pbtf (scripts/make_acquired.sh). Remaking the bundled files changes the
+# golden images drawn with them.
 set -euo pipefail
 pelt=${PELT:-build/pelt}
 mkdir -p data/btf docs/images
 for preset in fur carpet towel; do
-  "$pelt" btf synth --preset "$preset" --fibre kajiya-kay --lowpass 1 --size 64 --seed 1 --force -o "data/btf/$preset.pbtf"
+  "$pelt" btf synth --preset "$preset" --fibre chiang --lowpass 1 --size 64 --seed 1 --force -o "data/btf/$preset.pbtf"
 done
 "$pelt" btf table data/btf/fur.pbtf --cell 6 -o docs/images/btf_fur_table.png
 tmp=$(mktemp -d)

@@ -6,10 +6,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 pelt="${1:-build/pelt}"
 mkdir -p data/units docs/images
-"$pelt" unit synth --preset fur --fibre kajiya-kay --angles 160,130,90,40,10 --size 128 --seed 1 --force -o data/units/fur
-"$pelt" unit synth --preset carpet --fibre kajiya-kay --angles 160,130,90,40,10 --size 128 --seed 1 --force -o data/units/carpet
-"$pelt" unit synth --preset towel --fibre kajiya-kay --angles 160,130,90,40,10 --size 128 --seed 1 --force -o data/units/towel
-"$pelt" unit synth --preset fur --fibre kajiya-kay --angles 160,130,90,40,10 --phi 0,90,180,270 --size 64 --seed 1 --name fur_aniso --force -o data/units/fur_aniso
+"$pelt" unit synth --preset fur --fibre chiang --angles 160,130,90,40,10 --size 128 --seed 1 --force -o data/units/fur
+"$pelt" unit synth --preset carpet --fibre chiang --angles 160,130,90,40,10 --size 128 --seed 1 --force -o data/units/carpet
+"$pelt" unit synth --preset towel --fibre chiang --angles 160,130,90,40,10 --size 128 --seed 1 --force -o data/units/towel
+"$pelt" unit synth --preset fur --fibre chiang --angles 160,130,90,40,10 --phi 0,90,180,270 --size 64 --seed 1 --name fur_aniso --force -o data/units/fur_aniso
 "$pelt" unit sheet data/units/fur data/units/carpet data/units/towel --height 128 -o docs/images/units_contact_sheet.png
 "$pelt" unit sheet data/units/fur_aniso --height 64 --columns 20 -o docs/images/units_fur_aniso.png
 # The photograph path on the bundled lemur picture: with its matte, and keyed automatically.

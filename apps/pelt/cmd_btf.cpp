@@ -144,7 +144,7 @@ void register_btf_import(CLI::App& btf) {
 
 struct BtfSynthCliOptions {
   std::string preset = "fur", out, precision = "half",
-              fibre = "kajiya-kay";  // closer to a Cycles acquisition (docs/btf.md)
+              fibre = "chiang";  // closest to a Cycles acquisition (docs/btf.md)
   int k = 1, size = 64;
   uint64_t seed = 1;
 };
@@ -180,8 +180,9 @@ void register_btf_synth(CLI::App& btf) {
   sub->add_option("--seed", o.seed, "Seed of the procedural patch");
   sub->add_option(
       "--fibre", o.fibre,
-      "Fibre model: kajiya-kay (default), chiang (Chiang et al. 2016's hair fibre, Cycles' Principled "
-      "Hair, with forward and multiple scattering) or lambert (an energy-conserving cylinder)");
+      "Fibre model: chiang (default: Chiang et al. 2016's hair fibre, Cycles' Principled Hair, with "
+      "forward and multiple scattering; the closest to a Cycles acquisition), kajiya-kay or lambert "
+      "(an energy-conserving cylinder)");
   add_precision_option(*sub, o.precision);
   add_common_options(*sub);
   add_force_option(*sub);

@@ -65,7 +65,7 @@ void register_unit_info(CLI::App& unit) {
 // ---- unit synth
 
 struct UnitSynthCliOptions {
-  std::string preset = "fur", out, fibre = "kajiya-kay";  // closer to a Cycles acquisition (docs/btf.md)
+  std::string preset = "fur", out, fibre = "chiang";  // closest to a Cycles acquisition (docs/btf.md)
   UnitSynthOptions synth;  // --size, --seed, --supersampling and --name land here directly
   std::vector<float> angles{160, 130, 90, 40, 10}, phis;
 };
@@ -99,8 +99,9 @@ void register_unit_synth(CLI::App& unit) {
   sub->add_option("--name", o.synth.name, "The unit's name (empty: the preset's)");
   sub->add_option(
       "--fibre", o.fibre,
-      "Fibre model: kajiya-kay (default), chiang (Chiang et al. 2016's hair fibre, Cycles' Principled "
-      "Hair, with forward and multiple scattering) or lambert (an energy-conserving cylinder)");
+      "Fibre model: chiang (default: Chiang et al. 2016's hair fibre, Cycles' Principled Hair, with "
+      "forward and multiple scattering; the closest to a Cycles acquisition), kajiya-kay or lambert "
+      "(an energy-conserving cylinder)");
   sub->add_option("-o,--output", o.out, "Output unit folder (an existing unit is replaced only with --force)")
       ->required();
   add_common_options(*sub);

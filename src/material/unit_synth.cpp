@@ -156,7 +156,7 @@ MaterialUnit synth_unit(const UnitSynthOptions& opt) {
   std::ostringstream os;
   os << "synthetic " << strand_preset_name(opt.preset) << " (pelt unit synth --preset "
      << strand_preset_name(opt.preset) << " --seed " << opt.seed;
-  if (opt.fibre != FibreModel::KajiyaKay) os << " --fibre " << fibre_model_name(opt.fibre);
+  if (opt.fibre != FibreModel::Chiang) os << " --fibre " << fibre_model_name(opt.fibre);
   os << ")";
   unit.description = os.str();
   unit.finalize("unit synth");

@@ -137,7 +137,7 @@ TEST(UnitCli, SynthInfoSheet) {
   EXPECT_GT(sheet.width(), 3 * 16);
   EXPECT_GT(sheet.height(), 2 * 32);
 
-  // --fibre reaches the renderer: the other model (the default is kajiya-kay) gives other pictures.
+  // --fibre reaches the renderer: another model (the default is chiang) gives other pictures.
   r = run_pelt(
       "unit synth --preset towel --size 24 --supersampling 1 --angles 150,90,30 --fibre lambert -q -o " +
       (tmp / "towel_kk").string());

@@ -28,7 +28,7 @@ struct BtfSynthOptions {
   float tile_size = 1.0f;      // patch period in strand units (about one strand length)
   bool self_shadowing = true;
   FibreModel fibre =
-      FibreModel::KajiyaKay;  // how a fibre scatters (strands.h; the default is the closer to Cycles)
+      FibreModel::Chiang;  // how a fibre scatters (strands.h; the default is the closer to Cycles)
 };
 
 struct BtfSynthReport {

@@ -1,7 +1,7 @@
 #pragma once
 // Synthetic material units (paper §4.1: sample images "rendered synthetically"): the strand model
 // of strands.h rendered from each requested view, anti-aliased, coverage as alpha, shaded as
-// fibres (the fibre model of strands.h, Lambert by default) with self-shadowing, turned to gray.
+// fibres (the fibre model of strands.h, Chiang by default) with self-shadowing, turned to gray.
 //
 // Framing: the same scale for every view (so micropolygons of constant apparent size show the
 // unit at constant size, material_unit.h); the root sits on the image's vertical centre line
@@ -32,7 +32,7 @@ struct UnitSynthOptions {
   int supersampling = 3;
   std::string name;  // empty: the preset's name
   FibreModel fibre =
-      FibreModel::KajiyaKay;  // how a fibre scatters (strands.h; the default is the closer to Cycles)
+      FibreModel::Chiang;  // how a fibre scatters (strands.h; the default is the closer to Cycles)
 };
 
 // Throws UsageError for bad options (no angles, angles out of range, duplicate views, size out of

@@ -45,10 +45,20 @@
 //    albedo (1 − F_R) a + F_R and asymmetry — its cylinder's and its R lobe's —, the light's and
 //    the eye's elevation and the layer's optical depth towards the light: layer_scattering) is
 //    added to every fibre. `specular` is unused.
-//  - FibreModel::KajiyaKay (the default: the closer to a Cycles acquisition, docs/btf.md; Kajiya &
-//    Kay 1989, single scattering only, not energy-conserving):
+//  - FibreModel::KajiyaKay (the renderer's default; Kajiya & Kay 1989, single scattering only, not
+//    energy-conserving):
 //      albedo · diffuse · sin(T, L) + specular · (1 − (T·H)²)^(shininess / 2).
-// Either times the light's colour and its transmittance through the other fibres
+//  - FibreModel::Chiang (the default of btf synth and unit synth since session 12: the closest to
+//    a Cycles acquisition, docs/btf.md): Chiang et al. 2016's hair fibre as Cycles' Principled
+//    Hair has it (src/strands/chiang_fibre.h): R, TT, TRT and residual lobes averaged over the
+//    fibre's width, the strand's albedo read as Principled Hair's "Color" (mapped to an absorption),
+//    StrandShading's roughness and IOR; radiance π S̄ per unit light colour. The shadow maps'
+//    transmittance is turned into the forward-scattered one, exp(−n (1 − ω g)) per channel after n
+//    fibres (ω, g the fibre's albedo and asymmetry), and in Tile framing the multiple scattering of
+//    FibreModel::Lambert's term (similarity relation) is added at the Chiang fibre's ω and g
+//    (StrandLighting's layer_*; derivation in strand_render.cpp). `fiber_opacity` only converts the
+//    map's depth to a number of fibres; diffuse, specular and shininess are unused.
+// Each times the light's colour and its transmittance through the other fibres
 // (self-shadowing), plus `ambient` · albedo (a for Lambert) · colour unshadowed. Self-shadowing
 // uses an opacity shadow map per light
 // (Kim & Neumann 2001): the fibres' projected area is deposited into a grid of `shadow_layers`
