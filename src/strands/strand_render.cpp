@@ -1,6 +1,7 @@
 // The offline strand renderer of strands.h: opacity shadow maps per light, analytic-coverage
-// fibre fragments, front-to-back compositing per pixel, fibre shading for many lights (an
-// energy-conserving Lambertian-cylinder model with multiple scattering, or Kajiya–Kay).
+// fibre fragments, front-to-back compositing per pixel, fibre shading for many lights (Chiang et
+// al.'s hair fibre, chiang_fibre.h, with forward and multiple scattering; an energy-conserving
+// Lambertian-cylinder model with multiple scattering; or Kajiya–Kay).
 #include <pelt/strands/strands.h>
 
 #include "chiang_fibre.h"

@@ -228,6 +228,8 @@ void build_tuft(StrandPreset preset, Rng& rng, bool for_patch, std::vector<Stran
   }
 }
 
+// Kajiya–Kay's diffuse, specular and shininess, and the Chiang fibre's roughness: the references'
+// Principled Hair roughness per preset (tools/reference/render_reference.py, HAIR_ROUGHNESS).
 StrandShading preset_shading(StrandPreset preset) {
   switch (preset) {
     case StrandPreset::Fur:
