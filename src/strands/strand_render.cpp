@@ -647,7 +647,8 @@ LayerScattering layer_of(const Flat& f, float period, const Vec3& l, float fiber
 //
 // Multiple scattering for the Chiang fibre (issue 20 point 4), by the similarity relation
 // (van de Hulst), with the fibre's own albedo ω and asymmetry g (chiang_fibre.h; forwards, g > 0:
-// fur lit across the fibres ω ≈ 0.9, g ≈ 0.4–0.5), in two parts:
+// the fur's fibre lit across has ω = 0.97 / 0.91 in red / blue and g = 0.68, so a fibre stops
+// 1 − ω g ≈ 0.34–0.38 of the light it intercepts and ω' ≈ 0.91 / 0.76), in two parts:
 //  - Forward scattering through the patch (dual scattering's "global" part, Zinke et al. 2008,
 //    reduced to its transmittance): the light a fibre sends on (its forward share ω g, mostly TT)
 //    is counted as not stopped, so a point behind n fibres gets exp(−n (1 − ω g)) per channel
