@@ -11,9 +11,10 @@ namespace pelt {
 
 LowPassBtf synthesize_btf(const BtfSynthOptions& o, BtfSynthReport* report) {
   PELT_CHECK(o.k >= 1 && o.size >= o.k) << "K = " << o.k << ", size = " << o.size;
-  PELT_CHECK(o.tile_size > 0) << "tile " << o.tile_size;
+  PELT_CHECK(o.tile_size >= 0.0f) << "tile " << o.tile_size;
   const StrandPreset preset = parse_strand_preset(o.preset);
-  const StrandPatch patch = make_patch(preset, o.seed, o.tile_size);
+  const float tile = o.tile_size > 0.0f ? o.tile_size : patch_period(preset);
+  const StrandPatch patch = make_patch(preset, o.seed, tile);
   const std::vector<HemiDirection> dirs = ubo2003_directions();
   LowPassBtf btf(dirs, dirs, o.k);
 
@@ -21,6 +22,7 @@ LowPassBtf synthesize_btf(const BtfSynthOptions& o, BtfSynthReport* report) {
   ro.self_shadowing = o.self_shadowing;
   ro.fibre = o.fibre;
   ro.ground = true;  // a measured sample has its backing: the base shows between the fibres
+  ro.ground_albedo = patch_statistics(preset).base_albedo;  // the acquisition's
   std::vector<StrandLight> lights;
   for (const HemiDirection& d : dirs) lights.push_back({d.vector(), Vec3(1.0f)});
   const StrandLighting lighting = light_strands(patch, lights, ro);
@@ -50,7 +52,7 @@ LowPassBtf synthesize_btf(const BtfSynthOptions& o, BtfSynthReport* report) {
       desc, sizeof desc,
       "synthesized: preset %s, seed %llu, tile %g strand units, %d x %d pixels per image, %s fibres, %s, "
       "low-pass K = %d",
-      o.preset.c_str(), static_cast<unsigned long long>(o.seed), double(o.tile_size), o.size, o.size,
+      o.preset.c_str(), static_cast<unsigned long long>(o.seed), double(tile), o.size, o.size,
       fibre_model_name(o.fibre), o.self_shadowing ? "self-shadowing" : "no shadowing", o.k);
   btf.description = desc;
   if (report) {

@@ -205,26 +205,18 @@ void make_towel(Rng& rng, const TowelParams& tp, std::vector<Strand>& out) {
   }
 }
 
-void build_tuft(StrandPreset preset, Rng& rng, bool for_patch, std::vector<Strand>& out) {
+// One whole tuft of the preset (the unit's; the patch plants the same).
+void build_tuft(StrandPreset preset, Rng& rng, std::vector<Strand>& out) {
   switch (preset) {
-    case StrandPreset::Fur: {
-      FurParams fp;
-      if (for_patch) fp.count = 12, fp.spread = 0.04f;
-      make_fur(rng, fp, out);
+    case StrandPreset::Fur:
+      make_fur(rng, FurParams{}, out);
       break;
-    }
-    case StrandPreset::Carpet: {
-      CarpetParams cp;
-      if (for_patch) cp.per_ply = 14;
-      make_carpet(rng, cp, out);
+    case StrandPreset::Carpet:
+      make_carpet(rng, CarpetParams{}, out);
       break;
-    }
-    case StrandPreset::Towel: {
-      TowelParams tp;
-      if (for_patch) tp.per_ply = 8;
-      make_towel(rng, tp, out);
+    case StrandPreset::Towel:
+      make_towel(rng, TowelParams{}, out);
       break;
-    }
   }
 }
 
@@ -248,52 +240,98 @@ StrandPatch make_tuft(StrandPreset preset, uint64_t seed) {
   Rng rng(mix64(seed), 0x7475667473ull + uint64_t(preset));
   StrandPatch patch;
   patch.shading = preset_shading(preset);
-  build_tuft(preset, rng, false, patch.strands);
+  build_tuft(preset, rng, patch.strands);
   if (preset != StrandPreset::Towel) align_to_z(patch.strands);  // a loop is upright by construction
   return patch;
 }
 
+PatchStatistics patch_statistics(StrandPreset preset) {
+  PatchStatistics st;
+  switch (preset) {
+    case StrandPreset::Fur:
+      st.density = 2.6f, st.elevation = radians(30.0f), st.albedo = Vec3(0.50f, 0.38f, 0.27f);
+      st.albedo_variation = 0.18f;
+      break;
+    case StrandPreset::Carpet:
+      st.density = 4.2f, st.elevation = radians(90.0f), st.albedo = Vec3(0.46f, 0.15f, 0.11f);
+      st.albedo_variation = 0.10f;
+      break;
+    case StrandPreset::Towel:
+      st.density = 2.9f, st.elevation = radians(70.0f), st.albedo = Vec3(0.78f, 0.76f, 0.70f);
+      st.albedo_variation = 0.06f;
+      break;
+  }
+  st.base_albedo = 0.5f * st.albedo;
+  return st;
+}
+
+float patch_period(StrandPreset preset) {
+  const PatchStatistics st = patch_statistics(preset);
+  return float(st.tufts_a_side) / st.density;
+}
+
+namespace {
+
+// Where one tuft of a patch stands: its root on the base, its turn about z and its scale.
+struct TuftPlacement {
+  Vec3 root;
+  float cos_turn, sin_turn, scale;
+};
+
+// Maps a tuft (in its tilt frame) into the patch at `place`, the tilt frame being
+// r = (−sin e, 0, cos e), s = (0, −1, 0), t = (cos e, 0, sin e); each strand's root is moved by
+// whole periods into the square and onto the base plane, nothing below it.
+void place_tuft(std::vector<Strand>& tuft, const TuftPlacement& place, float elevation, float period,
+                std::vector<Strand>& out) {
+  const float se = std::sin(elevation), ce = std::cos(elevation);
+  const Vec3 r(-se, 0.0f, ce), s(0.0f, -1.0f, 0.0f), t(ce, 0.0f, se);
+  const float ct = place.cos_turn, st = place.sin_turn;
+  for (Strand& strand : tuft) {
+    for (Vec3& p : strand.points) {
+      const Vec3 q = (p.x * r + p.y * s + p.z * t) * place.scale;
+      p = Vec3(ct * q.x - st * q.y, st * q.x + ct * q.y, q.z);
+    }
+    for (float& rad : strand.radius) rad *= place.scale;
+    const Vec3 root = strand.points.front() + place.root;
+    const Vec3 shift(place.root.x - period * std::floor(root.x / period),
+                     place.root.y - period * std::floor(root.y / period), -root.z);
+    for (size_t k = 0; k < strand.points.size(); ++k) {
+      Vec3& p = strand.points[k];
+      p += shift;
+      p.z = std::max(p.z, k == 0 ? 0.0f : strand.radius[k]);
+    }
+    out.push_back(std::move(strand));
+  }
+}
+
+}  // namespace
+
 StrandPatch make_patch(StrandPreset preset, uint64_t seed, float tile_size) {
   PELT_CHECK(tile_size > 0.0f && std::isfinite(tile_size)) << tile_size;
   Rng rng(mix64(seed), 0x7061746368ull + uint64_t(preset));
+  const PatchStatistics stats = patch_statistics(preset);
   StrandPatch patch;
   patch.shading = preset_shading(preset);
   patch.period = tile_size;
-  const float density = preset == StrandPreset::Fur ? 8.0f : preset == StrandPreset::Carpet ? 7.0f : 5.0f;
-  const float elevation = preset == StrandPreset::Fur ? radians(35.0f) : radians(90.0f);
-  patch.elevation = elevation;
-  const int n = std::max(1, int(std::lround(tile_size * density)));
+  patch.elevation = stats.elevation;
+  const int n = std::max(1, int(std::lround(tile_size * stats.density)));
   PELT_CHECK(size_t(n) * size_t(n) <= 1u << 20) << "patch too large: " << n << " x " << n << " tufts";
-  // The unit frame (r, s, t) in patch coordinates (strands.h).
-  const float se = std::sin(elevation), ce = std::cos(elevation);
-  const Vec3 r(-se, 0.0f, ce), s(0.0f, -1.0f, 0.0f), t(ce, 0.0f, se);
+  const float cell = tile_size / float(n), v = stats.albedo_variation;
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i < n; ++i) {
       std::vector<Strand> tuft;
-      build_tuft(preset, rng, true, tuft);
-      if (preset != StrandPreset::Towel) align_to_z(tuft);
-      const float x0 = (float(i) + 0.5f + 0.7f * (rng.uniform() - 0.5f)) * tile_size / float(n);
-      const float y0 = (float(j) + 0.5f + 0.7f * (rng.uniform() - 0.5f)) * tile_size / float(n);
+      build_tuft(preset, rng, tuft);
+      if (preset != StrandPreset::Towel) align_to_z(tuft);  // a loop is upright by construction
+      // As the acquisition's material: the colour times 1 ± v, the same for guard hairs.
+      for (Strand& strand : tuft) strand.albedo = stats.albedo * (1.0f - v + 2.0f * v * rng.uniform());
+      TuftPlacement place;
+      place.root = Vec3((float(i) + 0.5f + 0.7f * (rng.uniform() - 0.5f)) * cell,
+                        (float(j) + 0.5f + 0.7f * (rng.uniform() - 0.5f)) * cell, 0.0f);
       const float turn = preset == StrandPreset::Fur ? radians(12.0f) * (2.0f * rng.uniform() - 1.0f)
                                                      : kTwoPi * rng.uniform();
-      const float scale = 0.92f + 0.16f * rng.uniform();
-      const float ct = std::cos(turn), st = std::sin(turn);
-      for (Strand& strand : tuft) {
-        for (Vec3& p : strand.points) {
-          const Vec3 q = (p.x * r + p.y * s + p.z * t) * scale;
-          p = Vec3(ct * q.x - st * q.y, st * q.x + ct * q.y, q.z);
-        }
-        // Root on the base plane inside the square (moved by whole periods), nothing below it.
-        const Vec3 root = strand.points.front() + Vec3(x0, y0, 0.0f);
-        const Vec3 shift(x0 - tile_size * std::floor(root.x / tile_size),
-                         y0 - tile_size * std::floor(root.y / tile_size), -root.z);
-        for (size_t k = 0; k < strand.points.size(); ++k) {
-          Vec3& p = strand.points[k];
-          p += shift;
-          p.z = std::max(p.z, k == 0 ? 0.0f : strand.radius[k]);
-        }
-        patch.strands.push_back(std::move(strand));
-      }
+      place.cos_turn = std::cos(turn), place.sin_turn = std::sin(turn);
+      place.scale = 0.92f + 0.16f * rng.uniform();
+      place_tuft(tuft, place, stats.elevation, tile_size, patch.strands);
     }
   }
   return patch;

@@ -59,7 +59,7 @@ TEST(Strands, TuftsGrowAlongTheTiltAxis) {
 TEST(Strands, PatchesStandOnTheBasePlaneTiltedTowardsX) {
   const StrandPatch p = make_patch(StrandPreset::Fur, 1, 1.0f);
   EXPECT_EQ(p.period, 1.0f);
-  EXPECT_NEAR(p.elevation, radians(35.0f), 1e-6f);
+  EXPECT_NEAR(p.elevation, radians(30.0f), 1e-6f);
   Vec3 mean(0.0f);
   for (const Strand& s : p.strands) {
     const Vec3 r = s.points.front();
@@ -81,6 +81,91 @@ TEST(Strands, PatchesStandOnTheBasePlaneTiltedTowardsX) {
   EXPECT_NEAR(double(make_patch(StrandPreset::Carpet, 1, 2.0f).strands.size()) /
                   double(make_patch(StrandPreset::Carpet, 1, 1.0f).strands.size()),
               4.0, 0.3);
+}
+
+// make_patch builds the patch the Cycles acquisition renders (tools/reference/acquire.py,
+// patch_strands; docs/btf.md, "Session 12: the patch as the acquisition has it"): 6 x 6 whole
+// tufts a period at the stated density, tilted at the stated elevation, radii scaled with the
+// tufts, each strand's albedo the colour times 1 ± v.
+TEST(Strands, PatchHasTheAcquisitionsStatistics) {
+  struct Expected {
+    StrandPreset preset;
+    float density, elevation_deg;
+    size_t strands_a_tuft;
+    Vec3 albedo;
+    float variation;
+  };
+  const Expected expected[] = {{StrandPreset::Fur, 2.6f, 30.0f, 48, Vec3(0.50f, 0.38f, 0.27f), 0.18f},
+                               {StrandPreset::Carpet, 4.2f, 90.0f, 52, Vec3(0.46f, 0.15f, 0.11f), 0.10f},
+                               {StrandPreset::Towel, 2.9f, 70.0f, 26, Vec3(0.78f, 0.76f, 0.70f), 0.06f}};
+  for (const Expected& e : expected) {
+    const char* name = strand_preset_name(e.preset);
+    const PatchStatistics st = patch_statistics(e.preset);
+    EXPECT_EQ(st.density, e.density) << name;
+    EXPECT_NEAR(st.elevation, radians(e.elevation_deg), 1e-6f) << name;
+    EXPECT_EQ(st.base_albedo, 0.5f * e.albedo) << name;
+    const float period = patch_period(e.preset);
+    EXPECT_NEAR(period, 6.0f / e.density, 1e-6f) << name;
+    const StrandPatch p = make_patch(e.preset, 1, period);
+    EXPECT_EQ(p.period, period) << name;
+    EXPECT_NEAR(p.elevation, radians(e.elevation_deg), 1e-6f) << name;
+    // Tufts per area: the density squared (36 whole tufts of the unit's size a period).
+    ASSERT_EQ(p.strands.size(), 36 * e.strands_a_tuft) << name;
+    EXPECT_EQ(make_tuft(e.preset, 1).strands.size(), e.strands_a_tuft) << name;
+    // The tilt of each tuft: fur and carpet along the root-to-tip lines, the towel's loops along
+    // the line from the middle of their ends to their top (the tuft's t axis, turned about z: the
+    // towel's loops lean in any azimuth, as the acquisition turns them).
+    Vec3 tilt(0.0f), albedo(0.0f);
+    float lo = 1e9f, hi = 0.0f, r_lo = 1e9f, r_hi = 0.0f, elevation = 0.0f;
+    for (size_t t = 0; t < 36; ++t) {
+      Vec3 tuft(0.0f);
+      for (size_t i = t * e.strands_a_tuft; i < (t + 1) * e.strands_a_tuft; ++i) {
+        const Strand& s = p.strands[i];
+        const Vec3 a = s.points.front(), b = s.points.back(), mid = s.points[s.points.size() / 2];
+        tuft += e.preset == StrandPreset::Towel ? 2.0f * mid - a - b : b - a;
+        albedo += s.albedo;
+        const float k = s.albedo.y / e.albedo.y;
+        lo = std::min(lo, k), hi = std::max(hi, k);
+        EXPECT_NEAR(s.albedo.x / e.albedo.x, k, 1e-5f) << name;  // one factor for all channels
+        r_lo = std::min(r_lo, s.radius.back()), r_hi = std::max(r_hi, s.radius.back());
+      }
+      tuft = glm::normalize(tuft);
+      elevation += degrees(std::asin(tuft.z)) / 36.0f;
+      tilt += tuft;
+    }
+    EXPECT_NEAR(elevation, e.elevation_deg, 1.5f) << name;
+    if (e.preset == StrandPreset::Fur) {  // turned by at most 12 degrees: all towards +x
+      EXPECT_NEAR(degrees(std::atan2(tilt.y, tilt.x)), 0.0f, 3.0f) << name;
+    }
+    albedo /= float(p.strands.size());
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(albedo[c], e.albedo[c], 0.02f * e.albedo[c]) << name << " " << c;
+    EXPECT_GE(lo, 1.0f - e.variation - 1e-5f) << name;
+    EXPECT_LE(hi, 1.0f + e.variation + 1e-5f) << name;
+    EXPECT_GT(hi - lo, 1.8f * e.variation) << name;  // uniform over the whole range
+    // The tip radius (one value in every tuft: fur 0.0015, carpet 0.0056, towel 0.0055) is
+    // scaled with its tuft by 0.92-1.08.
+    EXPECT_GT(r_hi / r_lo, 1.12f) << name;
+    EXPECT_LT(r_hi / r_lo, 1.08f / 0.92f + 1e-4f) << name;
+  }
+}
+
+TEST(Strands, PatchIsDeterministicPerSeed) {
+  for (StrandPreset preset : {StrandPreset::Fur, StrandPreset::Carpet, StrandPreset::Towel}) {
+    const float period = patch_period(preset);
+    const StrandPatch a = make_patch(preset, 7, period), b = make_patch(preset, 7, period),
+                      c = make_patch(preset, 8, period);
+    ASSERT_EQ(a.strands.size(), b.strands.size());
+    ASSERT_EQ(a.strands.size(), c.strands.size());
+    bool differs = false;
+    for (size_t i = 0; i < a.strands.size(); ++i) {
+      ASSERT_EQ(a.strands[i].points, b.strands[i].points) << strand_preset_name(preset) << " strand " << i;
+      ASSERT_EQ(a.strands[i].radius, b.strands[i].radius);
+      ASSERT_EQ(a.strands[i].albedo, b.strands[i].albedo);
+      differs =
+          differs || a.strands[i].points != c.strands[i].points || a.strands[i].albedo != c.strands[i].albedo;
+    }
+    EXPECT_TRUE(differs) << strand_preset_name(preset);
+  }
 }
 
 TEST(StrandRender, AnalyticCoverageOfOneFibre) {

@@ -7,7 +7,8 @@
 // tilt leaning towards +x — the BTF frame of btf.h) is rendered under every (view, light) pair of
 // the UBO2003 sampling (81 x 81 directions): for each view an orthographic image of the patch
 // rectified onto its base plane (Framing::Tile, the way measured BTF images are rectified),
-// `size` x `size` pixels covering one period, with an opaque base plane under the fibres, one
+// `size` x `size` pixels covering one period, with an opaque base plane under the fibres (the
+// acquisition's: half the strands' colour, patch_statistics), one
 // image per light with self-shadowing between fibres (opacity shadow maps computed once per
 // light). Each image is then low-pass filtered to K x K texels exactly as an import is
 // (lowpass.h), image by image, so only one view's images are held at a time.
@@ -25,7 +26,7 @@ struct BtfSynthOptions {
   int k = 1;                   // texels a side after the low-pass filter
   int size = 64;               // pixels a side of each rendered image (>= k)
   uint64_t seed = 1;           // of the procedural patch
-  float tile_size = 1.0f;      // patch period in strand units (about one strand length)
+  float tile_size = 0.0f;      // patch period in strand units; 0: the acquisition's (patch_period)
   bool self_shadowing = true;
   FibreModel fibre =
       FibreModel::Chiang;  // how a fibre scatters (strands.h; the default is the closer to Cycles)

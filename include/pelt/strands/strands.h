@@ -15,12 +15,16 @@
 //  - make_patch() builds a square, tileable piece of the material over the xy plane, for BTFs:
 //    z is the surface normal, roots lie at z = 0 in [0, P) x [0, P) (P = `period`), strands grow
 //    towards +z, and the tilt direction lies in the xz plane leaning towards +x:
-//    t = (cos e, 0, sin e) for the preset's elevation e (fur 35°, carpet and towel 90°), the
-//    BTF frame of docs/design.md (x = the tilt projected onto the tangent plane). The tufts are the
-//    make_tuft() tufts mapped r -> (−sin e, 0, cos e), s -> (0, −1, 0), t -> (cos e, 0, sin e),
-//    turned about z by a per-tuft random angle (small for fur, any for carpet and towel), so
-//    that the patch and the unit agree. Strands may reach outside the square; the patch is
-//    periodic: a strand at p also stands at p + (iP, jP, 0) for all integers i, j.
+//    t = (cos e, 0, sin e) for the preset's elevation e, the BTF frame of docs/design.md (x = the
+//    tilt projected onto the tangent plane). The patch is the one the Cycles acquisition renders
+//    (tools/reference/acquire.py, patch_strands; patch_statistics() below): whole make_tuft()
+//    tufts on a jittered grid at the preset's density, mapped r -> (−sin e, 0, cos e),
+//    s -> (0, −1, 0), t -> (cos e, 0, sin e), turned about z by a per-tuft random angle (within
+//    12° for fur, any for carpet and towel) and scaled by 0.92-1.08 (radii too), so that the
+//    patch and the unit agree; each strand's albedo is the preset's colour times a uniform
+//    1 ± the preset's variation (the acquisition's material). Strands may reach outside the
+//    square; the patch is periodic: a strand at p also stands at p + (iP, jP, 0) for all
+//    integers i, j.
 //
 // Cameras are orthographic. A view direction `view` is the unit vector from the strands
 // towards the eye, in the patch's (or tuft's) frame.
@@ -117,10 +121,26 @@ struct StrandPatch {
   size_t point_count() const;
 };
 
+// The statistics of a preset's patch: those of the patch the Cycles acquisition renders
+// (tools/reference/acquire.py: ELEVATION, DENSITY, TUFTS_A_SIDE; render_reference.py's hair
+// material and VARIATION; grooms.py's BASE_ALBEDO).
+struct PatchStatistics {
+  float density = 1.0f;        // tufts per strand length: the square root of tufts per unit area
+  float elevation = 0.0f;      // the tilt's elevation above the base plane, radians
+  int tufts_a_side = 6;        // of one default period (patch_period)
+  Vec3 albedo{0.5f};           // the strands' colour (Principled Hair's "Color" in Cycles)
+  float albedo_variation = 0;  // a strand's albedo: albedo × uniform in [1 − v, 1 + v]
+  Vec3 base_albedo{0.15f};     // the opaque base under the strands: half the strands' colour
+};
+PatchStatistics patch_statistics(StrandPreset preset);
+// The acquisition's period: tufts_a_side / density strand units (fur 2.31, carpet 1.43, towel 2.07).
+float patch_period(StrandPreset preset);
+
 // One material unit of `preset` in its tilt frame (see above); deterministic for a seed.
 StrandPatch make_tuft(StrandPreset preset, uint64_t seed);
-// A tileable square patch of `preset` with period `tile_size` (strand units, > 0); the number of
-// tufts grows with the area. Deterministic for a seed.
+// A tileable square patch of `preset` with period `tile_size` (strand units, > 0) and
+// round(tile_size × density)² tufts (patch_statistics; 6 x 6 at patch_period). Deterministic for
+// a seed.
 StrandPatch make_patch(StrandPreset preset, uint64_t seed, float tile_size);
 
 struct StrandCamera {
