@@ -28,7 +28,10 @@ import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
-SAMPLES = {"fur": 32, "carpet": 32, "towel": 32}
+# Samples per pixel (adaptive threshold 0.005, render_reference.py): at 32 samples and 0.02 the
+# path tracer's noise was 54-75 % of a reference's high-pass energy and hid most of its strands'
+# coherence from `pelt compare` (docs/references.md, "The path tracer's own noise").
+SAMPLES = {"fur": 256, "carpet": 256, "towel": 256}
 POINTS_PER_STRAND = {"fur": 8, "carpet": 8, "towel": 16}
 
 

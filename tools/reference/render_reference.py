@@ -47,6 +47,9 @@ def parse_args():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--bare", action="store_true")
     ap.add_argument("--samples", type=int, default=64)
+    ap.add_argument("--adaptive-threshold", type=float, default=0.005,
+                    help="Cycles' adaptive sampling threshold (0: every pixel gets every sample); "
+                         "0.02 left the fur's pixels noisy enough to hide its strands' coherence")
     ap.add_argument("--points-per-strand", type=int, default=8)
     ap.add_argument("--timing")
     ap.add_argument("--threads", type=int, default=0)
@@ -62,13 +65,13 @@ def parse_args():
     return a
 
 
-def setup_render(scene, cam, samples, threads, noise_seed=0):
+def setup_render(scene, cam, samples, threads, noise_seed=0, adaptive_threshold=0.005):
     s = bpy.context.scene
     s.render.engine = "CYCLES"
     s.cycles.device = "CPU"
     s.cycles.samples = samples
-    s.cycles.use_adaptive_sampling = True
-    s.cycles.adaptive_threshold = 0.02
+    s.cycles.use_adaptive_sampling = adaptive_threshold > 0
+    s.cycles.adaptive_threshold = adaptive_threshold
     s.cycles.use_denoising = False  # Debian's Blender 3.4 is built without OpenImageDenoise
     s.cycles.max_bounces = 8
     s.cycles.diffuse_bounces = 3
@@ -297,11 +300,12 @@ def main():
     pos, tris = pelt_scene.load_mesh(scene["mesh_path"])
     cam = pelt_scene.camera(scene, pos)
     bpy.ops.wm.read_factory_settings(use_empty=True)
-    setup_render(scene, cam, a.samples, a.threads, a.noise_seed)
+    setup_render(scene, cam, a.samples, a.threads, a.noise_seed, a.adaptive_threshold)
     add_camera(cam)
     add_lights(scene)
     info = {"scene": os.path.relpath(a.scene, os.path.dirname(os.path.abspath(a.out))),
-            "blender": bpy.app.version_string, "samples": a.samples, "noise_seed": a.noise_seed,
+            "blender": bpy.app.version_string, "samples": a.samples,
+            "adaptive_threshold": a.adaptive_threshold, "noise_seed": a.noise_seed,
             "exposure": EXPOSURE, "environment": environment_of(scene)}
     if a.bare:
         add_body(pos, tris, diffuse_material("bare", (BARE_ALBEDO,) * 3))
