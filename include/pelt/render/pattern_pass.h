@@ -46,10 +46,17 @@ struct PatternDesc {
   MipLevel mip_level = MipLevel::Strand;
   // The strand rule's limit: at most this many levels finer than the footprint's (0: the
   // footprint's level; at most kMaxSharpen). See micropolygon_lod and docs/fidelity.md,
-  // "Session 12": against the 256-sample references, drawing a sub-pixel strand a pixel wide
-  // (the limit of 3 before) doubled its contrast.
+  // "Session 12": against the 256-sample references, 3 (a sub-pixel strand drawn a pixel wide)
+  // gives the bunny 1.34 times the path tracer's strand contrast; 0.5-1 with thresholds 0.3, 0.5,
+  // 0.7 about 1.0-1.1, but the coarser levels let more fragments through the pattern pass's
+  // alpha test (13 % more instructions a frame with both), which the paper's scene cannot
+  // afford at 60 fps yet; so 3 stays the default.
   float mip_sharpen = 3.0f;
-  std::vector<float> thresholds{0.4f, 0.5f, 0.6f};  // §4.4
+  // The paper's (§4.4). Against the 256-sample references (docs/fidelity.md, "Session 12") three
+  // spread over 0.3-0.7 are closer (a softer coverage ramp at a tuft's edge; the layers' hard tuft
+  // outlines, which read as gradients across the strands, weigh less) but let 3.5 % more
+  // fragments through, which takes the paper's scene just under 60 fps: not the default yet.
+  std::vector<float> thresholds{0.4f, 0.5f, 0.6f};
   bool single_traversal = true;                     // all thresholds in one traversal
   // Gray of the body where no micropolygon covers it (gaps between strands); NaN = half the
   // unit's mean gray; negative = not drawn (transparent).
