@@ -359,26 +359,24 @@ float ChiangFibre::power_ratio(float abs_sin_ti) const {
   return float(power * double(kPi / kSphereNodes) * double(kPi / kSphereNodes) * 2.0 / double(a.cos_i));
 }
 
-float ChiangFibre::albedo(float abs_sin_ti, const AbsorptionIndex& idx) const {
+// A [k][t] table over the absorption index and |θ_i|, interpolated in both.
+float ChiangFibre::lookup(const std::vector<float>& table, float abs_sin_ti, const AbsorptionIndex& idx) {
   int t;
   float w;
   node_of(std::asin(std::clamp(abs_sin_ti, 0.0f, 1.0f)), kHalfPi, kThetaNodes, t, w);
   const auto at = [&](int k) {
-    return alb_[size_t(k) * kThetaNodes + size_t(t)] * (1 - w) +
-           alb_[size_t(k) * kThetaNodes + size_t(t) + 1] * w;
+    return table[size_t(k) * kThetaNodes + size_t(t)] * (1 - w) +
+           table[size_t(k) * kThetaNodes + size_t(t) + 1] * w;
   };
   return at(idx.k) * (1.0f - idx.w) + at(idx.k + 1) * idx.w;
 }
 
+float ChiangFibre::albedo(float abs_sin_ti, const AbsorptionIndex& idx) const {
+  return lookup(alb_, abs_sin_ti, idx);
+}
+
 float ChiangFibre::asymmetry(float abs_sin_ti, const AbsorptionIndex& idx) const {
-  int t;
-  float w;
-  node_of(std::asin(std::clamp(abs_sin_ti, 0.0f, 1.0f)), kHalfPi, kThetaNodes, t, w);
-  const auto at = [&](int k) {
-    return asym_[size_t(k) * kThetaNodes + size_t(t)] * (1 - w) +
-           asym_[size_t(k) * kThetaNodes + size_t(t) + 1] * w;
-  };
-  return at(idx.k) * (1.0f - idx.w) + at(idx.k + 1) * idx.w;
+  return lookup(asym_, abs_sin_ti, idx);
 }
 
 }  // namespace pelt

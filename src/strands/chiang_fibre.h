@@ -110,8 +110,9 @@ class ChiangFibre {
   void build_moments();
 
   float ior_, alpha_, v_, s_;
-  std::vector<float> mp_;   // [p][i][o] over θ in [−π/2, π/2]
-  std::vector<float> np_;   // [p][k][t][j]: p 0..3 (p = 0 and 3 use k = 0 of their own), |θ_o|, φ
+  std::vector<float> mp_;  // [p][i][o] over θ in [−π/2, π/2]
+  std::vector<float> np_;  // [p][k][t][j]: p 0..3 (p = 0 and 3 use k = 0 of their own), |θ_o|, φ
+  static float lookup(const std::vector<float>& table, float abs_sin_ti, const AbsorptionIndex& idx);
   std::vector<float> alb_;  // [k][t] over |θ_i|
   std::vector<float> asym_;
 };

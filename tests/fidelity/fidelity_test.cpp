@@ -91,6 +91,26 @@ double badness(const std::string& name, double v) {
   return 1.0 - v;
 }
 
+// pelt's render of the reference scene `name` with more `pelt render` arguments `args` (each
+// starting with a space); nullopt, with a failure, when pelt fails.
+std::optional<metrics::NamedImage> render_scene(const std::string& name, const std::string& args) {
+  testing::TempDir tmp;
+  const fs::path out = tmp / "pelt.png";
+  const fs::path scene = kRoot / "tools/reference/scenes" / (name + ".json");
+  const auto r = testing::run_pelt("render " + testing::shell_quote(scene.string()) + args + " -q -o " +
+                                   testing::shell_quote(out.string()));
+  if (r.status != 0) {
+    ADD_FAILURE() << name << args << ": " << r.err;
+    return std::nullopt;
+  }
+  return metrics::NamedImage{read_image(out), out.string()};
+}
+
+// A committed reference picture (data/references/), by file name.
+metrics::NamedImage reference(const std::string& file) {
+  return {read_image(kRoot / "data/references" / file), file};
+}
+
 class Fidelity : public ::testing::TestWithParam<Case> {};
 
 TEST_P(Fidelity, NoWorseThanTheBaseline) {
@@ -102,23 +122,16 @@ TEST_P(Fidelity, NoWorseThanTheBaseline) {
   if (c.variant.rfind("gl", 0) == 0 &&
       testing::run_pelt("--version").out.find("OpenGL backend") == std::string::npos)
     GTEST_SKIP() << "this pelt has no GL backend";
-  testing::TempDir tmp;
-  const fs::path out = tmp / "pelt.png";
-  const fs::path scene = kRoot / "tools/reference/scenes" / (c.scene + ".json");
-  const auto r = testing::run_pelt("render " + testing::shell_quote(scene.string()) +
-                                   kVariants.at(c.variant) + " -q -o " + testing::shell_quote(out.string()));
-  ASSERT_EQ(r.status, 0) << r.err;
-  const fs::path refs = kRoot / "data/references";
-  const metrics::NamedImage a{read_image(out), out.string()};
-  const metrics::NamedImage b{read_image(refs / (c.scene + ".png")), c.scene + ".png"};
-  const metrics::NamedImage body{read_image(refs / (c.scene + "_bare.png")), c.scene + "_bare.png"};
+  const std::optional<metrics::NamedImage> a = render_scene(c.scene, kVariants.at(c.variant));
+  ASSERT_TRUE(a);
+  const metrics::NamedImage b = reference(c.scene + ".png"), body = reference(c.scene + "_bare.png");
   // The reference's twin (the same groom, other path-tracing noise) takes the noise out of its
   // strand contrast and gradient statistics, as scripts/fidelity.py does.
-  const fs::path twin_path = refs / (c.scene + "_noise.png");
   std::optional<metrics::NamedImage> twin;
-  if (fs::exists(twin_path)) twin = metrics::NamedImage{read_image(twin_path), twin_path.string()};
+  if (fs::exists(kRoot / "data/references" / (c.scene + "_noise.png")))
+    twin = reference(c.scene + "_noise.png");
   const metrics::CompareResult m =
-      metrics::compare_images(a, b, &body, metrics::CompareOptions{}, twin ? &*twin : nullptr);
+      metrics::compare_images(*a, b, &body, metrics::CompareOptions{}, twin ? &*twin : nullptr);
   for (const auto& [name, base] : c.baseline) {
     const double v = metric(m, name);
     EXPECT_LE(badness(name, v), badness(name, base) + kMargin)
@@ -142,19 +155,12 @@ constexpr double kGroomSpread = 0.02;
 
 metrics::CompareResult measure_groom(const std::string& name, const std::string& suffix,
                                      const std::string& sets) {
-  const fs::path refs = kRoot / "data/references";
-  const fs::path scene = kRoot / "tools/reference/scenes" / (name + ".json");
-  testing::TempDir tmp;
-  const fs::path out = tmp / "pelt.png";
-  const auto r = testing::run_pelt("render " + testing::shell_quote(scene.string()) + sets + " -q -o " +
-                                   testing::shell_quote(out.string()));
-  EXPECT_EQ(r.status, 0) << r.err;
-  const metrics::NamedImage a{read_image(out), out.string()};
+  const std::optional<metrics::NamedImage> a = render_scene(name, sets);
+  if (!a) return {};
   const std::string ref = name + suffix;
-  const metrics::NamedImage b{read_image(refs / (ref + ".png")), ref + ".png"};
-  const metrics::NamedImage body{read_image(refs / (name + "_bare.png")), name + "_bare.png"};
-  const metrics::NamedImage twin{read_image(refs / (ref + "_noise.png")), ref + "_noise.png"};
-  return metrics::compare_images(a, b, &body, metrics::CompareOptions{}, &twin);
+  const metrics::NamedImage b = reference(ref + ".png"), body = reference(name + "_bare.png"),
+                            twin = reference(ref + "_noise.png");
+  return metrics::compare_images(*a, b, &body, metrics::CompareOptions{}, &twin);
 }
 
 class SecondGroom : public ::testing::TestWithParam<std::string> {};
@@ -205,20 +211,13 @@ TEST_P(NoBlackFringes, NoCoveredPixelDarkerThanTheReferenceAllows) {
   GTEST_SKIP() << "the Release suite checks the pictures; under the sanitizers it only costs time";
 #endif
   const std::string name = GetParam();
-  const fs::path refs = kRoot / "data/references";
-  const metrics::NamedImage b{read_image(refs / (name + ".png")), name + ".png"};
-  const metrics::NamedImage body{read_image(refs / (name + "_bare.png")), name + "_bare.png"};
+  const metrics::NamedImage b = reference(name + ".png"), body = reference(name + "_bare.png");
   const bool gl = testing::run_pelt("--version").out.find("OpenGL backend") != std::string::npos;
   for (const std::string backend : {"cpu", "gl"}) {
     if (backend == "gl" && !gl) continue;
-    testing::TempDir tmp;
-    const fs::path out = tmp / "pelt.png";
-    const fs::path scene = kRoot / "tools/reference/scenes" / (name + ".json");
-    const auto r = testing::run_pelt("render " + testing::shell_quote(scene.string()) + " --backend " +
-                                     backend + " -q -o " + testing::shell_quote(out.string()));
-    ASSERT_EQ(r.status, 0) << r.err;
-    const metrics::NamedImage a{read_image(out), out.string()};
-    const metrics::CompareResult m = metrics::compare_images(a, b, &body, metrics::CompareOptions{});
+    const std::optional<metrics::NamedImage> a = render_scene(name, " --backend " + backend);
+    ASSERT_TRUE(a);
+    const metrics::CompareResult m = metrics::compare_images(*a, b, &body, metrics::CompareOptions{});
     EXPECT_GT(m.dark_threshold, 0.0) << "the reference has no dark floor to hold pelt to";
     EXPECT_LE(m.dark_outliers_px, kShadowedCreasePx)
         << name << " on " << backend << ": " << m.dark_outliers_px << " covered pixels darker than "

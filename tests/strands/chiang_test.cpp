@@ -30,6 +30,22 @@ double width_average_direct(const ChiangFibre& f, const Vec3& L, const Vec3& E, 
   return 0.5 * s * double(kPi) / n;
 }
 
+// ∫ g(ω) dω over the sphere (θ from -90° to 90° against the plane across the fibre, φ around it),
+// 180 x 180 midpoint nodes.
+template <class G>
+double over_sphere(G&& g) {
+  constexpr int nt = 180, np = 180;
+  double sum = 0.0;
+  for (int i = 0; i < nt; ++i) {
+    const float t = -90.0f + 180.0f * (float(i) + 0.5f) / float(nt);
+    for (int j = 0; j < np; ++j) {
+      const float p = 360.0f * (float(j) + 0.5f) / float(np);
+      sum += double(g(direction(t, p))) * std::cos(double(radians(t)));
+    }
+  }
+  return sum * double(kPi / nt) * double(2.0f * kPi / np);
+}
+
 }  // namespace
 
 // White furnace (σ_a = 0). Under uniform light a fibre returns it, ∫ S dω_i = 1 at every offset
@@ -44,35 +60,18 @@ double width_average_direct(const ChiangFibre& f, const Vec3& L, const Vec3& E, 
 TEST(ChiangFibre, WhiteFurnaceConservesEnergy) {
   for (float beta : {0.3f, 0.45f, 0.6f}) {
     const ChiangFibre f(beta, beta);
-    constexpr int nt = 180, np = 180;
-    const double dw = double(kPi / nt) * double(2.0f * kPi / np);
     for (float to : {0.0f, 40.0f, 75.0f}) {
       for (float h : {0.0f, 0.5f, 0.9f}) {
         const Vec3 E = direction(to, 0.0f);
-        double sum = 0.0;
-        for (int i = 0; i < nt; ++i) {
-          const float t = -90.0f + 180.0f * (float(i) + 0.5f) / float(nt);
-          for (int j = 0; j < np; ++j) {
-            const float p = 360.0f * (float(j) + 0.5f) / float(np);
-            sum += double(f.at_offset(kT, direction(t, p), E, h, 0.0f)) * std::cos(double(radians(t)));
-          }
-        }
-        EXPECT_NEAR(sum * dw, 1.0, to < 60.0f ? 0.035 : 0.07)
-            << "β " << beta << ", θ_o " << to << ", h " << h;
+        const double in = over_sphere([&](const Vec3& L) { return f.at_offset(kT, L, E, h, 0.0f); });
+        EXPECT_NEAR(in, 1.0, to < 60.0f ? 0.035 : 0.07) << "β " << beta << ", θ_o " << to << ", h " << h;
       }
     }
     for (float ti : {0.0f, 30.0f, 60.0f, 80.0f}) {
       const Vec3 L = direction(ti, 0.0f);
-      double sum = 0.0;
-      for (int i = 0; i < nt; ++i) {
-        const float t = -90.0f + 180.0f * (float(i) + 0.5f) / float(nt);
-        for (int j = 0; j < np; ++j) {
-          const float p = 360.0f * (float(j) + 0.5f) / float(np);
-          sum += double(f.width_averaged(kT, L, direction(t, p), 0.0f)) * std::cos(double(radians(t)));
-        }
-      }
-      EXPECT_LE(sum * dw, 1.05) << "β " << beta << ", θ_i " << ti;
-      EXPECT_GE(sum * dw, ti < 70.0f ? 0.93 : 0.75) << "β " << beta << ", θ_i " << ti;
+      const double out = over_sphere([&](const Vec3& E) { return f.width_averaged(kT, L, E, 0.0f); });
+      EXPECT_LE(out, 1.05) << "β " << beta << ", θ_i " << ti;
+      EXPECT_GE(out, ti < 70.0f ? 0.93 : 0.75) << "β " << beta << ", θ_i " << ti;
       if (ti <= 30.0f) {
         EXPECT_NEAR(f.power_ratio(std::sin(radians(ti))), 1.0, 0.07) << "β " << beta << ", θ_i " << ti;
       }
