@@ -210,8 +210,10 @@ void register_acquire(CLI::App& app) {
   sub->add_option("--unit-size", o.unit_size, "Unit image height in pixels");
   sub->add_option("--unit-light", o.unit_light,
                   "The unit's lighting: furnace (a white environment only: the pattern carries no light "
-                  "direction) or key (a key sun and a sun at the eye, which put a light direction into it)")
-      ->check(CLI::IsMember({"furnace", "key"}));
+                  "direction), in-fur (the same with the lock among unseen neighbours over an unseen skin: "
+                  "the fur's depth, bright tips and dark roots) or key (a key sun and a sun at the eye, "
+                  "which put a light direction into it)")
+      ->check(CLI::IsMember({"furnace", "in-fur", "key"}));
   sub->add_option("--btf-size", o.btf_size, "BTF image size in pixels (square)");
   sub->add_option("--density", o.density,
                   "Tufts per strand length of the BTF patch (default: the reference grooms')")

@@ -129,6 +129,10 @@ TEST(CliAcquire, PassesTheMaterialAndSizesToTheScript) {
                         " --blender " + quoted(blender));
   ASSERT_EQ(again.status, 0) << again.err;
   EXPECT_NE(testing::read_text(tmp / "args").find("--unit-light key"), std::string::npos);
+  again = run_pelt("acquire --material carpet --unit-light in-fur --unit " + quoted(tmp / "f") +
+                   " --blender " + quoted(blender));
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_NE(testing::read_text(tmp / "args").find("--unit-light in-fur"), std::string::npos);
   again = run_pelt("acquire --material fur --unit-light sun --unit " + quoted(tmp / "s") + " --blender " +
                    quoted(blender));
   EXPECT_EQ(again.status, 2) << again.err;

@@ -2,7 +2,7 @@
 
     blender -b --factory-startup --python tools/reference/acquire.py -- \
         --material fur|carpet|towel [--unit-out DIR] [--btf-out DIR] [--seed N] \
-        [--unit-angles 160,130,90,40,10] [--unit-light furnace|key] [--unit-size 128] [--btf-size 32] [--samples N]
+        [--unit-angles 160,130,90,40,10] [--unit-light furnace|in-fur|key] [--unit-size 128] [--btf-size 32] [--samples N]
 
 Called by `pelt acquire` (apps/pelt/cmd_acquire.cpp), which checks the outputs first.
 
@@ -71,8 +71,10 @@ def parse_args():
     ap.add_argument("--btf-size", type=int, default=32)
     ap.add_argument("--samples", type=int, default=0)
     ap.add_argument("--views", type=int, default=0, help="only the first N views (a quick test)")
-    ap.add_argument("--unit-light", choices=["furnace", "key"], default="furnace",
-                    help="the unit lighting: a white environment only, or a key sun and a sun at the eye")
+    ap.add_argument("--unit-light", choices=["furnace", "in-fur", "key"], default="furnace",
+                    help="the unit lighting: a white environment only; the same with the lock among its "
+                    "neighbours and over the skin, both unseen by the camera (the light a lock gets inside "
+                    "the fur); or a key sun and a sun at the eye")
     ap.add_argument("--density", type=float, default=0.0, help="tufts per strand length (default: the grooms')")
     ap.add_argument("--elevation", type=float, default=-1.0, help="tilt elevation, degrees (default: the grooms')")
     ap.add_argument("--strand-length", type=float, default=STRAND_LENGTH, help="in Blender units")
@@ -171,6 +173,38 @@ def world(strength):
 
 # ---- the unit ----
 
+def add_unit_surroundings(a, preset):
+    """The lock's neighbours and the skin under it, in the unit's tilt frame (strand units), for
+    --unit-light in-fur: tufts planted around the lock as the BTF patch plants them (its density
+    and elevation, the lock's own cell left empty) and the base plane through its root, both
+    invisible to the camera. They cast shadows and scatter light, so the lock's roots and the
+    strands deep among its neighbours get what they get inside the fur, and the unit's gray holds
+    the fur's depth (bright tips, dark roots) that a lone lock under a white sky lacks; its
+    matte stays the lock's alone (in the fur the neighbours in front are other micropolygons)."""
+    density = a.density or DENSITY[preset]
+    elevation = a.elevation if a.elevation >= 0 else ELEVATION[preset]
+    m = int(math.ceil(1.5 * density))  # neighbours within 1.5 strand lengths each way
+    jj, ii = np.divmod(np.arange((2 * m + 1) ** 2), 2 * m + 1)
+    keep = (ii != m) | (jj != m)
+    rng = np.random.default_rng(a.seed + 1000)
+    pts, rad, alb = grooms.TUFTS[preset](rng, int(keep.sum()))
+    x0, y0 = (ii[keep] - m) / density, (jj[keep] - m) / density
+    world_pts, rad = place_tufts(preset, rng, pts, rad, x0, y0, 0.7 / density, elevation)
+    # Patch frame -> the lock's tilt frame (x = r, y = s, z = t).
+    r, s, t = tilt_frame(elevation)
+    local = np.stack([world_pts @ r, world_pts @ s, world_pts @ t], -1)
+    rr.add_strands(local, rad, alb.reshape(-1, 3), rr.hair_material(preset)).visible_camera = False
+    big = 4.0
+    quad = [np.array([u, v, 0.0]) for u, v in ((-big, -big), (big, -big), (big, big), (-big, big))]
+    verts = [tuple(float(c) for c in (q @ r, q @ s, q @ t)) for q in quad]
+    skin = bpy.data.meshes.new("skin")
+    skin.from_pydata(verts, [], [(0, 1, 2, 3)])
+    skin.materials.append(rr.diffuse_material("skin", tuple(0.5 * np.asarray(grooms.BASE_ALBEDO[preset]))))
+    obj = bpy.data.objects.new("skin", skin)
+    obj.visible_camera = False
+    bpy.context.scene.collection.objects.link(obj)
+
+
 def acquire_unit(a):
     preset = a.material
     thetas = [float(t) for t in a.unit_angles.split(",")]
@@ -190,7 +224,9 @@ def acquire_unit(a):
     w_px = max(8, 2 * int(math.ceil(h_px * half_width / height)))
     s = base_render(a.samples or 128, w_px, h_px)
     rr.add_strands(pts, rad, alb, rr.hair_material(preset))
-    furnace = a.unit_light == "furnace"
+    furnace = a.unit_light in ("furnace", "in-fur")
+    if a.unit_light == "in-fur":
+        add_unit_surroundings(a, preset)
     if furnace:
         world(1.0)
     else:  # the earlier lighting, kept to compare with: a key sun, a sun at the eye, a dim world
@@ -249,6 +285,32 @@ def direction(th, ph):
     return (math.sin(t) * math.cos(p), math.sin(t) * math.sin(p), math.cos(t))
 
 
+def tilt_frame(elevation_deg):
+    """The tuft frame's axes (r, s, t) in the patch frame (z up, tilt towards +x): t the tilt
+    direction at `elevation_deg` above the plane, r the normal side, s across."""
+    e = math.radians(elevation_deg)
+    return (np.array([-math.sin(e), 0.0, math.cos(e)]), np.array([0.0, -1.0, 0.0]),
+            np.array([math.cos(e), 0.0, math.sin(e)]))
+
+
+def place_tufts(preset, rng, pts, rad, x0, y0, jitter, elevation_deg):
+    """Tufts of grooms.TUFTS (pts [T, ...] in their tilt frame) planted at (x0, y0) in the patch
+    frame, each moved by up to +-jitter/2, turned about the normal (within 12 degrees for fur, any
+    angle otherwise) and scaled as grooms.build_groom does; strands end at the base plane.
+    Returns (points [T * strands, n, 3], radii)."""
+    T = len(x0)
+    x0 = x0 + jitter * (rng.random(T) - 0.5)
+    y0 = y0 + jitter * (rng.random(T) - 0.5)
+    turn = np.radians(12.0) * (2 * rng.random(T) - 1) if preset == "fur" else 2 * math.pi * rng.random(T)
+    scale = 0.92 + 0.16 * rng.random(T)  # as grooms.build_groom
+    r, s, t = tilt_frame(elevation_deg)
+    q = (pts[..., 0:1] * r + pts[..., 1:2] * s + pts[..., 2:3] * t) * scale[:, None, None, None]
+    ct, st = np.cos(turn)[:, None, None], np.sin(turn)[:, None, None]
+    xr, yr = ct * q[..., 0] - st * q[..., 1], st * q[..., 0] + ct * q[..., 1]
+    world_pts = np.stack([xr + x0[:, None, None], yr + y0[:, None, None], np.maximum(q[..., 2], 0.0)], -1)
+    return world_pts.reshape(-1, pts.shape[2], 3), (rad * scale[:, None, None]).reshape(-1, pts.shape[2])
+
+
 def patch_strands(preset, seed, copies, density, elevation_deg):
     """A square patch in the patch frame (z up, tilt towards +x) in strand units (a strand is
     about 1 long), one period = TUFTS_A_SIDE / density wide, with its copies within `copies`
@@ -256,23 +318,10 @@ def patch_strands(preset, seed, copies, density, elevation_deg):
     rng = np.random.default_rng(seed)
     n = TUFTS_A_SIDE
     period = n / density
-    e = math.radians(elevation_deg)
     pts, rad, alb = grooms.TUFTS[preset](rng, n * n)
-    r = np.array([-math.sin(e), 0.0, math.cos(e)])
-    s = np.array([0.0, -1.0, 0.0])
-    t = np.array([math.cos(e), 0.0, math.sin(e)])
-    T = n * n
-    jj, ii = np.divmod(np.arange(T), n)
-    x0 = period * (ii + 0.5 + 0.7 * (rng.random(T) - 0.5)) / n
-    y0 = period * (jj + 0.5 + 0.7 * (rng.random(T) - 0.5)) / n
-    turn = np.radians(12.0) * (2 * rng.random(T) - 1) if preset == "fur" else 2 * math.pi * rng.random(T)
-    scale = 0.92 + 0.16 * rng.random(T)  # as grooms.build_groom
-    q = (pts[..., 0:1] * r + pts[..., 1:2] * s + pts[..., 2:3] * t) * scale[:, None, None, None]
-    ct, st = np.cos(turn)[:, None, None], np.sin(turn)[:, None, None]
-    xr, yr = ct * q[..., 0] - st * q[..., 1], st * q[..., 0] + ct * q[..., 1]
-    world_pts = np.stack([xr + x0[:, None, None], yr + y0[:, None, None], np.maximum(q[..., 2], 0.0)], -1)
-    world_pts = world_pts.reshape(-1, pts.shape[2], 3)
-    rad = (rad * scale[:, None, None]).reshape(-1, pts.shape[2])
+    jj, ii = np.divmod(np.arange(n * n), n)
+    world_pts, rad = place_tufts(preset, rng, pts, rad, period * (ii + 0.5) / n, period * (jj + 0.5) / n,
+                                 0.7 * period / n, elevation_deg)
     alb = alb.reshape(-1, 3)
     all_p, all_r, all_a = [], [], []
     for dj in range(-copies, copies + 1):
