@@ -1,15 +1,18 @@
 // pelt unit ...: material units (paper §4.1) — inspect, synthesise, make from photographs,
-// contact sheets.
+// contact sheets, compare.
 #include <pelt/core/error.h>
 #include <pelt/core/math.h>
 #include <pelt/core/text.h>
 #include <pelt/io/image_io.h>
 #include <pelt/material/contact_sheet.h>
+#include <pelt/material/unit_compare.h>
 #include <pelt/material/unit_photos.h>
 #include <pelt/material/unit_storage.h>
 #include <pelt/material/unit_synth.h>
 
 #include "commands.h"
+
+#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cstdio>
@@ -231,15 +234,69 @@ void register_unit_sheet(CLI::App& unit) {
   sub->callback([] { run(o); });
 }
 
+// ---- unit compare
+
+struct UnitCompareOptions {
+  std::string a, b;
+  bool json = false;
+};
+
+void print_json(const UnitComparison& c) {
+  nlohmann::ordered_json j;
+  j["matte_iou"] = c.matte_iou;
+  j["view_gray_log"] = c.view_gray_log;
+  j["contrast_log"] = c.contrast_log;
+  j["profile_l1"] = c.profile_l1;
+  j["views"] = nlohmann::ordered_json::array();
+  for (const UnitViewComparison& v : c.views)
+    j["views"].push_back({{"view_a", v.view_a},
+                          {"view_b", v.view_b},
+                          {"theta_deg", v.theta_deg},
+                          {"phi_deg", v.phi_deg},
+                          {"matte_iou", v.matte_iou},
+                          {"coverage_ratio", v.coverage_ratio},
+                          {"view_gray_ratio", v.view_gray_ratio},
+                          {"contrast_a", v.contrast_a},
+                          {"contrast_b", v.contrast_b},
+                          {"profile_a", v.profile_a},
+                          {"profile_b", v.profile_b},
+                          {"profile_l1", v.profile_l1}});
+  std::printf("%s\n", j.dump(2).c_str());
+}
+
+void run(const UnitCompareOptions& o) {
+  const UnitComparison c = compare_units(load_unit(o.a), load_unit(o.b), o.b);
+  if (o.json) return print_json(c);
+  std::printf("A: %s\nB: %s\n", o.a.c_str(), o.b.c_str());
+  std::printf("  theta    phi  matte IoU  coverage A/B  view gray A/B  contrast A  contrast B  profile L1\n");
+  for (const UnitViewComparison& v : c.views)
+    std::printf("  %5.1f  %5.1f  %9.3f  %12.3f  %13.3f  %10.3f  %10.3f  %10.3f\n", v.theta_deg, v.phi_deg,
+                v.matte_iou, v.coverage_ratio, v.view_gray_ratio, v.contrast_a, v.contrast_b, v.profile_l1);
+  std::printf("mean: matte IoU %.3f, |log view gray| %.3f, |log contrast| %.3f, profile L1 %.3f\n",
+              c.matte_iou, c.view_gray_log, c.contrast_log, c.profile_l1);
+}
+
+void register_unit_compare(CLI::App& unit) {
+  static UnitCompareOptions o;
+  auto* sub = unit.add_subcommand(
+      "compare",
+      "Compare two material units view by view (mattes, the gray's view dependence, contrast, profile)");
+  sub->add_option("A", o.a, "Material unit folder (each of its views is compared)")->required();
+  sub->add_option("B", o.b, "Material unit folder with views in the same directions")->required();
+  sub->add_flag("--json", o.json, "Print the comparison as JSON");
+  sub->callback([] { run(o); });
+}
+
 // ---- unit: the parent command, which only holds its sub-subcommands
 
 void register_unit(CLI::App& app) {
-  auto* unit = app.add_subcommand("unit", "Material units: info, synth, from-photos, sheet");
+  auto* unit = app.add_subcommand("unit", "Material units: info, synth, from-photos, sheet, compare");
   unit->require_subcommand(1);
   register_unit_info(*unit);
   register_unit_synth(*unit);
   register_unit_from_photos(*unit);
   register_unit_sheet(*unit);
+  register_unit_compare(*unit);
 }
 
 Registration reg(40, register_unit);

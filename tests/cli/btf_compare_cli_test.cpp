@@ -15,14 +15,8 @@ namespace pelt {
 namespace {
 
 using testing::run_pelt;
-
-// Quoted for the shell; built by appending (GCC 12 reports a -Wrestrict false positive for
-// "'" + s + "'").
 std::string q(const fs::path& p) {
-  std::string s(1, '\'');
-  s += p.string();
-  s += '\'';
-  return s;
+  return testing::shell_quote(p.string());
 }
 
 // Views (0, 0) and (45, 0) [+ (45, 90)], lights (0, 0) and (60, 180); every value `gray` times

@@ -25,9 +25,11 @@ std::string q(const fs::path& p) {
 
 // Every subcommand, as typed after `pelt`.
 const std::vector<std::string> kCommands = {
-    "info",       "render",           "view",       "sample",      "bench",      "unit",        "unit info",
-    "unit synth", "unit from-photos", "unit sheet", "btf",         "btf import", "btf synth",   "btf info",
-    "btf eval",   "btf table",        "btf disc",   "btf compare", "strands",    "strands info"};
+    "info",         "render",    "view",       "sample",           "bench",
+    "unit",         "unit info", "unit synth", "unit from-photos", "unit sheet",
+    "unit compare", "btf",       "btf import", "btf synth",        "btf info",
+    "btf eval",     "btf table", "btf disc",   "btf compare",      "strands",
+    "strands info"};
 
 size_t count(const std::string& text, const std::string& what) {
   size_t n = 0;
