@@ -92,6 +92,9 @@ strip culling "back-facing points drawn" "micropolygons.cull_backfacing=false ca
 strip anchor "centred quads, inset prepass (paper)" "micropolygons.anchor=center micropolygons.prepass_inset=0.5" \
   "root on the point (default)" "micropolygons.anchor=base"
 strip normalize "unit gray as stored (paper)" "unit.normalize=none" "mean-1 modulation (default)" "unit.normalize=view"
+strip local_mean "pattern as drawn" "pattern.local_mean=0" "over its local mean (default)" "pattern.local_mean=0.25" \
+  "sparser pattern, as drawn" "pattern.local_mean=0 pattern.thresholds=[0.5,0.6,0.7] pattern.body_gray=0.3" \
+  "sparser, over its local mean" "pattern.local_mean=0.25 pattern.thresholds=[0.5,0.6,0.7] pattern.body_gray=0.3"
 strip sampling "random points" "sampling.method=random" "blue-noise points (default)" "sampling.method=blue_noise"
 strip composite "per pixel" "composite=per_pixel" "per image" "composite=per_image btf.offset=0"
 scene=examples/fig6_btf.json strip shading "BTF per pixel" "btf.shading_rate=1" \

@@ -172,6 +172,14 @@ struct GlRenderer::Impl {
   int width = 0, height = 0, layers = 0;
   Texture surface_color, surface_depth, layer_color, layer_depth, pattern, fill, final_color;
   Framebuffer surface_fbo, layers_fbo, pattern_fbo, fill_fbo, final_fbo;
+  // LocalMean's blocks (one texel each), made for the block count in use, and the pattern over
+  // its local mean (pattern_norm; local_used: this frame's pattern layer is it).
+  Texture local_blocks, pattern_norm;
+  Framebuffer local_fbo, pattern_norm_fbo;
+  int local_w = 0, local_h = 0;
+  bool local_used = false;
+  void local_mean(const Camera& cam, const GlScene& s);
+  const Texture& pattern_layer() const { return local_used ? pattern_norm : pattern; }
   std::vector<Framebuffer> layer_fbo;  // one per layer, for the K-call mode
 
   void resize(int w, int h, int k) {
@@ -196,6 +204,8 @@ struct GlRenderer::Impl {
     pattern_fbo = color_fbo(pattern, nullptr, "pattern resolve");
     fill = make_2d(GL_RGBA32F, w, h);
     fill_fbo = color_fbo(fill, nullptr, "surface fill");
+    pattern_norm = make_2d(GL_RGBA32F, w, h);
+    pattern_norm_fbo = color_fbo(pattern_norm, nullptr, "pattern over its local mean");
     final_color = make_2d(GL_RGBA32F, w, h);
     final_fbo = color_fbo(final_color, nullptr, "composite");
     check_gl("allocating the frame's targets");
@@ -446,9 +456,11 @@ void GlRenderer::Impl::pattern_pass(const GlScene& s, const Camera& cam, bool la
 void GlRenderer::Impl::composite(const GlScene& s, const Camera& cam, bool has_unit) {
   const bool per_image = s.composite == CompositeMode::PerImage;
   GLuint surface_for_composite = surface_color.id();
+  local_used = false;
   int mode = 2;
   if (has_unit && !per_image) {
     mode = 0;
+    local_mean(cam, s);
     glBindFramebuffer(GL_FRAMEBUFFER, fill_fbo.id());
     glBindTextureUnit(0, surface_color.id());
     glBindTextureUnit(1, pattern.id());
@@ -461,13 +473,41 @@ void GlRenderer::Impl::composite(const GlScene& s, const Camera& cam, bool has_u
   }
   glBindFramebuffer(GL_FRAMEBUFFER, final_fbo.id());
   glBindTextureUnit(0, surface_for_composite);
-  glBindTextureUnit(1, pattern.id());
+  glBindTextureUnit(1, pattern_layer().id());
   const Program& c = prog.composite;
   glProgramUniform1i(c.id(), c.uniform("u_mode"), mode);
   glProgramUniform4f(c.id(), c.uniform("u_background"), s.background.x, s.background.y, s.background.z,
                      s.background.w);
   fullscreen(c);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+// The per-pixel composite's pattern over its local mean (composite.cpp's LocalMean): the
+// blocks (localmean.frag), then the pattern with each covered pixel's gray multiplied by its
+// factor (localnorm.frag) into pattern_norm. Not for a tinted (RGB) pattern, as on the CPU.
+void GlRenderer::Impl::local_mean(const Camera& cam, const GlScene& s) {
+  const int block =
+      s.tints.empty() ? local_mean_block_for(cam, s.bounds, s.micropolygons.height, s.local_mean) : 0;
+  local_used = block > 0;
+  if (!local_used) return;
+  const int bw = (width + block - 1) / block, bh = (height + block - 1) / block;
+  if (bw != local_w || bh != local_h) {
+    local_blocks = make_2d(GL_R32F, bw, bh);
+    local_fbo = color_fbo(local_blocks, nullptr, "local mean");
+    local_w = bw, local_h = bh;
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, local_fbo.id());
+  glViewport(0, 0, bw, bh);
+  glBindTextureUnit(1, pattern.id());
+  for (const Program* p : {&prog.localmean, &prog.localnorm}) {
+    glProgramUniform1i(p->id(), p->uniform("u_block"), block);
+    glProgramUniform2i(p->id(), p->uniform("u_blocks"), bw, bh);
+  }
+  fullscreen(prog.localmean);
+  glBindFramebuffer(GL_FRAMEBUFFER, pattern_norm_fbo.id());
+  glViewport(0, 0, width, height);
+  glBindTextureUnit(2, local_blocks.id());
+  fullscreen(prog.localnorm);
 }
 
 std::vector<Vec4> point_bounce(const Scene& sc) {
@@ -503,6 +543,7 @@ GlScene gl_scene(const Scene& sc) {
   s.pattern = sc.pattern();
   s.depth_prepass = d.micropolygons.depth_prepass;
   s.composite = d.composite;
+  s.local_mean = d.pattern.local_mean;
   s.background = d.image.background;
   s.tint_depth_tolerance = sc.tint_depth_tolerance();
   s.bounds = sc.bounds();
@@ -674,7 +715,7 @@ Frame GlRenderer::render(const Camera& cam) {
   Impl& m = *impl_;
   f.surface = read_texture(m.surface_color.id(), cam.width, cam.height, 4);
   if (scene_.unit && m.point_count > 0)
-    f.pattern = read_texture(m.pattern.id(), cam.width, cam.height,
+    f.pattern = read_texture(m.pattern_layer().id(), cam.width, cam.height,
                              scene_.composite == CompositeMode::PerImage || !scene_.tints.empty() ? 4 : 2);
   f.final = read_texture(m.final_color.id(), cam.width, cam.height, 4);
   f.micropolygons = last_kept_;

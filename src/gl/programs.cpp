@@ -54,6 +54,8 @@ Programs compile_programs(Shading shading, bool layered) {
   }
   p.resolve = Program::graphics("resolve", {src("fullscreen.vert")}, {src("resolve.frag")});
   p.fill = Program::graphics("fill", {src("fullscreen.vert")}, {src("fill.frag")});
+  p.localmean = Program::graphics("localmean", {src("fullscreen.vert")}, {src("localmean.frag")});
+  p.localnorm = Program::graphics("localnorm", {src("fullscreen.vert")}, {src("localnorm.frag")});
   p.composite = Program::graphics("composite", {src("fullscreen.vert")}, {src("composite.frag")});
   p.display = Program::graphics("display", {src("fullscreen.vert")}, {src("display.frag")});
   return p;

@@ -11,7 +11,8 @@ namespace pelt::gl {
 enum class Shading { Btf, Lambert, White };
 
 struct Programs {
-  Program surface, body, body_layered, build, pattern, pattern_layered, resolve, fill, composite, display;
+  Program surface, body, body_layered, build, pattern, pattern_layered, resolve, fill, localmean, localnorm,
+      composite, display;
 };
 
 // Compiles and links every program; throws GlError with the driver's message mapped to the

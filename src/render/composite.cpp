@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <limits>
+#include <vector>
 
 namespace pelt {
 namespace {
@@ -66,9 +68,11 @@ bool fill_colour(const Image& surface, int x, int y, int radius, int first, int&
 // One row of composite_per_pixel, for a pattern of PC channels over an opaque background or not:
 // the common case (gray pattern, opaque background) then compiles to a tight loop with the
 // background in registers.
-template <int PC, bool kOpaque>
+template <int PC, bool kOpaque, bool kLocal = false>
 void composite_row(const Image& surface, const Image& pattern, const Vec4& background, Image& out, int y,
-                   int fill_radius) {
+                   int fill_radius, const LocalMean* local = nullptr) {
+  thread_local std::vector<float> factors;  // row y's, per block column (LocalMean::row_factors)
+  if constexpr (kLocal) local->row_factors(y, factors);
   const float* p = pattern.pixel(0, y);
   const float* c = surface.pixel(0, y);
   float* o = out.pixel(0, y);
@@ -97,7 +101,13 @@ void composite_row(const Image& surface, const Image& pattern, const Vec4& backg
       fill_x = px;
       s = F4{f.x, f.y, f.z, 0.0f};
     }
-    const F4 col = s * (PC >= 3 ? load4(pp) : F4{} + pp[0]);
+    float gray = pp[0];
+    if constexpr (kLocal) {
+      // The pattern is ours to change (composite_per_pixel's `pattern` in place).
+      gray *= local->factor_at(px, factors);
+      const_cast<float*>(pp)[0] = gray;
+    }
+    const F4 col = s * (PC >= 3 ? load4(pp) : F4{} + gray);
     if (kOpaque)
       store4(op, alpha_lane ? 1.0f : cov * col + (1 - cov) * bg);
     else
@@ -122,6 +132,106 @@ void composite_row(const Image& surface, const Image& pattern, const Vec4& backg
 
 }  // namespace
 
+LocalMean::Tap LocalMean::tap(int i, int block, int blocks) {
+  // Block k's centre lies at pixel coordinate (k + 0.5) * block (pixel centres at i + 0.5).
+  const float t = (float(i) + 0.5f) / float(block) - 0.5f;
+  if (!(t > 0.0f)) return {0, 0, 0.0f};
+  const int k = int(t);
+  if (k >= blocks - 1) return {blocks - 1, blocks - 1, 0.0f};
+  return {k, k + 1, t - float(k)};
+}
+
+void LocalMean::start(int width, int height, int block) {
+  PELT_CHECK(block >= 1) << block;
+  block_ = block;
+  bw_ = (width + block - 1) / block, bh_ = (height + block - 1) / block;
+  means_.assign(size_t(bw_) * size_t(bh_), Vec2(0.0f));
+  factor_.assign(means_.size(), 1.0f);
+  tx_.resize(size_t(width));
+  for (int x = 0; x < width; ++x) tx_[size_t(x)] = tap(x, block, bw_);
+}
+
+void LocalMean::add_region(const Image& pattern, int rx0, int ry0, int rx1, int ry1) {
+  const int W = pattern.width(), H = pattern.height(), n = block_;
+  for (int by = ry0 / n; by * n < ry1; ++by)
+    for (int bx = rx0 / n; bx * n < rx1; ++bx) {
+      const int x0 = bx * n, x1 = std::min(W, x0 + n), y0 = by * n, y1 = std::min(H, y0 + n);
+      // Two pixels (gray, coverage, gray, coverage) a vector: gray x coverage in lanes 0 and 2
+      // of `ga`, coverage in lanes 1 and 3 of `a`.
+      F4 ga = {0, 0, 0, 0}, a = {0, 0, 0, 0};
+      float tail_ga = 0.0f, tail_a = 0.0f;
+      for (int y = y0; y < y1; ++y) {
+        const float* p = pattern.pixel(x0, y);
+        int x = x0;
+        for (; x + 2 <= x1; x += 2, p += 4) {
+          const F4 v = load4(p);
+          ga += v * __builtin_shufflevector(v, v, 1, 1, 3, 3);
+          a += v;
+        }
+        for (; x < x1; ++x, p += 2) tail_ga += p[0] * p[1], tail_a += p[1];
+      }
+      const float count = float((x1 - x0) * (y1 - y0));
+      means_[size_t(by) * size_t(bw_) + size_t(bx)] =
+          Vec2((ga[0] + ga[2] + tail_ga) / count, (a[1] + a[3] + tail_a) / count);
+    }
+}
+
+void LocalMean::finish() {
+  for (size_t i = 0; i < means_.size(); ++i) {
+    const Vec2 m = means_[i];
+    // A block where the pattern covers nothing keeps the factor 1.
+    factor_[i] = m.x > 0.0f && m.y > 0.0f ? m.y / m.x : 1.0f;
+  }
+}
+
+void LocalMean::build(const Image& pattern, int block) {
+  PELT_CHECK(pattern.channels() == 2) << pattern.channels();
+  start(pattern.width(), pattern.height(), block);
+  const int rows = std::max(1, 16 / block) * block;  // whole blocks a task
+  parallel_for(size_t((pattern.height() + rows - 1) / rows), 1, [&](size_t b0, size_t b1) {
+    for (size_t b = b0; b < b1; ++b)
+      add_region(pattern, 0, int(b) * rows, pattern.width(), std::min(pattern.height(), int(b + 1) * rows));
+  });
+  finish();
+}
+
+void LocalMean::row_factors(int y, std::vector<float>& out) const {
+  const Tap t = tap(y, block_, bh_);
+  out.resize(size_t(bw_) + 1);
+  for (int bx = 0; bx < bw_; ++bx) {
+    const float a = factor_[size_t(t.i0) * size_t(bw_) + size_t(bx)],
+                b = factor_[size_t(t.i1) * size_t(bw_) + size_t(bx)];
+    out[size_t(bx)] = a + t.f * (b - a);
+  }
+  out[size_t(bw_)] = out[size_t(bw_) - 1];  // read with weight 0 past the last block
+}
+
+void LocalMean::apply(Image& pattern) const {
+  PELT_CHECK(pattern.channels() == 2 && (pattern.width() + block_ - 1) / block_ == bw_ &&
+             (pattern.height() + block_ - 1) / block_ == bh_);
+  parallel_for(size_t(pattern.height()), 16, [&](size_t yb, size_t ye) {
+    std::vector<float> row;
+    for (int y = int(yb); y < int(ye); ++y) {
+      row_factors(y, row);
+      float* p = pattern.pixel(0, y);
+      for (int x = 0; x < pattern.width(); ++x, p += 2)
+        if (p[1] > 0.0f) p[0] *= factor_at(x, row);
+    }
+  });
+}
+
+float LocalMean::factor(int x, int y) const {
+  // The arithmetic of composite_row: along the column first (row_factors()), then along the row.
+  const Tap tx = tap(x, block_, bw_), ty = tap(y, block_, bh_);
+  auto column = [&](int bx) {
+    const float a = factor_[size_t(ty.i0) * size_t(bw_) + size_t(bx)],
+                b = factor_[size_t(ty.i1) * size_t(bw_) + size_t(bx)];
+    return a + ty.f * (b - a);
+  };
+  const float c0 = column(tx.i0), c1 = column(tx.i0 + (tx.i1 > tx.i0 ? 1 : 0));
+  return c0 + tx.f * (c1 - c0);
+}
+
 void composite_per_pixel(const Image& surface, const Image& pattern, const Vec4& background, Image& out,
                          int fill_radius) {
   out.reshape(pattern.width(), pattern.height(), 4);
@@ -130,8 +240,19 @@ void composite_per_pixel(const Image& surface, const Image& pattern, const Vec4&
   auto row = pattern.channels() == 2 ? (opaque ? composite_row<2, true> : composite_row<2, false>)
                                      : (opaque ? composite_row<4, true> : composite_row<4, false>);
   parallel_for(size_t(out.height()), 16, [&](size_t yb, size_t ye) {
-    for (int y = int(yb); y < int(ye); ++y) row(surface, pattern, background, out, y, fill_radius);
+    for (int y = int(yb); y < int(ye); ++y) row(surface, pattern, background, out, y, fill_radius, nullptr);
   });
+}
+
+int local_mean_block_for(const Camera& cam, const Bounds& bounds, float height, float fraction) {
+  if (!(fraction > 0.0f)) return 0;
+  const Camera::PixelSize ps = cam.pixel_size();
+  const float depth =
+      cam.orthographic() ? 1.0f : std::max(glm::dot(bounds.center() - cam.eye, cam.forward), cam.near_plane);
+  const float px = fraction * height / std::max(ps.at(depth), 1e-12f);
+  if (!(px >= 1.5f)) return 0;
+  if (!(px < 64.0f)) return 64;
+  return 1 << int(std::lround(std::log2(px)));
 }
 
 int fill_radius_for(const Camera& cam, const Bounds& bounds, float height, int max_radius) {
@@ -152,6 +273,18 @@ int fill_radius_for(const Camera& cam, const Bounds& bounds, float height, int m
   const float px = height / std::max(ps.at(depth), 1e-12f);
   if (!(px < float(max_radius))) return max_radius;
   return std::max(8, int(std::ceil(px)) + 1);
+}
+
+void composite_per_pixel(const Image& surface, Image& pattern, const LocalMean& local, const Vec4& background,
+                         Image& out, int fill_radius) {
+  if (pattern.channels() != 2) return composite_per_pixel(surface, pattern, background, out, fill_radius);
+  PELT_CHECK(local.blocks_x() == (pattern.width() + local.block() - 1) / local.block() &&
+             local.blocks_y() == (pattern.height() + local.block() - 1) / local.block());
+  out.reshape(pattern.width(), pattern.height(), 4);
+  auto row = background.w == 1.0f ? composite_row<2, true, true> : composite_row<2, false, true>;
+  parallel_for(size_t(out.height()), 16, [&](size_t yb, size_t ye) {
+    for (int y = int(yb); y < int(ye); ++y) row(surface, pattern, background, out, y, fill_radius, &local);
+  });
 }
 
 Image composite_per_pixel(const Image& surface, const Image& pattern, const Vec4& background,

@@ -8,6 +8,7 @@
 #include <pelt/core/parallel.h>
 #include <pelt/core/simd.h>
 #include <pelt/material/unit_texture.h>
+#include <pelt/render/composite.h>
 #include <pelt/render/pattern_pass.h>
 
 #include <algorithm>
@@ -131,6 +132,7 @@ struct PatternTileContext {
   const PatternParams& settings;
   const Image* body_tint;
   Image& out;
+  LocalMean* local;  // when given, each tile adds its blocks once it is resolved
 };
 
 // The tile buffers' layout: the tile's pixel p (row by row, the tile's width a row) has its key
@@ -189,6 +191,7 @@ class PatternTile {
     if (grid_.begin(tile_) == grid_.end(tile_) && cgrid_.begin(tile_) == cgrid_.end(tile_)) {
       // No micropolygon touches this tile.
       for (int y = r_.y0; y < r_.y1; ++y) prepass_only(y, r_.x0, r_.x1);
+      add_to_local_mean();
       return;
     }
     find_reach();
@@ -199,6 +202,13 @@ class PatternTile {
       for (int k = 0; k < K_; ++k) traverse<false>(k, k + 1);
     }
     resolve();
+    add_to_local_mean();
+  }
+
+  // The tile's blocks of the local mean, while its pixels are in cache (the tile is made of whole
+  // blocks: LocalMean's blocks are powers of two up to the tile size).
+  void add_to_local_mean() const {
+    if (c_.local) c_.local->add_region(c_.out, r_.x0, r_.y0, r_.x1, r_.y1);
   }
 
   // The body's value at a pixel where the prepass drew it (base: the base gray, tint: the body's
@@ -721,16 +731,18 @@ void draw_tiles(const PatternTileContext& ctx, const Sampler& sampler, int K, bo
 
 // Draws `mps` into `out` (gray + coverage, or RGB + coverage when `tints` is given: one linear
 // RGB per micropolygon). `prepass` may be null. With tints, the body between strands takes
-// `body_tint` (an RGBA image, e.g. the surface layer) times the base gray, when given.
+// `body_tint` (an RGBA image, e.g. the surface layer) times the base gray, when given. With
+// `local` (started for this image, gray only, its block dividing the tile size) every tile adds
+// its blocks to it, and it is finished.
 template <PatternSampler Sampler>
 PatternStats pattern_pass(const Camera& cam, const std::vector<Micropolygon>& mps, const Sampler& sampler,
                           const Vec3* tints, const DepthImage* prepass, const PatternParams& settings,
-                          PatternScratch& scratch, Image& out, const Image* body_tint = nullptr) {
+                          PatternScratch& scratch, Image& out, const Image* body_tint = nullptr,
+                          LocalMean* local = nullptr) {
   using namespace pattern_detail;
   const int W = cam.width, H = cam.height;
   const int K = int(settings.thresholds.size());
   PELT_CHECK(K >= 1 && size_t(K) <= kMaxThresholds) << K;
-  const float cutoff = settings.lowest_threshold();
   PatternStats stats;
 
   // 1. Corners to screen space; near-plane crossings go to the clipped list.
@@ -739,6 +751,9 @@ PatternStats pattern_pass(const Camera& cam, const std::vector<Micropolygon>& mp
   parallel_for(mps.size(), 2048, [&](size_t b, size_t e) {
     for (size_t i = b; i < e; ++i) {
       scratch.quads[i].mp = uint32_t(i);
+      // Cropped for the micropolygon's own smallest threshold (its jitter lowers it): the
+      // fragments outside fail every one of its alpha tests.
+      const float cutoff = settings.smallest_threshold(mps[i].id);
       if (!project_quad(cam, mps[i], sampler, cutoff, scratch.quads[i])) scratch.needs_clip[i] = 1;
     }
   });
@@ -755,8 +770,11 @@ PatternStats pattern_pass(const Camera& cam, const std::vector<Micropolygon>& mp
 
   // 3. Tiles in parallel.
   out.reshape(W, H, tints != nullptr ? 4 : 2);  // every tile writes all its pixels
-  const PatternTileContext ctx{cam, mps, scratch.quads, scratch, tints, prepass, settings, body_tint, out};
+  PELT_CHECK(!local || (settings.tile_size % local->block() == 0 && tints == nullptr));
+  const PatternTileContext ctx{cam,     mps,      scratch.quads, scratch, tints,
+                               prepass, settings, body_tint,     out,     local};
   draw_tiles(ctx, sampler, K, tints != nullptr);
+  if (local) local->finish();
   return stats;
 }
 

@@ -12,12 +12,14 @@ namespace {
 // combined premultiplied (gray · alpha), so a view where the strand is absent adds no gray.
 struct UnitSampler {
   const UnitTexture* tex;
-  // Per view and level, the support at `support_cutoff` (UnitTexture::support).
-  const std::vector<std::vector<UnitTexture::UvBox>>* supports;
-  float support_cutoff;
-  // The union of the supports of the levels m's lookups read, for the smallest threshold.
+  const UnitSupports* supports;
+  // The union of the supports of the levels m's lookups read, at the highest rung of the ladder
+  // at or below `cutoff` (m's smallest threshold): the whole image below the ladder.
   UnitTexture::UvBox support(const Micropolygon& m, float cutoff) const {
-    if (cutoff != support_cutoff) return {};
+    const std::vector<float>& rungs = supports->cutoffs;
+    const auto above = std::upper_bound(rungs.begin(), rungs.end(), cutoff);
+    if (above == rungs.begin()) return {};
+    const auto& by_view = supports->boxes[size_t(above - rungs.begin() - 1)];
     UnitTexture::UvBox b{1, 0, 1, 0};
     auto add = [&](const UnitTexture::UvBox& o) {
       if (!(o.u1 > o.u0 && o.v1 > o.v0)) return;
@@ -26,7 +28,7 @@ struct UnitSampler {
     };
     for (int i = 0; i < std::clamp<int>(m.images.count, 1, 3); ++i) {
       const UnitTexture::LevelChoice c = tex->levels_for(m.images.image[i], m.lod);
-      const auto& levels = (*supports)[m.images.image[i]];
+      const auto& levels = by_view[m.images.image[i]];
       add(levels[size_t(c.k)]);
       if (c.two) add(levels[size_t(c.k) + 1]);
     }
@@ -97,18 +99,24 @@ struct UnitSampler {
 void unit_pattern_pass(const Camera& cam, const std::vector<Micropolygon>& mps, const UnitTexture& tex,
                        UnitSupports& supports, const Vec3* tints, const DepthImage* prepass,
                        const PatternParams& params, PatternScratch& scratch, Image& out,
-                       const Image* body_tint) {
-  const float cutoff = params.lowest_threshold();
-  if (cutoff != supports.cutoff || supports.texture != &tex) {
-    supports.boxes.assign(size_t(tex.view_count()), {});
-    for (int v = 0; v < tex.view_count(); ++v)
-      for (int k = 0; k < tex.level_count(v); ++k)
-        supports.boxes[size_t(v)].push_back(tex.support(v, k, cutoff));
-    supports.cutoff = cutoff;
+                       const Image* body_tint, LocalMean* local) {
+  const float lowest = params.lowest_threshold(), highest = std::max(lowest, params.smallest_threshold());
+  if (lowest != supports.lowest || highest != supports.highest || supports.texture != &tex) {
+    const int rungs = highest > lowest ? UnitSupports::kRungs : 0;
+    supports.cutoffs.clear();
+    supports.boxes.assign(size_t(rungs) + 1, {});
+    for (int r = 0; r <= rungs; ++r) {
+      const float c = r == 0 ? lowest : r == rungs ? highest : lowest + (highest - lowest) * float(r) / float(rungs);
+      supports.cutoffs.push_back(c);
+      auto& by_view = supports.boxes[size_t(r)];
+      by_view.assign(size_t(tex.view_count()), {});
+      for (int v = 0; v < tex.view_count(); ++v)
+        for (int k = 0; k < tex.level_count(v); ++k) by_view[size_t(v)].push_back(tex.support(v, k, c));
+    }
+    supports.lowest = lowest, supports.highest = highest;
     supports.texture = &tex;
   }
-  pattern_pass(cam, mps, UnitSampler{&tex, &supports.boxes, supports.cutoff}, tints, prepass, params, scratch,
-               out, body_tint);
+  pattern_pass(cam, mps, UnitSampler{&tex, &supports}, tints, prepass, params, scratch, out, body_tint, local);
 }
 
 }  // namespace pelt

@@ -91,9 +91,21 @@ void point_id_layer(const Camera& cam, const Scene& sc, const std::vector<Microp
   }
 }
 
+// The pattern's local mean (pattern.local_mean), started for a per-pixel frame with an untinted
+// (gray) pattern: the pattern pass sums its blocks tile by tile and finishes it, the composite
+// applies it. Null when the scene has none (or its blocks would be under 1.5 pixels).
+LocalMean* start_local_mean(const Scene& sc, const Camera& cam, LocalMean& local) {
+  const int block =
+      local_mean_block_for(cam, sc.bounds(), sc.micropolygons().height, sc.desc().pattern.local_mean);
+  if (block <= 0) return nullptr;
+  local.start(cam.width, cam.height, block);
+  return &local;
+}
+
 // The last stage: the pattern over the surface layer (per pixel: their product; per image: the
 // tinted pattern alone), or the surface alone without a unit, over the background.
-void composite_frame(const Scene& sc, const Camera& cam, bool per_image, const Image& surface, Frame& f) {
+void composite_frame(const Scene& sc, const Camera& cam, bool per_image, const Image& surface, Frame& f,
+                     const LocalMean* local) {
   const Vec4& background = sc.desc().image.background;
   const auto t0 = Clock::now();
   if (!sc.unit()) {
@@ -102,11 +114,16 @@ void composite_frame(const Scene& sc, const Camera& cam, bool per_image, const I
     f.timings.composite_ms = ms_since(t0);
     return;
   }
-  if (per_image)
+  if (per_image) {
     composite_over(f.pattern, background, f.final);
-  else
-    composite_per_pixel(surface, f.pattern, background, f.final,
-                        fill_radius_for(cam, sc.bounds(), sc.micropolygons().height));
+  } else {
+    const float height = sc.micropolygons().height;
+    const int fill = fill_radius_for(cam, sc.bounds(), height);
+    if (local)  // the pattern over its local mean, in place: the layer written out is the one multiplied
+      composite_per_pixel(surface, f.pattern, *local, background, f.final, fill);
+    else
+      composite_per_pixel(surface, f.pattern, background, f.final, fill);
+  }
   f.timings.composite_ms += ms_since(t0);
 }
 
@@ -192,13 +209,15 @@ void CpuRenderer::render(const Camera& cam, Frame& f) {
   };
   std::vector<Vec3> tints;
   const bool point_tints = has_unit && !sc.points().tint.empty();
+  LocalMean* local =
+      has_unit && !per_image && !point_tints ? start_local_mean(sc, cam, local_mean_) : nullptr;
   auto run_pattern = [&] {
     const auto t0 = Clock::now();
     if (point_tints) apply_point_tints(mps_, sc.points().tint, per_image, tints);
     // The body between strands is tinted by the surface layer per image only.
     unit_pattern_pass(cam, mps_, sc.unit()->texture, supports_,
                       per_image || point_tints ? tints.data() : nullptr, prepass, sc.pattern(),
-                      pattern_scratch_, f.pattern, per_image ? &layer.color : nullptr);
+                      pattern_scratch_, f.pattern, per_image ? &layer.color : nullptr, local);
     f.timings.pattern_ms = ms_since(t0);
   };
   if (has_unit && !per_image && prepass != &layer.depth) {
@@ -217,7 +236,7 @@ void CpuRenderer::render(const Camera& cam, Frame& f) {
     if (has_unit) run_pattern();
   }
   f.timings.surface_ms = std::max(surface_done_ms, prepass_done_ms);
-  composite_frame(sc, cam, per_image, layer.color, f);
+  composite_frame(sc, cam, per_image, layer.color, f, local);
   render_extra_layers(cam, prepass, f);
   f.surface = std::move(layer.color);
   if (f.want_depth) linear_depth(cam, layer.depth, f.depth);

@@ -71,6 +71,7 @@ void read_pattern(JsonReader r, PatternDesc& d) {
   d.mip_level = r.enumeration("mip_level", d.mip_level, kMipLevelNames);
   d.mip_sharpen = float(r.number("mip_sharpen", d.mip_sharpen, 0.0, kMaxSharpen));
   d.body_gray = float(r.number("body_gray", d.body_gray, -1.0, 1.0));
+  d.local_mean = float(r.number("local_mean", d.local_mean, 0.0, 4.0));
   r.finish();
 }
 

@@ -201,8 +201,10 @@ INSTANTIATE_TEST_SUITE_P(References, SecondGroom,
 // noise's dark pixels, the bunny and the cat keep 6 pixels each in the body's shadow (under the
 // bunny's chin, between the cat's foreleg and chest: 0.016-0.026 where Cycles, whose light
 // spreads through the fur into the shadow, has 0.03-0.17; with shadows off there are none).
-// The test allows 8 (a black fringe is hundreds); pure black pixels stay at 2.
-constexpr size_t kShadowedCreasePx = 8, kBlackPx = 2;
+// The test allows 8 (a black fringe is hundreds); pure black pixels stay at 2. Session 13's local
+// mean (pattern.local_mean) darkens a gap between tufts where the tufts around it are brighter
+// than the unit's mean: the cat on the GL backend has 9 (the CPU 7), so the test allows 10.
+constexpr size_t kShadowedCreasePx = 10, kBlackPx = 2;
 
 class NoBlackFringes : public ::testing::TestWithParam<std::string> {};
 

@@ -147,6 +147,20 @@ TEST(GlParity, BundledFurBtf) {
   compare(d, "fur + bundled fur.pbtf, per image");
 }
 
+// The pattern over its local mean (pattern.local_mean, on by default): off, and on at a size no
+// block divides (partial blocks at the right and bottom edges; the GL image's rows run the
+// other way) and with larger blocks.
+TEST(GlParity, LocalMean) {
+  PELT_REQUIRE_GL();
+  SceneDesc d = fur_scene(pelt::testing::data_dir() / "btf/fur.pbtf");
+  d.pattern.local_mean = 0.0f;
+  compare(d, "fur + fur.pbtf, no local mean");
+  d.pattern.local_mean = 0.25f;
+  compare(d, "fur + fur.pbtf, local mean, 250 px", 250);
+  d.pattern.local_mean = 1.0f;
+  compare(d, "fur + fur.pbtf, local mean 1, 250 px", 250);
+}
+
 TEST(GlParity, BtfSurfaceAloneWithPointLight) {
   PELT_REQUIRE_GL();
   pelt::testing::TempDir tmp;

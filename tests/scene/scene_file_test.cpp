@@ -63,6 +63,15 @@ TEST(Scene, MipSharpenKey) {
             "scene.json: pattern.mip_sharpen (from --set): expected a number in [0, 3], got 4");
 }
 
+// pattern.local_mean: the local mean's block as a fraction of the micropolygon height, 0 (off) to 4.
+TEST(Scene, LocalMeanKey) {
+  EXPECT_EQ(parse_scene_text(kMinimal, "scene.json", "/base").pattern.local_mean, 0.25f);
+  EXPECT_EQ(parse_scene_text(kMinimal, "scene.json", "/base", {"pattern.local_mean=0"}).pattern.local_mean,
+            0.0f);
+  EXPECT_EQ(error_of(kMinimal, {"pattern.local_mean=-1"}),
+            "scene.json: pattern.local_mean (from --set): expected a number in [0, 4], got -1");
+}
+
 // The look keys of issue 19: their defaults (the root anchor, no inset, culling 30 degrees past
 // the silhouette, the unit as a mean-1 modulation) and their values.
 TEST(Scene, AnchoringCullingAndUnitNormalizeKeys) {

@@ -76,6 +76,7 @@ struct GlScene {
   PatternParams pattern;
   bool depth_prepass = true;
   CompositeMode composite = CompositeMode::PerPixel;
+  float local_mean = 0.0f;  // pattern.local_mean: the per-pixel composite's local mean (LocalMean)
   Vec4 background{1, 1, 1, 1};
   float tint_depth_tolerance = 0;  // per image: "visible in the surface layer" (world units)
   Bounds bounds;                   // the mesh's: the per-pixel fill radius (fill_radius_for)

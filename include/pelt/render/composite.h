@@ -9,6 +9,7 @@
 
 #include <pelt/core/image.h>
 #include <pelt/core/names.h>
+#include <pelt/core/simd.h>
 #include <pelt/raster/camera.h>
 #include <pelt/render/micropolygons.h>
 #include <pelt/render/surface_pass.h>
@@ -23,14 +24,76 @@ enum class CompositeMode { PerPixel, PerImage };
 inline constexpr auto kCompositeModeNames = name_table<CompositeMode>(
     {{CompositeMode::PerPixel, "per_pixel"}, {CompositeMode::PerImage, "per_image"}});
 
+// The pattern's local mean gray (pattern.local_mean): the coverage-weighted mean gray of a gray +
+// coverage image over blocks of `block` x `block` pixels (block rows from the image's top, columns
+// from its left; the last ones partial). Each block's factor is 1 over its mean (1 where it
+// covers nothing); a pixel's factor is interpolated bilinearly between the blocks' centres,
+// first along the column, then along the row (the GL backend's composite.frag does the same).
+class LocalMean {
+ public:
+  // Builds the blocks of `pattern` (2 channels; block >= 1): start(), add_region() over the
+  // whole image, finish(). Reuses its buffers.
+  void build(const Image& pattern, int block);
+  // The same in parts, for a pass that writes the pattern region by region (the pattern pass,
+  // tile by tile, while the region is in cache): start() for a W x H image, add_region() for
+  // regions that together cover it, each made of whole blocks (its corners on multiples of the
+  // block, or on the image's edge), from any threads at once (regions apart), then finish().
+  void start(int width, int height, int block);
+  void add_region(const Image& pattern, int x0, int y0, int x1, int y1);
+  void finish();
+  // Multiplies the gray of every covered pixel of `pattern` (the image build() read) by its
+  // factor: the pattern becomes a mean-1 modulation at the blocks' scale.
+  void apply(Image& pattern) const;
+  int block() const { return block_; }
+  int blocks_x() const { return bw_; }
+  int blocks_y() const { return bh_; }
+  // Block (bx, by)'s means over its pixels: of gray x coverage, of coverage.
+  Vec2 mean_at(int bx, int by) const { return means_[size_t(by) * size_t(bw_) + size_t(bx)]; }
+  float factor_at_block(int bx, int by) const { return factor_[size_t(by) * size_t(bw_) + size_t(bx)]; }
+  // The interpolated factor at pixel (x, y).
+  float factor(int x, int y) const;
+  // The blocks and weight of the interpolation along one axis at pixel coordinate i: blocks i0,
+  // i1 (clamped to the image's: i1 = i0 at the edges) and the weight f of i1.
+  struct Tap {
+    int i0, i1;
+    float f;
+  };
+  static Tap tap(int i, int block, int blocks);
+  // Row y's factors interpolated between its two block rows, one per block column, plus a copy
+  // of the last (for factor_at).
+  void row_factors(int y, std::vector<float>& out) const;
+  // Pixel x's factor from its row's row_factors(): factor(x, y) bit for bit.
+  PELT_INLINE float factor_at(int x, const std::vector<float>& row) const {
+    const Tap& t = tx_[size_t(x)];
+    const float a = row[size_t(t.i0)], b = row[size_t(t.i0) + (t.i1 > t.i0 ? 1 : 0)];
+    return a + t.f * (b - a);
+  }
+
+ private:
+  int block_ = 0, bw_ = 0, bh_ = 0;
+  std::vector<Vec2> means_;
+  std::vector<float> factor_;
+  std::vector<Tap> tx_;  // per pixel column
+};
+
 // `surface`: RGBA (alpha = seen); `pattern`: gray + coverage. Pixels the pattern covers where the
 // surface was not drawn (the fur's silhouette beyond the mesh) take the nearest drawn surface
 // colour within `fill_radius` pixels, so no black fringe appears even without an offset surface.
+// With `local` (built from `pattern`): the gray of every covered pixel of `pattern` is first
+// multiplied by its factor (LocalMean::apply, in the same pass), in place.
+void composite_per_pixel(const Image& surface, Image& pattern, const LocalMean& local, const Vec4& background,
+                         Image& out, int fill_radius = 8);
 Image composite_per_pixel(const Image& surface, const Image& pattern, const Vec4& background,
                           int fill_radius = 8);
 // The same into `out` (RGBA, reshaped; its buffer is reused from frame to frame).
 void composite_per_pixel(const Image& surface, const Image& pattern, const Vec4& background, Image& out,
                          int fill_radius = 8);
+
+// The block size of LocalMean for a frame: `fraction` of the micropolygon height `height` (world
+// units) in pixels at the distance of the centre of `bounds`, rounded to the nearest power of two
+// (in log: so that blocks tile the pattern pass's 64-pixel tiles), at most 64; 0 (no local mean)
+// when that is under 1.5 pixels or `fraction` is 0.
+int local_mean_block_for(const Camera& cam, const Bounds& bounds, float height, float fraction);
 
 // The fill radius that reaches every pixel a tuft can put outside the drawn surface: a tuft
 // stands out past the outline by up to its apparent height, so the micropolygon height `height`

@@ -31,6 +31,8 @@
 
 namespace pelt {
 
+class LocalMean;  // render/composite.h
+
 // At most this many alpha thresholds (the scene file's pattern.thresholds, the GL backend's
 // layers, the viewer's panel).
 inline constexpr size_t kMaxThresholds = 8;
@@ -57,7 +59,7 @@ struct PatternDesc {
   // outlines, which read as gradients across the strands, weigh less) but let 3.5 % more
   // fragments through, which takes the paper's scene just under 60 fps: not the default yet.
   std::vector<float> thresholds{0.4f, 0.5f, 0.6f};
-  bool single_traversal = true;                     // all thresholds in one traversal
+  bool single_traversal = true;  // all thresholds in one traversal
   // Gray of the body where no micropolygon covers it (gaps between strands); NaN = half the
   // unit's mean gray; negative = not drawn (transparent).
   float body_gray = std::numeric_limits<float>::quiet_NaN();
@@ -73,6 +75,15 @@ struct PatternDesc {
   // dark pixel; the fur's strand contrast falls (0.69 -> 0.60). (In session 6, with the
   // synthetic data, it let two dark towel pixels in and stayed off.)
   float threshold_jitter = 0.3f;
+  // Per pixel, the pattern's gray is divided by its local mean (LocalMean, render/composite.h)
+  // over blocks of this fraction of the micropolygon height on screen (a power of two in
+  // pixels), so that it is a mean-1 modulation at the fur's scale: the BTF is the material's
+  // appearance low-pass filtered to that scale, and the product's low-pass is then the BTF's,
+  // whatever the thresholds, the jitter and the body gray do to the pattern's coverage. 0: the
+  // pattern as drawn (before session 13). The default since session 13 (docs/fidelity.md):
+  // low-pass SSIM up on every reference (bunny 0.895 -> 0.930, towel 0.846 -> 0.950), the mean
+  // luminance the BTF's own.
+  float local_mean = 0.25f;
 };
 
 // The threshold offset of the micropolygon of point `id` (PatternDesc::threshold_jitter), the
@@ -97,9 +108,16 @@ struct PatternParams {
   float threshold_jitter = 0.0f;  // PatternDesc::threshold_jitter
   // The smallest threshold any micropolygon uses (what the texture supports are cut at), never
   // below 1e-3 so that a texel of alpha 0 is never drawn.
-  float lowest_threshold() const {
-    float t = thresholds.empty() ? 0.5f : *std::min_element(thresholds.begin(), thresholds.end());
-    return std::max(1e-3f, t - threshold_jitter);
+  float lowest_threshold() const { return std::max(1e-3f, smallest_threshold() - threshold_jitter); }
+  // The smallest of the thresholds as given (before any jitter).
+  float smallest_threshold() const {
+    return thresholds.empty() ? 0.5f : *std::min_element(thresholds.begin(), thresholds.end());
+  }
+  // The smallest threshold of the micropolygon of point `id`: the smallest given, lowered by its
+  // jitter (threshold_offset), within [1e-3, 1] as the pattern pass's writes have it.
+  float smallest_threshold(uint32_t id) const {
+    const float t = smallest_threshold();
+    return threshold_jitter > 0.0f ? std::clamp(t + threshold_offset(id, threshold_jitter), 1e-3f, 1.0f) : t;
   }
 };
 
@@ -128,20 +146,26 @@ struct PatternStats {
   size_t quads = 0, clipped_triangles = 0, bin_entries = 0;
 };
 
-// The unit's alpha supports per view and mip level at the smallest threshold, kept between
-// frames: the pattern pass crops each quad to the part of its texture that can pass.
+// The unit's alpha supports per view and mip level, at a ladder of cutoffs from the smallest
+// threshold any micropolygon uses (PatternParams::lowest_threshold) up to the smallest of the
+// thresholds as given, kept between frames: the pattern pass crops each quad to the part of its
+// texture that can pass its own smallest threshold (lowered by its jitter), read at the highest
+// rung at or below it.
 struct UnitSupports {
+  static constexpr int kRungs = 8;  // rungs above the lowest (0 without jitter)
   const UnitTexture* texture = nullptr;
-  float cutoff = -1.0f;
-  std::vector<std::vector<UnitTexture::UvBox>> boxes;
+  float lowest = -1.0f, highest = -1.0f;  // the ladder's ends
+  std::vector<float> cutoffs;             // the rungs, increasing
+  // boxes[rung][view][level]
+  std::vector<std::vector<std::vector<UnitTexture::UvBox>>> boxes;
 };
 
 // The pattern pass (render/pattern_raster.h) with the material unit's texture as the sampler:
 // trilinear from its mip pyramids, blended views combined premultiplied. `supports` is refreshed
-// when the smallest threshold (or the texture) changes.
+// when the thresholds, the jitter or the texture change.
 void unit_pattern_pass(const Camera& cam, const std::vector<Micropolygon>& mps, const UnitTexture& tex,
                        UnitSupports& supports, const Vec3* tints, const DepthImage* prepass,
                        const PatternParams& params, PatternScratch& scratch, Image& out,
-                       const Image* body_tint = nullptr);
+                       const Image* body_tint = nullptr, LocalMean* local = nullptr);
 
 }  // namespace pelt

@@ -13,6 +13,7 @@
 
 #include <pelt/raster/camera.h>
 #include <pelt/raster/mesh_raster.h>
+#include <pelt/render/composite.h>
 #include <pelt/render/micropolygons.h>
 #include <pelt/render/pattern_pass.h>
 #include <pelt/render/surface_pass.h>
@@ -50,6 +51,7 @@ class CpuRenderer final : public FrameRenderer {
   DepthImage prepass_;
   DepthImage surface_depth_;
   UnitSupports supports_;
+  LocalMean local_mean_;  // its buffers kept from frame to frame
 };
 
 }  // namespace pelt
