@@ -68,7 +68,7 @@ void register_unit_info(CLI::App& unit) {
 // ---- unit synth
 
 struct UnitSynthCliOptions {
-  std::string preset = "fur", out, fibre = "kajiya-kay";  // closer to a Cycles acquisition (docs/btf.md)
+  std::string preset = "fur", out, fibre = "chiang";  // closer to a Cycles acquisition (docs/units.md)
   UnitSynthOptions synth;  // --size, --seed, --supersampling and --name land here directly
   std::vector<float> angles{160, 130, 90, 40, 10}, phis;
 };
@@ -100,10 +100,15 @@ void register_unit_synth(CLI::App& unit) {
   sub->add_option("--seed", o.synth.seed, "Random seed of the strand model");
   sub->add_option("--supersampling", o.synth.supersampling, "Subpixels per pixel side");
   sub->add_option("--name", o.synth.name, "The unit's name (empty: the preset's)");
-  sub->add_option(
-      "--fibre", o.fibre,
-      "Fibre model: kajiya-kay (default), chiang (Chiang et al. 2016's hair fibre, Cycles' Principled "
-      "Hair, with forward and multiple scattering) or lambert (an energy-conserving cylinder)");
+  sub->add_option("--fibre", o.fibre,
+                  "Fibre model: chiang (default: Chiang et al. 2016's hair fibre, Cycles' Principled Hair, "
+                  "with forward and multiple scattering), kajiya-kay (the bundled units') or lambert (an "
+                  "energy-conserving cylinder)");
+  sub->add_option("--fill", o.synth.fill,
+                  "Light each fibre gets unshadowed, a share of each light (default: the fibre's "
+                  "calibrated one, 0.03 for chiang, 0.25 otherwise)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->default_str("the fibre's");
   sub->add_option("-o,--output", o.out, "Output unit folder (an existing unit is replaced only with --force)")
       ->required();
   add_common_options(*sub);

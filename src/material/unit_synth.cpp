@@ -101,19 +101,36 @@ UnitFraming frame_views(const StrandPatch& tuft, const std::vector<Dir>& dirs, i
 // Scales the gray of every view once for the whole unit so that its mean over the covered
 // pixels is 0.6 (clamped to 1).
 void normalise_gray(MaterialUnit& unit) {
-  double sum = 0.0, wsum = 0.0;
-  for (const UnitView& v : unit.views)
-    for (size_t p = 0; p < v.image.pixel_count(); ++p) {
-      sum += double(v.image.data()[2 * p]) * v.image.data()[2 * p + 1];
-      wsum += v.image.data()[2 * p + 1];
-    }
-  const float k = wsum > 0.0 ? float(0.6 * wsum / std::max(sum, 1e-9)) : 1.0f;
+  // The alpha-weighted mean of the gray scaled by k and clipped at 1 (a bright highlight saturates).
+  auto mean_at = [&](float k) {
+    double sum = 0.0, wsum = 0.0;
+    for (const UnitView& v : unit.views)
+      for (size_t p = 0; p < v.image.pixel_count(); ++p) {
+        sum += double(std::min(1.0f, v.image.data()[2 * p] * k)) * v.image.data()[2 * p + 1];
+        wsum += v.image.data()[2 * p + 1];
+      }
+    return wsum > 0.0 ? sum / wsum : 0.0;
+  };
+  const double m1 = mean_at(1.0f);
+  if (!(m1 > 0.0)) return;
+  // The scale whose clipped mean is 0.6: from the unclipped one, raised while clipping costs more
+  // than 1e-4 (the clipped mean grows with k, so this converges from below).
+  float k = float(0.6 / m1);
+  for (int i = 0; i < 16; ++i) {
+    const double m = mean_at(k);
+    if (!(m > 0.0) || std::abs(m - 0.6) < 1e-4) break;
+    k *= float(0.6 / m);
+  }
   for (UnitView& v : unit.views)
     for (size_t p = 0; p < v.image.pixel_count(); ++p)
       v.image.data()[2 * p] = std::min(1.0f, v.image.data()[2 * p] * k);
 }
 
 }  // namespace
+
+float default_fill(FibreModel fibre) {
+  return fibre == FibreModel::Chiang ? 0.03f : 0.25f;
+}
 
 MaterialUnit synth_unit(const UnitSynthOptions& opt) {
   check_options(opt);
@@ -126,7 +143,7 @@ MaterialUnit synth_unit(const UnitSynthOptions& opt) {
 
   StrandRenderOptions ro;
   ro.supersampling = std::clamp(opt.supersampling, 1, 8);
-  ro.ambient = 0.25f;
+  ro.ambient = opt.fill >= 0.0f ? opt.fill : default_fill(opt.fibre);
   ro.shadow_resolution = 128;
   ro.shadow_layers = 48;
   ro.fibre = opt.fibre;
@@ -156,7 +173,8 @@ MaterialUnit synth_unit(const UnitSynthOptions& opt) {
   std::ostringstream os;
   os << "synthetic " << strand_preset_name(opt.preset) << " (pelt unit synth --preset "
      << strand_preset_name(opt.preset) << " --seed " << opt.seed;
-  if (opt.fibre != FibreModel::KajiyaKay) os << " --fibre " << fibre_model_name(opt.fibre);
+  if (opt.fibre != UnitSynthOptions{}.fibre) os << " --fibre " << fibre_model_name(opt.fibre);
+  if (opt.fill >= 0.0f && opt.fill != default_fill(opt.fibre)) os << " --fill " << opt.fill;
   os << ")";
   unit.description = os.str();
   unit.finalize("unit synth");

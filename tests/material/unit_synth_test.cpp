@@ -1,10 +1,14 @@
 // Synthetic material units (`pelt unit synth`) and the unit commands end to end.
 #include <pelt/core/error.h>
 #include <pelt/io/image_io.h>
+#include <pelt/material/unit_compare.h>
 #include <pelt/material/unit_storage.h>
 #include <pelt/material/unit_synth.h>
 
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
 
 #include "testing.h"
 
@@ -112,6 +116,57 @@ TEST(UnitSynth, AnisotropicViewsAndErrors) {
   expect_usage(bad, "--angles, --phi: theta 90, phi 360 is the same view as theta 90, phi 0");
 }
 
+// Issue 20, point 4: unit synth's default (Chiang's fibre with its calibrated fill) is closer to a
+// Cycles acquisition of the same strands under the same lights than the Kajiya-Kay fibre the
+// bundled units use: the gray's view dependence on every preset, and over the three measures
+// together (docs/units.md, "Comparing units": 0.112 / 0.543 / 0.284 against 0.417 / 0.411 / 0.295
+// on fur when written).
+TEST(UnitSynth, TheDefaultIsCloserToTheAcquisitionThanKajiyaKay) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "the Release suite checks the synthesis; under the sanitizers it only costs time";
+#endif
+  for (const auto& [preset, name] :
+       {std::pair{StrandPreset::Fur, "fur"}, std::pair{StrandPreset::Carpet, "carpet"},
+        std::pair{StrandPreset::Towel, "towel"}}) {
+    const MaterialUnit acquired = load_unit(testing::test_data_dir() / "acquired_key" / name);
+    UnitSynthOptions o;
+    o.preset = preset;
+    const UnitComparison d = compare_units(synth_unit(o), acquired);
+    o.fibre = FibreModel::KajiyaKay;
+    const UnitComparison kk = compare_units(synth_unit(o), acquired);
+    std::printf("%s: default %.3f %.3f %.3f, kajiya-kay %.3f %.3f %.3f\n", name, d.view_gray_log,
+                d.contrast_log, d.profile_l1, kk.view_gray_log, kk.contrast_log, kk.profile_l1);
+    EXPECT_LT(d.view_gray_log, 0.6 * kk.view_gray_log) << name;
+    EXPECT_LT(d.view_gray_log + d.contrast_log + d.profile_l1,
+              kk.view_gray_log + kk.contrast_log + kk.profile_l1)
+        << name;
+  }
+}
+
+// --fill reaches the renderer, and a fill other than the fibre's own is named in the description.
+TEST(UnitSynth, TheFillIsTheUnshadowedShare) {
+  EXPECT_EQ(default_fill(FibreModel::Chiang), 0.03f);
+  EXPECT_EQ(default_fill(FibreModel::KajiyaKay), 0.25f);
+  UnitSynthOptions o;
+  o.size = 32, o.supersampling = 1, o.thetas_deg = {90};
+  const MaterialUnit a = synth_unit(o);
+  o.fill = 0.5f;
+  const MaterialUnit b = synth_unit(o);
+  EXPECT_EQ(a.description.find("--fill"), std::string::npos) << a.description;
+  EXPECT_NE(b.description.find("--fill 0.5"), std::string::npos) << b.description;
+  // Gray is scaled to a mean of 0.6 either way; more unshadowed light flattens it.
+  auto spread = [](const MaterialUnit& u) {
+    const Image& im = u.views[0].image;
+    double s = 0, s2 = 0, w = 0;
+    for (size_t p = 0; p < im.pixel_count(); ++p) {
+      const double g = im.data()[2 * p], al = im.data()[2 * p + 1];
+      s += al * g, s2 += al * g * g, w += al;
+    }
+    return std::sqrt(std::max(0.0, s2 / w - (s / w) * (s / w)));
+  };
+  EXPECT_LT(spread(b), 0.9 * spread(a));
+}
+
 TEST(UnitCli, SynthInfoSheet) {
   testing::TempDir tmp;
   auto r = run_pelt("unit synth --preset towel --size 24 --supersampling 1 --angles 150,90,30 -q -o " +
@@ -137,7 +192,7 @@ TEST(UnitCli, SynthInfoSheet) {
   EXPECT_GT(sheet.width(), 3 * 16);
   EXPECT_GT(sheet.height(), 2 * 32);
 
-  // --fibre reaches the renderer: the other model (the default is kajiya-kay) gives other pictures.
+  // --fibre reaches the renderer: the other model (the default is chiang) gives other pictures.
   r = run_pelt(
       "unit synth --preset towel --size 24 --supersampling 1 --angles 150,90,30 --fibre lambert -q -o " +
       (tmp / "towel_kk").string());

@@ -31,9 +31,21 @@ struct UnitSynthOptions {
   uint64_t seed = 1;
   int supersampling = 3;
   std::string name;  // empty: the preset's name
-  FibreModel fibre =
-      FibreModel::KajiyaKay;  // how a fibre scatters (strands.h; the default is the closer to Cycles)
+  // How a fibre scatters (strands.h). Chiang et al.'s fibre with its calibrated fill is the
+  // closer to a Cycles acquisition of the same strands under the same lights (pelt unit compare,
+  // docs/units.md, "Comparing units").
+  FibreModel fibre = FibreModel::Chiang;
+  // The light each fibre gets unshadowed, as a share of each light (times its albedo): the
+  // diffuse multiple scattering the tuft's shadow maps stop. Negative: the fibre's calibrated
+  // share (default_fill).
+  float fill = -1.0f;
 };
+
+// The fill calibrated for a fibre model against Cycles acquisitions of the three presets lit as
+// unit synth lights them (`pelt acquire --unit-light key`; docs/units.md): 0.03 for Chiang's
+// fibre, whose lobes already carry the forward and multiple scattering within a fibre, and the
+// 0.25 the Kajiya-Kay and Lambert fibres were always given.
+float default_fill(FibreModel fibre);
 
 // Throws UsageError for bad options (no angles, angles out of range, duplicate views, size out of
 // [8, 4096]).
