@@ -18,10 +18,10 @@ namespace pelt {
 namespace {
 
 // Small renders keep the suite quick; 16 x 16 pixels per image still resolve the fibres' shading.
-LowPassBtf synth(const std::string& preset, bool shadows = true, int k = 1) {
+LowPassBtf synth(const std::string& preset, bool shadows = true, int k = 1, int size = 16) {
   BtfSynthOptions o;
   o.preset = preset;
-  o.size = 16;
+  o.size = size;
   o.k = k;
   o.self_shadowing = shadows;
   return synthesize_btf(o);
@@ -77,14 +77,15 @@ TEST(Synth, CommandLineMatchesTheLibraryOnAnyThreadCount) {
   testing::TempDir tmp;
   const std::string out = (tmp / "towel.pbtf").string();
   const auto r =
-      testing::run_pelt("btf synth --preset towel --size 16 --lowpass 2 --threads 1 -q -o '" + out + "'");
+      testing::run_pelt("btf synth --preset towel --size 8 --lowpass 2 --threads 1 -q -o '" + out + "'");
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("81 views x 81 lights = 6561 images of 16 x 16 pixels"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("before:   5,038,848 bytes"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("81 views x 81 lights = 6561 images of 8 x 8 pixels"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("before:   1,259,712 bytes"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("after:    157,464 bytes (153.8 KiB) as float16 at K = 2"), std::string::npos)
       << r.out;
   const LowPassBtf file = read_pbtf(out);
-  const LowPassBtf k2 = synth("towel", true, 2);
+  const LowPassBtf k2 =
+      synth("towel", true, 2, 8);  // 8 pixels: a quarter of the work (this test is the slowest under ASan)
   ASSERT_EQ(file.data().size(), k2.data().size());
   for (size_t i = 0; i < k2.data().size(); ++i) {
     ASSERT_EQ(file.data()[i], half_to_float(float_to_half(k2.data()[i]))) << "value " << i;
@@ -152,7 +153,8 @@ TEST(Bundled, AcquiredFurSamplesLightBelowTheHorizon) {
   EXPECT_EQ(b.light_count(), 177);
   EXPECT_TRUE(b.lights_below_horizon());
   EXPECT_FLOAT_EQ(b.light_fade_start_deg(), 110.0f);
-  EXPECT_NE(b.description.find("Cycles acquisition of fur (pelt acquire"), std::string::npos) << b.description;
+  EXPECT_NE(b.description.find("Cycles acquisition of fur (pelt acquire"), std::string::npos)
+      << b.description;
   const Vec3 v(0, 0, 1);
   EXPECT_GT(b.eval(Vec2(0.5f), v, Vec3(0, 0, 1)).y, 0.05f);
   EXPECT_GT(b.eval(Vec2(0.5f), v, direction_from_angles(100, 0)).y, 0.0f);
