@@ -43,6 +43,11 @@ int index_of(const std::vector<HemiDirection>& d, float theta, float phi) {
 // Each synthesis renders 6,561 images (and ctest runs every test in its own process), so the
 // checks that need the same BTFs share one test.
 TEST(Synth, FurUsesTheUboSamplingSelfShadowsAndIsAnisotropic) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "the Release suite checks the synthesis; under the sanitizers it costs minutes (the same "
+                  "code runs in "
+                  "the smaller synthesis tests)";
+#endif
   const LowPassBtf shadowed = synth("fur", true), lit = synth("fur", false);
   const LowPassBtf& a = shadowed;
   ASSERT_EQ(a.view_count(), 81);
@@ -74,6 +79,11 @@ TEST(Synth, FurUsesTheUboSamplingSelfShadowsAndIsAnisotropic) {
 }
 
 TEST(Synth, CommandLineMatchesTheLibraryOnAnyThreadCount) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "the Release suite checks the synthesis; under the sanitizers it costs minutes (the same "
+                  "code runs in "
+                  "the smaller synthesis tests)";
+#endif
   testing::TempDir tmp;
   const std::string out = (tmp / "towel.pbtf").string();
   const auto r =
