@@ -147,8 +147,11 @@ void LocalMean::start(int width, int height, int block) {
   bw_ = (width + block - 1) / block, bh_ = (height + block - 1) / block;
   means_.assign(size_t(bw_) * size_t(bh_), Vec2(0.0f));
   factor_.assign(means_.size(), 1.0f);
-  tx_.resize(size_t(width));
-  for (int x = 0; x < width; ++x) tx_[size_t(x)] = tap(x, block, bw_);
+  if (tx_width_ != width || tx_block_ != block) {  // the column taps, kept while the size holds
+    tx_.resize(size_t(width));
+    for (int x = 0; x < width; ++x) tx_[size_t(x)] = tap(x, block, bw_);
+    tx_width_ = width, tx_block_ = block;
+  }
 }
 
 void LocalMean::add_region(const Image& pattern, int rx0, int ry0, int rx1, int ry1) {

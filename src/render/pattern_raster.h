@@ -326,9 +326,8 @@ class PatternTile {
     // layers stay in threshold order, so a fragment a layer takes passes every lower one's test.
     PELT_INLINE LayerWriter shifted(float d) const {
       LayerWriter o = *this;
-      // Within [1e-3, 1]: alpha 0 never passes, alpha 1 always does (the clamp keeps the order).
-      o.min_threshold = std::clamp(o.min_threshold + d, 1e-3f, 1.0f);
-      for (float& t : o.thr) t = std::clamp(t + d, 1e-3f, 1.0f);
+      o.min_threshold = jittered_threshold(o.min_threshold, d);
+      for (float& t : o.thr) t = jittered_threshold(t, d);
       return o;
     }
 

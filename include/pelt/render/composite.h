@@ -73,7 +73,8 @@ class LocalMean {
   int block_ = 0, bw_ = 0, bh_ = 0;
   std::vector<Vec2> means_;
   std::vector<float> factor_;
-  std::vector<Tap> tx_;  // per pixel column
+  std::vector<Tap> tx_;  // per pixel column, for tx_width_ and tx_block_
+  int tx_width_ = -1, tx_block_ = -1;
 };
 
 // `surface`: RGBA (alpha = seen); `pattern`: gray + coverage. Pixels the pattern covers where the

@@ -97,6 +97,13 @@ inline float threshold_offset(uint32_t id, float jitter) {
   return -u * jitter;
 }
 
+// A threshold `t` moved by a micropolygon's offset `d`, kept within [1e-3, 1]: alpha 0 never
+// passes, alpha 1 always does (the clamp keeps the thresholds' order). The pattern pass's writes
+// and its crops (PatternParams::smallest_threshold) use this one rule.
+inline float jittered_threshold(float t, float d) {
+  return std::clamp(t + d, 1e-3f, 1.0f);
+}
+
 // What the pattern pass reads (Scene derives it from the PatternDesc).
 struct PatternParams {
   std::vector<float> thresholds = PatternDesc{}.thresholds;
@@ -117,7 +124,7 @@ struct PatternParams {
   // jitter (threshold_offset), within [1e-3, 1] as the pattern pass's writes have it.
   float smallest_threshold(uint32_t id) const {
     const float t = smallest_threshold();
-    return threshold_jitter > 0.0f ? std::clamp(t + threshold_offset(id, threshold_jitter), 1e-3f, 1.0f) : t;
+    return threshold_jitter > 0.0f ? jittered_threshold(t, threshold_offset(id, threshold_jitter)) : t;
   }
 };
 
